@@ -153,3 +153,30 @@ fn bench_prints_the_median_on_its_last_line() {
     let ms: f64 = last.split_whitespace().nth(1).unwrap().parse().unwrap();
     assert!(ms > 0.0);
 }
+
+#[test]
+fn run_with_the_gravity_preset_reports_what_v_takes_over() {
+    let out = bernstein(&[
+        "run",
+        "--preset",
+        "paper-alpha-gravity",
+        "--trials",
+        "2",
+        "--json",
+        "-",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
+    assert_eq!(doc["params"]["gravity"]["compensation"], "null-space");
+    let g = &doc["gravity"];
+    assert_eq!(g["compensation"], "null-space");
+    assert!(g["rms_task_force"].as_f64().unwrap() > 1.0, "{g}");
+    assert!(g["rms_g2"].as_f64().unwrap() > 0.1, "{g}");
+    // g2 fed forward: the ideal joint motion is Section 5's.
+    assert!(g["rms_q_shift"].as_f64().unwrap() < 1e-9, "{g}");
+    assert!(text(&out.stderr).contains("compensation null-space"));
+    // The horizontal preset has no gravity section.
+    let out = bernstein(&["run", "--trials", "1", "--json", "-"]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(doc["gravity"].is_null());
+}

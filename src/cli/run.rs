@@ -8,6 +8,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use serde_json::json;
 
+use bernstein::sim::gravity::{self, GravityReport};
 use bernstein::sim::ilc::check_trial_count;
 use bernstein::sim::{IdealSolution, PAPER_DOF, Session4, TrialMetrics, TrialRecord};
 
@@ -53,6 +54,27 @@ pub fn table(metrics: &[TrialMetrics]) -> String {
     s
 }
 
+/// What gravity does to the ideal motion (Section 6), one line per number.
+fn gravity_lines(g: &GravityReport) -> String {
+    let v0 = g.initial_feedforward;
+    format!(
+        "gravity {:.5} m/s², compensation {}; trial 1 starts from v_0 = ({:.4}, {:.4}) N\n\
+         along q_d: rms|g| {:.4} N·m, rms|g2| {:.4} N·m (no v can produce g2), \
+         rms|(J+)^T g| left to v {:.4} N\n\
+         against the horizontal plane: rms|q_d - q_d(5)| {:.3e} rad, \
+         rms|(v_d - v_d(5)) - (J+)^T g| {:.3e} N\n",
+        g.acceleration,
+        g.compensation.name(),
+        v0[0],
+        v0[1],
+        g.rms_g,
+        g.rms_g2,
+        g.rms_task_force,
+        g.rms_q_shift,
+        g.rms_v_shift_residual
+    )
+}
+
 pub fn run(a: &RunArgs) -> Result<()> {
     let settings = a.settings.load()?;
     check_trial_count(a.trials)?;
@@ -89,6 +111,18 @@ pub fn run(a: &RunArgs) -> Result<()> {
     if let (Some(dir), Some(id)) = (&a.csv, ideal) {
         write_ideal_csv(dir, &session, id)?;
     }
+    let gravity = match ideal {
+        Some(id) => gravity::report(exp, id)?,
+        None => None,
+    };
+    if let Some(g) = &gravity {
+        let text = gravity_lines(g);
+        if to_stdout {
+            eprint!("{text}");
+        } else {
+            print!("{text}");
+        }
+    }
     if let Some(dest) = &a.json {
         let doc = json!({
             "params": &exp.settings,
@@ -98,6 +132,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
             "ideal": ideal.map(|i| json!({ "v_max": i.v_max })),
             "ideal_error": session.ideal().err().map(|e| e.to_string()),
             "trials": session.metrics(),
+            "gravity": gravity,
             "error": failure.as_ref().map(|e| e.to_string()),
         });
         let text = serde_json::to_string_pretty(&doc)?;

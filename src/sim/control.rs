@@ -21,6 +21,7 @@ use super::arm::{Arm, HALF_ANGLE, LinkTrig, TINY_ANGLE, half_sin_cos_lanes, tiny
 use super::curve::CurvePoint;
 use super::dynamics::{Block4, Cholesky, Diag4, F2, lane};
 use super::error::SimError;
+use super::gravity::Gravity;
 
 /// The task-space PD feedback of eq. (41)/(45): a stiffness κ [N/m] and a damping ratio ζ1.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,6 +52,8 @@ pub(crate) struct Plant<const N: usize> {
     pub arm: Arm<N>,
     /// Diagonal of C0 = ζ0 diag(c).
     pub c0: [f64; N],
+    /// The vertical plane of Section 6; `None` for the horizontal plane.
+    pub gravity: Option<Gravity<N>>,
 }
 
 /// What a closed-loop evaluation needs from the posture θ alone: the LDLᵀ factors of
@@ -71,6 +74,8 @@ pub(crate) struct Posture<const N: usize> {
     pub jy: [f64; N],
     /// The endpoint x(θ).
     pub x: Vector2<f64>,
+    /// What gravity leaves after its compensation, in absolute angles (zeros without).
+    pub gravity: [f64; N],
     /// Every pivot of H was positive and finite.
     pub ok: bool,
 }
@@ -91,7 +96,16 @@ pub(crate) struct ConstrainedPosture<const N: usize> {
 impl<const N: usize> Plant<N> {
     pub fn new(arm: Arm<N>, zeta0: f64) -> Self {
         let c0 = std::array::from_fn(|i| zeta0 * arm.joint_damping[i]);
-        Plant { arm, c0 }
+        Plant {
+            arm,
+            c0,
+            gravity: None,
+        }
+    }
+
+    /// The same plant in a vertical plane (`None`: horizontal).
+    pub fn with_gravity(self, gravity: Option<Gravity<N>>) -> Self {
+        Plant { gravity, ..self }
     }
 
     /// The posture-dependent part of the dynamics at link trigonometry `t`, in one pass
@@ -118,6 +132,10 @@ impl<const N: usize> Plant<N> {
             x.x += jy[i];
             x.y -= jx[i];
         }
+        let gravity = match &self.gravity {
+            Some(g) => g.residual_force(t, &jx, &jy),
+            None => [0.0; N],
+        };
         let (chol, ok) = Cholesky::factor(hm);
         Posture {
             chol,
@@ -125,13 +143,14 @@ impl<const N: usize> Plant<N> {
             jx,
             jy,
             x,
+            gravity,
             ok,
         }
     }
 
     /// The passive generalised force in absolute angles at link velocities θ̇ = `w`:
     /// −h(θ, θ̇) − L⁻ᵀ C0 q̇ with q̇ = L⁻¹ θ̇ (the velocity terms of eq. (1) and the joint
-    /// damping of eq. (14)).
+    /// damping of eq. (14)), and what gravity leaves after its compensation (eq. (46)).
     #[inline(always)]
     fn passive_force(&self, p: &Posture<N>, w: &[f64; N]) -> [f64; N] {
         let qd: [f64; N] = std::array::from_fn(|i| if i == 0 { w[0] } else { w[i] - w[i - 1] });
@@ -142,7 +161,7 @@ impl<const N: usize> Plant<N> {
             } else {
                 0.0
             };
-            dn - self.c0[j] * qd[j]
+            dn - self.c0[j] * qd[j] + p.gravity[j]
         });
         for j in 0..N {
             for k in j + 1..N {
@@ -481,9 +500,11 @@ fn vec2(v: Vector2<f64>) -> F2 {
 }
 
 impl Plant4 {
-    /// The lane-pair kernel of a four-link plant; `None` for any other number of links.
+    /// The lane-pair kernel of a four-link plant in the horizontal plane; `None` for any
+    /// other number of links or with gravity.
     pub fn new<const N: usize>(p: &Plant<N>) -> Option<Self> {
-        if N != 4 {
+        // Gravity (Section 6) runs on the generic kernel.
+        if N != 4 || p.gravity.is_some() {
             return None;
         }
         let a = |j: usize, k: usize| lane(&p.arm.a[j], k);

@@ -8,6 +8,7 @@ use super::arm::{Arm, ArmParams};
 use super::control::{Plant, TaskPd};
 use super::curve::{Curve, CurvePoint, CurveSpec, Shifted};
 use super::error::{SimError, require_finite, require_positive};
+use super::gravity::{Gravity, GravitySettings};
 use super::integrate::half_step_index;
 
 /// Every setting of an experiment. Field names are those of the preset files.
@@ -23,6 +24,9 @@ pub struct Settings {
     pub arm: ArmParams,
     pub gains: Gains,
     pub task: TaskSettings,
+    /// The vertical plane of Section 6; absent: horizontal (Sections 4–5).
+    #[serde(default, skip_serializing_if = "GravitySettings::is_off")]
+    pub gravity: GravitySettings,
 }
 
 /// Controller and learning gains (Table 2 (b) of the paper).
@@ -214,9 +218,10 @@ impl<const N: usize> Experiment<N> {
             }
             target.push(p);
         }
+        let gravity = Gravity::new(&arm, &settings.gravity)?;
         Ok(Experiment {
             settings: settings.clone(),
-            plant: Plant::new(arm, zeta0),
+            plant: Plant::new(arm, zeta0).with_gravity(gravity),
             pd,
             learning_gain: phi,
             q0,
@@ -230,6 +235,20 @@ impl<const N: usize> Experiment<N> {
 
     pub fn arm(&self) -> &Arm<N> {
         &self.plant.arm
+    }
+
+    /// The gravity model, `None` in the horizontal plane.
+    pub fn gravity(&self) -> Option<&Gravity<N>> {
+        self.plant.gravity.as_ref()
+    }
+
+    /// The feedforward of trial 1: zero in the horizontal plane, else what holds the
+    /// endpoint still at q(0) (see [`Gravity::hold_force`]).
+    pub fn initial_feedforward(&self) -> Vector2<f64> {
+        match self.gravity() {
+            Some(g) => g.hold_force(self.arm(), &self.q0),
+            None => Vector2::zeros(),
+        }
     }
 
     pub fn duration(&self) -> f64 {

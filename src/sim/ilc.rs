@@ -1,7 +1,8 @@
 //! Task-space iterative learning, eq. (41), and the session that keeps its history.
 //!
 //! Trial k (k = 1, 2, …) runs the closed loop of eq. (45) with the feedforward
-//! v_{k−1} (v_0 = 0, as in the paper) and then learns, sample by sample,
+//! v_{k−1} (v_0 = 0, as in the paper; in a vertical plane the force that holds the
+//! endpoint at the start, see [`super::gravity`]) and then learns, sample by sample,
 //! v_k(t_i) = v_{k−1}(t_i) − Φ Δẋ_k(t_i). Between samples the feedforward is the
 //! linear interpolation of its samples (RK4's midpoint stages use the mean of the two
 //! neighbouring samples), so v(t) is continuous and no information is invented.
@@ -255,7 +256,7 @@ impl<const N: usize> Session<N> {
 
     pub fn from_experiment(exp: Arc<Experiment<N>>) -> Self {
         let ideal = ideal_signal(&exp).map(Arc::new);
-        let v = vec![Vector2::zeros(); exp.steps + 1];
+        let v = vec![exp.initial_feedforward(); exp.steps + 1];
         Session {
             exp,
             ideal,
@@ -331,9 +332,10 @@ impl<const N: usize> Session<N> {
         Ok(())
     }
 
-    /// Forgets all trials and the learned signal (v back to 0).
+    /// Forgets all trials and the learned signal (v back to v_0).
     pub fn reset(&mut self) {
-        self.v.iter_mut().for_each(|v| *v = Vector2::zeros());
+        let v0 = self.exp.initial_feedforward();
+        self.v.iter_mut().for_each(|v| *v = v0);
         self.records.clear();
         self.metrics.clear();
     }

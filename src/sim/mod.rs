@@ -6,6 +6,7 @@
 //! | [`dynamics`] | G(q), (½Ġ + S)q̇, Christoffel symbols (eq. 7), forward dynamics |
 //! | [`curve`] | x_d(t): the α of eqs. (43)–(44), user polylines |
 //! | [`control`] | task-space PD + feedforward (eq. 45), the constrained ideal motion |
+//! | [`gravity`] | the vertical plane of Section 6: g(q), the split of eq. (47), compensation |
 //! | [`integrate`] | fixed-step RK4 |
 //! | [`ideal`] | v_d(t), q_d(t) of Section 4 |
 //! | [`ilc`] | the learning update (eq. 41), trial records, sessions |
@@ -24,6 +25,7 @@ pub mod dynamics;
 pub mod error;
 pub mod experiment;
 pub mod geodesic;
+pub mod gravity;
 pub mod ideal;
 pub mod ilc;
 pub mod integrate;

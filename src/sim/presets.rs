@@ -4,10 +4,20 @@ use super::error::SimError;
 use super::experiment::Settings;
 
 /// (name, TOML source) of every built-in preset.
-pub const BUILTIN: &[(&str, &str)] = &[(
-    "paper-alpha",
-    include_str!("../../assets/presets/paper-alpha.toml"),
-)];
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "paper-alpha",
+        include_str!("../../assets/presets/paper-alpha.toml"),
+    ),
+    (
+        "paper-alpha-gravity",
+        include_str!("../../assets/presets/paper-alpha-gravity.toml"),
+    ),
+    (
+        "paper-alpha-gravity-uncompensated",
+        include_str!("../../assets/presets/paper-alpha-gravity-uncompensated.toml"),
+    ),
+];
 
 /// The default preset: the paper's α experiment.
 pub const DEFAULT_PRESET: &str = "paper-alpha";
