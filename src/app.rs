@@ -14,13 +14,19 @@
 //! | `events` | commands to the worker, its events back |
 //! | `layout` | the panels of a frame, keyboard shortcuts |
 //! | [`automation`] | native only: `--exit-after-frames`, `--screenshot`, fps/RSS report |
+//! | [`experiments`] | the other experiments as modes: jobs and their outcomes |
+//! | [`runner`] | runs the modes' jobs on a thread (natively) or inline (web) |
+//! | [`modes`] | the mode state and a mode's frame (panel, canvas with click, plots) |
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod automation;
 pub mod canvas;
 mod events;
+pub mod experiments;
 pub mod history;
 mod layout;
+pub mod modes;
+pub mod runner;
 #[cfg(target_arch = "wasm32")]
 pub mod web_state;
 
@@ -29,12 +35,16 @@ use std::time::Duration;
 
 use crate::render;
 use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Settings, SimError, presets};
+use crate::ui;
 use crate::ui::trials::TrialsUi;
 use crate::ui::{arm::ArmUi, gains::GainsUi, plots::PlotsUi};
 use crate::worker::Worker;
 
 use canvas::CanvasState;
+use experiments::Mode;
 use history::TrialHistory;
+use modes::ModesState;
+use runner::JobRunner;
 
 /// Most endpoint paths drawn on the canvas (log-spaced over the trials).
 pub const MAX_CANVAS_PATHS: usize = 40;
@@ -116,6 +126,8 @@ pub struct BernsteinApp {
     trials_ui: TrialsUi,
     plots_ui: PlotsUi,
     canvas: CanvasState,
+    /// The other experiments (Reaching, Geodesic, Variability, Contrast).
+    modes: ModesState,
     frames: u64,
     #[cfg(not(target_arch = "wasm32"))]
     automation: Option<automation::Automation>,
@@ -138,6 +150,13 @@ impl BernsteinApp {
             init.settings.gains.learning_gain,
             crate::sim::LearningGain::Matrix(_)
         );
+        // The modes' runs go where the learning trials go: a thread, or inline.
+        let runner = if init.worker.is_threaded() {
+            JobRunner::spawn()
+        } else {
+            JobRunner::inline()
+        };
+        let modes = ModesState::new(&init.settings, runner);
         let mut app = Self {
             worker: init.worker,
             loads_sent: 0,
@@ -160,6 +179,7 @@ impl BernsteinApp {
             trials_ui: TrialsUi::default(),
             plots_ui: PlotsUi::default(),
             canvas: CanvasState::default(),
+            modes,
             frames: 0,
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,
@@ -225,6 +245,26 @@ impl BernsteinApp {
         self.canvas.camera
     }
 
+    /// The mode shown.
+    pub fn mode(&self) -> Mode {
+        self.modes.mode
+    }
+
+    /// Shows `mode` (its experiment runs if it has not yet with these settings).
+    pub fn set_mode(&mut self, mode: Mode) {
+        self.modes.mode = mode;
+    }
+
+    /// The other experiments: settings, results, errors.
+    pub fn modes(&self) -> &ModesState {
+        &self.modes
+    }
+
+    /// The other experiments, to change their settings.
+    pub fn modes_mut(&mut self) -> &mut ModesState {
+        &mut self.modes
+    }
+
     /// Stops the animation at time `t` (for screenshots and tests).
     pub fn pause_at(&mut self, t: f64) {
         self.trials_ui.playing = false;
@@ -240,9 +280,27 @@ impl BernsteinApp {
     pub fn frame(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.poll_worker();
-        self.shortcuts(&ctx);
+        self.modes.poll();
         let (dt, now, pointer_down) =
             ctx.input(|i| (f64::from(i.stable_dt), i.time, i.pointer.any_down()));
+
+        egui::Panel::top("mode_bar")
+            .resizable(false)
+            .show(ui, |ui| {
+                ui::modes::picker(ui, &mut self.modes.mode);
+            });
+        if self.modes.mode == Mode::Learning {
+            self.learning_frame(ui, dt, now, pointer_down);
+        } else {
+            self.mode_frame(ui, now, pointer_down);
+        }
+        self.frames += 1;
+    }
+
+    /// A frame of the learning experiment.
+    fn learning_frame(&mut self, ui: &mut egui::Ui, dt: f64, now: f64, pointer_down: bool) {
+        let ctx = ui.ctx().clone();
+        self.shortcuts(&ctx);
         let animating =
             self.trials_ui.playing && self.history.record(self.trials_ui.selected).is_some();
         if animating {
@@ -267,10 +325,32 @@ impl BernsteinApp {
         if self.dirty && (!pointer_down || now - self.last_load_time >= LOAD_THROTTLE) {
             self.send_load(now);
         }
-        if animating || self.is_busy() || self.dirty {
+        if animating || self.is_busy() || self.dirty || self.modes.wants_repaint() {
             ctx.request_repaint_after(FRAME);
         }
-        self.frames += 1;
+    }
+
+    /// A frame of one of the other experiments.
+    fn mode_frame(&mut self, ui: &mut egui::Ui, now: f64, pointer_down: bool) {
+        let ctx = ui.ctx().clone();
+        egui::Panel::bottom("status_bar")
+            .resizable(false)
+            .show(ui, |ui| self.modes.status_bar(ui));
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(340.0)
+            .min_size(260.0)
+            .show(ui, |ui| self.modes.left_panel(ui));
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(260.0)
+            .min_size(120.0)
+            .show(ui, |ui| self.modes.plots_panel(ui));
+        egui::CentralPanel::no_frame().show(ui, |ui| self.modes.canvas_panel(ui));
+        self.modes.update(&self.settings, now, pointer_down);
+        if self.modes.wants_repaint() || self.is_busy() {
+            ctx.request_repaint_after(FRAME);
+        }
     }
 }
 

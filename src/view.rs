@@ -4,6 +4,8 @@
 //! This is the only place that knows both `sim` and `render`; both stay ignorant of
 //! each other.
 
+pub mod modes;
+
 use std::sync::Arc;
 
 use glam::{UVec2, Vec2};

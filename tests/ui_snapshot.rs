@@ -7,9 +7,13 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the image before committing.
 #![cfg(feature = "app")]
 
+use bernstein::app::experiments::{Mode, Outcome};
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::render::snapshot::compare_or_update;
+use bernstein::render::viewport_for_rect;
 use bernstein::sim::{LearningGain, Settings, presets};
+use bernstein::ui::probe;
+use bernstein::view::modes::{ModeSceneOptions, mode_scene, with_camera};
 use bernstein::worker::Worker;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -283,4 +287,123 @@ fn a_relearn_that_fails_is_tried_again_after_the_next_change() {
     assert_eq!(h.state().settings().gains.stiffness, 20.0);
     assert_eq!(h.state().trial_count(), 3);
     assert!(h.state().error().is_none());
+}
+
+/// Steps frames until the current mode has a finished run (at most `max` frames).
+fn settle_mode(h: &mut Harness<'_, BernsteinApp>, max: usize) {
+    for _ in 0..max {
+        h.step();
+        let mode = h.state().mode();
+        let m = h.state().modes();
+        if !m.is_running(mode) && m.slot(mode).is_some() {
+            h.run_steps(2);
+            return;
+        }
+    }
+    panic!("no result of {:?} after {max} frames", h.state().mode());
+}
+
+#[test]
+fn the_mode_picker_switches_to_reaching_and_back() {
+    let mut h = harness(presets::paper(), 0);
+    settle(&mut h, 20);
+    assert_eq!(h.state().mode(), Mode::Learning);
+    h.get_by_label("Reaching").click();
+    settle_mode(&mut h, 30);
+    assert_eq!(h.state().mode(), Mode::Reach);
+    let slot = h.state().modes().slot(Mode::Reach).unwrap();
+    assert!(slot.error.is_none(), "{:?}", slot.error);
+    assert!(matches!(slot.outcome, Some(Outcome::Reach(_))));
+    // The summary and the plots of the reaching movement show.
+    h.get_by_label("final error");
+    h.get_by_label("energy residual");
+    h.render().expect("renders");
+    h.get_by_label("Learning (α)").click();
+    h.run_steps(3);
+    assert_eq!(h.state().mode(), Mode::Learning);
+    h.get_by_label("Step one trial");
+}
+
+#[test]
+fn every_mode_runs_from_the_picker() {
+    let mut h = harness(presets::paper(), 0);
+    settle(&mut h, 20);
+    for (label, mode, number) in [
+        ("Geodesic", Mode::Geodesic, "d(q(0), N_P')"),
+        ("Variability", Mode::Variability, "joint spread σ_q (RMS)"),
+        ("Contrast", Mode::Contrast, "IK endpoint error (max)"),
+    ] {
+        h.get_by_label(label).click();
+        settle_mode(&mut h, 30);
+        assert_eq!(h.state().mode(), mode);
+        let slot = h.state().modes().slot(mode).unwrap();
+        assert!(
+            slot.outcome.is_some() && slot.error.is_none(),
+            "{label}: {:?}",
+            slot.error
+        );
+        h.get_by_label(number);
+        h.render().expect("renders");
+    }
+}
+
+#[test]
+fn clicking_the_reaching_canvas_moves_the_target() {
+    let mut h = harness(presets::paper(), 0);
+    settle(&mut h, 20);
+    h.get_by_label("Reaching").click();
+    settle_mode(&mut h, 30);
+    let rect = probe::get(&h.ctx, probe::MODE_CANVAS).expect("the canvas probe");
+    let ppp = h.ctx.pixels_per_point();
+    // Where the world point (0, 0.3) m is drawn, with the fitted camera the app uses.
+    let Some(outcome) = h.state().modes().slot(Mode::Reach).unwrap().outcome.clone() else {
+        panic!("no reaching result");
+    };
+    let scene = with_camera(
+        mode_scene(&outcome, &ModeSceneOptions::default()),
+        None,
+        viewport_for_rect(rect, ppp),
+    );
+    let wanted = glam::Vec2::new(0.0, 0.3);
+    let px = scene.camera.world_to_screen(wanted);
+    let pos = rect.min + egui::vec2(px.x / ppp, px.y / ppp);
+    h.hover_at(pos);
+    h.step();
+    h.drag_at(pos);
+    h.step();
+    h.drop_at(pos);
+    h.step();
+    let t = h.state().modes().settings.reach.target;
+    assert!(
+        (t[0] - 0.0).abs() < 2e-3 && (t[1] - 0.3).abs() < 2e-3,
+        "target {t:?}"
+    );
+    settle_mode(&mut h, 30);
+    let slot = h.state().modes().slot(Mode::Reach).unwrap();
+    assert!(slot.error.is_none(), "{:?}", slot.error);
+    let Some(Outcome::Reach(r)) = &slot.outcome else {
+        panic!("no reaching result");
+    };
+    assert_eq!(
+        r.settings.target, t,
+        "the new run reaches for the clicked point"
+    );
+    assert!(r.summary.final_error < 1e-3);
+    // The view stays where it was while the result came in.
+    assert!(h.state().modes().camera(Mode::Reach).is_some());
+
+    // A target outside the arm's reach (typed in): the sim's error shows, the old result
+    // stays.
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "target y")
+        .set_value_accesskit(0.9);
+    settle_mode(&mut h, 30);
+    let slot = h.state().modes().slot(Mode::Reach).unwrap();
+    let e = slot.error.clone().unwrap_or_default();
+    let Some(Outcome::Reach(r)) = &slot.outcome else {
+        panic!("the previous result is gone");
+    };
+    assert_eq!(r.settings.target, t);
+    assert!(e.contains("reach.target"), "{e}");
+    // In the panel and in the status bar.
+    assert!(h.get_all_by_label_contains("previous result").count() >= 1);
 }

@@ -213,11 +213,17 @@ pub struct Spread {
     pub joint_end: f64,
 }
 
-/// σ_q(t) [rad] and σ_x(t) [m] at every sample, for plots.
+/// σ_q(t) [rad] and σ_x(t) [m] at every sample, for plots; and the same for the motions
+/// from each case's start, q(t) − q(0) [rad] and x(t) − x(0) [m] (the shapes compared
+/// when the start points differ), with the motion's spread mapped to the endpoint by the
+/// largest gain of J, σ_max(J(q̄)) σ_{q−q(0)} [m].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SpreadSeries {
     pub joint: Vec<f64>,
     pub endpoint: Vec<f64>,
+    pub joint_motion: Vec<f64>,
+    pub endpoint_path: Vec<f64>,
+    pub motion_at_endpoint: Vec<f64>,
 }
 
 fn sample_var<const D: usize>(vals: &[SVector<f64, D>]) -> (SVector<f64, D>, f64) {
@@ -256,6 +262,9 @@ pub fn spread_with_series<const N: usize>(
     let mut series = SpreadSeries {
         joint: Vec::with_capacity(samples),
         endpoint: Vec::with_capacity(samples),
+        joint_motion: Vec::with_capacity(samples),
+        endpoint_path: Vec::with_capacity(samples),
+        motion_at_endpoint: Vec::with_capacity(samples),
     };
     if cases < 2 || samples == 0 {
         return (out, series);
@@ -300,6 +309,9 @@ pub fn spread_with_series<const N: usize>(
         acc[7] += orth;
         series.joint.push(vq.sqrt());
         series.endpoint.push(vx.sqrt());
+        series.joint_motion.push(vdq.sqrt());
+        series.endpoint_path.push(vdx.sqrt());
+        series.motion_at_endpoint.push(gain * vdq.sqrt());
     }
     let rms = |v: f64| (v / samples as f64).sqrt();
     out.joint = rms(acc[0]);
@@ -395,23 +407,30 @@ pub fn run<const N: usize>(
         .clamp(1, 8);
     let mut results: Vec<Option<Result<_, SimError>>> =
         (0..case_settings.len()).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let chunk = case_settings.len().div_ceil(threads);
-        let handles: Vec<_> = case_settings
-            .chunks(chunk)
-            .zip(results.chunks_mut(chunk))
-            .map(|(cs, rs)| {
-                scope.spawn(move || {
-                    for (c, r) in cs.iter().zip(rs.iter_mut()) {
-                        *r = Some(run_case(c));
-                    }
-                })
-            })
-            .collect();
-        for h in handles {
-            let _ = h.join();
+    if threads == 1 {
+        // No second thread to be had (e.g. in the browser): the cases one after another.
+        for (c, r) in case_settings.iter().zip(results.iter_mut()) {
+            *r = Some(run_case(c));
         }
-    });
+    } else {
+        std::thread::scope(|scope| {
+            let chunk = case_settings.len().div_ceil(threads);
+            let handles: Vec<_> = case_settings
+                .chunks(chunk)
+                .zip(results.chunks_mut(chunk))
+                .map(|(cs, rs)| {
+                    scope.spawn(move || {
+                        for (c, r) in cs.iter().zip(rs.iter_mut()) {
+                            *r = Some(run_case(c));
+                        }
+                    })
+                })
+                .collect();
+            for h in handles {
+                let _ = h.join();
+            }
+        });
+    }
     let mut trial_q = Vec::with_capacity(postures.len());
     let mut ideal_q = Vec::with_capacity(postures.len());
     let mut err2 = 0.0;
@@ -514,6 +533,38 @@ mod tests {
             (s.ucm_parallel.powi(2) * 2.0 + s.ucm_orthogonal.powi(2) * 2.0 - s.joint.powi(2)).abs()
                 < 1e-12
         );
+    }
+
+    #[test]
+    fn motion_series_are_the_per_sample_spreads_of_the_motions() {
+        let arm = arm();
+        let a: Vec<[f64; 4]> = (0..7)
+            .map(|i| (q0() * (1.0 + 0.02 * i as f64)).into())
+            .collect();
+        // b: a shifted by a constant δ plus a growing extra motion.
+        let d = SVector::<f64, 4>::new(0.01, 0.0, -0.02, 0.0);
+        let e = SVector::<f64, 4>::new(0.0, 0.003, 0.0, -0.001);
+        let b: Vec<[f64; 4]> = a
+            .iter()
+            .enumerate()
+            .map(|(i, q)| (SVector::from(*q) + d + e * i as f64).into())
+            .collect();
+        let (s, series) = spread_with_series(&arm, &[a, b]);
+        assert_eq!(series.joint_motion.len(), 7);
+        assert_eq!(series.endpoint_path.len(), 7);
+        assert_eq!(series.joint_motion[0], 0.0);
+        assert_eq!(series.endpoint_path[0], 0.0);
+        // Two cases: σ of the motion at sample i is ‖i e‖/√2.
+        for (i, v) in series.joint_motion.iter().enumerate() {
+            assert!((v - (e * i as f64).norm() / 2f64.sqrt()).abs() < 1e-12);
+        }
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        assert!((rms(&series.joint_motion) - s.joint_motion).abs() < 1e-12);
+        assert!((rms(&series.endpoint_path) - s.endpoint_path).abs() < 1e-12);
+        // The joint motion seen at the endpoint bounds the endpoint motion.
+        for (x, q) in series.endpoint_path.iter().zip(&series.motion_at_endpoint) {
+            assert!(*x <= q * 1.05 + 1e-12, "{x} > {q}");
+        }
     }
 
     #[test]

@@ -9,9 +9,13 @@
 //! | [`trials`] | step / run / reset, trial selector, animation |
 //! | [`plots`] | error per trial, v_k vs v_d (Fig. 6), v_x over trials (Fig. 7), q_k vs q_d |
 //! | [`status`] | the status bar |
+//! | [`modes`] | the mode picker; parameters and numbers of the other experiments |
+//! | [`mode_plots`] | the plots of the other experiments |
 
 pub mod arm;
 pub mod gains;
+pub mod mode_plots;
+pub mod modes;
 pub mod plots;
 pub mod probe;
 pub mod status;

@@ -56,7 +56,7 @@ const COMPONENT: [Color32; 2] = [
     Color32::from_rgb(0x1f, 0x6f, 0xb4),
     Color32::from_rgb(0xd0, 0x5a, 0x16),
 ];
-const JOINT: [Color32; 4] = [
+pub(crate) const JOINT: [Color32; 4] = [
     Color32::from_rgb(0x1f, 0x6f, 0xb4),
     Color32::from_rgb(0xd0, 0x5a, 0x16),
     Color32::from_rgb(0x2a, 0x9d, 0x4a),
@@ -280,7 +280,7 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
 }
 
 /// Evenly subsampled (t, y) points of a signal.
-fn series(t: &[f64], n: usize, y: impl Fn(usize) -> f64) -> PlotPoints<'static> {
+pub(crate) fn series(t: &[f64], n: usize, y: impl Fn(usize) -> f64) -> PlotPoints<'static> {
     let step = n.div_ceil(MAX_POINTS).max(1);
     let mut idx: Vec<usize> = (0..n).step_by(step).collect();
     if n > 0 && idx.last() != Some(&(n - 1)) {

@@ -19,3 +19,6 @@ pub const STEP_BUTTON: &str = "step_button";
 pub fn slider_name(label: &str) -> String {
     format!("slider:{label}")
 }
+
+/// Probe name of the canvas of the modes other than Learning.
+pub const MODE_CANVAS: &str = "mode_canvas";
