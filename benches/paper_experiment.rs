@@ -7,6 +7,10 @@ use std::sync::Arc;
 
 use bernstein::sim::{Experiment, Session4, ideal_signal, presets};
 
+/// The allocator of the `bernstein` binary, so that the numbers are the command's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn paper(c: &mut Criterion) {
     let settings = presets::paper();
     let mut g = c.benchmark_group("paper");

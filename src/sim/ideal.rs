@@ -74,10 +74,35 @@ pub fn ideal_signal<const N: usize>(exp: &Experiment<N>) -> Result<IdealSolution
     };
     // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
     match Plant4::new(&exp.plant) {
-        Some(k) => simulate_ideal(&k, exp, &mut out)?,
+        Some(k) => simulate_ideal_best(&k, exp, &mut out)?,
         None => simulate_ideal(&exp.plant, exp, &mut out)?,
     }
     Ok(out)
+}
+
+/// The time loop on the four-link kernel, for AVX2 when the CPU has it (as
+/// `ilc::simulate_trial_best`).
+fn simulate_ideal_best<const N: usize>(
+    k: &Plant4,
+    exp: &Experiment<N>,
+    out: &mut IdealSolution<N>,
+) -> Result<(), SimError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        return unsafe { simulate_ideal_avx2(k, exp, out) };
+    }
+    simulate_ideal(k, exp, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn simulate_ideal_avx2<const N: usize>(
+    k: &Plant4,
+    exp: &Experiment<N>,
+    out: &mut IdealSolution<N>,
+) -> Result<(), SimError> {
+    simulate_ideal(k, exp, out)
 }
 
 /// The time loop of [`ideal_signal`] on kernel `k`, filling `out`'s time series.
@@ -185,6 +210,15 @@ mod tests {
         }
         for j in 0..2 {
             assert!((a.v_max[j] - b.v_max[j]).abs() < 1e-10 * a.v_max[j]);
+        }
+        // The AVX2 build of the same loop: identical, bit for bit.
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let mut c = empty();
+            // SAFETY: AVX2 is present, checked above.
+            unsafe { simulate_ideal_avx2(&Plant4::new(&exp.plant).unwrap(), &exp, &mut c) }
+                .unwrap();
+            assert_eq!(b, c);
         }
     }
 }

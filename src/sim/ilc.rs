@@ -129,7 +129,7 @@ pub fn run_trial<const N: usize>(
     };
     // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
     let (sum_pos, sum_vel, max_pos) = match Plant4::new(&exp.plant) {
-        Some(k) => simulate_trial(&k, exp, v, &mut rec)?,
+        Some(k) => simulate_trial_best(&k, exp, v, &mut rec)?,
         None => simulate_trial(&exp.plant, exp, v, &mut rec)?,
     };
     let count = (n + 1) as f64;
@@ -148,6 +148,34 @@ pub fn run_trial<const N: usize>(
         ));
     }
     Ok(rec)
+}
+
+/// The time loop on the four-link kernel, compiled for AVX2 when the CPU has it (the
+/// same code in three-operand instructions, with the same rounding: results are
+/// identical, see the tests) and for the baseline otherwise.
+fn simulate_trial_best<const N: usize>(
+    k: &Plant4,
+    exp: &Experiment<N>,
+    v: &[Vector2<f64>],
+    rec: &mut TrialRecord<N>,
+) -> Result<(f64, f64, f64), SimError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        return unsafe { simulate_trial_avx2(k, exp, v, rec) };
+    }
+    simulate_trial(k, exp, v, rec)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn simulate_trial_avx2<const N: usize>(
+    k: &Plant4,
+    exp: &Experiment<N>,
+    v: &[Vector2<f64>],
+    rec: &mut TrialRecord<N>,
+) -> Result<(f64, f64, f64), SimError> {
+    simulate_trial(k, exp, v, rec)
 }
 
 /// The time loop of [`run_trial`] on kernel `k`: fills the record's time series and
@@ -407,6 +435,15 @@ mod tests {
                 assert!((a.x[i][j] - b.x[i][j]).abs() < 1e-13, "x at {i}");
                 assert!((a.v_next[i][j] - b.v_next[i][j]).abs() < 1e-10, "v at {i}");
             }
+        }
+        // The AVX2 build of the same loop rounds the same way: identical, bit for bit.
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let mut c = empty();
+            // SAFETY: AVX2 is present, checked above.
+            let sc = unsafe { simulate_trial_avx2(&k4, &exp, &v, &mut c) }.unwrap();
+            assert_eq!(sb, sc);
+            assert_eq!(b, c);
         }
     }
 }
