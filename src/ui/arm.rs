@@ -1,6 +1,8 @@
 //! The arm and task panel: preset picker, link parameters (Table 1, reconstructed),
-//! duration T, time step dt, initial posture q(0) and where the curve is anchored.
+//! duration T, time step dt, initial posture q(0), where the curve is anchored, and
+//! gravity (the vertical plane of Section 6).
 
+use crate::sim::gravity::{Compensation, InitialFeedforward, MAX_GRAVITY, STANDARD_GRAVITY};
 use crate::sim::{Anchor, Settings, presets};
 
 use super::{ERROR, Param, fmt_num, param_slider, show_note};
@@ -24,6 +26,38 @@ pub const DT_MS: Param = Param {
     logarithmic: true,
     hover: "Integration step (rounded so that T/dt is whole). Default 1 ms.",
 };
+
+/// g, the gravitational acceleration of the vertical plane (0: horizontal).
+pub const GRAVITY: Param = Param {
+    label: "g gravity",
+    unit: " m/s²",
+    slider: 0.0..=20.0,
+    accepted: 0.0..=MAX_GRAVITY,
+    logarithmic: false,
+    hover: "Section 6: the arm in a vertical plane, gravity along −y. 0 = horizontal plane \
+            (Sections 4–5, the paper's α). Earth: 9.81 m/s².",
+};
+
+/// What each compensation means, for its menu entry and hover text.
+fn compensation_text(c: Compensation) -> (&'static str, &'static str) {
+    match c {
+        Compensation::None => (
+            "none",
+            "Nothing fed forward at the joints: v learns (J⁺)ᵀg, but g2, the part of g in \
+             the kernel of J (eq. 47), moves the posture and learning does not settle.",
+        ),
+        Compensation::NullSpace => (
+            "g2 fed forward",
+            "The joints feed forward g2 = (I − J⁺J) g, which no task-space signal can \
+             produce; the learned v takes over the rest, (J⁺)ᵀg. The ideal joint motion \
+             stays that of Section 5.",
+        ),
+        Compensation::Full => (
+            "all of g fed forward",
+            "The joints feed forward g(q), as the paper's abstract assumes: Section 5 exactly.",
+        ),
+    }
+}
 
 /// View state of the arm panel.
 #[derive(Debug, Default)]
@@ -165,7 +199,64 @@ pub fn show(ui: &mut egui::Ui, s: &mut Settings, st: &mut ArmUi) -> bool {
             .response
             .labelled_by(anchor_label.id);
     });
+    changed |= gravity(ui, s, &mut st.note);
     show_note(ui, &st.note);
+    changed
+}
+
+/// The vertical plane of Section 6: g, its compensation, and how trial 1 starts.
+fn gravity(ui: &mut egui::Ui, s: &mut Settings, note: &mut Option<String>) -> bool {
+    let g = &mut s.gravity;
+    let mut changed = param_slider(ui, &GRAVITY, &mut g.acceleration, note);
+    if g.acceleration == 0.0 {
+        if ui
+            .small_button("vertical plane (9.81 m/s²)")
+            .on_hover_text("Section 6: put the arm in a vertical plane")
+            .clicked()
+        {
+            g.acceleration = STANDARD_GRAVITY;
+            changed = true;
+        }
+        return changed;
+    }
+    ui.horizontal(|ui| {
+        let label = ui.label("Compensation");
+        egui::ComboBox::from_id_salt("compensation")
+            .selected_text(compensation_text(g.compensation).0)
+            .show_ui(ui, |ui| {
+                for c in Compensation::ALL {
+                    let (name, hover) = compensation_text(c);
+                    if ui
+                        .selectable_label(g.compensation == c, name)
+                        .on_hover_text(hover)
+                        .clicked()
+                        && g.compensation != c
+                    {
+                        g.compensation = c;
+                        changed = true;
+                    }
+                }
+            })
+            .response
+            .labelled_by(label.id)
+            .on_hover_text(compensation_text(g.compensation).1);
+    });
+    let mut hold = g.initial_feedforward == InitialFeedforward::Hold;
+    if ui
+        .checkbox(&mut hold, "trial 1 starts from the hold force")
+        .on_hover_text(
+            "v_0 = (J⁺(q0))ᵀ of what gravity leaves: the constant force that holds the \
+             endpoint still at q(0). Off: v_0 = 0, as in Section 5.",
+        )
+        .changed()
+    {
+        g.initial_feedforward = if hold {
+            InitialFeedforward::Hold
+        } else {
+            InitialFeedforward::Zero
+        };
+        changed = true;
+    }
     changed
 }
 
