@@ -47,3 +47,39 @@ fn paper_view_after_1_3_5_10_trials() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Section 6 in the same view: the vertical plane with g2 fed forward after 20 trials
+/// (the paths close in on α) and without compensation after 10 (they do not).
+#[test]
+fn gravity_views_with_and_without_the_remedy() {
+    let mut renderer = match OffscreenRenderer::new() {
+        Ok(r) => r,
+        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
+    };
+    let viewport = UVec2::new(960, 540);
+    let mut failures = Vec::new();
+    for (preset, trials, file) in [
+        ("paper-alpha-gravity", 20, "gravity_null_space_20"),
+        ("paper-alpha-gravity-uncompensated", 10, "gravity_uncompensated_10"),
+    ] {
+        let mut session = Session4::new(&presets::builtin(preset).unwrap()).unwrap();
+        session.run(trials).unwrap();
+        let exp = session.experiment().clone();
+        let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
+        let last = session.records().last().cloned().unwrap();
+        let input = CanvasInput {
+            experiment: &exp,
+            ideal: session.ideal().ok().map(|a| a.as_ref()),
+            paths: &paths,
+            animated: Some(&last),
+            time: 1.0,
+        };
+        let scene = canvas_scene(&input, fit_camera(&exp, viewport), &ViewOptions::default());
+        let image = renderer.render(&scene).unwrap();
+        let reference = format!("{}/tests/snapshots/{file}.png", env!("CARGO_MANIFEST_DIR"));
+        if let Err(e) = compare_or_update(&reference, &image) {
+            failures.push(e.to_string());
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
