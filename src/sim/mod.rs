@@ -8,6 +8,7 @@
 //! | [`control`] | task-space PD + feedforward (eq. 45), the constrained ideal motion |
 //! | [`gravity`] | the vertical plane of Section 6: g(q), the split of eq. (47), compensation |
 //! | [`integrate`] | fixed-step RK4 |
+//! | `lanes` | two f64 lanes (SSE2 on x86-64) for the four-link kernel |
 //! | [`ideal`] | v_d(t), q_d(t) of Section 4 |
 //! | [`ilc`] | the learning update (eq. 41), trial records, sessions |
 //! | [`experiment`] | settings (presets) and their validation |
@@ -29,6 +30,7 @@ pub mod gravity;
 pub mod ideal;
 pub mod ilc;
 pub mod integrate;
+pub(crate) mod lanes;
 pub mod presets;
 pub mod reach;
 pub mod variability;
