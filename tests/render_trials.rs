@@ -60,7 +60,11 @@ fn gravity_views_with_and_without_the_remedy() {
     let mut failures = Vec::new();
     for (preset, trials, file) in [
         ("paper-alpha-gravity", 20, "gravity_null_space_20"),
-        ("paper-alpha-gravity-uncompensated", 10, "gravity_uncompensated_10"),
+        (
+            "paper-alpha-gravity-uncompensated",
+            10,
+            "gravity_uncompensated_10",
+        ),
     ] {
         let mut session = Session4::new(&presets::builtin(preset).unwrap()).unwrap();
         session.run(trials).unwrap();
