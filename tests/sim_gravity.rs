@@ -101,6 +101,8 @@ fn full_compensation_reduces_to_section_5() {
     let (ia, ib) = (a.ideal().unwrap(), b.ideal().unwrap());
     assert!(max_dist(&ia.q, &ib.q) < 1e-10);
     assert!(max_dist(&ia.v, &ib.v) < 1e-9);
+    assert!(ia.gravity_force.is_empty());
+    assert!(ib.gravity_force.iter().all(|w| *w == [0.0, 0.0]));
     for (ra, rb) in a.records().iter().zip(b.records()) {
         assert!(max_dist(&ra.x, &rb.x) < 1e-10, "trial {}", ra.trial);
         assert!(
@@ -125,6 +127,11 @@ fn null_space_compensation_keeps_the_joint_motion_and_shifts_v_d_by_the_task_for
     let mut w_max = 0.0f64;
     for i in 0..id.t.len() {
         let w = grav.split(arm, &Vector4::from(id.q[i])).w;
+        assert_eq!(
+            Vector2::from(id.gravity_force[i]),
+            w,
+            "the share drawn in Fig. 6"
+        );
         let shift = Vector2::from(id.v[i]) - Vector2::from(flat.v[i]);
         worst = worst.max((shift - w).norm());
         w_max = w_max.max(w.norm());

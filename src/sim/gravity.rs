@@ -226,12 +226,21 @@ impl<const N: usize> Gravity<N> {
         }
     }
 
+    /// (J⁺)ᵀ of the uncompensated torque at q: the part of the ideal signal that stands
+    /// for gravity (w with `none` or `null-space`, zero with `full`) [N].
+    pub fn task_force_of(&self, arm: &Arm<N>, q: &SVector<f64, N>) -> Vector2<f64> {
+        match self.compensation {
+            Compensation::Full => Vector2::zeros(),
+            _ => self.split(arm, q).w,
+        }
+    }
+
     /// The constant feedforward that holds the endpoint still at q: (J⁺)ᵀ of the
     /// uncompensated torque (zero with full compensation or `initial_feedforward = "zero"`).
     pub fn hold_force(&self, arm: &Arm<N>, q: &SVector<f64, N>) -> Vector2<f64> {
-        match (self.initial_feedforward, self.compensation) {
-            (InitialFeedforward::Zero, _) | (_, Compensation::Full) => Vector2::zeros(),
-            _ => self.split(arm, q).w,
+        match self.initial_feedforward {
+            InitialFeedforward::Zero => Vector2::zeros(),
+            InitialFeedforward::Hold => self.task_force_of(arm, q),
         }
     }
 }
@@ -278,11 +287,7 @@ pub fn report<const N: usize>(
         let q = SVector::<f64, N>::from(ideal.q[i]);
         let s = grav.split(arm, &q);
         // (J⁺)ᵀ g1 = (J⁺)ᵀ g = w: both `none` and `null-space` leave w to v.
-        let wr = if grav.compensation == Compensation::Full {
-            Vector2::zeros()
-        } else {
-            s.w
-        };
+        let wr = Vector2::from(ideal.gravity_force[i]);
         g += s.g.norm_squared();
         g2 += s.g2.norm_squared();
         w += wr.norm_squared();

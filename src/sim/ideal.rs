@@ -33,6 +33,9 @@ pub struct IdealSolution<const N: usize> {
     pub v: Vec<[f64; 2]>,
     /// max_t |v_d,x| and max_t |v_d,y| [N].
     pub v_max: [f64; 2],
+    /// In a vertical plane (Section 6): the part of v_d that stands for gravity,
+    /// (J⁺)ᵀ of the uncompensated g at q_d(t_i) [N]; empty in the horizontal plane.
+    pub gravity_force: Vec<[f64; 2]>,
 }
 
 impl<const N: usize> IdealSolution<N> {
@@ -71,11 +74,23 @@ pub fn ideal_signal<const N: usize>(exp: &Experiment<N>) -> Result<IdealSolution
         x: Vec::new(),
         v: Vec::new(),
         v_max: [0.0; 2],
+        gravity_force: Vec::new(),
     };
     // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
     match Plant4::new(&exp.plant) {
         Some(k) => simulate_ideal_best(&k, exp, &mut out)?,
         None => simulate_ideal(&exp.plant, exp, &mut out)?,
+    }
+    if let Some(g) = exp.gravity() {
+        let arm = exp.arm();
+        out.gravity_force = out
+            .q
+            .iter()
+            .map(|q| {
+                let q = nalgebra::SVector::<f64, N>::from(*q);
+                g.task_force_of(arm, &q).into()
+            })
+            .collect();
     }
     Ok(out)
 }
@@ -194,6 +209,7 @@ mod tests {
             x: Vec::new(),
             v: Vec::new(),
             v_max: [0.0; 2],
+            gravity_force: Vec::new(),
         };
         let (mut a, mut b) = (empty(), empty());
         simulate_ideal(&exp.plant, &exp, &mut a).unwrap();

@@ -43,13 +43,13 @@ fn compensation_text(c: Compensation) -> (&'static str, &'static str) {
     match c {
         Compensation::None => (
             "none",
-            "Nothing fed forward at the joints: v learns (J⁺)ᵀg, but g2, the part of g in \
+            "Nothing fed forward at the joints: v learns (J+)^T g, but g2, the part of g in \
              the kernel of J (eq. 47), moves the posture and learning does not settle.",
         ),
         Compensation::NullSpace => (
             "g2 fed forward",
-            "The joints feed forward g2 = (I − J⁺J) g, which no task-space signal can \
-             produce; the learned v takes over the rest, (J⁺)ᵀg. The ideal joint motion \
+            "The joints feed forward g2 = (I − J+ J) g, which no task-space signal can \
+             produce; the learned v takes over the rest, (J+)^T g. The ideal joint motion \
              stays that of Section 5.",
         ),
         Compensation::Full => (
@@ -245,7 +245,7 @@ fn gravity(ui: &mut egui::Ui, s: &mut Settings, note: &mut Option<String>) -> bo
     if ui
         .checkbox(&mut hold, "trial 1 starts from the hold force")
         .on_hover_text(
-            "v_0 = (J⁺(q0))ᵀ of what gravity leaves: the constant force that holds the \
+            "v_0 = (J+(q0))^T of what gravity leaves: the constant force that holds the \
              endpoint still at q(0). Off: v_0 = 0, as in Section 5.",
         )
         .changed()

@@ -52,6 +52,8 @@ pub struct PlotData<'a> {
 }
 
 const IDEAL: Color32 = Color32::from_rgb(0x20, 0x20, 0x24);
+/// (J⁺)ᵀg, the part of v_d that gravity asks for (Section 6).
+const GRAVITY: Color32 = Color32::from_rgb(0x7a, 0x5c, 0x2e);
 const COMPONENT: [Color32; 2] = [
     Color32::from_rgb(0x1f, 0x6f, 0xb4),
     Color32::from_rgb(0xd0, 0x5a, 0x16),
@@ -342,6 +344,19 @@ fn signal_plots(ui: &mut egui::Ui, d: &PlotData<'_>) {
                                     .style(LineStyle::dashed_dense())
                                     .width(1.6),
                                 );
+                                // Section 6: the share of v_d that stands for gravity.
+                                if id.gravity_force.len() == id.t.len() {
+                                    let g = &id.gravity_force;
+                                    p.line(
+                                        Line::new(
+                                            format!("(J+)^T g_{name}: gravity's share of v_d"),
+                                            series(&id.t, g.len(), |i| g[i][c]),
+                                        )
+                                        .color(GRAVITY)
+                                        .style(LineStyle::dotted_dense())
+                                        .width(1.6),
+                                    );
+                                }
                             }
                             p.line(
                                 Line::new(
