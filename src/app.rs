@@ -80,17 +80,27 @@ impl AppInit {
     }
 }
 
-/// A link that reproduces `settings`: the page URL with the settings in its fragment on
-/// the web, the fragment alone natively (append it to the web app's address).
-pub fn share_link(settings: &Settings) -> String {
+/// A link that reproduces `settings` (and the mode, unless it is Learning): the page URL
+/// with the settings in its fragment on the web, the fragment alone natively (append it
+/// to the web app's address).
+pub fn share_link(settings: &Settings, mode: Mode) -> String {
+    let frag = fragment(settings, mode);
     #[cfg(target_arch = "wasm32")]
     {
-        web_state::share_link(settings)
+        web_state::share_link(&frag)
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
-        format!("#{}", crate::urlstate::to_fragment(settings))
+        format!("#{frag}")
     }
+}
+
+/// The URL fragment (without `#`) of the settings and the mode.
+pub fn fragment(settings: &Settings, mode: Mode) -> String {
+    crate::urlstate::with_mode(
+        crate::urlstate::to_fragment(settings),
+        (mode != Mode::Learning).then(|| mode.key()),
+    )
 }
 
 /// The session the shown trials belong to.

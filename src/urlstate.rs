@@ -2,6 +2,9 @@
 //! (`#preset=paper-alpha&kappa=10&zeta1=2.5&...`). Pure string handling, so it is tested
 //! natively and used by the web entry point.
 //!
+//! The app's mode (`mode=reach`, …) may follow; it is read by [`mode_key`] and left out
+//! for the learning experiment, the default.
+//!
 //! Reading is forgiving: an unknown key or a malformed or out-of-range value is ignored
 //! and reported as a note (shown in the app), never an error and never a blank page.
 
@@ -43,6 +46,24 @@ pub fn to_fragment(s: &Settings) -> String {
     parts.push(format!("lc={}", list(&s.arm.com)));
     parts.push(format!("I={}", list(&s.arm.inertias)));
     parts.join("&")
+}
+
+/// `fragment` with the mode appended (`&mode=reach`); unchanged for `None` (Learning).
+pub fn with_mode(fragment: String, mode: Option<&str>) -> String {
+    match mode {
+        Some(m) => format!("{fragment}&mode={m}"),
+        None => fragment,
+    }
+}
+
+/// The `mode` of a fragment or query string, if it names one.
+pub fn mode_key(fragment: &str) -> Option<String> {
+    fragment
+        .trim_start_matches(['#', '?'])
+        .split('&')
+        .filter_map(|p| p.split_once('='))
+        .find(|(k, _)| percent_decode(k) == "mode")
+        .map(|(_, v)| percent_decode(v))
 }
 
 fn parse_list(v: &str, n: usize) -> Option<Vec<f64>> {
@@ -115,7 +136,7 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
         let applied = {
             let s = &mut candidate;
             match key.as_str() {
-                "preset" | "backend" | "bench" => continue,
+                "preset" | "backend" | "bench" | "mode" => continue,
                 "kappa" => parse_num(value).map(|v| s.gains.stiffness = v),
                 "zeta1" => parse_num(value).map(|v| s.gains.damping_ratio = v),
                 "zeta0" => parse_num(value).map(|v| s.gains.joint_damping_scale = v),
@@ -196,6 +217,24 @@ mod tests {
         );
         assert!(notes.iter().any(|n| n.contains("unknown preset `nope`")));
         assert!(notes.iter().any(|n| n.contains("`foo`")));
+    }
+
+    #[test]
+    fn the_mode_rides_along_and_is_not_a_setting() {
+        let s = presets::paper();
+        let frag = with_mode(to_fragment(&s), Some("reach"));
+        assert!(frag.ends_with("&mode=reach"), "{frag}");
+        assert_eq!(mode_key(&format!("#{frag}")).as_deref(), Some("reach"));
+        let (back, notes) = from_fragment(&frag);
+        assert!(notes.is_empty(), "{notes:?}");
+        assert_eq!(back, s);
+        // Learning adds nothing; a fragment without a mode has none.
+        assert_eq!(with_mode(to_fragment(&s), None), to_fragment(&s));
+        assert_eq!(mode_key(&to_fragment(&s)), None);
+        assert_eq!(
+            mode_key("#kappa=3&mode=con%74rast").as_deref(),
+            Some("contrast")
+        );
     }
 
     #[test]

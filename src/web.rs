@@ -8,11 +8,14 @@
 //! need a second wasm instance, shared memory headers on the server and a message
 //! protocol, for no gain at this cost per trial).
 //!
+//! The fragment may name a mode (`&mode=reach`, see [`urlstate::mode_key`]).
+//!
 //! URL switches: `?backend=webgl` / `?backend=webgpu` force a backend; `?bench` times
 //! the paper experiment in the page and prints the median to `#bench` and the console.
 
 use wasm_bindgen::prelude::*;
 
+use crate::app::experiments::Mode;
 use crate::app::{AppInit, BernsteinApp};
 use crate::sim::{Session4, presets};
 use crate::urlstate;
@@ -81,7 +84,16 @@ pub fn start() {
     let location = window.location();
     let query = location.search().unwrap_or_default();
     let hash = location.hash().unwrap_or_default();
-    let (settings, notes) = urlstate::from_fragment(&hash);
+    let (settings, mut notes) = urlstate::from_fragment(&hash);
+    let mode = match urlstate::mode_key(&hash) {
+        Some(k) => Mode::from_key(&k).or_else(|| {
+            notes.push(format!(
+                "unknown mode `{k}` in the link; showing the learning experiment"
+            ));
+            None
+        }),
+        None => None,
+    };
     let still = query.contains("still");
 
     if query.contains("bench") {
@@ -116,6 +128,9 @@ pub fn start() {
                 opts,
                 Box::new(move |cc| {
                     let mut app = BernsteinApp::new(cc, init);
+                    if let Some(m) = mode {
+                        app.set_mode(m);
+                    }
                     if still {
                         // Reproducible pictures: no animation, the arm at t = 1 s.
                         app.pause_at(1.0);

@@ -2,7 +2,8 @@
 // driven by playwright-core. Serves web/dist, waits for the first frame, clicks
 // "Step one trial" three times, drags the stiffness slider, checks through the app's
 // state probe (#app-state, written by the app every frame) that 3 trials ran and the
-// gain changed, compares a canvas screenshot with web/snapshots/canvas.png and fails on
+// gain changed, compares a canvas screenshot with web/snapshots/canvas.png, opens each of
+// the other experiments by its link (#mode=reach, …) and waits for its run, and fails on
 // any console error or page error. Prints the numbers it measured.
 //
 // Usage: node web/test.mjs   (after web/build.sh; UPDATE_SNAPSHOTS=1 refreshes the reference)
@@ -155,6 +156,17 @@ try {
       fail(`canvas differs from ${refPath} in ${(frac * 100).toFixed(2)} % of pixels; ` +
            `wrote canvas.actual.png and canvas.diff.png in ${snapshots}`);
     }
+  }
+
+  // The other experiments run in the page (inline, no threads): open each by its link.
+  results.modes = {};
+  for (const mode of ["reach", "geodesic", "variability", "contrast"]) {
+    const m0 = Date.now();
+    // A query of its own, so that each is a new page load and not a fragment change.
+    await page.goto(`${base}?backend=webgl&m=${mode}#mode=${mode}`, { waitUntil: "load" });
+    s = await waitFor(`the ${mode} run`, (s) => s.mode === mode && (s.mode_done || s.mode_error), 60000);
+    if (s.mode_error) fail(`${mode}: ${s.mode_error}`);
+    results.modes[mode] = Date.now() - m0;
   }
 
   // The app's own timing of the paper experiment in the page.

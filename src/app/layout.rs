@@ -62,7 +62,7 @@ impl BernsteinApp {
                     .small_button("Copy link")
                     .on_hover_text("Copy a link that reopens the app with these settings (web: the page URL; native: its # part)");
                 if copy.clicked() {
-                    ui.ctx().copy_text(super::share_link(&self.settings));
+                    ui.ctx().copy_text(super::share_link(&self.settings, self.modes.mode));
                 }
                 ui.separator();
                 let info = TrialsInfo {

@@ -1,13 +1,12 @@
 //! In the browser only: keep the URL fragment in step with the settings (the shareable
 //! state) and publish the app's state as JSON in `#app-state` every frame, for the page
 //! and the browser test (frames, trials, κ, busy, where "Step one trial" and the κ slider
-//! are, frame time).
+//! are, frame time, the mode and whether its run is done).
 
 use std::cell::RefCell;
 
 use super::BernsteinApp;
 use crate::ui::probe;
-use crate::urlstate;
 
 #[derive(Default)]
 struct WebState {
@@ -49,9 +48,8 @@ fn rect_json(r: Option<egui::Rect>) -> String {
     })
 }
 
-/// The link that reproduces the current settings.
-pub fn share_link(settings: &crate::sim::Settings) -> String {
-    let frag = urlstate::to_fragment(settings);
+/// The page's address with `frag` as its fragment.
+pub fn share_link(frag: &str) -> String {
     let base = web_sys::window()
         .and_then(|w| {
             let l = w.location();
@@ -74,7 +72,11 @@ impl BernsteinApp {
     pub(super) fn web_frame_end(&mut self, ctx: &egui::Context) {
         let continuous = self.queued > 0 || self.trials_ui.playing;
         let dt_ms = f64::from(ctx.input(|i| i.unstable_dt)) * 1e3;
-        let frag = urlstate::to_fragment(&self.settings);
+        let frag = super::fragment(&self.settings, self.modes.mode);
+        let mode = self.modes.mode;
+        let slot = self.modes.slot(mode);
+        let mode_done = !self.modes.is_running(mode) && slot.is_some_and(|s| s.outcome.is_some());
+        let mode_error = slot.and_then(|s| s.error.as_deref());
         let json = STATE.with(|s| {
             let mut s = s.borrow_mut();
             let cpu = now_ms() - s.started;
@@ -93,7 +95,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\"}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{}}}",
                 self.frames,
                 self.history.len(),
                 self.settings.gains.stiffness,
@@ -105,7 +107,10 @@ impl BernsteinApp {
                 rect_json(probe::get(ctx, &probe::slider_name("κ stiffness"))),
                 s.frame_ms,
                 s.cpu_ms,
-                frag
+                frag,
+                mode.key(),
+                mode_done,
+                mode_error.map_or("null".into(), |e| format!("{e:?}"))
             )
         });
         if let Some(el) = web_sys::window()
