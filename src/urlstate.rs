@@ -1,4 +1,4 @@
-//! The shareable state of the app: the preset and every gain, as a URL fragment
+//! The shareable state of the app: the preset, every gain and gravity, as a URL fragment
 //! (`#preset=paper-alpha&kappa=10&zeta1=2.5&...`). Pure string handling, so it is tested
 //! natively and used by the web entry point.
 //!
@@ -9,6 +9,7 @@
 //! and reported as a note (shown in the app), never an error and never a blank page.
 
 use crate::sim::experiment::LearningGain;
+use crate::sim::gravity::{Compensation, InitialFeedforward};
 use crate::sim::{Experiment, PAPER_DOF, Settings, presets};
 
 fn fmt(v: f64) -> String {
@@ -45,6 +46,14 @@ pub fn to_fragment(s: &Settings) -> String {
     parts.push(format!("m={}", list(&s.arm.masses)));
     parts.push(format!("lc={}", list(&s.arm.com)));
     parts.push(format!("I={}", list(&s.arm.inertias)));
+    // Always g (a gravity preset set to 0 must stay horizontal), the rest only with it.
+    let grav = &s.gravity;
+    parts.push(format!("g={}", fmt(grav.acceleration)));
+    if grav.acceleration != 0.0 {
+        parts.push(format!("gcomp={}", grav.compensation.name()));
+        let hold = grav.initial_feedforward == InitialFeedforward::Hold;
+        parts.push(format!("ghold={}", u8::from(hold)));
+    }
     parts.join("&")
 }
 
@@ -159,6 +168,17 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
                 "m" => parse_list(value, PAPER_DOF).map(|v| s.arm.masses = v),
                 "lc" => parse_list(value, PAPER_DOF).map(|v| s.arm.com = v),
                 "I" => parse_list(value, PAPER_DOF).map(|v| s.arm.inertias = v),
+                "g" => parse_num(value).map(|v| s.gravity.acceleration = v),
+                "gcomp" => Compensation::ALL
+                    .into_iter()
+                    .find(|c| c.name() == value)
+                    .map(|c| s.gravity.compensation = c),
+                "ghold" => match value.as_str() {
+                    "1" => Some(InitialFeedforward::Hold),
+                    "0" => Some(InitialFeedforward::Zero),
+                    _ => None,
+                }
+                .map(|h| s.gravity.initial_feedforward = h),
                 _ => {
                     notes.push(format!("ignored unknown link setting `{key}`"));
                     continue;
@@ -193,11 +213,27 @@ mod tests {
         s.arm.joint_damping = vec![0.9, 0.5, 0.1, 0.03];
         s.task.dt = 0.0005;
         s.task.initial_posture_deg[1] = 70.0;
+        s.gravity.acceleration = 3.5;
+        s.gravity.compensation = crate::sim::gravity::Compensation::None;
+        s.gravity.initial_feedforward = InitialFeedforward::Zero;
         let frag = to_fragment(&s);
         let (back, notes) = from_fragment(&format!("#{frag}"));
         assert!(notes.is_empty(), "{notes:?}");
         // The curve anchoring and description come from the preset, the rest from the link.
         assert_eq!(back, s);
+    }
+
+    #[test]
+    fn a_gravity_preset_set_horizontal_stays_horizontal() {
+        let mut s = presets::builtin("paper-alpha-gravity").unwrap();
+        s.gravity.acceleration = 0.0;
+        let (back, notes) = from_fragment(&to_fragment(&s));
+        assert!(notes.is_empty(), "{notes:?}");
+        assert_eq!(back.gravity.acceleration, 0.0);
+        let (bad, notes) = from_fragment("preset=paper-alpha-gravity&g=-3&gcomp=most");
+        let preset = presets::builtin("paper-alpha-gravity").unwrap();
+        assert_eq!(bad.gravity, preset.gravity, "bad values leave the preset's");
+        assert_eq!(notes.len(), 2, "{notes:?}");
     }
 
     #[test]
