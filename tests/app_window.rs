@@ -134,3 +134,15 @@ fn settings_that_cannot_be_simulated_are_refused_in_words() {
     assert!(err.contains("gains.stiffness"), "{}", text(&o));
     assert!(!err.contains("panicked"), "{}", text(&o));
 }
+
+#[test]
+fn an_unknown_mode_is_refused_with_the_known_ones() {
+    let o = Command::new(BIN)
+        .args(["app", "--mode", "juggling", "--exit-after-frames", "1"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success(), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--mode") && err.contains("juggling"), "{}", text(&o));
+    assert!(err.contains("reach, geodesic, variability, contrast"), "{}", text(&o));
+}

@@ -7,6 +7,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 
 use bernstein::app::automation::{Automation, AutomationOptions};
+use bernstein::app::experiments::Mode;
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::sim::MAX_TRIALS;
 use bernstein::worker::Worker;
@@ -40,6 +41,10 @@ pub struct AppArgs {
     /// learning on a window that has warmed up).
     #[arg(long, default_value_t = 0)]
     pub learn_after_frames: u64,
+    /// The experiment shown first: learning (the default), reach, geodesic, variability or
+    /// contrast.
+    #[arg(long, default_value = "learning")]
+    pub mode: String,
 }
 
 impl AppArgs {
@@ -85,6 +90,10 @@ pub fn app(a: &AppArgs) -> Result<()> {
     if let Some(p) = &a.screenshot {
         check_writable(p)?;
     }
+    let Some(mode) = Mode::from_key(&a.mode) else {
+        let known: Vec<&str> = Mode::ALL.iter().map(|m| m.key()).collect();
+        bail!("--mode: no mode `{}` (known: {})", a.mode, known.join(", "));
+    };
     let settings = a.settings.load()?;
     // Refuse bad settings here, in words, rather than in a window nobody watches.
     bernstein::sim::Experiment::<{ bernstein::sim::PAPER_DOF }>::new(&settings)
@@ -133,6 +142,7 @@ pub fn app(a: &AppArgs) -> Result<()> {
             }
             let init = init.take().ok_or("the app was created twice")?;
             let mut app = BernsteinApp::new(cc, init).with_trials(trials);
+            app.set_mode(mode);
             if let Some(a) = automation.take() {
                 app = app.with_automation(a);
             }
