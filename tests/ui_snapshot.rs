@@ -11,6 +11,7 @@ use bernstein::app::experiments::{Mode, Outcome};
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::viewport_for_rect;
+use bernstein::sim::gravity::{Compensation, InitialFeedforward};
 use bernstein::sim::{LearningGain, Settings, presets};
 use bernstein::ui::probe;
 use bernstein::view::modes::{ModeSceneOptions, mode_scene, with_camera};
@@ -406,4 +407,31 @@ fn clicking_the_reaching_canvas_moves_the_target() {
     assert!(e.contains("reach.target"), "{e}");
     // In the panel and in the status bar.
     assert!(h.get_all_by_label_contains("previous result").count() >= 1);
+}
+
+#[test]
+fn gravity_on_the_arm_panel_puts_the_arm_in_a_vertical_plane() {
+    let mut h = harness(presets::paper(), 1);
+    settle(&mut h, 50);
+    assert!(h.state().settings().gravity.is_off());
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "g gravity")
+        .set_value_accesskit(9.81);
+    settle(&mut h, 50);
+    let g = h.state().settings().gravity;
+    assert_eq!(g.acceleration, 9.81);
+    assert_eq!(g.compensation, Compensation::NullSpace);
+    assert_eq!(h.state().loads_sent(), 2);
+    assert_eq!(h.state().trial_count(), 1, "re-learnt under gravity");
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    // Its compensation is chosen on the panel.
+    h.get_by_label("Compensation");
+    // Below the fold of the left panel: through accesskit, not the pointer.
+    h.get_by_label("trial 1 starts from the hold force")
+        .click_accesskit();
+    settle(&mut h, 50);
+    assert_eq!(
+        h.state().settings().gravity.initial_feedforward,
+        InitialFeedforward::Zero
+    );
+    h.render().expect("renders");
 }
