@@ -143,6 +143,14 @@ fn an_unknown_mode_is_refused_with_the_known_ones() {
         .unwrap();
     assert!(!o.status.success(), "{}", text(&o));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--mode") && err.contains("juggling"), "{}", text(&o));
-    assert!(err.contains("reach, geodesic, variability, contrast"), "{}", text(&o));
+    assert!(
+        err.contains("--mode") && err.contains("juggling"),
+        "{}",
+        text(&o)
+    );
+    assert!(
+        err.contains("reach, geodesic, variability, contrast"),
+        "{}",
+        text(&o)
+    );
 }
