@@ -92,6 +92,34 @@ pub fn param_slider(
     value: &mut f64,
     note: &mut Option<String>,
 ) -> bool {
+    slider_of(ui, p, value, note, false)
+}
+
+/// A [`param_slider`] for a count: whole numbers only.
+pub fn count_slider(
+    ui: &mut egui::Ui,
+    p: &Param,
+    value: &mut usize,
+    note: &mut Option<String>,
+) -> bool {
+    let mut v = *value as f64;
+    let changed = slider_of(ui, p, &mut v, note, true);
+    let n = v.round().max(0.0) as usize;
+    if changed && n != *value {
+        *value = n;
+        true
+    } else {
+        false
+    }
+}
+
+fn slider_of(
+    ui: &mut egui::Ui,
+    p: &Param,
+    value: &mut f64,
+    note: &mut Option<String>,
+    whole: bool,
+) -> bool {
     let before = *value;
     let mut slider = egui::Slider::new(value, p.slider.clone())
         .logarithmic(p.logarithmic)
@@ -103,6 +131,9 @@ pub fn param_slider(
     }
     if p.logarithmic {
         slider = slider.smallest_positive(*p.slider.start());
+    }
+    if whole {
+        slider = slider.integer();
     }
     let r = ui.add(slider);
     let rail = egui::Rect::from_min_size(

@@ -10,7 +10,7 @@ use crate::app::experiments::{
 use crate::sim::variability::{MAX_CASES, MAX_SPREAD_DEG, PerturbMode};
 
 use super::status::mm;
-use super::{ERROR, Param, fmt_num, param_slider, show_note};
+use super::{ERROR, Param, count_slider, fmt_num, param_slider, show_note};
 
 /// The row of mode buttons; returns the mode picked this frame, if it changed.
 pub fn picker(ui: &mut egui::Ui, mode: &mut Mode) -> bool {
@@ -137,23 +137,6 @@ const BANDWIDTH: Param = Param {
 };
 
 /// A slider for a whole number (shown and validated as a [`Param`]).
-fn count_slider(
-    ui: &mut egui::Ui,
-    p: &Param,
-    value: &mut usize,
-    note: &mut Option<String>,
-) -> bool {
-    let mut v = *value as f64;
-    let changed = param_slider(ui, p, &mut v, note);
-    let n = v.round().max(0.0) as usize;
-    if changed && n != *value {
-        *value = n;
-        true
-    } else {
-        false
-    }
-}
-
 fn reach_params(ui: &mut egui::Ui, ms: &mut ModeSettings, note: &mut Option<String>) -> bool {
     let r = &mut ms.reach;
     let mut changed = false;
