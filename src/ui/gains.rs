@@ -12,7 +12,7 @@ pub const STIFFNESS: Param = Param {
     slider: 0.5..=500.0,
     accepted: 1e-3..=1e5,
     logarithmic: true,
-    hover: "Task-space spring κ of the PD loop Jᵀ(κΔx + ζ1√κ Δẋ). Paper: 10 N/m.",
+    hover: "Task-space spring κ of the PD loop J^T(κΔx + ζ1√κ Δẋ). Paper: 10 N/m.",
 };
 
 /// ζ1, task-space damping ratio.

@@ -104,7 +104,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
     ui.horizontal_wrapped(|ui| {
         let step = ui
             .add_enabled(info.can_run, egui::Button::new("Step one trial"))
-            .on_hover_text("Run trial k + 1 with the signal learned so far (Space or →)");
+            .on_hover_text("Run trial k + 1 with the signal learned so far (Space or the right arrow key)");
         super::probe::record(ui.ctx(), super::probe::STEP_BUTTON, step.rect);
         if step.clicked() {
             out.push(TrialsAction::Run(1));
@@ -154,7 +154,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
         ui.add_enabled_ui(n > 0, |ui| {
             if ui
                 .small_button("<")
-                .on_hover_text("Previous trial (Shift+←)")
+                .on_hover_text("Previous trial (Shift + left arrow)")
                 .clicked()
             {
                 st.select(st.selected.saturating_sub(1), n);
@@ -170,7 +170,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
             }
             if ui
                 .small_button(">")
-                .on_hover_text("Next trial (Shift+→)")
+                .on_hover_text("Next trial (Shift + right arrow)")
                 .clicked()
             {
                 st.select(st.selected + 1, n);
