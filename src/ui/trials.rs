@@ -104,7 +104,9 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
     ui.horizontal_wrapped(|ui| {
         let step = ui
             .add_enabled(info.can_run, egui::Button::new("Step one trial"))
-            .on_hover_text("Run trial k + 1 with the signal learned so far (Space or the right arrow key)");
+            .on_hover_text(
+                "Run trial k + 1 with the signal learned so far (Space or the right arrow key)",
+            );
         super::probe::record(ui.ctx(), super::probe::STEP_BUTTON, step.rect);
         if step.clicked() {
             out.push(TrialsAction::Run(1));
