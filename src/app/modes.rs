@@ -61,6 +61,8 @@ pub struct ModesState {
     throttle: Throttle,
     ui: ModesUi,
     cameras: HashMap<Mode, Option<Camera2d>>,
+    /// g of the learning settings (Section 6), for the note of the planar modes.
+    learning_gravity: f64,
 }
 
 impl ModesState {
@@ -75,6 +77,7 @@ impl ModesState {
             throttle: Throttle::new(super::LOAD_THROTTLE),
             ui: ModesUi::default(),
             cameras: HashMap::new(),
+            learning_gravity: settings.gravity.acceleration,
         }
     }
 
@@ -107,6 +110,7 @@ impl ModesState {
 
     /// Submits the current mode's job if it changed since the last one (throttled).
     pub fn update(&mut self, learning: &Settings, now: f64, pointer_down: bool) {
+        self.learning_gravity = learning.gravity.acceleration;
         let Some(job) = self.settings.job(self.mode, learning) else {
             return;
         };
@@ -155,6 +159,18 @@ impl ModesState {
                         ui::modes::summary(ui, self.outcome(), busy, self.error());
                     });
                 ui.add_space(6.0);
+                if self.learning_gravity > 0.0 && self.mode != Mode::Variability {
+                    ui.label(
+                        egui::RichText::new(format!(
+                            "The learning settings put the arm in a vertical plane (g = {} m/s²); \
+                             this experiment is the paper's horizontal-plane one and leaves \
+                             gravity out.",
+                            ui::fmt_num(self.learning_gravity)
+                        ))
+                        .small()
+                        .color(ui::WARN),
+                    );
+                }
                 ui.label(
                     egui::RichText::new(
                         "Arm, q(0), κ and ζ0 defaults come from the learning settings \
