@@ -1,14 +1,36 @@
 //! Screenshot regression of the paper's Fig. 5 view: the canvas rendered offscreen
-//! after 1, 3, 5 and 10 trials of the paper preset, against `tests/snapshots/`.
+//! after 1, 3, 5 and 10 trials of the paper preset, and the gravity presets (Section 6),
+//! against `tests/snapshots/`.
 //! Tolerance: see `bernstein::render::snapshot` (channel ±2, ≤ 0.1 % of pixels).
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the images before committing.
 #![cfg(feature = "app")]
 
-use bernstein::render::OffscreenRenderer;
 use bernstein::render::snapshot::compare_or_update;
+use bernstein::render::{Camera2d, OffscreenRenderer};
 use bernstein::sim::{Session4, presets};
 use bernstein::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 use glam::UVec2;
+
+/// The canvas with every trial's path and the last trial's arm at t = 1 s: mid-trial, so
+/// the arm, both ghosts and the pen are all visible.
+fn render_at_mid_trial(
+    renderer: &mut OffscreenRenderer,
+    session: &Session4,
+    camera: Camera2d,
+) -> image::RgbaImage {
+    let exp = session.experiment();
+    let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
+    let last = session.records().last().cloned().unwrap();
+    let input = CanvasInput {
+        experiment: exp,
+        ideal: session.ideal().ok().map(|a| a.as_ref()),
+        paths: &paths,
+        animated: Some(&last),
+        time: 1.0,
+    };
+    let scene = canvas_scene(&input, camera, &ViewOptions::default());
+    renderer.render(&scene).unwrap()
+}
 
 #[test]
 fn paper_view_after_1_3_5_10_trials() {
@@ -25,18 +47,7 @@ fn paper_view_after_1_3_5_10_trials() {
         while session.trial_count() < k {
             session.step().unwrap();
         }
-        let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
-        let last = session.records().last().cloned().unwrap();
-        let input = CanvasInput {
-            experiment: &exp,
-            ideal: session.ideal().ok().map(|a| a.as_ref()),
-            paths: &paths,
-            animated: Some(&last),
-            // Mid-trial, so the arm, both ghosts and the pen are all visible.
-            time: 1.0,
-        };
-        let scene = canvas_scene(&input, camera, &ViewOptions::default());
-        let image = renderer.render(&scene).unwrap();
+        let image = render_at_mid_trial(&mut renderer, &session, camera);
         let reference = format!(
             "{}/tests/snapshots/paper_trials_{k:02}.png",
             env!("CARGO_MANIFEST_DIR")
@@ -68,18 +79,8 @@ fn gravity_views_with_and_without_the_remedy() {
     ] {
         let mut session = Session4::new(&presets::builtin(preset).unwrap()).unwrap();
         session.run(trials).unwrap();
-        let exp = session.experiment().clone();
-        let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
-        let last = session.records().last().cloned().unwrap();
-        let input = CanvasInput {
-            experiment: &exp,
-            ideal: session.ideal().ok().map(|a| a.as_ref()),
-            paths: &paths,
-            animated: Some(&last),
-            time: 1.0,
-        };
-        let scene = canvas_scene(&input, fit_camera(&exp, viewport), &ViewOptions::default());
-        let image = renderer.render(&scene).unwrap();
+        let camera = fit_camera(session.experiment(), viewport);
+        let image = render_at_mid_trial(&mut renderer, &session, camera);
         let reference = format!("{}/tests/snapshots/{file}.png", env!("CARGO_MANIFEST_DIR"));
         if let Err(e) = compare_or_update(&reference, &image) {
             failures.push(e.to_string());

@@ -2,8 +2,12 @@
 //! ideal motion of eqs. (53)–(57) under each compensation, and of learning with it.
 
 use bernstein::sim::gravity::{Compensation, Gravity, GravitySettings, STANDARD_GRAVITY};
-use bernstein::sim::integrate::{State, rk4_step};
+use bernstein::sim::integrate::State;
+
+mod common;
+
 use bernstein::sim::{Experiment, IdealSolution, Session4, Settings, ideal_signal, presets};
+use common::energy::rk4_drift;
 use nalgebra::{Matrix2, Vector2, Vector4};
 
 fn vertical(c: Compensation) -> Settings {
@@ -45,19 +49,16 @@ fn rk4_conserves_kinetic_plus_potential_energy() {
     let q0 = Vector4::new(0.4, 1.2, 0.7, 1.0);
     let qd0 = Vector4::new(1.0, -1.5, 2.0, -2.5);
     let energy = |s: &State<4>| arm.kinetic_energy(&s.q, &s.qd) + grav.potential(&s.q);
-    let e0 = energy(&State { q: q0, qd: qd0 });
     let scale = arm.kinetic_energy(&q0, &qd0);
     let drift = |h: f64| {
-        let mut s = State { q: q0, qd: qd0 };
-        let mut worst = 0.0f64;
-        for _ in 0..(1.0 / h).round() as usize {
-            s = rk4_step(&s, h, |_, q, qd| {
-                arm.forward_dynamics(q, qd, &-grav.split(arm, q).g)
-            })
-            .unwrap();
-            worst = worst.max((energy(&s) - e0).abs());
-        }
-        worst / scale
+        rk4_drift(
+            q0,
+            qd0,
+            h,
+            |q, qd| arm.forward_dynamics(q, qd, &-grav.split(arm, q).g),
+            energy,
+            scale,
+        )
     };
     // The arm falls and whips its light distal links: steps of 1 ms and 0.5 ms.
     let (d1, d2) = (drift(1e-3), drift(5e-4));

@@ -1,8 +1,10 @@
 //! Structural tests of the simulation core on the paper's arm: energy, the ideal
 //! signal's defining equations, and the learning claims of Section 5.
 
-use bernstein::sim::integrate::{State, rk4_step};
+mod common;
+
 use bernstein::sim::{Arm4, Experiment, Session4, ideal_signal, presets};
+use common::energy::rk4_drift;
 use nalgebra::{Matrix2, Vector2, Vector4};
 
 fn paper_arm() -> Arm4 {
@@ -18,17 +20,14 @@ fn rk4_conserves_energy_of_the_free_arm_to_fourth_order() {
     let qd0 = Vector4::new(2.0, -3.0, 4.0, -5.0);
     let e0 = arm.kinetic_energy(&q0, &qd0);
     let drift = |h: f64| {
-        let mut s = State { q: q0, qd: qd0 };
-        let steps = (1.0 / h).round() as usize;
-        let mut worst = 0.0f64;
-        for _ in 0..steps {
-            s = rk4_step(&s, h, |_, q, qd| {
-                arm.forward_dynamics(q, qd, &Vector4::zeros())
-            })
-            .unwrap();
-            worst = worst.max((arm.kinetic_energy(&s.q, &s.qd) - e0).abs());
-        }
-        worst / e0
+        rk4_drift(
+            q0,
+            qd0,
+            h,
+            |q, qd| arm.forward_dynamics(q, qd, &Vector4::zeros()),
+            |s| arm.kinetic_energy(&s.q, &s.qd),
+            e0,
+        )
     };
     let (d1, d2) = (drift(4e-3), drift(2e-3));
     assert!(d1 < 1e-5, "relative energy drift {d1} at h = 4 ms");

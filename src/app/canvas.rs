@@ -120,13 +120,9 @@ fn legend(ui: &mut egui::Ui, rect: Rect, paths: &[TrialPath], trials: usize, ide
     let origin = rect.min + Vec2::new(10.0, 10.0);
     let bar = Rect::from_min_size(origin + Vec2::new(8.0, 22.0), Vec2::new(170.0, 10.0));
     let rows = 2 + usize::from(ideal);
-    let bg = Rect::from_min_size(origin, Vec2::new(186.0, 48.0 + 16.0 * rows as f32));
-    painter.rect_filled(bg, 4.0, Color32::from_rgba_unmultiplied(255, 255, 255, 215));
-    painter.rect_stroke(
-        bg,
-        4.0,
-        Stroke::new(1.0, Color32::from_gray(200)),
-        egui::StrokeKind::Inside,
+    legend_box(
+        &painter,
+        Rect::from_min_size(origin, Vec2::new(186.0, 48.0 + 16.0 * rows as f32)),
     );
     let n = paths.len();
     let title = match (n, trials) {
@@ -239,6 +235,21 @@ fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
         "drag: pan · wheel: zoom · double-click: fit",
         FontId::proportional(11.0),
         Color32::from_gray(110),
+    );
+}
+
+/// The translucent box behind a canvas legend.
+pub(crate) fn legend_box(painter: &egui::Painter, rect: Rect) {
+    painter.rect_filled(
+        rect,
+        4.0,
+        Color32::from_rgba_unmultiplied(255, 255, 255, 215),
+    );
+    painter.rect_stroke(
+        rect,
+        4.0,
+        Stroke::new(1.0, Color32::from_gray(200)),
+        egui::StrokeKind::Inside,
     );
 }
 

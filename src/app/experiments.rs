@@ -11,7 +11,7 @@ use crate::sim::arm::Arm;
 use crate::sim::contrast::{self, ContrastResult, ContrastSettings, NullSpaceTerm};
 use crate::sim::geodesic::{self, Geodesic, GeodesicSettings, PathComparison};
 use crate::sim::reach::{
-    self, ReachProblem, ReachResult, ReachSettings, ReachSummary, posture_from_deg,
+    self, ReachProblem, ReachResult, ReachSettings, ReachSummary, arm_and_start,
 };
 use crate::sim::variability::{self, PerturbMode, VariabilityResult, VariabilitySettings};
 use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Settings, SimError, ideal_signal};
@@ -343,17 +343,8 @@ pub struct ContrastOutcome {
     pub ideal_error: Option<String>,
 }
 
-fn arm_and_start(settings: &Settings) -> Result<(Arm<PAPER_DOF>, Q), SimError> {
-    let arm = Arm::<PAPER_DOF>::new(&settings.arm)?;
-    let q0 = posture_from_deg::<PAPER_DOF>(
-        "task.initial_posture_deg",
-        &settings.task.initial_posture_deg,
-    )?;
-    Ok((arm, q0))
-}
-
 pub fn run_reach(settings: &Settings, rs: &ReachSettings) -> Result<ReachOutcome, SimError> {
-    let (arm, q0) = arm_and_start(settings)?;
+    let (arm, q0) = arm_and_start::<PAPER_DOF>(settings)?;
     let run = ReachProblem::new(&arm, &q0, rs)?.run()?;
     let summary = run.summary();
     Ok(ReachOutcome {
@@ -369,7 +360,7 @@ pub fn run_geodesic(
     rs: &ReachSettings,
     steps: usize,
 ) -> Result<GeodesicOutcome, SimError> {
-    let (arm, q0) = arm_and_start(settings)?;
+    let (arm, q0) = arm_and_start::<PAPER_DOF>(settings)?;
     let reach = ReachProblem::new(&arm, &q0, rs)?.run()?;
     let reach_summary = reach.summary();
     let mut gs = GeodesicSettings::new(rs.target);

@@ -308,13 +308,7 @@ fn legend(ui: &egui::Ui, rect: Rect, outcome: &Outcome) {
     let font = FontId::proportional(12.0);
     let origin = rect.min + Vec2::new(10.0, 10.0);
     let bg = Rect::from_min_size(origin, Vec2::new(250.0, 10.0 + 16.0 * rows.len() as f32));
-    painter.rect_filled(bg, 4.0, Color32::from_rgba_unmultiplied(255, 255, 255, 215));
-    painter.rect_stroke(
-        bg,
-        4.0,
-        Stroke::new(1.0, Color32::from_gray(200)),
-        egui::StrokeKind::Inside,
-    );
+    super::canvas::legend_box(&painter, bg);
     for (k, (label, colour, dashed)) in rows.iter().enumerate() {
         let y = origin.y + 5.0 + 16.0 * k as f32 + 6.0;
         let x0 = origin.x + 8.0;

@@ -38,10 +38,9 @@ use clap::{Args, Subcommand, ValueEnum};
 use nalgebra::{SVector, Vector2};
 use serde_json::json;
 
-use bernstein::sim::arm::Arm;
 use bernstein::sim::contrast::{self, ContrastSettings, NullSpaceTerm};
 use bernstein::sim::geodesic::{self, GeodesicSettings, GeodesicStart};
-use bernstein::sim::reach::{self, ReachProblem, ReachSettings, posture_from_deg};
+use bernstein::sim::reach::{self, ReachProblem, ReachSettings, arm_and_start};
 use bernstein::sim::variability::{self, PerturbMode, VariabilitySettings};
 use bernstein::sim::{Experiment, PAPER_DOF, Settings, ideal_signal};
 
@@ -260,15 +259,6 @@ fn emit(summary: &str, json: Option<&str>, doc: serde_json::Value) -> Result<()>
 
 type Q = SVector<f64, PAPER_DOF>;
 
-fn arm_and_start(settings: &Settings) -> Result<(Arm<PAPER_DOF>, Q)> {
-    let arm = Arm::<PAPER_DOF>::new(&settings.arm)?;
-    let q0 = posture_from_deg::<PAPER_DOF>(
-        "task.initial_posture_deg",
-        &settings.task.initial_posture_deg,
-    )?;
-    Ok((arm, q0))
-}
-
 fn deg(q: &[f64]) -> String {
     q.iter()
         .map(|v| format!("{:.2}", v.to_degrees()))
@@ -279,7 +269,7 @@ fn deg(q: &[f64]) -> String {
 fn reach_cmd(a: &ReachArgs) -> Result<()> {
     let settings = a.settings.load()?;
     let rs = a.reach.settings(&settings);
-    let (arm, q0) = arm_and_start(&settings)?;
+    let (arm, q0) = arm_and_start::<PAPER_DOF>(&settings)?;
     let sum = ReachProblem::new(&arm, &q0, &rs)?.run()?.summary();
     let mut out = String::new();
     let _ = writeln!(
@@ -356,7 +346,7 @@ fn geodesic_json(g: &geodesic::Geodesic<PAPER_DOF>, reach_path: &[[f64; 2]]) -> 
 fn geodesic_cmd(a: &GeodesicArgs) -> Result<()> {
     let settings = a.settings.load()?;
     let rs = a.reach.settings(&settings);
-    let (arm, q0) = arm_and_start(&settings)?;
+    let (arm, q0) = arm_and_start::<PAPER_DOF>(&settings)?;
     let problem = ReachProblem::new(&arm, &q0, &rs)?;
     let run = problem.run()?;
     let rsum = run.summary();

@@ -106,6 +106,18 @@ pub fn posture_from_deg<const N: usize>(
     Ok(q)
 }
 
+/// The arm and its start posture q(0) of a preset's settings, validated.
+pub fn arm_and_start<const N: usize>(
+    settings: &Settings,
+) -> Result<(Arm<N>, SVector<f64, N>), SimError> {
+    let arm = Arm::<N>::new(&settings.arm)?;
+    let q0 = posture_from_deg::<N>(
+        "task.initial_posture_deg",
+        &settings.task.initial_posture_deg,
+    )?;
+    Ok((arm, q0))
+}
+
 /// Checks a target point: finite, strictly inside the reach Σ l_i.
 pub fn check_target<const N: usize>(
     arm: &Arm<N>,
