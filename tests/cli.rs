@@ -180,3 +180,38 @@ fn run_with_the_gravity_preset_reports_what_v_takes_over() {
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(doc["gravity"].is_null());
 }
+
+#[test]
+fn gravity_flags_put_any_preset_in_a_vertical_plane() {
+    let out = bernstein(&[
+        "run",
+        "--gravity",
+        "9.81",
+        "--compensation",
+        "full",
+        "--trials",
+        "2",
+        "--json",
+        "-",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["params"]["gravity"]["acceleration"], 9.81);
+    assert_eq!(doc["gravity"]["compensation"], "full");
+    // Full compensation is Section 5: the paper's trial-1 error.
+    let plain = bernstein(&["run", "--trials", "2", "--json", "-"]);
+    let plain: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    let (a, b) = (
+        doc["trials"][1]["rms_pos_err"].as_f64().unwrap(),
+        plain["trials"][1]["rms_pos_err"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-9 * b, "{a} vs {b}");
+    // A bad g is named.
+    let bad = bernstein(&["run", "--gravity", "-1"]);
+    assert!(!bad.status.success());
+    assert!(
+        text(&bad.stderr).contains("gravity.acceleration"),
+        "{}",
+        text(&bad.stderr)
+    );
+}

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 
+use bernstein::sim::gravity::Compensation;
 use bernstein::sim::{Settings, presets};
 
 #[cfg(feature = "app")]
@@ -56,6 +57,30 @@ pub struct SettingsArgs {
     /// Override the integration step [s].
     #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
+    /// Put the arm in a vertical plane with this g [m/s²] (Section 6; 0 = horizontal).
+    #[arg(long, allow_negative_numbers = true, value_name = "G")]
+    pub gravity: Option<f64>,
+    /// What the joints feed forward against gravity: none, null-space (g2) or full.
+    #[arg(long, value_enum)]
+    pub compensation: Option<CompensationArg>,
+}
+
+/// [`Compensation`] on the command line.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum CompensationArg {
+    None,
+    NullSpace,
+    Full,
+}
+
+impl From<CompensationArg> for Compensation {
+    fn from(c: CompensationArg) -> Self {
+        match c {
+            CompensationArg::None => Compensation::None,
+            CompensationArg::NullSpace => Compensation::NullSpace,
+            CompensationArg::Full => Compensation::Full,
+        }
+    }
 }
 
 impl SettingsArgs {
@@ -67,6 +92,12 @@ impl SettingsArgs {
         };
         if let Some(dt) = self.dt {
             s.task.dt = dt;
+        }
+        if let Some(g) = self.gravity {
+            s.gravity.acceleration = g;
+        }
+        if let Some(c) = self.compensation {
+            s.gravity.compensation = c.into();
         }
         Ok(s)
     }
