@@ -350,7 +350,7 @@ impl BernsteinApp {
             .resizable(true)
             .default_size(340.0)
             .min_size(260.0)
-            .show(ui, |ui| self.modes.left_panel(ui));
+            .show(ui, |ui| self.modes.left_panel(ui, &self.settings));
         egui::Panel::bottom("plots")
             .resizable(true)
             .default_size(260.0)

@@ -61,8 +61,6 @@ pub struct ModesState {
     throttle: Throttle,
     ui: ModesUi,
     cameras: HashMap<Mode, Option<Camera2d>>,
-    /// g of the learning settings (Section 6), for the note of the planar modes.
-    learning_gravity: f64,
 }
 
 impl ModesState {
@@ -77,7 +75,6 @@ impl ModesState {
             throttle: Throttle::new(super::LOAD_THROTTLE),
             ui: ModesUi::default(),
             cameras: HashMap::new(),
-            learning_gravity: settings.gravity.acceleration,
         }
     }
 
@@ -110,7 +107,6 @@ impl ModesState {
 
     /// Submits the current mode's job if it changed since the last one (throttled).
     pub fn update(&mut self, learning: &Settings, now: f64, pointer_down: bool) {
-        self.learning_gravity = learning.gravity.acceleration;
         let Some(job) = self.settings.job(self.mode, learning) else {
             return;
         };
@@ -138,7 +134,9 @@ impl ModesState {
         self.slots.get(&self.mode).and_then(|s| s.error.as_deref())
     }
 
-    pub(super) fn left_panel(&mut self, ui: &mut egui::Ui) {
+    /// The mode's panel; `learning` are the learning settings the modes start from.
+    pub(super) fn left_panel(&mut self, ui: &mut egui::Ui, learning: &Settings) {
+        let g = learning.gravity.acceleration;
         egui::ScrollArea::vertical()
             .auto_shrink([false, false])
             .show(ui, |ui| {
@@ -159,13 +157,13 @@ impl ModesState {
                         ui::modes::summary(ui, self.outcome(), busy, self.error());
                     });
                 ui.add_space(6.0);
-                if self.learning_gravity > 0.0 && self.mode != Mode::Variability {
+                if g > 0.0 && self.mode != Mode::Variability {
                     ui.label(
                         egui::RichText::new(format!(
                             "The learning settings put the arm in a vertical plane (g = {} m/s²); \
                              this experiment is the paper's horizontal-plane one and leaves \
                              gravity out.",
-                            ui::fmt_num(self.learning_gravity)
+                            ui::fmt_num(g)
                         ))
                         .small()
                         .color(ui::WARN),

@@ -266,9 +266,9 @@ fn deg(q: &[f64]) -> String {
         .join(", ")
 }
 
-/// The settings of a horizontal-plane experiment (as in the paper): gravity, if the
-/// settings have it, is left out, and a note says so.
-fn planar(settings: Settings) -> Settings {
+/// Horizontal-plane experiments (as in the paper) leave gravity out: says so when the
+/// settings have it.
+fn note_gravity_left_out(settings: &Settings) {
     if settings.gravity.acceleration > 0.0 {
         eprintln!(
             "note: this experiment is in the horizontal plane, as in the paper; \
@@ -276,11 +276,11 @@ fn planar(settings: Settings) -> Settings {
             settings.gravity.acceleration
         );
     }
-    settings
 }
 
 fn reach_cmd(a: &ReachArgs) -> Result<()> {
-    let settings = planar(a.settings.load()?);
+    let settings = a.settings.load()?;
+    note_gravity_left_out(&settings);
     let rs = a.reach.settings(&settings);
     let (arm, q0) = arm_and_start::<PAPER_DOF>(&settings)?;
     let sum = ReachProblem::new(&arm, &q0, &rs)?.run()?.summary();
@@ -357,7 +357,8 @@ fn geodesic_json(g: &geodesic::Geodesic<PAPER_DOF>, reach_path: &[[f64; 2]]) -> 
 }
 
 fn geodesic_cmd(a: &GeodesicArgs) -> Result<()> {
-    let settings = planar(a.settings.load()?);
+    let settings = a.settings.load()?;
+    note_gravity_left_out(&settings);
     let rs = a.reach.settings(&settings);
     let (arm, q0) = arm_and_start::<PAPER_DOF>(&settings)?;
     let problem = ReachProblem::new(&arm, &q0, &rs)?;
@@ -490,7 +491,8 @@ fn variability_cmd(a: &VariabilityArgs) -> Result<()> {
 }
 
 fn contrast_cmd(a: &ContrastArgs) -> Result<()> {
-    let settings = planar(a.settings.load()?);
+    let settings = a.settings.load()?;
+    note_gravity_left_out(&settings);
     let exp = Experiment::<PAPER_DOF>::new(&settings)?;
     let ideal = ideal_signal(&exp);
     if let Err(e) = &ideal {

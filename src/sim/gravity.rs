@@ -206,8 +206,8 @@ impl<const N: usize> Gravity<N> {
         let (jx, jy) = theta_jacobian(arm, &t);
         let w = Self::task_force_from(&jx, &jy, &gt);
         let g = lt_times(&gt);
-        let j = arm.jacobian(q);
-        let g1 = j.transpose() * w;
+        // Jᵀ w = Lᵀ J_θᵀ w.
+        let g1 = lt_times(&std::array::from_fn(|j| jx[j] * w.x + jy[j] * w.y));
         GravitySplit {
             g,
             g1,
@@ -229,10 +229,12 @@ impl<const N: usize> Gravity<N> {
     /// (J⁺)ᵀ of the uncompensated torque at q: the part of the ideal signal that stands
     /// for gravity (w with `none` or `null-space`, zero with `full`) [N].
     pub fn task_force_of(&self, arm: &Arm<N>, q: &SVector<f64, N>) -> Vector2<f64> {
-        match self.compensation {
-            Compensation::Full => Vector2::zeros(),
-            _ => self.split(arm, q).w,
+        if self.compensation == Compensation::Full {
+            return Vector2::zeros();
         }
+        let t = LinkTrig::new(q);
+        let (jx, jy) = theta_jacobian(arm, &t);
+        Self::task_force_from(&jx, &jy, &self.link_force(&t))
     }
 
     /// The constant feedforward that holds the endpoint still at q: (J⁺)ᵀ of the

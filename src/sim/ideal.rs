@@ -18,7 +18,7 @@ use super::experiment::Experiment;
 use super::integrate::rk4_step_offsets;
 
 /// The ideal motion sampled at t_i = i·dt.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct IdealSolution<const N: usize> {
     pub t: Vec<f64>,
     /// q_d(t_i) [rad].
@@ -68,13 +68,7 @@ fn shifted(p: &CurvePoint, offset: Vector2<f64>) -> CurvePoint {
 pub fn ideal_signal<const N: usize>(exp: &Experiment<N>) -> Result<IdealSolution<N>, SimError> {
     let mut out = IdealSolution {
         t: exp.times(),
-        q: Vec::new(),
-        q_dot: Vec::new(),
-        q_ddot: Vec::new(),
-        x: Vec::new(),
-        v: Vec::new(),
-        v_max: [0.0; 2],
-        gravity_force: Vec::new(),
+        ..IdealSolution::default()
     };
     // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
     match Plant4::new(&exp.plant) {
@@ -201,16 +195,7 @@ mod tests {
     #[test]
     fn four_link_kernel_computes_the_ideal_signal_of_the_generic_one() {
         let exp = Experiment::<4>::new(&presets::paper()).unwrap();
-        let empty = || IdealSolution::<4> {
-            t: Vec::new(),
-            q: Vec::new(),
-            q_dot: Vec::new(),
-            q_ddot: Vec::new(),
-            x: Vec::new(),
-            v: Vec::new(),
-            v_max: [0.0; 2],
-            gravity_force: Vec::new(),
-        };
+        let empty = IdealSolution::<4>::default;
         let (mut a, mut b) = (empty(), empty());
         simulate_ideal(&exp.plant, &exp, &mut a).unwrap();
         simulate_ideal(&Plant4::new(&exp.plant).unwrap(), &exp, &mut b).unwrap();

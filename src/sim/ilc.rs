@@ -23,7 +23,7 @@ use super::integrate::{half_step_index, rk4_step_offsets};
 pub const MAX_TRIALS: usize = 10_000;
 
 /// Summary numbers of one trial (SI units).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TrialMetrics {
     /// Trial number k, from 1.
     pub trial: usize,
@@ -43,7 +43,7 @@ pub struct TrialMetrics {
 }
 
 /// The time series of one trial, sampled at t_i = i·dt, i = 0..=steps.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct TrialRecord<const N: usize> {
     pub trial: usize,
     pub t: Vec<f64>,
@@ -111,21 +111,12 @@ pub fn run_trial<const N: usize>(
     let mut rec = TrialRecord {
         trial,
         t: exp.times(),
-        q: Vec::new(),
-        q_dot: Vec::new(),
-        x: Vec::new(),
-        x_dot: Vec::new(),
         v: v.iter().map(|p| (*p).into()).collect(),
-        v_next: Vec::new(),
         metrics: TrialMetrics {
             trial,
-            rms_pos_err: 0.0,
-            max_pos_err: 0.0,
-            rms_vel_err: 0.0,
-            rms_v_err: None,
-            rms_v_applied_err: None,
-            rms_q_err: None,
+            ..TrialMetrics::default()
         },
+        ..TrialRecord::default()
     };
     // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
     let (sum_pos, sum_vel, max_pos) = match Plant4::new(&exp.plant) {
@@ -402,25 +393,7 @@ mod tests {
                 Vector2::new((6.0 * s).sin(), (4.0 * s).cos() - 1.0)
             })
             .collect();
-        let empty = || TrialRecord::<4> {
-            trial: 1,
-            t: Vec::new(),
-            q: Vec::new(),
-            q_dot: Vec::new(),
-            x: Vec::new(),
-            x_dot: Vec::new(),
-            v: Vec::new(),
-            v_next: Vec::new(),
-            metrics: TrialMetrics {
-                trial: 1,
-                rms_pos_err: 0.0,
-                max_pos_err: 0.0,
-                rms_vel_err: 0.0,
-                rms_v_err: None,
-                rms_v_applied_err: None,
-                rms_q_err: None,
-            },
-        };
+        let empty = TrialRecord::<4>::default;
         let (mut a, mut b) = (empty(), empty());
         let k4 = Plant4::new(&exp.plant).unwrap();
         let sa = simulate_trial(&exp.plant, &exp, &v, &mut a).unwrap();
