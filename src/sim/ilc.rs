@@ -1,7 +1,7 @@
 //! Task-space iterative learning, eq. (41), and the session that keeps its history.
 //!
 //! Trial k (k = 1, 2, …) runs the closed loop of eq. (45) with the feedforward
-//! v_{k−1} (v_0 = 0, as in the paper; in a vertical plane the force that holds the
+//! v_{k−1} (v_0 = 0, as in the paper; in a vertical plane by default the force that holds the
 //! endpoint at the start, see [`super::gravity`]) and then learns, sample by sample,
 //! v_k(t_i) = v_{k−1}(t_i) − Φ Δẋ_k(t_i). Between samples the feedforward is the
 //! linear interpolation of its samples (RK4's midpoint stages use the mean of the two
