@@ -1,50 +1,39 @@
-//! The eframe application: the panels of [`crate::ui`] on the left, the canvas in the
-//! middle, the plots below it, a status bar at the bottom.
+//! The eframe application: a mode picker over the modes of [`crate::registry`], and the
+//! shown mode's panels — its controls on the left, its canvas in the middle, its plots
+//! below it, its status at the bottom — laid out once for every mode.
 //!
-//! The app never runs the simulation itself: every setting change and trial request
-//! becomes a [`Command`] to the [`Worker`], and the app draws whatever results have
-//! arrived. Each `Load` starts a new worker generation; events of older generations are
-//! dropped, so a result of replaced settings never shows.
+//! The app never runs the simulation itself: each mode's view ([`mode_view::ModeView`],
+//! in the mode's folder under `crate::experiments`) sends commands to its runner and
+//! draws whatever results have arrived.
 //!
 //! | file | what |
 //! |---|---|
-//! | `app.rs` | [`BernsteinApp`], [`AppInit`]: state, worker events, layout |
-//! | [`history`] | the trials kept, with bounded memory |
-//! | [`canvas`] | the central canvas (paint callback, pan/zoom, legend) |
-//! | `events` | commands to the worker, its events back |
-//! | `layout` | the panels of a frame, keyboard shortcuts |
+//! | `app.rs` | [`BernsteinApp`], [`AppInit`]: the views of the modes, the layout |
+//! | [`mode_view`] | what every mode's view does; the generic view of a job mode |
+//! | [`history`] | the learning trials kept, with bounded memory |
+//! | [`canvas`] | the learning canvas (paint callback, pan/zoom, legend) |
 //! | [`automation`] | native only: `--exit-after-frames`, `--screenshot`, fps/RSS report |
-//! | [`experiments`] | the other experiments as modes: jobs and their outcomes |
-//! | [`runner`] | runs the modes' jobs on a thread (natively) or inline (web) |
-//! | [`modes`] | the mode state and a mode's frame (panel, canvas with click, plots) |
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod automation;
 pub mod canvas;
-mod events;
-pub mod experiments;
 pub mod history;
-mod layout;
-pub mod modes;
-pub mod runner;
+pub mod mode_view;
 #[cfg(target_arch = "wasm32")]
 pub mod web_state;
 
-use std::sync::Arc;
 use std::time::Duration;
 
+use crate::experiments::DynMode;
+use crate::experiments::learning::view::LearningView;
+use crate::registry;
 use crate::render;
-use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Settings, SimError, presets};
+use crate::sim::{Settings, presets};
 use crate::ui;
 use crate::ui::trials::TrialsUi;
-use crate::ui::{arm::ArmUi, gains::GainsUi, plots::PlotsUi};
-use crate::worker::Worker;
 
-use canvas::CanvasState;
-use experiments::Mode;
 use history::TrialHistory;
-use modes::ModesState;
-use runner::JobRunner;
+use mode_view::ModeView;
 
 /// Most endpoint paths drawn on the canvas (log-spaced over the trials).
 pub const MAX_CANVAS_PATHS: usize = 40;
@@ -55,36 +44,36 @@ pub const LOAD_THROTTLE: f64 = 0.25;
 /// Frame interval asked for while animating or learning.
 const FRAME: Duration = Duration::from_millis(16);
 
-/// How the app starts: the settings, the worker to run them, and notes to show (e.g.
-/// about settings that could not be read). [`BernsteinApp::with_trials`] learns straight
-/// away.
+/// How the app starts: the settings, where the work runs, and notes to show (e.g. about
+/// settings that could not be read). [`BernsteinApp::with_trials`] learns straight away.
 pub struct AppInit {
     pub settings: Settings,
-    /// [`Worker::spawn`] natively, [`Worker::inline`] on the web.
-    pub worker: Worker,
+    /// Each mode's work on a thread of its own (natively), or time-sliced inside the
+    /// frames (the web, and tests that want every step in order).
+    pub threaded: bool,
     pub notes: Vec<String>,
 }
 
 impl AppInit {
-    pub fn new(settings: Settings, worker: Worker) -> Self {
+    pub fn new(settings: Settings, threaded: bool) -> Self {
         Self {
             settings,
-            worker,
+            threaded,
             notes: Vec::new(),
         }
     }
 
-    /// The paper's preset on a worker thread.
+    /// The paper's preset, the work on threads.
     pub fn paper() -> Self {
-        Self::new(presets::paper(), Worker::spawn())
+        Self::new(presets::paper(), true)
     }
 }
 
-/// A link that reproduces `settings` (and the mode, unless it is Learning): the page URL
-/// with the settings in its fragment on the web, the fragment alone natively (append it
-/// to the web app's address).
-pub fn share_link(settings: &Settings, mode: Mode) -> String {
-    let frag = fragment(settings, mode);
+/// A link that reproduces `settings` and the mode `key`: the page URL with the settings
+/// in its fragment on the web, the fragment alone natively (append it to the web app's
+/// address).
+pub fn share_link(settings: &Settings, key: &str) -> String {
+    let frag = fragment(settings, key);
     #[cfg(target_arch = "wasm32")]
     {
         web_state::share_link(&frag)
@@ -95,49 +84,24 @@ pub fn share_link(settings: &Settings, mode: Mode) -> String {
     }
 }
 
-/// The URL fragment (without `#`) of the settings and the mode.
-pub fn fragment(settings: &Settings, mode: Mode) -> String {
+/// The URL fragment (without `#`) of the settings and the mode (left out for the default
+/// mode, learning).
+pub fn fragment(settings: &Settings, key: &str) -> String {
     crate::urlstate::with_mode(
         crate::urlstate::to_fragment(settings),
-        (mode != Mode::Learning).then(|| mode.key()),
+        (key != registry::default_key()).then_some(key),
     )
 }
 
-/// The session the shown trials belong to.
-struct Loaded {
-    experiment: Arc<Experiment<PAPER_DOF>>,
-    ideal: Result<Arc<IdealSolution<PAPER_DOF>>, SimError>,
-}
-
-/// The application.
+/// The application: the mode picker over the registry's modes, and the shown mode's four
+/// panels (left: its controls and numbers; middle: its canvas; below: its plots; bottom:
+/// its status), laid out the same way for every mode.
 pub struct BernsteinApp {
-    worker: Worker,
-    /// Loads sent = the generation of the newest session.
-    loads_sent: u64,
-    /// Settings as edited in the panels.
+    /// Settings as edited in the learning panels; every mode starts from them.
     settings: Settings,
-    loaded: Option<Loaded>,
-    history: TrialHistory,
-    /// Trials asked of the worker and not yet received.
-    queued: usize,
-    load_pending: bool,
-    /// Trials to queue when the pending Load is answered.
-    run_after_load: usize,
-    /// How many trials re-learning aims at: kept when a re-learnt trial fails, so the
-    /// next setting change tries again (and shows its error) instead of running none.
-    relearn_goal: usize,
-    /// Settings edited since the last Load.
-    dirty: bool,
-    last_load_time: f64,
-    error: Option<String>,
-    notes: Vec<String>,
-    gains_ui: GainsUi,
-    arm_ui: ArmUi,
-    trials_ui: TrialsUi,
-    plots_ui: PlotsUi,
-    canvas: CanvasState,
-    /// The other experiments (Reaching, Geodesic, Variability, Contrast).
-    modes: ModesState,
+    /// One view per registered mode, in registry order (the first is learning).
+    views: Vec<Box<dyn ModeView>>,
+    current: usize,
     frames: u64,
     #[cfg(not(target_arch = "wasm32"))]
     automation: Option<automation::Automation>,
@@ -156,55 +120,24 @@ impl BernsteinApp {
 
     /// The app without any graphics context (the caller registers the renderer).
     pub fn from_init(init: AppInit) -> Self {
-        let advanced = matches!(
-            init.settings.gains.learning_gain,
-            crate::sim::LearningGain::Matrix(_)
-        );
-        // The modes' runs go where the learning trials go: a thread, or inline.
-        let runner = if init.worker.is_threaded() {
-            JobRunner::spawn()
-        } else {
-            JobRunner::inline()
-        };
-        let modes = ModesState::new(&init.settings, runner);
+        let views = registry::modes()
+            .map(|e| (e.view)(&init.settings, init.threaded))
+            .collect();
         let mut app = Self {
-            worker: init.worker,
-            loads_sent: 0,
             settings: init.settings,
-            loaded: None,
-            history: TrialHistory::new(),
-            queued: 0,
-            load_pending: false,
-            run_after_load: 0,
-            relearn_goal: 0,
-            dirty: false,
-            last_load_time: f64::NEG_INFINITY,
-            error: None,
-            notes: init.notes,
-            gains_ui: GainsUi {
-                advanced,
-                note: None,
-            },
-            arm_ui: ArmUi::default(),
-            trials_ui: TrialsUi::default(),
-            plots_ui: PlotsUi::default(),
-            canvas: CanvasState::default(),
-            modes,
+            views,
+            current: 0,
             frames: 0,
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,
         };
-        app.send_load(0.0);
+        app.learning_mut().notes = init.notes;
         app
     }
 
     /// Learns `n` trials as soon as the settings are loaded.
     pub fn with_trials(mut self, n: usize) -> Self {
-        if self.load_pending {
-            self.run_after_load = self.run_after_load.max(n);
-        } else {
-            self.run(n);
-        }
+        self.learning_mut().learn(n);
         self
     }
 
@@ -215,14 +148,52 @@ impl BernsteinApp {
         self
     }
 
-    /// Trials received in the current session.
-    pub fn trial_count(&self) -> usize {
-        self.history.len()
+    /// The learning experiment's view.
+    pub fn learning(&self) -> &LearningView {
+        self.view_as::<LearningView>()
+            .unwrap_or_else(|| unreachable!("the registry's first mode is learning"))
     }
 
-    /// `Load` commands sent so far (the worker generation of the newest session).
+    /// The learning experiment's view, to change it.
+    pub fn learning_mut(&mut self) -> &mut LearningView {
+        self.views
+            .iter_mut()
+            .find_map(|v| v.as_any_mut().downcast_mut::<LearningView>())
+            .unwrap_or_else(|| unreachable!("the registry's first mode is learning"))
+    }
+
+    /// The view of type `V` (e.g. `JobView<Reach>`), if a mode has it.
+    pub fn view_as<V: 'static>(&self) -> Option<&V> {
+        self.views
+            .iter()
+            .find_map(|v| v.as_any().downcast_ref::<V>())
+    }
+
+    /// The view of type `V`, to change it.
+    pub fn view_as_mut<V: 'static>(&mut self) -> Option<&mut V> {
+        self.views
+            .iter_mut()
+            .find_map(|v| v.as_any_mut().downcast_mut::<V>())
+    }
+
+    /// The view of the mode shown.
+    pub fn current_view(&self) -> &dyn ModeView {
+        self.views[self.current].as_ref()
+    }
+
+    /// The keys of the modes, in picker order.
+    pub fn mode_keys(&self) -> Vec<&'static str> {
+        self.views.iter().map(|v| v.mode().key()).collect()
+    }
+
+    /// Trials received in the current learning session.
+    pub fn trial_count(&self) -> usize {
+        self.learning().trial_count()
+    }
+
+    /// `Load` commands sent so far (the generation of the newest learning session).
     pub fn loads_sent(&self) -> u64 {
-        self.loads_sent
+        self.learning().loads_sent()
     }
 
     /// The settings as edited.
@@ -230,19 +201,19 @@ impl BernsteinApp {
         &self.settings
     }
 
-    /// The trials kept.
+    /// The learning trials kept.
     pub fn history(&self) -> &TrialHistory {
-        &self.history
+        self.learning().history()
     }
 
-    /// Whether trials are queued or settings are loading.
+    /// Whether learning trials are queued or settings are loading.
     pub fn is_busy(&self) -> bool {
-        self.queued > 0 || self.load_pending || self.run_after_load > 0
+        self.learning().is_learning()
     }
 
-    /// The last simulation error shown, if any.
+    /// The last learning error shown, if any.
     pub fn error(&self) -> Option<&str> {
-        self.error.as_deref()
+        self.learning().last_error()
     }
 
     /// Frames drawn so far.
@@ -250,117 +221,91 @@ impl BernsteinApp {
         self.frames
     }
 
-    /// The canvas camera set by panning or zooming (`None`: fitted to the experiment).
+    /// The learning canvas camera set by panning or zooming (`None`: fitted).
     pub fn canvas_camera(&self) -> Option<render::Camera2d> {
-        self.canvas.camera
+        self.learning().canvas_camera()
     }
 
-    /// The mode shown.
-    pub fn mode(&self) -> Mode {
-        self.modes.mode
+    /// The key of the mode shown.
+    pub fn mode(&self) -> &'static str {
+        self.current_view().mode().key()
     }
 
-    /// Shows `mode` (its experiment runs if it has not yet with these settings).
-    pub fn set_mode(&mut self, mode: Mode) {
-        self.modes.mode = mode;
+    /// Shows the mode `key` (its experiment runs if it has not yet with these settings);
+    /// returns whether there is such a mode.
+    pub fn set_mode(&mut self, key: &str) -> bool {
+        match self.views.iter().position(|v| v.mode().key() == key) {
+            Some(i) => {
+                self.current = i;
+                true
+            }
+            None => false,
+        }
     }
 
-    /// The other experiments: settings, results, errors.
-    pub fn modes(&self) -> &ModesState {
-        &self.modes
-    }
-
-    /// The other experiments, to change their settings.
-    pub fn modes_mut(&mut self) -> &mut ModesState {
-        &mut self.modes
-    }
-
-    /// Stops the animation at time `t` (for screenshots and tests).
+    /// Stops the learning animation at time `t` (for screenshots and tests).
     pub fn pause_at(&mut self, t: f64) {
-        self.trials_ui.playing = false;
-        self.trials_ui.time = t.max(0.0);
+        self.learning_mut().pause_at(t);
     }
 
-    /// The trials panel state (selection, animation).
+    /// The learning trials panel state (selection, animation).
     pub fn trials_ui_mut(&mut self) -> &mut TrialsUi {
-        &mut self.trials_ui
+        self.learning_mut().trials_ui_mut()
     }
 
     /// One frame, everything but the automation.
     pub fn frame(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        self.poll_worker();
-        self.modes.poll();
+        for v in &mut self.views {
+            v.poll();
+        }
         let (dt, now, pointer_down) =
             ctx.input(|i| (f64::from(i.stable_dt), i.time, i.pointer.any_down()));
 
+        let modes: Vec<&'static dyn DynMode> = self.views.iter().map(|v| v.mode()).collect();
         egui::Panel::top("mode_bar")
             .resizable(false)
             .show(ui, |ui| {
-                ui::modes::picker(ui, &mut self.modes.mode);
+                ui::modes::picker(ui, &modes, &mut self.current);
             });
-        if self.modes.mode == Mode::Learning {
-            self.learning_frame(ui, dt, now, pointer_down);
-        } else {
-            self.mode_frame(ui, now, pointer_down);
+        let view = &mut self.views[self.current];
+        view.begin_frame(&ctx, dt);
+        egui::Panel::bottom("status_bar")
+            .resizable(false)
+            .show(ui, |ui| view.status(ui));
+        let settings = &mut self.settings;
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(340.0)
+            .min_size(260.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| {
+                        ui.heading(view.heading());
+                        ui.label(egui::RichText::new(view.mode().blurb()).small());
+                        let copy = ui.small_button("Copy link").on_hover_text(
+                            "Copy a link that reopens the app with these settings \
+                             (web: the page URL; native: its # part)",
+                        );
+                        if copy.clicked() {
+                            ui.ctx().copy_text(share_link(settings, view.mode().key()));
+                        }
+                        ui.separator();
+                        view.panel(ui, settings);
+                    });
+            });
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(260.0)
+            .min_size(120.0)
+            .show(ui, |ui| view.plots(ui));
+        egui::CentralPanel::no_frame().show(ui, |ui| view.canvas(ui));
+        view.update(&self.settings, now, pointer_down);
+        if self.views.iter().any(|v| v.wants_repaint()) {
+            ctx.request_repaint_after(FRAME);
         }
         self.frames += 1;
-    }
-
-    /// A frame of the learning experiment.
-    fn learning_frame(&mut self, ui: &mut egui::Ui, dt: f64, now: f64, pointer_down: bool) {
-        let ctx = ui.ctx().clone();
-        self.shortcuts(&ctx);
-        let animating =
-            self.trials_ui.playing && self.history.record(self.trials_ui.selected).is_some();
-        if animating {
-            self.trials_ui.advance(dt, self.duration());
-        }
-
-        egui::Panel::bottom("status_bar")
-            .resizable(false)
-            .show(ui, |ui| self.status_bar(ui));
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(340.0)
-            .min_size(260.0)
-            .show(ui, |ui| self.left_panel(ui));
-        egui::Panel::bottom("plots")
-            .resizable(true)
-            .default_size(260.0)
-            .min_size(120.0)
-            .show(ui, |ui| self.plots_panel(ui));
-        egui::CentralPanel::no_frame().show(ui, |ui| self.canvas_panel(ui));
-
-        if self.dirty && (!pointer_down || now - self.last_load_time >= LOAD_THROTTLE) {
-            self.send_load(now);
-        }
-        if animating || self.is_busy() || self.dirty || self.modes.wants_repaint() {
-            ctx.request_repaint_after(FRAME);
-        }
-    }
-
-    /// A frame of one of the other experiments.
-    fn mode_frame(&mut self, ui: &mut egui::Ui, now: f64, pointer_down: bool) {
-        let ctx = ui.ctx().clone();
-        egui::Panel::bottom("status_bar")
-            .resizable(false)
-            .show(ui, |ui| self.modes.status_bar(ui));
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(340.0)
-            .min_size(260.0)
-            .show(ui, |ui| self.modes.left_panel(ui, &self.settings));
-        egui::Panel::bottom("plots")
-            .resizable(true)
-            .default_size(260.0)
-            .min_size(120.0)
-            .show(ui, |ui| self.modes.plots_panel(ui));
-        egui::CentralPanel::no_frame().show(ui, |ui| self.modes.canvas_panel(ui));
-        self.modes.update(&self.settings, now, pointer_down);
-        if self.modes.wants_repaint() || self.is_busy() {
-            ctx.request_repaint_after(FRAME);
-        }
     }
 }
 
@@ -373,18 +318,23 @@ impl eframe::App for BernsteinApp {
         self.web_frame_end(ui.ctx());
         #[cfg(not(target_arch = "wasm32"))]
         if let Some(a) = &mut self.automation {
-            let ready = !(self.queued > 0 || self.load_pending || self.run_after_load > 0);
-            let learn = a.on_frame(
-                ui.ctx(),
-                automation::FrameInfo {
-                    ready,
-                    learning: self.queued > 0,
-                    trials: self.history.len(),
-                    error: self.error.as_deref(),
-                },
-            );
+            let l = self
+                .views
+                .iter()
+                .find_map(|v| v.as_any().downcast_ref::<LearningView>());
+            let learn = l.and_then(|l| {
+                a.on_frame(
+                    ui.ctx(),
+                    automation::FrameInfo {
+                        ready: !l.is_learning(),
+                        learning: l.has_queued(),
+                        trials: l.trial_count(),
+                        error: l.last_error(),
+                    },
+                )
+            });
             if let Some(n) = learn {
-                self.run(n);
+                self.learning_mut().learn(n);
             }
         }
     }

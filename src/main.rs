@@ -4,8 +4,6 @@ mod cli;
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
 /// Trial records are megabytes that come and go with every re-learn; mimalloc keeps
 /// freed pages for reuse where glibc's malloc returns them to the kernel.
 #[cfg(not(target_arch = "wasm32"))]
@@ -13,8 +11,8 @@ use clap::Parser;
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
-    match cli::dispatch(args) {
+    let matches = cli::command().get_matches();
+    match cli::dispatch(&matches) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");

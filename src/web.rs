@@ -15,11 +15,10 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::app::experiments::Mode;
 use crate::app::{AppInit, BernsteinApp};
+use crate::registry;
 use crate::sim::{Session4, presets};
 use crate::urlstate;
-use crate::worker::Worker;
 
 fn document() -> Option<web_sys::Document> {
     web_sys::window()?.document()
@@ -86,9 +85,10 @@ pub fn start() {
     let hash = location.hash().unwrap_or_default();
     let (settings, mut notes) = urlstate::from_fragment(&hash);
     let mode = match urlstate::mode_key(&hash) {
-        Some(k) => Mode::from_key(&k).or_else(|| {
+        Some(k) => registry::find(&k).map(|e| e.mode.key()).or_else(|| {
             notes.push(format!(
-                "unknown mode `{k}` in the link; showing the learning experiment"
+                "unknown mode `{k}` in the link (known: {}); showing the learning experiment",
+                registry::keys().join(", ")
             ));
             None
         }),
@@ -120,7 +120,7 @@ pub fn start() {
         }
     }
     wasm_bindgen_futures::spawn_local(async move {
-        let mut init = AppInit::new(settings, Worker::inline(1));
+        let mut init = AppInit::new(settings, false);
         init.notes = notes;
         let result = eframe::WebRunner::new()
             .start(

@@ -1,7 +1,8 @@
 //! In the browser only: keep the URL fragment in step with the settings (the shareable
 //! state) and publish the app's state as JSON in `#app-state` every frame, for the page
 //! and the browser test (frames, trials, κ, busy, where "Step one trial" and the κ slider
-//! are, frame time, the mode and whether its run is done).
+//! are, frame time, the mode, whether its run is done, and the keys of the registry's
+//! modes).
 
 use std::cell::RefCell;
 
@@ -70,13 +71,15 @@ impl BernsteinApp {
     }
 
     pub(super) fn web_frame_end(&mut self, ctx: &egui::Context) {
-        let continuous = self.queued > 0 || self.trials_ui.playing;
+        let learning = self.learning();
+        let continuous = learning.has_queued() || learning.is_playing();
         let dt_ms = f64::from(ctx.input(|i| i.unstable_dt)) * 1e3;
-        let frag = super::fragment(&self.settings, self.modes.mode);
-        let mode = self.modes.mode;
-        let slot = self.modes.slot(mode);
-        let mode_done = !self.modes.is_running(mode) && slot.is_some_and(|s| s.outcome.is_some());
-        let mode_error = slot.and_then(|s| s.error.as_deref());
+        let mode = self.mode();
+        let frag = super::fragment(self.settings(), mode);
+        let view = self.current_view();
+        let mode_done = !view.is_busy() && view.has_result();
+        let mode_error = view.error();
+        let keys = self.mode_keys();
         let json = STATE.with(|s| {
             let mut s = s.borrow_mut();
             let cpu = now_ms() - s.started;
@@ -95,22 +98,23 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{}}}",
-                self.frames,
-                self.history.len(),
-                self.settings.gains.stiffness,
-                self.queued > 0 || self.load_pending || self.run_after_load > 0,
-                self.error
-                    .as_deref()
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?}}}",
+                self.frames(),
+                learning.trial_count(),
+                self.settings().gains.stiffness,
+                learning.is_learning(),
+                learning
+                    .last_error()
                     .map_or("null".into(), |e| format!("{e:?}")),
                 rect_json(probe::get(ctx, probe::STEP_BUTTON)),
                 rect_json(probe::get(ctx, &probe::slider_name("κ stiffness"))),
                 s.frame_ms,
                 s.cpu_ms,
                 frag,
-                mode.key(),
+                mode,
                 mode_done,
-                mode_error.map_or("null".into(), |e| format!("{e:?}"))
+                mode_error.map_or("null".into(), |e| format!("{e:?}")),
+                keys
             )
         });
         if let Some(el) = web_sys::window()

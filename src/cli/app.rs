@@ -7,10 +7,9 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 
 use bernstein::app::automation::{Automation, AutomationOptions};
-use bernstein::app::experiments::Mode;
 use bernstein::app::{AppInit, BernsteinApp};
+use bernstein::registry;
 use bernstein::sim::MAX_TRIALS;
-use bernstein::worker::Worker;
 
 use super::SettingsArgs;
 
@@ -41,9 +40,12 @@ pub struct AppArgs {
     /// learning on a window that has warmed up).
     #[arg(long, default_value_t = 0)]
     pub learn_after_frames: u64,
-    /// The experiment shown first: learning (the default), reach, geodesic, variability or
-    /// contrast.
-    #[arg(long, default_value = "learning")]
+    /// The experiment shown first (the modes of the registry).
+    #[arg(
+        long,
+        default_value = registry::default_key(),
+        value_parser = clap::builder::PossibleValuesParser::new(registry::keys())
+    )]
     pub mode: String,
 }
 
@@ -90,9 +92,12 @@ pub fn app(a: &AppArgs) -> Result<()> {
     if let Some(p) = &a.screenshot {
         check_writable(p)?;
     }
-    let Some(mode) = Mode::from_key(&a.mode) else {
-        let known: Vec<&str> = Mode::ALL.iter().map(|m| m.key()).collect();
-        bail!("--mode: no mode `{}` (known: {})", a.mode, known.join(", "));
+    let Some(mode) = registry::find(&a.mode).map(|e| e.mode.key()) else {
+        bail!(
+            "--mode: no mode `{}` (known: {})",
+            a.mode,
+            registry::keys().join(", ")
+        );
     };
     let settings = a.settings.load()?;
     // Refuse bad settings here, in words, rather than in a window nobody watches.
@@ -118,7 +123,7 @@ pub fn app(a: &AppArgs) -> Result<()> {
             0
         },
     });
-    let init = AppInit::new(settings, Worker::spawn());
+    let init = AppInit::new(settings, true);
     let trials = if a.learn_after_frames > 0 {
         0
     } else {

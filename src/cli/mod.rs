@@ -11,7 +11,7 @@ use bernstein::sim::{Settings, presets};
 #[cfg(feature = "app")]
 mod app;
 mod bench;
-mod experiments;
+mod modes;
 mod run;
 #[cfg(feature = "app")]
 mod screenshot;
@@ -41,8 +41,17 @@ pub enum Command {
     /// Render the canvas after N learned trials to a PNG, without a window.
     #[cfg(feature = "app")]
     Screenshot(screenshot::ScreenshotArgs),
-    #[command(flatten)]
-    Experiment(experiments::ExperimentCommand),
+}
+
+/// The command line: the commands above and one per experiment of the registry
+/// (`reach`, `geodesic`, …), each with the settings options and `--json`.
+pub fn command() -> clap::Command {
+    use clap::CommandFactory;
+    let mut cmd = Cli::command();
+    for sub in modes::subcommands() {
+        cmd = cmd.subcommand(sub);
+    }
+    cmd
 }
 
 /// Where the settings come from.
@@ -103,7 +112,15 @@ impl SettingsArgs {
     }
 }
 
-pub fn dispatch(cli: Cli) -> Result<()> {
+/// Runs the command line `matches` (of [`command`]).
+pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
+    use clap::FromArgMatches;
+    if let Some((name, sub)) = matches.subcommand()
+        && let Some(entry) = bernstein::registry::find(name)
+    {
+        return modes::run(entry, sub);
+    }
+    let cli = Cli::from_arg_matches(matches).map_err(|e| anyhow::anyhow!(e.to_string()))?;
     match cli.command {
         #[cfg(feature = "app")]
         Some(Command::App(a)) => app::app(&a),
@@ -111,7 +128,6 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         None => app::app(&app::AppArgs::default_args()),
         Some(Command::Run(a)) => run::run(&a),
         Some(Command::Bench(a)) => bench::bench(&a),
-        Some(Command::Experiment(c)) => experiments::dispatch(c),
         #[cfg(feature = "app")]
         Some(Command::Screenshot(a)) => screenshot::screenshot(&a),
         Some(Command::Presets) => {
@@ -124,8 +140,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         }
         #[cfg(not(feature = "app"))]
         None => {
-            use clap::CommandFactory;
-            Cli::command().print_help()?;
+            command().print_help()?;
             Ok(())
         }
     }

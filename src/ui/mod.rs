@@ -9,8 +9,11 @@
 //! | [`trials`] | step / run / reset, trial selector, animation |
 //! | [`plots`] | error per trial, v_k vs v_d (Fig. 6), v_x over trials (Fig. 7), q_k vs q_d |
 //! | [`status`] | the status bar |
-//! | [`modes`] | the mode picker; parameters and numbers of the other experiments |
-//! | [`mode_plots`] | the plots of the other experiments |
+//! | [`modes`] | the mode picker; the rows of the modes' summaries |
+//! | [`mode_plots`] | what the modes' plots share |
+//!
+//! Each experiment's own panel, summary and plots are in its folder
+//! (`crate::experiments::*::view`).
 
 pub mod arm;
 pub mod gains;

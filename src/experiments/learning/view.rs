@@ -1,0 +1,534 @@
+//! The app side of Learning (α): the trials panel (step, run, reset, the trial shown and
+//! its animation), the gains and the arm, the canvas of every trial's endpoint path and
+//! the animated arm, the error-per-trial and v_k vs v_d plots, and the status bar.
+//!
+//! The view never runs the simulation itself: every setting change and trial request
+//! becomes a [`Command`] to the learning engine on the one runner, and the view draws
+//! whatever results have arrived. Each `Load` starts a new engine generation; events of
+//! older generations are dropped, so a result of replaced settings never shows.
+
+use std::any::Any;
+use std::sync::Arc;
+
+use egui::{Key, Modifiers};
+use glam::UVec2;
+
+use super::Learning;
+use super::engine::{Command, Event, LearningEngine, LearningRunner};
+use crate::app::canvas::{self, CanvasContent, CanvasState};
+use crate::app::history::TrialHistory;
+use crate::app::mode_view::{ModeView, NewView};
+use crate::app::{LOAD_THROTTLE, MAX_CANVAS_PATHS, MAX_PLOT_TRIALS};
+use crate::experiments::DynMode;
+use crate::render::Scene;
+use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError};
+use crate::ui::status::WorkerState;
+use crate::ui::trials::{TrialsAction, TrialsInfo, TrialsUi};
+use crate::ui::{self, arm::ArmUi, gains::GainsUi, plots::PlotsUi};
+use crate::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
+
+/// The session the shown trials belong to.
+struct Loaded {
+    experiment: Arc<Experiment<PAPER_DOF>>,
+    ideal: Result<Arc<IdealSolution<PAPER_DOF>>, SimError>,
+}
+
+/// The app's state of the learning experiment.
+pub struct LearningView {
+    runner: LearningRunner,
+    /// Loads sent = the generation of the newest session.
+    loads_sent: u64,
+    loaded: Option<Loaded>,
+    history: TrialHistory,
+    /// Trials asked of the engine and not yet received.
+    queued: usize,
+    load_pending: bool,
+    /// Trials to queue when the pending Load is answered.
+    run_after_load: usize,
+    /// How many trials re-learning aims at: kept when a re-learnt trial fails, so the
+    /// next setting change tries again (and shows its error) instead of running none.
+    relearn_goal: usize,
+    /// Settings edited since the last Load.
+    dirty: bool,
+    last_load_time: f64,
+    /// T of the settings as edited (shown before a session is loaded) [s].
+    edited_duration: f64,
+    error: Option<String>,
+    /// Notes for the status bar (e.g. about settings that could not be read).
+    pub notes: Vec<String>,
+    gains_ui: GainsUi,
+    arm_ui: ArmUi,
+    trials_ui: TrialsUi,
+    plots_ui: PlotsUi,
+    canvas: CanvasState,
+}
+
+impl NewView for Learning {
+    fn new_view(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
+        Box::new(LearningView::new(base, threaded))
+    }
+}
+
+impl LearningView {
+    /// The view of `settings`, loading them at once (on a thread of its own when
+    /// `threaded`, else time-sliced in the frames, one trial a frame).
+    pub fn new(settings: &Settings, threaded: bool) -> Self {
+        let runner = if threaded {
+            LearningEngine::spawn()
+        } else {
+            LearningEngine::inline(1)
+        };
+        let advanced = matches!(
+            settings.gains.learning_gain,
+            crate::sim::LearningGain::Matrix(_)
+        );
+        let mut v = LearningView {
+            runner,
+            loads_sent: 0,
+            loaded: None,
+            history: TrialHistory::new(),
+            queued: 0,
+            load_pending: false,
+            run_after_load: 0,
+            relearn_goal: 0,
+            dirty: false,
+            last_load_time: f64::NEG_INFINITY,
+            edited_duration: settings.task.duration,
+            error: None,
+            notes: Vec::new(),
+            gains_ui: GainsUi {
+                advanced,
+                note: None,
+            },
+            arm_ui: ArmUi::default(),
+            trials_ui: TrialsUi::default(),
+            plots_ui: PlotsUi::default(),
+            canvas: CanvasState::default(),
+        };
+        v.send_load(settings, 0.0);
+        v
+    }
+
+    /// Learns `n` trials as soon as the settings are loaded.
+    pub fn learn(&mut self, n: usize) {
+        if self.load_pending {
+            self.run_after_load = self.run_after_load.max(n);
+        } else {
+            self.run(n);
+        }
+    }
+
+    /// Trials received in the current session.
+    pub fn trial_count(&self) -> usize {
+        self.history.len()
+    }
+
+    /// `Load` commands sent so far (the engine generation of the newest session).
+    pub fn loads_sent(&self) -> u64 {
+        self.loads_sent
+    }
+
+    /// The trials kept.
+    pub fn history(&self) -> &TrialHistory {
+        &self.history
+    }
+
+    /// Whether trials are queued or settings are loading.
+    pub fn is_learning(&self) -> bool {
+        self.queued > 0 || self.load_pending || self.run_after_load > 0
+    }
+
+    /// Whether trials are queued (the engine is learning).
+    pub fn has_queued(&self) -> bool {
+        self.queued > 0
+    }
+
+    /// The last simulation error shown, if any.
+    pub fn last_error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The canvas camera set by panning or zooming (`None`: fitted to the experiment).
+    pub fn canvas_camera(&self) -> Option<crate::render::Camera2d> {
+        self.canvas.camera
+    }
+
+    /// Stops the animation at time `t` (for screenshots and tests).
+    pub fn pause_at(&mut self, t: f64) {
+        self.trials_ui.playing = false;
+        self.trials_ui.time = t.max(0.0);
+    }
+
+    /// The trials panel state (selection, animation).
+    pub fn trials_ui_mut(&mut self) -> &mut TrialsUi {
+        &mut self.trials_ui
+    }
+
+    /// Whether the animation plays.
+    pub fn is_playing(&self) -> bool {
+        self.trials_ui.playing
+    }
+
+    pub(crate) fn send(&mut self, cmd: Command) {
+        self.runner.send(cmd);
+    }
+
+    /// Starts a new session with the edited settings.
+    pub(crate) fn send_load(&mut self, settings: &Settings, now: f64) {
+        let relearn = if self.trials_ui.relearn {
+            (self.history.len() + self.queued).max(self.relearn_goal)
+        } else {
+            0
+        };
+        self.relearn_goal = relearn;
+        self.run_after_load = if self.load_pending {
+            self.run_after_load.max(relearn)
+        } else {
+            relearn
+        };
+        self.loads_sent += 1;
+        self.send(Command::Load(Box::new(settings.clone())));
+        self.load_pending = true;
+        self.queued = 0;
+        self.dirty = false;
+        self.last_load_time = now;
+    }
+
+    pub(crate) fn run(&mut self, n: usize) {
+        if n == 0 {
+            return;
+        }
+        self.send(Command::Run(n));
+        self.queued += n;
+    }
+
+    /// Handles the worker's events; those of replaced sessions are dropped.
+    pub fn poll_worker(&mut self) {
+        for ev in self.runner.poll() {
+            let generation = match &ev {
+                Event::Loaded { generation, .. }
+                | Event::LoadFailed { generation, .. }
+                | Event::Trial { generation, .. }
+                | Event::TrialFailed { generation, .. }
+                | Event::Reset { generation }
+                | Event::Idle { generation } => *generation,
+            };
+            if generation < self.loads_sent {
+                continue;
+            }
+            match ev {
+                Event::Loaded {
+                    experiment, ideal, ..
+                } => {
+                    self.load_pending = false;
+                    self.history.clear();
+                    self.trials_ui.on_clear();
+                    self.error = None;
+                    self.notes.retain(|n| !n.starts_with("no ideal signal"));
+                    if let Err(e) = &ideal {
+                        self.notes.push(format!("no ideal signal: {e}"));
+                    }
+                    self.loaded = Some(Loaded { experiment, ideal });
+                    let n = std::mem::take(&mut self.run_after_load);
+                    self.run(n);
+                }
+                Event::LoadFailed { error, .. } => {
+                    self.load_pending = false;
+                    self.run_after_load = 0;
+                    self.error = Some(format!(
+                        "settings not applied: {error}{}",
+                        if self.loaded.is_some() {
+                            " (the previous session is kept)"
+                        } else {
+                            ""
+                        }
+                    ));
+                }
+                Event::Trial { record, .. } => {
+                    if self.history.push(record) {
+                        self.trials_ui.on_trial(self.history.len());
+                        self.error = None;
+                    }
+                    self.queued = self.queued.saturating_sub(1);
+                }
+                Event::TrialFailed { trial, error, .. } => {
+                    self.queued = 0;
+                    self.error = Some(format!(
+                        "trial {trial} failed: {error}; the {} trial{} before it are kept",
+                        self.history.len(),
+                        if self.history.len() == 1 { "" } else { "s" }
+                    ));
+                }
+                Event::Reset { .. } => {
+                    self.queued = 0;
+                    self.relearn_goal = 0;
+                    self.history.clear();
+                    self.trials_ui.on_clear();
+                    self.error = None;
+                }
+                Event::Idle { .. } => self.queued = 0,
+            }
+        }
+    }
+
+    pub(crate) fn worker_state(&self) -> WorkerState {
+        if self.load_pending {
+            WorkerState::Loading
+        } else if self.queued > 0 {
+            WorkerState::Learning(self.queued)
+        } else {
+            WorkerState::Idle
+        }
+    }
+
+    pub(crate) fn apply(&mut self, action: TrialsAction) {
+        match action {
+            TrialsAction::Run(n) => self.run(n),
+            TrialsAction::Reset => {
+                self.send(Command::Reset);
+                self.queued = 0;
+            }
+            TrialsAction::Cancel => self.send(Command::Cancel),
+        }
+    }
+
+    /// Keyboard shortcuts, when no widget has the keyboard focus.
+    pub(crate) fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let (prev, next, step, reset, play) = ctx.input_mut(|i| {
+            let prev = i.consume_key(Modifiers::SHIFT, Key::ArrowLeft)
+                | i.consume_key(Modifiers::COMMAND, Key::ArrowLeft);
+            let next = i.consume_key(Modifiers::SHIFT, Key::ArrowRight)
+                | i.consume_key(Modifiers::COMMAND, Key::ArrowRight);
+            let step = i.consume_key(Modifiers::NONE, Key::Space)
+                | i.consume_key(Modifiers::NONE, Key::ArrowRight);
+            let reset = i.consume_key(Modifiers::NONE, Key::R);
+            let play = i.consume_key(Modifiers::NONE, Key::P);
+            (prev, next, step, reset, play)
+        });
+        let n = self.history.len();
+        if prev {
+            let k = self.trials_ui.selected.saturating_sub(1);
+            self.trials_ui.select(k, n);
+        }
+        if next {
+            let k = self.trials_ui.selected + 1;
+            self.trials_ui.select(k, n);
+        }
+        let can_run = self.loaded.is_some();
+        if step && can_run {
+            self.apply(TrialsAction::Run(1));
+        }
+        if reset && can_run {
+            self.apply(TrialsAction::Reset);
+        }
+        if play {
+            self.trials_ui.playing = !self.trials_ui.playing;
+        }
+    }
+
+    pub(crate) fn left_panel(&mut self, ui: &mut egui::Ui, settings: &mut Settings) {
+        let info = TrialsInfo {
+            trials: self.history.len(),
+            queued: self.queued,
+            duration: self.duration(),
+            can_run: self.loaded.is_some(),
+        };
+        let actions = egui::CollapsingHeader::new("Trials")
+            .id_salt("trials_panel")
+            .default_open(true)
+            .show(ui, |ui| ui::trials::show(ui, &mut self.trials_ui, &info))
+            .body_returned
+            .unwrap_or_default();
+        for a in actions {
+            self.apply(a);
+        }
+        let mut changed = false;
+        egui::CollapsingHeader::new("Gains")
+            .id_salt("gains_panel")
+            .default_open(true)
+            .show(ui, |ui| {
+                changed |= ui::gains::show(ui, settings, &mut self.gains_ui);
+            });
+        egui::CollapsingHeader::new("Arm and task")
+            .id_salt("arm_panel")
+            .default_open(true)
+            .show(ui, |ui| {
+                changed |= ui::arm::show(ui, settings, &mut self.arm_ui);
+            });
+        if changed {
+            self.dirty = true;
+        }
+    }
+
+    pub(crate) fn duration(&self) -> f64 {
+        self.loaded
+            .as_ref()
+            .map_or(self.edited_duration, |l| l.experiment.duration())
+    }
+
+    pub(crate) fn plots_panel(&mut self, ui: &mut egui::Ui) {
+        let sel = self.trials_ui.selected;
+        let record = self.history.record_at_or_before(sel.max(1)).cloned();
+        let record = record.filter(|_| sel > 0);
+        let over = self.history.records_up_to(sel, MAX_PLOT_TRIALS);
+        let ideal = self.loaded.as_ref().and_then(|l| l.ideal.as_ref().ok());
+        let data = ui::plots::PlotData {
+            metrics: self.history.metrics(),
+            selected: sel,
+            record: record.as_deref(),
+            over_trials: &over,
+            ideal: ideal.map(|a| a.as_ref()),
+            time: self.trials_ui.time,
+        };
+        ui::plots::show(ui, &mut self.plots_ui, &data);
+    }
+
+    pub(crate) fn canvas_panel(&mut self, ui: &mut egui::Ui) {
+        let sel = self.trials_ui.selected;
+        let Some(loaded) = &self.loaded else {
+            canvas::show(ui, &mut self.canvas, None);
+            return;
+        };
+        let paths = self.history.paths_up_to(sel, MAX_CANVAS_PATHS);
+        let animated = self.history.record(sel).cloned();
+        let content = CanvasContent {
+            input: CanvasInput {
+                experiment: &loaded.experiment,
+                ideal: loaded.ideal.as_ref().ok().map(|a| a.as_ref()),
+                paths: &paths,
+                animated: animated.as_deref(),
+                time: self.trials_ui.time,
+            },
+            trials: self.history.len(),
+        };
+        canvas::show(ui, &mut self.canvas, Some(content));
+    }
+
+    pub(crate) fn status_bar(&self, ui: &mut egui::Ui) {
+        let latest = self.history.metrics().last();
+        ui::status::show(
+            ui,
+            &ui::status::StatusInfo {
+                trials: self.history.len(),
+                latest,
+                worker: self.worker_state(),
+                error: self.error.as_deref(),
+                notes: &self.notes,
+            },
+        );
+    }
+}
+
+impl ModeView for LearningView {
+    fn mode(&self) -> &'static dyn DynMode {
+        &Learning
+    }
+
+    fn heading(&self) -> String {
+        "Bernstein".into()
+    }
+
+    fn poll(&mut self) {
+        self.poll_worker();
+    }
+
+    fn begin_frame(&mut self, ctx: &egui::Context, dt: f64) {
+        self.shortcuts(ctx);
+        if self.animating() {
+            self.trials_ui.advance(dt, self.duration());
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui, base: &mut Settings) {
+        self.left_panel(ui, base);
+    }
+
+    fn plots(&mut self, ui: &mut egui::Ui) {
+        self.plots_panel(ui);
+    }
+
+    fn canvas(&mut self, ui: &mut egui::Ui) {
+        self.canvas_panel(ui);
+    }
+
+    fn status(&self, ui: &mut egui::Ui) {
+        self.status_bar(ui);
+    }
+
+    fn update(&mut self, base: &Settings, now: f64, pointer_down: bool) {
+        self.edited_duration = base.task.duration;
+        if self.dirty && (!pointer_down || now - self.last_load_time >= LOAD_THROTTLE) {
+            self.send_load(base, now);
+        }
+    }
+
+    fn is_busy(&self) -> bool {
+        self.is_learning()
+    }
+
+    fn wants_repaint(&self) -> bool {
+        self.animating() || self.is_learning() || self.dirty
+    }
+
+    fn has_result(&self) -> bool {
+        !self.history.is_empty()
+    }
+
+    fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The canvas after the paper's 10 trials (or the preset's), the arm at T.
+    fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String> {
+        let mut session = Session4::new(base).map_err(|e| e.to_string())?;
+        session.run(10).map_err(|e| e.to_string())?;
+        let experiment = session.experiment().clone();
+        let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
+        let ideal = session.ideal().ok().cloned();
+        let last = session.records().last().cloned();
+        let input = CanvasInput {
+            experiment: &experiment,
+            ideal: ideal.as_deref(),
+            paths: &paths,
+            animated: last.as_deref(),
+            time: experiment.duration(),
+        };
+        let camera = fit_camera(&experiment, viewport);
+        Ok(canvas_scene(&input, camera, &ViewOptions::default()))
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl LearningView {
+    fn animating(&self) -> bool {
+        self.trials_ui.playing && self.history.record(self.trials_ui.selected).is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_preset_loads_and_learns_inline() {
+        let s = presets::paper();
+        let mut v = LearningView::new(&s, false);
+        v.learn(2);
+        for _ in 0..10 {
+            v.poll();
+        }
+        assert_eq!(v.trial_count(), 2);
+        assert!(!v.is_learning());
+        assert!(v.default_scene(&s, UVec2::new(320, 200)).is_ok());
+    }
+}

@@ -1,0 +1,236 @@
+//! The experiment layer: one [`JobMode`] (or, for learning, one [`DynMode`]) per
+//! experiment of the paper, each in its own folder, all listed once in
+//! [`crate::registry`]. No egui, wgpu or web crate is used here (a test guards it): the
+//! CLI, the app, the link and the tests all read the same definitions.
+//!
+//! An experiment has a key (`reach`, used in links, `--mode` and as its CLI command), a
+//! label, a blurb citing the paper's equations, parameters with defaults taken from the
+//! learning [`Settings`] and validated by the simulation, and a run that turns them into
+//! an outcome in bounded slices ([`Steps`]), so that the [`runner`] can run it on a thread
+//! natively and time-sliced in the browser, with progress and cancellation. An outcome is
+//! written as JSON and summarised as text ([`Report`]).
+//!
+//! | folder | what |
+//! |---|---|
+//! | [`learning`] | Learning (α): the trial-by-trial session (eq. 41); its command is `run` |
+//! | [`reach`] | reaching by the virtual spring-damper, eqs. (13)–(15) |
+//! | [`geodesic`] | the geodesic from q(0) to N_P', eqs. (6), (18), (19) |
+//! | [`variability`] | perturbed initial postures, Section 8 |
+//! | [`contrast`] | pseudo-inverse IK + computed torque, eqs. (9)–(10) |
+//! | [`runner`] | the one runner: a thread natively, time-sliced inline on the web |
+//! | [`cli`] | the registry's CLI subcommands (clap) |
+//!
+//! Each folder's `view.rs` (feature `app`) is the experiment's app side: panel, summary,
+//! plots, scene, legend and what a canvas click means.
+
+pub mod cli;
+pub mod contrast;
+pub mod geodesic;
+pub mod learning;
+pub mod reach;
+pub mod runner;
+mod steps;
+pub mod variability;
+
+#[cfg(test)]
+pub(crate) mod dummy;
+
+use std::fmt::Debug;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::sim::{Settings, SimError};
+
+pub use steps::{Once, Steps};
+
+/// What a run reports besides its outcome: a summary for people and a JSON document
+/// (SI units), and notes (e.g. what the experiment leaves out).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    pub notes: Vec<String>,
+    pub summary: String,
+    pub json: serde_json::Value,
+}
+
+/// A cancellation flag shared between whoever runs and whoever may stop the run.
+#[derive(Debug, Clone, Default)]
+pub struct Cancel(Arc<AtomicBool>);
+
+impl Cancel {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// Why a run has no outcome.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// An experiment that turns its parameters into one outcome (every experiment of the
+/// paper but the trial-by-trial learning session).
+///
+/// The parameters are one type, edited by the app's panel and filled from the command
+/// line by [`JobMode::cli_params`]; the outcome is what the app draws and the CLI writes.
+pub trait JobMode: Send + Sync + 'static {
+    /// The mode's own parameters (the arm, q(0) and gains come from the learning
+    /// [`Settings`]).
+    type Params: Clone + PartialEq + Debug + Send + Sync + 'static;
+    type Outcome: Send + Sync + 'static;
+    /// The command-line options of the mode (clap).
+    type Cli: clap::Args + clap::FromArgMatches;
+
+    /// The name in links (`mode=reach`), in `app --mode` and of the CLI command.
+    const KEY: &'static str;
+    /// The name on the mode picker.
+    const LABEL: &'static str;
+    /// What the mode shows, with the paper's equations.
+    const BLURB: &'static str;
+    /// One line for `--help`.
+    const ABOUT: &'static str;
+    /// The paper's experiment is in the horizontal plane: gravity of the learning
+    /// settings is left out (with a note). `false` for experiments that use it.
+    const LEAVES_GRAVITY_OUT: bool = true;
+
+    /// The paper's defaults for the learning settings `base`.
+    fn default_params(&self, base: &Settings) -> Self::Params;
+
+    /// The parameters of a command line: the defaults overridden by the options given.
+    fn cli_params(&self, base: &Settings, cli: &Self::Cli) -> Self::Params;
+
+    /// Starts a run; the work happens in [`Steps::step`] (bounded slices). The default
+    /// runs [`JobMode::compute`] in one slice.
+    fn start(&'static self, base: Settings, params: Self::Params) -> Box<dyn Steps<Self::Outcome>> {
+        Box::new(Once::new(move || self.compute(&base, &params)))
+    }
+
+    /// The whole run at once.
+    fn compute(&self, base: &Settings, params: &Self::Params) -> Result<Self::Outcome, SimError>;
+
+    /// The summary and JSON of an outcome.
+    fn report(&self, params: &Self::Params, outcome: &Self::Outcome) -> Report;
+
+    /// Runs to the end, reporting progress in [0, 1] and stopping when `cancel` is set
+    /// (between slices).
+    fn run(
+        &'static self,
+        base: &Settings,
+        params: &Self::Params,
+        progress: &mut dyn FnMut(f64),
+        cancel: &Cancel,
+    ) -> Result<Self::Outcome, RunError> {
+        let mut steps = self.start(base.clone(), params.clone());
+        loop {
+            if cancel.is_cancelled() {
+                return Err(RunError::Cancelled);
+            }
+            if let Some(r) = steps.step() {
+                progress(1.0);
+                return r.map_err(RunError::from);
+            }
+            progress(steps.progress());
+        }
+    }
+}
+
+/// The note of an experiment that leaves gravity out, when the learning settings have it.
+pub fn gravity_note(leaves_gravity_out: bool, base: &Settings) -> Option<String> {
+    let g = base.gravity.acceleration;
+    (leaves_gravity_out && g > 0.0).then(|| {
+        format!(
+            "this experiment is in the horizontal plane, as in the paper; gravity (g = {g} m/s²) \
+             is left out"
+        )
+    })
+}
+
+/// What the registry knows of every experiment, whatever its kind (object safe).
+pub trait DynMode: Send + Sync + 'static {
+    fn key(&self) -> &'static str;
+    fn label(&self) -> &'static str;
+    fn blurb(&self) -> &'static str;
+    fn leaves_gravity_out(&self) -> bool;
+    /// Its CLI command, or `None` when the mode has a command of its own (learning:
+    /// `run`).
+    fn cli_command(&self) -> Option<clap::Command>;
+    /// Runs the command line `matches` (of [`DynMode::cli_command`]) on `base`.
+    fn run_cli(
+        &'static self,
+        base: &Settings,
+        matches: &clap::ArgMatches,
+        progress: &mut dyn FnMut(f64),
+        cancel: &Cancel,
+    ) -> Result<Report, CliError>;
+}
+
+/// A command line a mode could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Args(#[from] clap::Error),
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error("`{0}` has no command of its own")]
+    NoCommand(&'static str),
+}
+
+impl<M: JobMode> DynMode for M {
+    fn key(&self) -> &'static str {
+        M::KEY
+    }
+
+    fn label(&self) -> &'static str {
+        M::LABEL
+    }
+
+    fn blurb(&self) -> &'static str {
+        M::BLURB
+    }
+
+    fn leaves_gravity_out(&self) -> bool {
+        M::LEAVES_GRAVITY_OUT
+    }
+
+    fn cli_command(&self) -> Option<clap::Command> {
+        Some(<M::Cli as clap::Args>::augment_args(
+            clap::Command::new(M::KEY).about(M::ABOUT),
+        ))
+    }
+
+    fn run_cli(
+        &'static self,
+        base: &Settings,
+        matches: &clap::ArgMatches,
+        progress: &mut dyn FnMut(f64),
+        cancel: &Cancel,
+    ) -> Result<Report, CliError> {
+        let cli = <M::Cli as clap::FromArgMatches>::from_arg_matches(matches)?;
+        let params = self.cli_params(base, &cli);
+        let outcome = self.run(base, &params, progress, cancel)?;
+        let mut report = self.report(&params, &outcome);
+        if let Some(n) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
+            report.notes.insert(0, n);
+        }
+        Ok(report)
+    }
+}
+
+/// Joint angles in degrees, for summaries.
+pub(crate) fn deg(q: &[f64]) -> String {
+    q.iter()
+        .map(|v| format!("{:.2}", v.to_degrees()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

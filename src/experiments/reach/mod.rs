@@ -1,0 +1,200 @@
+//! Reaching a point by the virtual spring-damper, eqs. (13)–(15): a quasi-straight
+//! endpoint path, a bell-shaped speed, a double-peaked acceleration, and the energy law
+//! E(t) = E(0) − ∫ dissipation (+ the work of a rising spring).
+//!
+//! JSON (`bernstein reach --json`): `{"settings": ReachSettings, "summary": ReachSummary}`
+//! — `summary` has `start`, `target`, `distance` [m], `final_error` [m],
+//! `final_joint_speed` [rad/s], `final_posture` [rad], `peak_speed` [m/s],
+//! `peak_speed_time` [s], `speed_peaks`, `accel_peaks`, `accel_peak_times` [s],
+//! `straightness` [–], `path_length` [m], `settling_time` [s], `riemannian_length`
+//! [√kg·m], `energy_initial`, `energy_final`, `spring_work`, `energy_residual` [J].
+
+#[cfg(feature = "app")]
+pub mod view;
+
+use std::fmt::Write as _;
+
+use clap::Args;
+use serde_json::json;
+
+use super::cli::parse_pair;
+use super::{JobMode, Report, deg};
+use crate::sim::arm::Arm;
+use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary, arm_and_start};
+use crate::sim::{PAPER_DOF, Settings, SimError};
+
+/// The reaching experiment.
+pub struct Reach;
+
+/// A reaching movement and its numbers.
+#[derive(Debug, Clone)]
+pub struct ReachOutcome {
+    pub arm: Arm<PAPER_DOF>,
+    pub settings: ReachSettings,
+    pub run: ReachResult<PAPER_DOF>,
+    pub summary: ReachSummary,
+}
+
+impl ReachOutcome {
+    /// E(0) − D(t) + W(t): what the energy law (15) says E(t) must be [J].
+    pub fn energy_balance(&self) -> Vec<f64> {
+        let e0 = self.run.energy.first().copied().unwrap_or(f64::NAN);
+        self.run
+            .dissipated
+            .iter()
+            .zip(&self.run.spring_work)
+            .map(|(d, w)| e0 - d + w)
+            .collect()
+    }
+}
+
+/// Runs one reaching movement from the learning settings' arm and q(0).
+pub fn reach(settings: &Settings, rs: &ReachSettings) -> Result<ReachOutcome, SimError> {
+    let (arm, q0) = arm_and_start::<PAPER_DOF>(settings)?;
+    let run = ReachProblem::new(&arm, &q0, rs)?.run()?;
+    let summary = run.summary();
+    Ok(ReachOutcome {
+        arm,
+        settings: rs.clone(),
+        run,
+        summary,
+    })
+}
+
+/// Options of the reaching movement (shared by `reach` and `geodesic`).
+#[derive(Debug, Args, Clone, Default)]
+pub struct ReachOptions {
+    /// Target point x_d as X,Y [m] (default -0.025,0.25: 0.18 m down-left of x(q0)).
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+    pub target: Option<[f64; 2]>,
+    /// κ [N/m] (default: the preset's stiffness, Table 2: 10).
+    #[arg(long, allow_negative_numbers = true)]
+    pub stiffness: Option<f64>,
+    /// ζ of eq. (13), damper ζ√κ [-] (default 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub damping_ratio: Option<f64>,
+    /// ζ0 of eq. (14), C0 = ζ0 diag(c) [-] (default: the preset's, 0.5).
+    #[arg(long, allow_negative_numbers = true)]
+    pub joint_damping_scale: Option<f64>,
+    /// Simulated time [s] (default 3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// Onset time of the spring [s]: κ rises smoothly over this time (not in the paper;
+    /// 0, the default, is eq. (13) as written).
+    #[arg(long, allow_negative_numbers = true)]
+    pub rise: Option<f64>,
+}
+
+impl ReachOptions {
+    /// The preset's reaching settings with the options given.
+    pub fn settings(&self, s: &Settings) -> ReachSettings {
+        let mut r = ReachSettings::from_settings(s);
+        if let Some(t) = self.target {
+            r.target = t;
+        }
+        if let Some(v) = self.stiffness {
+            r.stiffness = v;
+        }
+        if let Some(v) = self.damping_ratio {
+            r.damping_ratio = v;
+        }
+        if let Some(v) = self.joint_damping_scale {
+            r.joint_damping_scale = v;
+        }
+        if let Some(v) = self.duration {
+            r.duration = v;
+        }
+        if let Some(v) = self.rise {
+            r.stiffness_rise = v;
+        }
+        r
+    }
+}
+
+/// The summary lines of a reaching movement.
+pub fn summary_text(rs: &ReachSettings, sum: &ReachSummary) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "reach from ({:.4}, {:.4}) to ({:.4}, {:.4}) m, {:.1} mm; κ = {} N/m, ζ = {}, ζ0 = {}, rise {} s",
+        sum.start[0],
+        sum.start[1],
+        sum.target[0],
+        sum.target[1],
+        sum.distance * 1e3,
+        rs.stiffness,
+        rs.damping_ratio,
+        rs.joint_damping_scale,
+        rs.stiffness_rise
+    );
+    let _ = writeln!(
+        out,
+        "  final error {:.4} mm, joint speed {:.2e} rad/s at T = {} s; settled (2 %) at {}",
+        sum.final_error * 1e3,
+        sum.final_joint_speed,
+        rs.duration,
+        sum.settling_time
+            .map_or("never".into(), |t| format!("{t:.3} s"))
+    );
+    let _ = writeln!(
+        out,
+        "  peak speed {:.4} m/s at {:.3} s; speed peaks {}, acceleration peaks {} at [{}] s",
+        sum.peak_speed,
+        sum.peak_speed_time,
+        sum.speed_peaks,
+        sum.accel_peaks,
+        sum.accel_peak_times
+            .iter()
+            .map(|t| format!("{t:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        out,
+        "  straightness {:.4} (max deviation / distance), path {:.1} mm, Riemannian length {:.5}",
+        sum.straightness,
+        sum.path_length * 1e3,
+        sum.riemannian_length
+    );
+    let _ = writeln!(
+        out,
+        "  energy law (15): E(0) = {:.5} J, residual max|E(t) − E(0) + D(t) − W(t)| = {:.3e} J",
+        sum.energy_initial, sum.energy_residual
+    );
+    let _ = writeln!(out, "  final posture [deg] ({})", deg(&sum.final_posture));
+    out
+}
+
+impl JobMode for Reach {
+    type Params = ReachSettings;
+    type Outcome = ReachOutcome;
+    type Cli = ReachOptions;
+
+    const KEY: &'static str = "reach";
+    const LABEL: &'static str = "Reaching";
+    const BLURB: &'static str = "Reaching a point by a virtual spring-damper, eqs. (13)–(15): a \
+         quasi-straight path, a bell-shaped speed, the energy law. Click the \
+         canvas to move the target.";
+    const ABOUT: &'static str = "Reach a point by the virtual spring-damper, eqs. (13)-(15): speed and \
+         acceleration profiles, straightness, the energy law.";
+
+    fn default_params(&self, base: &Settings) -> ReachSettings {
+        ReachSettings::from_settings(base)
+    }
+
+    fn cli_params(&self, base: &Settings, cli: &ReachOptions) -> ReachSettings {
+        cli.settings(base)
+    }
+
+    fn compute(&self, base: &Settings, params: &ReachSettings) -> Result<ReachOutcome, SimError> {
+        reach(base, params)
+    }
+
+    fn report(&self, params: &ReachSettings, o: &ReachOutcome) -> Report {
+        Report {
+            notes: Vec::new(),
+            summary: summary_text(params, &o.summary),
+            json: json!({ "settings": params, "summary": o.summary }),
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! A run in bounded slices: what lets the runner time-slice an experiment in the browser
+//! (no frame blocked for long) and cancel it between slices.
+
+use crate::sim::SimError;
+
+/// A run of an experiment, advanced one bounded slice at a time.
+pub trait Steps<O>: Send {
+    /// Does one slice of the work; the outcome when the run is over.
+    fn step(&mut self) -> Option<Result<O, SimError>>;
+
+    /// How far the run is, in [0, 1].
+    fn progress(&self) -> f64 {
+        0.0
+    }
+}
+
+/// A run done in a single slice.
+pub struct Once<O> {
+    work: Option<Box<dyn FnOnce() -> Result<O, SimError> + Send>>,
+}
+
+impl<O> Once<O> {
+    pub fn new(work: impl FnOnce() -> Result<O, SimError> + Send + 'static) -> Self {
+        Once {
+            work: Some(Box::new(work)),
+        }
+    }
+}
+
+impl<O: Send> Steps<O> for Once<O> {
+    fn step(&mut self) -> Option<Result<O, SimError>> {
+        // Called again after the end: the run is over and has nothing more to give.
+        let work = self.work.take()?;
+        Some(work())
+    }
+}
