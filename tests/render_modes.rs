@@ -1,54 +1,47 @@
-//! Screenshot regression of the other experiments' canvases (Reaching, Geodesic,
-//! Variability, Contrast), each from its default settings on the paper preset, rendered
-//! offscreen against `tests/snapshots/mode_*.png`.
+//! Screenshot regression of every registered experiment's canvas, each from its default
+//! settings on the paper preset (learning: after its first 10 trials), rendered offscreen
+//! against `tests/snapshots/mode_<key>.png`. The list of modes is the registry's: a new
+//! mode gets a snapshot here without this file changing.
 //! Tolerance: see `bernstein::render::snapshot` (channel ±2, ≤ 0.1 % of pixels).
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the images before committing.
 #![cfg(feature = "app")]
 
-use bernstein::app::experiments::{Mode, ModeSettings};
+use bernstein::registry;
 use bernstein::render::OffscreenRenderer;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::sim::presets;
-use bernstein::view::modes::{ModeSceneOptions, mode_scene, with_camera};
 use glam::UVec2;
 
 #[test]
-fn each_mode_canvas_from_its_defaults() {
+fn each_registered_mode_canvas_from_its_defaults() {
     let mut renderer = match OffscreenRenderer::new() {
         Ok(r) => r,
         Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
     };
     let settings = presets::paper();
-    let modes = ModeSettings::new(&settings);
     let viewport = UVec2::new(960, 540);
     let mut failures = Vec::new();
-    for (mode, name) in [
-        (Mode::Reach, "reach"),
-        (Mode::Geodesic, "geodesic"),
-        (Mode::Variability, "variability"),
-        (Mode::Contrast, "contrast"),
-    ] {
-        let job = modes
-            .job(mode, &settings)
-            .expect("a job for every mode but Learning");
-        let outcome = job.run().unwrap_or_else(|e| panic!("{name}: {e}"));
-        let scene = with_camera(
-            mode_scene(&outcome, &ModeSceneOptions::default()),
-            None,
-            viewport,
-        );
+    let mut count = 0;
+    for entry in registry::modes() {
+        let key = entry.mode.key();
+        let view = (entry.view)(&settings, false);
+        let scene = view
+            .default_scene(&settings, viewport)
+            .unwrap_or_else(|e| panic!("{key}: {e}"));
         assert!(
             scene.arms.len() >= 2 && scene.polylines.len() >= 2,
-            "{name}"
+            "{key}: arms and paths"
         );
         let image = renderer.render(&scene).unwrap();
         let reference = format!(
-            "{}/tests/snapshots/mode_{name}.png",
+            "{}/tests/snapshots/mode_{key}.png",
             env!("CARGO_MANIFEST_DIR")
         );
         if let Err(e) = compare_or_update(&reference, &image) {
             failures.push(e.to_string());
         }
+        count += 1;
     }
+    assert_eq!(count, registry::MODES.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

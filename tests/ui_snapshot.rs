@@ -7,15 +7,16 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the image before committing.
 #![cfg(feature = "app")]
 
-use bernstein::app::experiments::{Mode, Outcome};
+use bernstein::app::mode_view::JobView;
+use bernstein::experiments::reach::Reach;
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::viewport_for_rect;
 use bernstein::sim::gravity::{Compensation, InitialFeedforward};
 use bernstein::sim::{LearningGain, Settings, presets};
 use bernstein::ui::probe;
-use bernstein::view::modes::{ModeSceneOptions, mode_scene, with_camera};
-use bernstein::worker::Worker;
+use bernstein::app::mode_view::{JobModeView, ModeView};
+use bernstein::view::modes::with_camera;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
@@ -29,7 +30,7 @@ fn harness(settings: Settings, trials: usize) -> Harness<'static, BernsteinApp> 
         egui_wgpu::RendererOptions::PREDICTABLE,
     );
     bernstein::render::register(&render_state);
-    let init = AppInit::new(settings, Worker::inline(1));
+    let init = AppInit::new(settings, false);
     let app = BernsteinApp::from_init(init).with_trials(trials);
     Harness::builder()
         .with_size(SIZE)
@@ -294,9 +295,8 @@ fn a_relearn_that_fails_is_tried_again_after_the_next_change() {
 fn settle_mode(h: &mut Harness<'_, BernsteinApp>, max: usize) {
     for _ in 0..max {
         h.step();
-        let mode = h.state().mode();
-        let m = h.state().modes();
-        if !m.is_running(mode) && m.slot(mode).is_some() {
+        let v = h.state().current_view();
+        if !v.is_busy() && (v.has_result() || v.error().is_some()) {
             h.run_steps(2);
             return;
         }
@@ -304,24 +304,28 @@ fn settle_mode(h: &mut Harness<'_, BernsteinApp>, max: usize) {
     panic!("no result of {:?} after {max} frames", h.state().mode());
 }
 
+fn reach_view<'a>(h: &'a Harness<'_, BernsteinApp>) -> &'a JobView<Reach> {
+    h.state().view_as::<JobView<Reach>>().expect("the reaching mode")
+}
+
 #[test]
 fn the_mode_picker_switches_to_reaching_and_back() {
     let mut h = harness(presets::paper(), 0);
     settle(&mut h, 20);
-    assert_eq!(h.state().mode(), Mode::Learning);
+    assert_eq!(h.state().mode(), "learning");
     h.get_by_label("Reaching").click();
     settle_mode(&mut h, 30);
-    assert_eq!(h.state().mode(), Mode::Reach);
-    let slot = h.state().modes().slot(Mode::Reach).unwrap();
-    assert!(slot.error.is_none(), "{:?}", slot.error);
-    assert!(matches!(slot.outcome, Some(Outcome::Reach(_))));
+    assert_eq!(h.state().mode(), "reach");
+    let v = reach_view(&h);
+    assert!(v.error().is_none(), "{:?}", v.error());
+    assert!(v.outcome().is_some());
     // The summary and the plots of the reaching movement show.
     h.get_by_label("final error");
     h.get_by_label("energy residual");
     h.render().expect("renders");
     h.get_by_label("Learning (α)").click();
     h.run_steps(3);
-    assert_eq!(h.state().mode(), Mode::Learning);
+    assert_eq!(h.state().mode(), "learning");
     h.get_by_label("Step one trial");
 }
 
@@ -330,18 +334,18 @@ fn every_mode_runs_from_the_picker() {
     let mut h = harness(presets::paper(), 0);
     settle(&mut h, 20);
     for (label, mode, number) in [
-        ("Geodesic", Mode::Geodesic, "d(q(0), N_P')"),
-        ("Variability", Mode::Variability, "joint spread σ_q (RMS)"),
-        ("Contrast", Mode::Contrast, "IK endpoint error (max)"),
+        ("Geodesic", "geodesic", "d(q(0), N_P')"),
+        ("Variability", "variability", "joint spread σ_q (RMS)"),
+        ("Contrast", "contrast", "IK endpoint error (max)"),
     ] {
         h.get_by_label(label).click();
         settle_mode(&mut h, 30);
         assert_eq!(h.state().mode(), mode);
-        let slot = h.state().modes().slot(mode).unwrap();
+        let v = h.state().current_view();
         assert!(
-            slot.outcome.is_some() && slot.error.is_none(),
+            v.has_result() && v.error().is_none(),
             "{label}: {:?}",
-            slot.error
+            v.error()
         );
         h.get_by_label(number);
         h.render().expect("renders");
@@ -357,11 +361,12 @@ fn clicking_the_reaching_canvas_moves_the_target() {
     let rect = probe::get(&h.ctx, probe::MODE_CANVAS).expect("the canvas probe");
     let ppp = h.ctx.pixels_per_point();
     // Where the world point (0, 0.3) m is drawn, with the fitted camera the app uses.
-    let Some(outcome) = h.state().modes().slot(Mode::Reach).unwrap().outcome.clone() else {
+    let Some(outcome) = reach_view(&h).outcome().cloned() else {
         panic!("no reaching result");
     };
+    let params = reach_view(&h).params.clone();
     let scene = with_camera(
-        mode_scene(&outcome, &ModeSceneOptions::default()),
+        Reach.scene(&outcome, &params, false),
         None,
         viewport_for_rect(rect, ppp),
     );
@@ -374,15 +379,15 @@ fn clicking_the_reaching_canvas_moves_the_target() {
     h.step();
     h.drop_at(pos);
     h.step();
-    let t = h.state().modes().settings.reach.target;
+    let t = reach_view(&h).params.target;
     assert!(
         (t[0] - 0.0).abs() < 2e-3 && (t[1] - 0.3).abs() < 2e-3,
         "target {t:?}"
     );
     settle_mode(&mut h, 30);
-    let slot = h.state().modes().slot(Mode::Reach).unwrap();
-    assert!(slot.error.is_none(), "{:?}", slot.error);
-    let Some(Outcome::Reach(r)) = &slot.outcome else {
+    let v = reach_view(&h);
+    assert!(v.error().is_none(), "{:?}", v.error());
+    let Some(r) = v.outcome() else {
         panic!("no reaching result");
     };
     assert_eq!(
@@ -391,16 +396,16 @@ fn clicking_the_reaching_canvas_moves_the_target() {
     );
     assert!(r.summary.final_error < 1e-3);
     // The view stays where it was while the result came in.
-    assert!(h.state().modes().camera(Mode::Reach).is_some());
+    assert!(reach_view(&h).camera.is_some());
 
     // A target outside the arm's reach (typed in): the sim's error shows, the old result
     // stays.
     h.get_by_role_and_label(egui::accesskit::Role::Slider, "target y")
         .set_value_accesskit(0.9);
     settle_mode(&mut h, 30);
-    let slot = h.state().modes().slot(Mode::Reach).unwrap();
-    let e = slot.error.clone().unwrap_or_default();
-    let Some(Outcome::Reach(r)) = &slot.outcome else {
+    let v = reach_view(&h);
+    let e = v.error().unwrap_or_default().to_string();
+    let Some(r) = v.outcome() else {
         panic!("the previous result is gone");
     };
     assert_eq!(r.settings.target, t);

@@ -518,6 +518,7 @@ impl LearningView {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::presets;
 
     #[test]
     fn the_paper_preset_loads_and_learns_inline() {

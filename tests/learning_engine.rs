@@ -1,12 +1,12 @@
-//! The worker gives the same results on a thread and inline, never blocks the caller,
-//! and keeps earlier trials when a trial fails.
+//! The learning engine on the one runner gives the same results on a thread and inline,
+//! never blocks the caller, and keeps earlier trials when a trial fails.
 
 use std::time::{Duration, Instant};
 
 use bernstein::sim::{LearningGain, presets};
-use bernstein::worker::{Command, Event, Worker};
+use bernstein::experiments::learning::{Command, Event, LearningEngine, LearningRunner};
 
-fn collect_until_idle(w: &mut Worker, timeout: Duration) -> Vec<Event> {
+fn collect_until_idle(w: &mut LearningRunner, timeout: Duration) -> Vec<Event> {
     let t0 = Instant::now();
     let mut all = Vec::new();
     loop {
@@ -39,7 +39,7 @@ fn threaded_and_inline_workers_agree_with_the_session() {
     let mut direct = bernstein::sim::Session4::new(&presets::paper()).unwrap();
     direct.run(4).unwrap();
     let want: Vec<f64> = direct.metrics().iter().map(|m| m.rms_pos_err).collect();
-    for mut w in [Worker::spawn(), Worker::inline(1)] {
+    for mut w in [LearningEngine::spawn(), LearningEngine::inline(1)] {
         w.send(Command::Load(Box::new(presets::paper())));
         w.send(Command::Run(4));
         let t0 = Instant::now();
@@ -57,7 +57,7 @@ fn threaded_and_inline_workers_agree_with_the_session() {
 
 #[test]
 fn a_new_load_supersedes_queued_trials() {
-    let mut w = Worker::spawn();
+    let mut w = LearningEngine::spawn();
     w.send(Command::Load(Box::new(presets::paper())));
     w.send(Command::Run(10_000));
     let mut s = presets::paper();
@@ -82,7 +82,7 @@ fn a_new_load_supersedes_queued_trials() {
 
 #[test]
 fn a_failed_trial_is_reported_and_bad_settings_keep_the_session() {
-    let mut w = Worker::inline(5);
+    let mut w = LearningEngine::inline(5);
     let mut s = presets::paper();
     s.gains.learning_gain = LearningGain::Scalar(1e7);
     w.send(Command::Load(Box::new(s)));
