@@ -339,3 +339,32 @@ impl eframe::App for BernsteinApp {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::dummy::Dummy;
+    use egui_kittest::kittest::Queryable;
+
+    #[test]
+    fn a_registered_mode_is_in_the_picker_and_opens_by_its_key() {
+        let mut app = BernsteinApp::from_init(AppInit::new(presets::paper(), false));
+        assert_eq!(app.mode_keys(), registry::keys());
+        assert!(app.mode_keys().contains(&Dummy::KEY_STR));
+        assert!(app.set_mode(Dummy::KEY_STR));
+        assert!(!app.set_mode("nope"));
+        // Its frame lays out through the shared panels; its run goes through the runner.
+        let mut h = egui_kittest::Harness::new_ui_state(|ui, app: &mut BernsteinApp| app.frame(ui), app);
+        h.run_steps(3);
+        // In the picker and in the status bar.
+        assert_eq!(h.get_all_by_label("Dummy").count(), 2);
+        h.get_by_label("Bernstein: Dummy");
+        h.get_by_label("Learning (α)");
+        let v = h.state().current_view();
+        assert!(v.has_result() && v.error().is_none(), "{:?}", v.error());
+        assert_eq!(
+            fragment(h.state().settings(), Dummy::KEY_STR),
+            crate::urlstate::with_mode(crate::urlstate::to_fragment(&presets::paper()), Some("dummy"))
+        );
+    }
+}

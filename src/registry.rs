@@ -1,15 +1,15 @@
 //! The one registry of experiments: the mode picker, the link (`mode=`), `bernstein app
 //! --mode`, the CLI subcommands, the per-mode snapshot test and the browser test all read
 //! this list. **Adding an experiment is one folder under `src/experiments/` and one line
-//! in [`MODES`]** (see ARCHITECTURE.md).
+//! in the `registry!` of `src/experiments/mod.rs`**, which declares the folder and lists
+//! it in [`MODES`] (see ARCHITECTURE.md).
 //!
 //! This file joins the experiment layer (which knows nothing of the app) to the app side
 //! of each mode: with feature `app`, an entry also says how to make the mode's view.
 
-use crate::experiments::{
-    DynMode, contrast::Contrast, geodesic::GeodesicMode, learning::Learning, reach::Reach,
-    variability::Variability,
-};
+use crate::experiments::DynMode;
+
+pub use crate::experiments::MODES;
 
 /// A registered experiment.
 pub struct Entry {
@@ -20,27 +20,32 @@ pub struct Entry {
     pub view: fn(&crate::sim::Settings, bool) -> Box<dyn crate::app::mode_view::ModeView>,
 }
 
-/// An entry for a mode type (its view made by [`crate::app::mode_view::NewView`]).
+/// An entry for the mode value `$m` of type `$t` (its view made by
+/// [`crate::app::mode_view::NewView`]).
 macro_rules! entry {
     ($m:expr, $t:ty) => {
-        Entry {
+        $crate::registry::Entry {
             mode: &$m,
             #[cfg(feature = "app")]
-            view: <$t as crate::app::mode_view::NewView>::new_view,
+            view: <$t as $crate::app::mode_view::NewView>::new_view,
         }
     };
 }
-#[cfg(test)]
 pub(crate) use entry;
 
-/// Every experiment, in the order of the mode picker. The first is the default.
-pub static MODES: &[Entry] = &[
-    entry!(Learning, Learning),
-    entry!(Reach, Reach),
-    entry!(GeodesicMode, GeodesicMode),
-    entry!(Variability, Variability),
-    entry!(Contrast, Contrast),
-];
+/// The registry itself: `folder => Type` per experiment declares the experiment's folder
+/// (`pub mod folder;`) and lists `folder::Type` in `MODES`, in picker order (the first
+/// is the default). Used once, in `src/experiments/mod.rs`.
+macro_rules! registry {
+    ($($folder:ident => $t:ident),+ $(,)?) => {
+        $(pub mod $folder;)+
+
+        /// Every experiment, in the order of the mode picker; the first is the default.
+        pub static MODES: &[$crate::registry::Entry] =
+            &[$($crate::registry::entry!($folder::$t, $folder::$t)),+];
+    };
+}
+pub(crate) use registry;
 
 /// The registered modes (with, in the crate's own unit tests, a test-only one).
 pub fn modes() -> impl Iterator<Item = &'static Entry> {

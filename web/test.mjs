@@ -3,7 +3,8 @@
 // "Step one trial" three times, drags the stiffness slider, checks through the app's
 // state probe (#app-state, written by the app every frame) that 3 trials ran and the
 // gain changed, compares a canvas screenshot with web/snapshots/canvas.png, opens each of
-// the other experiments by its link (#mode=reach, …) and waits for its run, and fails on
+// the registry's other experiments (their keys come from the page's state probe) by its
+// link (#mode=reach, …) and waits for its run, and fails on
 // any console error or page error. Prints the numbers it measured.
 //
 // Usage: node web/test.mjs   (after web/build.sh; UPDATE_SNAPSHOTS=1 refreshes the reference)
@@ -158,9 +159,14 @@ try {
     }
   }
 
-  // The other experiments run in the page (inline, no threads): open each by its link.
+  // Every experiment of the registry (the page lists their keys) runs in the page
+  // (time-sliced, no threads): open each but learning (tested above) by its link.
+  const keys = s.modes;
+  if (!Array.isArray(keys) || !keys.includes("learning") || keys.length < 2) {
+    fail(`the page lists no registry of modes: ${JSON.stringify(keys)}`);
+  }
   results.modes = {};
-  for (const mode of ["reach", "geodesic", "variability", "contrast"]) {
+  for (const mode of keys.filter((k) => k !== "learning")) {
     const m0 = Date.now();
     // A query of its own, so that each is a new page load and not a fragment change.
     await page.goto(`${base}?backend=webgl&m=${mode}#mode=${mode}`, { waitUntil: "load" });

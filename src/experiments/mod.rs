@@ -24,13 +24,17 @@
 //! plots, scene, legend and what a canvas click means.
 
 pub mod cli;
-pub mod contrast;
-pub mod geodesic;
-pub mod learning;
-pub mod reach;
 pub mod runner;
 mod steps;
-pub mod variability;
+
+// The registry: one line per experiment, its folder and its type (see `crate::registry`).
+crate::registry::registry! {
+    learning => Learning,
+    reach => Reach,
+    geodesic => GeodesicMode,
+    variability => Variability,
+    contrast => Contrast,
+}
 
 #[cfg(test)]
 pub(crate) mod dummy;
