@@ -2,10 +2,14 @@
 
 use nalgebra::Vector2;
 
-use super::super::arm::{HALF_ANGLE, LinkTrig, TINY_ANGLE, half_sin_cos_lanes, tiny_sin_cos_lanes};
-use super::super::curve::CurvePoint;
-use super::super::dynamics::{Block4, Diag4, F2, lane};
-use super::{Kernel, Plant, TaskPd, state_ok};
+use super::super::lanes::{F2, lane};
+use super::super::linalg::{Block4, Diag4};
+use super::super::trig::{
+    HALF_ANGLE, LinkTrig, TINY_ANGLE, half_sin_cos_lanes, tiny_sin_cos_lanes,
+};
+use super::checks::state_ok;
+use super::kernel::Kernel;
+use super::{CurvePoint, Plant, TaskPd};
 
 /// The kernel of [`Plant`] for four links in lane pairs, two links per SSE2 register:
 /// the paper's arm. The same mathematics and results to rounding (the tests compare the

@@ -1,15 +1,13 @@
-//! The posture manifold around N_P = {q | x(q) = P}: the metric norm, J⁺ and the
-//! null-space projector of eqs. (9), (19), (23), a basis of ker J (the columns of W in
-//! eq. (22)), Newton projection onto N_P, Riemannian lengths of straight joint lines, and
-//! the comparison of endpoint paths.
+//! The posture manifold around N_P = {q | x(q) = P}: the metric norm ‖v‖_G of eq. (18),
+//! J⁺ and the null-space projector I − J⁺J of eqs. (9), (19), (23), a basis of ker J (the
+//! columns of W in eq. (22)), Newton projection onto the fibre N_P (eq. (17)), and the
+//! Riemannian length of straight joint lines.
 
 use nalgebra::{DMatrix, SMatrix, SVector, SymmetricEigen, Vector2};
-use serde::{Deserialize, Serialize};
 
-use crate::sim::arm::Arm;
-use crate::sim::control::MIN_SIGMA_J;
 use crate::sim::error::SimError;
-use crate::sim::reach::{resample_by_arclength, straightness};
+use crate::sim::mechanics::arm::Arm;
+use crate::sim::mechanics::control::MIN_SIGMA_J;
 
 /// ‖v‖_G = √(vᵀ G(q) v).
 pub fn metric_norm<const N: usize>(arm: &Arm<N>, q: &SVector<f64, N>, v: &SVector<f64, N>) -> f64 {
@@ -97,46 +95,6 @@ pub fn straight_line_length<const N: usize>(
         sum += f(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
     }
     sum * h / 3.0
-}
-
-/// How close two endpoint paths are: both resampled to `points` points equally spaced by
-/// arclength, the mean and the largest distance between corresponding points [m].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PathComparison {
-    pub mean_distance: f64,
-    pub max_distance: f64,
-    /// Straightness of each path, see [`straightness`] [–].
-    pub straightness_a: f64,
-    pub straightness_b: f64,
-}
-
-/// Compares two endpoint paths (see [`PathComparison`]); each path's straightness is
-/// measured against the segment between its own ends. Empty paths give NaNs.
-pub fn compare_paths(a: &[[f64; 2]], b: &[[f64; 2]], points: usize) -> PathComparison {
-    if a.is_empty() || b.is_empty() {
-        return PathComparison {
-            mean_distance: f64::NAN,
-            max_distance: f64::NAN,
-            straightness_a: f64::NAN,
-            straightness_b: f64::NAN,
-        };
-    }
-    let ra = resample_by_arclength(a, points);
-    let rb = resample_by_arclength(b, points);
-    let d: Vec<f64> = ra
-        .iter()
-        .zip(&rb)
-        .map(|(p, q)| (Vector2::from(*p) - Vector2::from(*q)).norm())
-        .collect();
-    let end = |p: &[[f64; 2]]| (p[0], p[p.len() - 1]);
-    let (a0, a1) = end(a);
-    let (b0, b1) = end(b);
-    PathComparison {
-        mean_distance: d.iter().sum::<f64>() / d.len().max(1) as f64,
-        max_distance: d.iter().cloned().fold(0.0, f64::max),
-        straightness_a: straightness(a, a0, a1),
-        straightness_b: straightness(b, b0, b1),
-    }
 }
 
 #[cfg(test)]

@@ -1,23 +1,24 @@
-//! Task-space iterative learning, eq. (41), and the session that keeps its history.
+//! Task-space iterative learning, eq. (41): one trial and what it learns (the session that
+//! keeps the history of trials is [`super::session`]).
 //!
 //! Trial k (k = 1, 2, …) runs the closed loop of eq. (45) with the feedforward
 //! v_{k−1} (v_0 = 0, as in the paper; in a vertical plane by default the force that holds the
-//! endpoint at the start, see [`super::gravity`]) and then learns, sample by sample,
+//! endpoint at the start, see [`crate::sim::mechanics::gravity`]) and then learns, sample by sample,
 //! v_k(t_i) = v_{k−1}(t_i) − Φ Δẋ_k(t_i). Between samples the feedforward is the
 //! linear interpolation of its samples (RK4's midpoint stages use the mean of the two
 //! neighbouring samples), so v(t) is continuous and no information is invented.
 
-use std::sync::Arc;
-
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::control::{Kernel, Plant4, TrigCarrier, check_state};
-use super::dynamics::{l_inv, l_times};
-use super::error::SimError;
-use super::experiment::{Experiment, Settings};
-use super::ideal::{IdealSolution, ideal_signal};
-use super::integrate::{half_step_index, rk4_step_offsets};
+use super::ideal::IdealSolution;
+use crate::sim::error::SimError;
+use crate::sim::mechanics::control::checks::check_state;
+use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
+use crate::sim::mechanics::control::kernel::{Kernel, TrigCarrier};
+use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
+use crate::sim::mechanics::linalg::{l_inv, l_times};
+use crate::sim::task::experiment::Experiment;
 
 /// Most trials a session runs.
 pub const MAX_TRIALS: usize = 10_000;
@@ -119,10 +120,14 @@ pub fn run_trial<const N: usize>(
         ..TrialRecord::default()
     };
     // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
-    let (sum_pos, sum_vel, max_pos) = match Plant4::new(&exp.plant) {
-        Some(k) => simulate_trial_best(&k, exp, v, &mut rec)?,
-        None => simulate_trial(&exp.plant, exp, v, &mut rec)?,
-    };
+    let (sum_pos, sum_vel, max_pos) = run_on_best_kernel(
+        &exp.plant,
+        TrialLoop {
+            exp,
+            v,
+            rec: &mut rec,
+        },
+    )?;
     let count = (n + 1) as f64;
     let m = &mut rec.metrics;
     m.rms_pos_err = (sum_pos / count).sqrt();
@@ -141,32 +146,20 @@ pub fn run_trial<const N: usize>(
     Ok(rec)
 }
 
-/// The time loop on the four-link kernel, compiled for AVX2 when the CPU has it (the
-/// same code in three-operand instructions, with the same rounding: results are
-/// identical, see the tests) and for the baseline otherwise.
-fn simulate_trial_best<const N: usize>(
-    k: &Plant4,
-    exp: &Experiment<N>,
-    v: &[Vector2<f64>],
-    rec: &mut TrialRecord<N>,
-) -> Result<(f64, f64, f64), SimError> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2, checked just above.
-        return unsafe { simulate_trial_avx2(k, exp, v, rec) };
-    }
-    simulate_trial(k, exp, v, rec)
+/// The time loop of a trial, for [`run_on_best_kernel`].
+struct TrialLoop<'a, const N: usize> {
+    exp: &'a Experiment<N>,
+    v: &'a [Vector2<f64>],
+    rec: &'a mut TrialRecord<N>,
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn simulate_trial_avx2<const N: usize>(
-    k: &Plant4,
-    exp: &Experiment<N>,
-    v: &[Vector2<f64>],
-    rec: &mut TrialRecord<N>,
-) -> Result<(f64, f64, f64), SimError> {
-    simulate_trial(k, exp, v, rec)
+impl<const N: usize> KernelLoop<N> for TrialLoop<'_, N> {
+    type Output = Result<(f64, f64, f64), SimError>;
+
+    #[inline(always)]
+    fn run<K: Kernel<N>>(self, k: &K) -> Self::Output {
+        simulate_trial(k, self.exp, self.v, self.rec)
+    }
 }
 
 /// The time loop of [`run_trial`] on kernel `k`: fills the record's time series and
@@ -254,112 +247,6 @@ fn simulate_trial<const N: usize, K: Kernel<N>>(
     Ok((sum_pos, sum_vel, max_pos2.sqrt()))
 }
 
-/// A learning session: the experiment, its ideal signal, the current learned signal
-/// and the history of trials.
-#[derive(Debug)]
-pub struct Session<const N: usize> {
-    exp: Arc<Experiment<N>>,
-    ideal: Result<Arc<IdealSolution<N>>, SimError>,
-    v: Vec<Vector2<f64>>,
-    records: Vec<Arc<TrialRecord<N>>>,
-    metrics: Vec<TrialMetrics>,
-    keep_records: usize,
-}
-
-impl<const N: usize> Session<N> {
-    /// Validates the settings and computes the ideal signal. If the ideal signal cannot
-    /// be computed (its own error is kept, see [`Session::ideal`]) learning still works.
-    pub fn new(settings: &Settings) -> Result<Self, SimError> {
-        Ok(Self::from_experiment(Arc::new(Experiment::new(settings)?)))
-    }
-
-    pub fn from_experiment(exp: Arc<Experiment<N>>) -> Self {
-        let ideal = ideal_signal(&exp).map(Arc::new);
-        let v = vec![exp.initial_feedforward(); exp.steps + 1];
-        Session {
-            exp,
-            ideal,
-            v,
-            records: Vec::new(),
-            metrics: Vec::new(),
-            keep_records: usize::MAX,
-        }
-    }
-
-    /// Keep the full time series of at most `n` trials (the first and the latest n − 1);
-    /// metrics of every trial are always kept.
-    pub fn with_record_limit(mut self, n: usize) -> Self {
-        self.keep_records = n.max(2);
-        self
-    }
-
-    pub fn experiment(&self) -> &Arc<Experiment<N>> {
-        &self.exp
-    }
-
-    pub fn ideal(&self) -> Result<&Arc<IdealSolution<N>>, &SimError> {
-        self.ideal.as_ref()
-    }
-
-    /// The number of trials run so far.
-    pub fn trial_count(&self) -> usize {
-        self.metrics.len()
-    }
-
-    /// Records kept (see [`Session::with_record_limit`]), oldest first.
-    pub fn records(&self) -> &[Arc<TrialRecord<N>>] {
-        &self.records
-    }
-
-    pub fn metrics(&self) -> &[TrialMetrics] {
-        &self.metrics
-    }
-
-    /// The learned signal the next trial will apply.
-    pub fn next_signal(&self) -> &[Vector2<f64>] {
-        &self.v
-    }
-
-    /// Runs the next trial. On error the session is left as it was.
-    pub fn step(&mut self) -> Result<Arc<TrialRecord<N>>, SimError> {
-        let k = self.metrics.len() + 1;
-        if k > MAX_TRIALS {
-            return Err(SimError::invalid(
-                "trials",
-                k as f64,
-                "a session runs at most 10 000 trials",
-            ));
-        }
-        let ideal = self.ideal.as_ref().ok().map(|a| a.as_ref());
-        let rec = Arc::new(run_trial(&self.exp, ideal, &self.v, k)?);
-        self.v = rec.v_next.iter().map(|p| Vector2::from(*p)).collect();
-        self.metrics.push(rec.metrics);
-        if self.records.len() >= self.keep_records {
-            self.records.remove(1);
-        }
-        self.records.push(rec.clone());
-        Ok(rec)
-    }
-
-    /// Runs `n` trials (validated against [`MAX_TRIALS`]); stops at the first error,
-    /// keeping the trials that finished.
-    pub fn run(&mut self, n: usize) -> Result<(), SimError> {
-        check_trial_count(n)?;
-        for _ in 0..n {
-            self.step()?;
-        }
-        Ok(())
-    }
-
-    /// Forgets all trials and the learned signal (v back to v_0).
-    pub fn reset(&mut self) {
-        let v0 = self.exp.initial_feedforward();
-        self.v.iter_mut().for_each(|v| *v = v0);
-        self.records.clear();
-        self.metrics.clear();
-    }
-}
-
 /// Checks a requested number of trials: 1 ..= [`MAX_TRIALS`].
 pub fn check_trial_count(n: usize) -> Result<usize, SimError> {
     if n == 0 || n > MAX_TRIALS {
@@ -376,7 +263,10 @@ pub fn check_trial_count(n: usize) -> Result<usize, SimError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::presets;
+    #[cfg(target_arch = "x86_64")]
+    use crate::sim::mechanics::control::dispatch::run_avx2;
+    use crate::sim::mechanics::control::four_link::Plant4;
+    use crate::sim::task::presets;
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
@@ -413,8 +303,13 @@ mod tests {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             let mut c = empty();
+            let job = TrialLoop {
+                exp: &exp,
+                v: &v,
+                rec: &mut c,
+            };
             // SAFETY: AVX2 is present, checked above.
-            let sc = unsafe { simulate_trial_avx2(&k4, &exp, &v, &mut c) }.unwrap();
+            let sc = unsafe { run_avx2(&k4, job) }.unwrap();
             assert_eq!(sb, sc);
             assert_eq!(b, c);
         }

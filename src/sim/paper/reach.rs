@@ -14,23 +14,32 @@
 //! The arm comes to rest where the potential κ/2 ‖Δx‖² is zero: on the two-dimensional
 //! equilibrium-point manifold N_P' = {q | x(q) = x_d} of eq. (16).
 //!
-//! The small path tools the other experiments share (path length, straightness,
-//! resampling by arclength, peak counting) are in [`paths`].
+//! The path tools (path length, straightness, resampling by arclength, peak counting)
+//! are in `tools::paths`, the checks of postures, targets and states in `tools::checks`;
+//! the recorded run and its summary numbers ([`ReachResult`], [`ReachSummary`]) in
+//! `reach/result.rs`.
 
 use nalgebra::{SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::arm::{Arm, LinkTrig};
-use super::curve::min_jerk;
-use super::error::{SimError, require_finite, require_positive};
-use super::experiment::{Settings, step_count};
-use super::integrate::{STAGE_TIME, State, rk4_step};
+use crate::sim::error::{SimError, require_finite, require_positive};
+use crate::sim::mechanics::arm::Arm;
+use crate::sim::mechanics::integrate::{STAGE_TIME, State, rk4_step};
+use crate::sim::task::curve::min_jerk;
+use crate::sim::task::experiment::{Settings, step_count};
+use crate::sim::tools::checks::at_time;
 
-pub mod paths;
-pub use paths::{
+// Compatibility re-exports: these tools used to live here (prune once callers import them
+// from `sim::tools::{checks, paths}` and `sim::experiment`).
+pub use crate::sim::task::experiment::arm_and_start;
+pub use crate::sim::tools::checks::{check_state, check_target, posture_from_deg};
+pub use crate::sim::tools::paths::{
     count_peaks, distance_to_segment, path_length, peak_indices, resample_by_arclength,
     straightness,
 };
+
+mod result;
+pub use result::{PEAK_PROMINENCE, ReachResult, ReachSummary, SETTLE_FRACTION};
 
 /// The default target: 0.15 m below and 0.10 m to the left of the paper's start point
 /// x(q⁰) ≈ (0.075, 0.400) m, a middle-range reach of 0.18 m across the workspace [m].
@@ -41,12 +50,6 @@ pub const DEFAULT_DURATION: f64 = 3.0;
 pub const DEFAULT_DAMPING_RATIO: f64 = 1.0;
 /// Default onset time of the spring [s] (0: eq. (13) as written).
 pub const DEFAULT_STIFFNESS_RISE: f64 = 0.0;
-/// A local maximum counts as a peak of a profile when its prominence is at least this
-/// fraction of the profile's maximum (see [`count_peaks`]).
-pub const PEAK_PROMINENCE: f64 = 0.02;
-/// The settling time is when the distance to the target falls, for good, below this
-/// fraction of the initial distance.
-pub const SETTLE_FRACTION: f64 = 0.02;
 
 /// Settings of a reaching movement (SI units). Built from a preset with
 /// [`ReachSettings::from_settings`]: κ, ζ0 and dt come from the preset's gains and task.
@@ -85,71 +88,6 @@ impl ReachSettings {
             stiffness_rise: DEFAULT_STIFFNESS_RISE,
         }
     }
-}
-
-/// q in radians from a list of degrees, checking the length and every value.
-pub fn posture_from_deg<const N: usize>(
-    field: &str,
-    deg: &[f64],
-) -> Result<SVector<f64, N>, SimError> {
-    if deg.len() != N {
-        return Err(SimError::WrongLength {
-            field: field.to_string(),
-            got: deg.len(),
-            expected: N,
-        });
-    }
-    let mut q = SVector::<f64, N>::zeros();
-    for (i, d) in deg.iter().enumerate() {
-        q[i] = require_finite(&format!("{field}[{i}]"), *d)?.to_radians();
-    }
-    Ok(q)
-}
-
-/// The arm and its start posture q(0) of a preset's settings, validated.
-pub fn arm_and_start<const N: usize>(
-    settings: &Settings,
-) -> Result<(Arm<N>, SVector<f64, N>), SimError> {
-    let arm = Arm::<N>::new(&settings.arm)?;
-    let q0 = posture_from_deg::<N>(
-        "task.initial_posture_deg",
-        &settings.task.initial_posture_deg,
-    )?;
-    Ok((arm, q0))
-}
-
-/// Checks a target point: finite, strictly inside the reach Σ l_i.
-pub fn check_target<const N: usize>(
-    arm: &Arm<N>,
-    field: &str,
-    target: [f64; 2],
-) -> Result<Vector2<f64>, SimError> {
-    let x = require_finite(&format!("{field}.x"), target[0])?;
-    let y = require_finite(&format!("{field}.y"), target[1])?;
-    let p = Vector2::new(x, y);
-    let radius = p.norm();
-    let reach = arm.reach();
-    if radius >= reach {
-        return Err(SimError::TargetOutsideWorkspace {
-            field: field.to_string(),
-            x,
-            y,
-            radius,
-            reach,
-        });
-    }
-    Ok(p)
-}
-
-/// Checks a state at time t: finite, joint speeds bounded, J not singular (the same
-/// test as the learning trials, [`super::control::check_state`]).
-pub fn check_state<const N: usize>(
-    arm: &Arm<N>,
-    t: f64,
-    q: &SVector<f64, N>,
-    qd: &SVector<f64, N>,
-) -> Result<(), SimError> {
-    super::control::check_state(arm, t, &LinkTrig::new(q), &(*q).into(), &(*qd).into())
 }
 
 /// A validated reaching problem: the arm, q⁰ and the gains of eq. (13).
@@ -223,11 +161,7 @@ impl<const N: usize> ReachProblem<N> {
 
     /// The problem of a preset: its arm and initial posture, with `s`.
     pub fn from_settings(settings: &Settings, s: &ReachSettings) -> Result<Self, SimError> {
-        let arm = Arm::<N>::new(&settings.arm)?;
-        let q0 = posture_from_deg::<N>(
-            "task.initial_posture_deg",
-            &settings.task.initial_posture_deg,
-        )?;
+        let (arm, q0) = arm_and_start::<N>(settings)?;
         Self::new(&arm, &q0, s)
     }
 
@@ -355,195 +289,11 @@ impl<const N: usize> ReachProblem<N> {
     }
 }
 
-/// Puts the time into an error of the dynamics (which does not know it).
-pub(crate) fn at_time(e: SimError, t: f64) -> SimError {
-    match e {
-        SimError::Diverged { what, .. } => SimError::Diverged { t, what },
-        other => other,
-    }
-}
-
-/// The time series of a reaching movement, sampled at t_i = i·dt.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReachResult<const N: usize> {
-    pub t: Vec<f64>,
-    /// q(t_i) [rad].
-    pub q: Vec<[f64; N]>,
-    /// q̇(t_i) [rad/s].
-    pub q_dot: Vec<[f64; N]>,
-    /// x(q(t_i)) [m].
-    pub x: Vec<[f64; 2]>,
-    /// ẋ = J q̇ [m/s].
-    pub x_dot: Vec<[f64; 2]>,
-    /// ẍ = J q̈ + J̇ q̇ [m/s²].
-    pub x_ddot: Vec<[f64; 2]>,
-    /// ‖ẋ‖ [m/s].
-    pub speed: Vec<f64>,
-    /// ‖ẍ‖ [m/s²].
-    pub accel: Vec<f64>,
-    /// E = ½ q̇ᵀ G q̇ + κ/2 ‖Δx‖² (eq. (15)) [J].
-    pub energy: Vec<f64>,
-    /// D(t) = ∫₀ᵗ (q̇ᵀ C0 q̇ + ζ √κ ‖ẋ‖²) dt [J].
-    pub dissipated: Vec<f64>,
-    /// W(t) = ∫₀ᵗ κ̇/2 ‖Δx‖² dt, the work of a rising stiffness (0 for eq. (13)) [J].
-    pub spring_work: Vec<f64>,
-    /// ∫₀ᵗ √(q̇ᵀ G q̇) dt, the Riemannian length of eq. (18) travelled so far [√kg·m].
-    pub riemannian_length: Vec<f64>,
-    /// x_d [m].
-    pub target: [f64; 2],
-}
-
-/// The numbers of a reaching movement (SI units).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ReachSummary {
-    /// x(q⁰) [m].
-    pub start: [f64; 2],
-    /// x_d [m].
-    pub target: [f64; 2],
-    /// ‖x_d − x(q⁰)‖ [m].
-    pub distance: f64,
-    /// ‖x(q(T)) − x_d‖ [m].
-    pub final_error: f64,
-    /// ‖q̇(T)‖ [rad/s].
-    pub final_joint_speed: f64,
-    /// q(T) [rad].
-    pub final_posture: Vec<f64>,
-    /// max ‖ẋ‖ [m/s] and the time it is reached [s].
-    pub peak_speed: f64,
-    pub peak_speed_time: f64,
-    /// Peaks of ‖ẋ(t)‖ (prominence ≥ 2 % of the maximum; one for a bell-shaped profile).
-    pub speed_peaks: usize,
-    /// Peaks of ‖ẍ(t)‖, the start included (two for the double-peaked profile).
-    pub accel_peaks: usize,
-    /// Times of the acceleration peaks [s].
-    pub accel_peak_times: Vec<f64>,
-    /// max distance of the path from the segment x(q⁰)–x_d, divided by its length [–].
-    pub straightness: f64,
-    /// Length of the endpoint path [m].
-    pub path_length: f64,
-    /// First time after which ‖Δx‖ stays below 2 % of the initial distance [s]
-    /// (`None` if it never does).
-    pub settling_time: Option<f64>,
-    /// ∫ √(q̇ᵀ G q̇) dt over the run [√kg·m].
-    pub riemannian_length: f64,
-    /// E(0) = κ(0)/2 ‖x(q⁰) − x_d‖² [J] (0 with a rising stiffness).
-    pub energy_initial: f64,
-    /// E(T) [J].
-    pub energy_final: f64,
-    /// W(T), the work of a rising stiffness [J].
-    pub spring_work: f64,
-    /// max_t |E(t) − E(0) + D(t) − W(t)|, the residual of the energy law (15) [J].
-    pub energy_residual: f64,
-}
-
-impl ReachSummary {
-    fn empty(target: [f64; 2]) -> Self {
-        let nan = f64::NAN;
-        ReachSummary {
-            start: [nan; 2],
-            target,
-            distance: nan,
-            final_error: nan,
-            final_joint_speed: nan,
-            final_posture: Vec::new(),
-            peak_speed: nan,
-            peak_speed_time: nan,
-            speed_peaks: 0,
-            accel_peaks: 0,
-            accel_peak_times: Vec::new(),
-            straightness: nan,
-            path_length: nan,
-            settling_time: None,
-            riemannian_length: nan,
-            energy_initial: nan,
-            energy_final: nan,
-            spring_work: nan,
-            energy_residual: nan,
-        }
-    }
-}
-
-impl<const N: usize> ReachResult<N> {
-    /// The summary numbers. A result without samples (never produced by
-    /// [`ReachProblem::run`]) gives NaNs.
-    pub fn summary(&self) -> ReachSummary {
-        let len = [
-            self.t.len(),
-            self.q.len(),
-            self.q_dot.len(),
-            self.x.len(),
-            self.speed.len(),
-            self.accel.len(),
-            self.energy.len(),
-            self.dissipated.len(),
-            self.spring_work.len(),
-            self.riemannian_length.len(),
-        ]
-        .into_iter()
-        .min()
-        .unwrap_or(0);
-        if len == 0 {
-            return ReachSummary::empty(self.target);
-        }
-        let n = len - 1;
-        let (speed, accel) = (&self.speed[..len], &self.accel[..len]);
-        let target = Vector2::from(self.target);
-        let start = Vector2::from(self.x[0]);
-        let distance = (target - start).norm();
-        let (ipk, peak_speed) =
-            speed
-                .iter()
-                .enumerate()
-                .fold((0, f64::NEG_INFINITY), |(bi, bv), (i, &v)| {
-                    if v > bv { (i, v) } else { (bi, bv) }
-                });
-        let accel_max = accel.iter().cloned().fold(0.0, f64::max);
-        let accel_peaks = peak_indices(accel, PEAK_PROMINENCE * accel_max);
-        let e0 = self.energy[0];
-        let energy_residual = self
-            .energy
-            .iter()
-            .zip(self.dissipated.iter().zip(&self.spring_work))
-            .map(|(e, (d, w))| (e - e0 + d - w).abs())
-            .fold(0.0, f64::max);
-        let settle = SETTLE_FRACTION * distance;
-        let last_out = self.x[..len]
-            .iter()
-            .rposition(|x| (Vector2::from(*x) - target).norm() > settle);
-        let settling_time = match last_out {
-            None => Some(0.0),
-            Some(i) if i < n => Some(self.t[i + 1]),
-            Some(_) => None,
-        };
-        ReachSummary {
-            start: self.x[0],
-            target: self.target,
-            distance,
-            final_error: (Vector2::from(self.x[n]) - target).norm(),
-            final_joint_speed: SVector::<f64, N>::from(self.q_dot[n]).norm(),
-            final_posture: self.q[n].to_vec(),
-            peak_speed,
-            peak_speed_time: self.t[ipk],
-            speed_peaks: count_peaks(speed, PEAK_PROMINENCE * peak_speed),
-            accel_peaks: accel_peaks.len(),
-            accel_peak_times: accel_peaks.iter().map(|&i| self.t[i]).collect(),
-            straightness: straightness(&self.x[..len], self.x[0], self.target),
-            path_length: path_length(&self.x[..len]),
-            settling_time,
-            riemannian_length: self.riemannian_length[n],
-            energy_initial: e0,
-            energy_final: self.energy[n],
-            spring_work: self.spring_work[n],
-            energy_residual,
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::arm::paper_arm_params;
-    use crate::sim::presets;
+    use crate::sim::mechanics::arm::paper_arm_params;
+    use crate::sim::task::presets;
 
     fn problem(target: [f64; 2]) -> ReachProblem<4> {
         let settings = presets::paper();
@@ -600,26 +350,6 @@ mod tests {
         let r = ReachProblem::new(&arm, &q0, &rs).unwrap().run().unwrap();
         assert!(r.q.iter().all(|q| (SVector::from(*q) - q0).norm() < 1e-15));
         assert!(r.energy.iter().all(|e| e.abs() < 1e-30));
-    }
-
-    #[test]
-    fn summary_of_an_empty_result_is_nan_not_a_panic() {
-        let r = ReachResult::<4> {
-            t: vec![],
-            q: vec![],
-            q_dot: vec![],
-            x: vec![],
-            x_dot: vec![],
-            x_ddot: vec![],
-            speed: vec![],
-            accel: vec![],
-            energy: vec![],
-            dissipated: vec![],
-            spring_work: vec![],
-            riemannian_length: vec![],
-            target: [0.0, 0.3],
-        };
-        assert!(r.summary().final_error.is_nan());
     }
 
     #[test]

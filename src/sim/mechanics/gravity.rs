@@ -1,4 +1,5 @@
-//! Gravity, Section 6: the arm in a vertical plane.
+//! Gravity, Section 6: the arm in a vertical plane (the model; what it does to the ideal
+//! motion is the report of `paper::gravity_report`).
 //!
 //! With the plane vertical (gravity along −y) the arm's potential is
 //! U(q) = Σ_i m_i g y_ci(q) and eq. (46) gains the term g(q) = ∂U/∂q. In absolute link
@@ -31,11 +32,10 @@
 use nalgebra::{SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::arm::{Arm, LinkTrig};
-use super::dynamics::lt_times;
-use super::error::{SimError, require_finite};
-use super::experiment::Experiment;
-use super::ideal::{IdealSolution, ideal_signal};
+use super::arm::Arm;
+use super::linalg::lt_times;
+use super::trig::LinkTrig;
+use crate::sim::error::{SimError, require_finite};
 
 /// Standard gravity [m/s²].
 pub const STANDARD_GRAVITY: f64 = 9.80665;
@@ -245,69 +245,6 @@ impl<const N: usize> Gravity<N> {
             InitialFeedforward::Hold => self.task_force_of(arm, q),
         }
     }
-}
-
-/// What gravity does to the ideal motion, against the same experiment in a horizontal
-/// plane (superscript (5): Section 5). RMS values over the samples t_i.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct GravityReport {
-    /// g [m/s²].
-    pub acceleration: f64,
-    pub compensation: Compensation,
-    /// v_0, the feedforward of trial 1 [N].
-    pub initial_feedforward: [f64; 2],
-    /// RMS ‖g(q_d)‖ [N·m].
-    pub rms_g: f64,
-    /// RMS ‖g2(q_d)‖ [N·m]: what no task-space signal can produce.
-    pub rms_g2: f64,
-    /// RMS ‖w_r(q_d)‖ [N], w_r = (J⁺)ᵀ of the uncompensated torque: the part of gravity
-    /// the learned v takes over.
-    pub rms_task_force: f64,
-    /// RMS ‖(v_d − v_d⁽⁵⁾) − w_r(q_d)‖ [N]: zero when the ideal joint motion is that of
-    /// Section 5 (compensation `null-space` or `full`).
-    pub rms_v_shift_residual: f64,
-    /// RMS ‖q_d − q_d⁽⁵⁾‖ [rad]: how far the uncompensated g2 moves the ideal posture.
-    pub rms_q_shift: f64,
-}
-
-/// Compares the ideal motion of a vertical-plane experiment with that of the same
-/// experiment in a horizontal plane. `None` without gravity.
-pub fn report<const N: usize>(
-    exp: &Experiment<N>,
-    ideal: &IdealSolution<N>,
-) -> Result<Option<GravityReport>, SimError> {
-    let Some(grav) = exp.gravity() else {
-        return Ok(None);
-    };
-    let mut flat = exp.settings.clone();
-    flat.gravity = GravitySettings::default();
-    let flat = ideal_signal(&Experiment::<N>::new(&flat)?)?;
-    let arm = exp.arm();
-    let n = ideal.q.len() as f64;
-    let (mut g, mut g2, mut w, mut dv, mut dq) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for i in 0..ideal.q.len() {
-        let q = SVector::<f64, N>::from(ideal.q[i]);
-        let s = grav.split(arm, &q);
-        // (J⁺)ᵀ g1 = (J⁺)ᵀ g = w: both `none` and `null-space` leave w to v.
-        let wr = Vector2::from(ideal.gravity_force[i]);
-        g += s.g.norm_squared();
-        g2 += s.g2.norm_squared();
-        w += wr.norm_squared();
-        let shift = Vector2::from(ideal.v[i]) - Vector2::from(flat.v[i]);
-        dv += (shift - wr).norm_squared();
-        dq += (q - SVector::<f64, N>::from(flat.q[i])).norm_squared();
-    }
-    let rms = |s: f64| (s / n).sqrt();
-    Ok(Some(GravityReport {
-        acceleration: exp.settings.gravity.acceleration,
-        compensation: grav.compensation,
-        initial_feedforward: exp.initial_feedforward().into(),
-        rms_g: rms(g),
-        rms_g2: rms(g2),
-        rms_task_force: rms(w),
-        rms_v_shift_residual: rms(dv),
-        rms_q_shift: rms(dq),
-    }))
 }
 
 /// The columns of J_θ = ∂x/∂θ at link trigonometry `t`.

@@ -1,7 +1,8 @@
 //! Path tools shared by the experiments: length, straightness, resampling by arclength,
-//! peak counting of sampled profiles.
+//! the comparison of two endpoint paths, peak counting of sampled profiles.
 
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
 
 /// Length of a polyline [m].
 pub fn path_length(path: &[[f64; 2]]) -> f64 {
@@ -122,6 +123,46 @@ pub fn peak_indices(v: &[f64], min_prominence: f64) -> Vec<usize> {
 /// The number of peaks of [`peak_indices`].
 pub fn count_peaks(v: &[f64], min_prominence: f64) -> usize {
     peak_indices(v, min_prominence).len()
+}
+
+/// How close two endpoint paths are: both resampled to `points` points equally spaced by
+/// arclength, the mean and the largest distance between corresponding points [m].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PathComparison {
+    pub mean_distance: f64,
+    pub max_distance: f64,
+    /// Straightness of each path, see [`straightness`] [–].
+    pub straightness_a: f64,
+    pub straightness_b: f64,
+}
+
+/// Compares two endpoint paths (see [`PathComparison`]); each path's straightness is
+/// measured against the segment between its own ends. Empty paths give NaNs.
+pub fn compare_paths(a: &[[f64; 2]], b: &[[f64; 2]], points: usize) -> PathComparison {
+    if a.is_empty() || b.is_empty() {
+        return PathComparison {
+            mean_distance: f64::NAN,
+            max_distance: f64::NAN,
+            straightness_a: f64::NAN,
+            straightness_b: f64::NAN,
+        };
+    }
+    let ra = resample_by_arclength(a, points);
+    let rb = resample_by_arclength(b, points);
+    let d: Vec<f64> = ra
+        .iter()
+        .zip(&rb)
+        .map(|(p, q)| (Vector2::from(*p) - Vector2::from(*q)).norm())
+        .collect();
+    let end = |p: &[[f64; 2]]| (p[0], p[p.len() - 1]);
+    let (a0, a1) = end(a);
+    let (b0, b1) = end(b);
+    PathComparison {
+        mean_distance: d.iter().sum::<f64>() / d.len().max(1) as f64,
+        max_distance: d.iter().cloned().fold(0.0, f64::max),
+        straightness_a: straightness(a, a0, a1),
+        straightness_b: straightness(b, b0, b1),
+    }
 }
 
 #[cfg(test)]

@@ -1,19 +1,14 @@
-//! Desired endpoint trajectories x_d(t) with their first two time derivatives.
+//! Desired endpoint trajectories x_d(t) with their first two time derivatives: the α of
+//! eqs. (43)–(44), user polylines, and the minimum-jerk time law.
 
 use std::f64::consts::TAU;
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::error::{SimError, require_finite, require_positive};
-
-/// x_d, ẋ_d and ẍ_d at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CurvePoint {
-    pub x: Vector2<f64>,
-    pub xd: Vector2<f64>,
-    pub xdd: Vector2<f64>,
-}
+use crate::sim::error::{SimError, require_finite, require_positive};
+/// x_d, ẋ_d and ẍ_d at one instant (defined with the controller that tracks it).
+pub use crate::sim::mechanics::control::CurvePoint;
 
 /// A desired endpoint trajectory over [0, T].
 pub trait Curve: Send + Sync + std::fmt::Debug {

@@ -1,21 +1,21 @@
 //! Built-in presets (`assets/presets/*.toml`, embedded in the binary) and preset files.
 
-use super::error::SimError;
 use super::experiment::Settings;
+use crate::sim::error::SimError;
 
 /// (name, TOML source) of every built-in preset.
 pub const BUILTIN: &[(&str, &str)] = &[
     (
         "paper-alpha",
-        include_str!("../../assets/presets/paper-alpha.toml"),
+        include_str!("../../../assets/presets/paper-alpha.toml"),
     ),
     (
         "paper-alpha-gravity",
-        include_str!("../../assets/presets/paper-alpha-gravity.toml"),
+        include_str!("../../../assets/presets/paper-alpha-gravity.toml"),
     ),
     (
         "paper-alpha-gravity-uncompensated",
-        include_str!("../../assets/presets/paper-alpha-gravity-uncompensated.toml"),
+        include_str!("../../../assets/presets/paper-alpha-gravity-uncompensated.toml"),
     ),
 ];
 

@@ -10,12 +10,14 @@
 
 use nalgebra::Vector2;
 
-use super::control::{Kernel, MIN_SIGMA_J, Plant4, TrigCarrier, check_state};
-use super::curve::CurvePoint;
-use super::dynamics::{l_inv, l_times};
-use super::error::SimError;
-use super::experiment::Experiment;
-use super::integrate::rk4_step_offsets;
+use crate::sim::error::SimError;
+use crate::sim::mechanics::control::CurvePoint;
+use crate::sim::mechanics::control::checks::{MIN_SIGMA_J, check_state};
+use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
+use crate::sim::mechanics::control::kernel::{Kernel, TrigCarrier};
+use crate::sim::mechanics::integrate::rk4_step_offsets;
+use crate::sim::mechanics::linalg::{l_inv, l_times};
+use crate::sim::task::experiment::Experiment;
 
 /// The ideal motion sampled at t_i = i·dt.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -71,10 +73,7 @@ pub fn ideal_signal<const N: usize>(exp: &Experiment<N>) -> Result<IdealSolution
         ..IdealSolution::default()
     };
     // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
-    match Plant4::new(&exp.plant) {
-        Some(k) => simulate_ideal_best(&k, exp, &mut out)?,
-        None => simulate_ideal(&exp.plant, exp, &mut out)?,
-    }
+    run_on_best_kernel(&exp.plant, IdealLoop { exp, out: &mut out })?;
     if let Some(g) = exp.gravity() {
         let arm = exp.arm();
         out.gravity_force = out
@@ -89,29 +88,19 @@ pub fn ideal_signal<const N: usize>(exp: &Experiment<N>) -> Result<IdealSolution
     Ok(out)
 }
 
-/// The time loop on the four-link kernel, for AVX2 when the CPU has it (as
-/// `ilc::simulate_trial_best`).
-fn simulate_ideal_best<const N: usize>(
-    k: &Plant4,
-    exp: &Experiment<N>,
-    out: &mut IdealSolution<N>,
-) -> Result<(), SimError> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2, checked just above.
-        return unsafe { simulate_ideal_avx2(k, exp, out) };
-    }
-    simulate_ideal(k, exp, out)
+/// The time loop of the ideal motion, for [`run_on_best_kernel`].
+struct IdealLoop<'a, const N: usize> {
+    exp: &'a Experiment<N>,
+    out: &'a mut IdealSolution<N>,
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn simulate_ideal_avx2<const N: usize>(
-    k: &Plant4,
-    exp: &Experiment<N>,
-    out: &mut IdealSolution<N>,
-) -> Result<(), SimError> {
-    simulate_ideal(k, exp, out)
+impl<const N: usize> KernelLoop<N> for IdealLoop<'_, N> {
+    type Output = Result<(), SimError>;
+
+    #[inline(always)]
+    fn run<K: Kernel<N>>(self, k: &K) -> Self::Output {
+        simulate_ideal(k, self.exp, self.out)
+    }
 }
 
 /// The time loop of [`ideal_signal`] on kernel `k`, filling `out`'s time series.
@@ -190,7 +179,10 @@ fn simulate_ideal<const N: usize, K: Kernel<N>>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::presets;
+    #[cfg(target_arch = "x86_64")]
+    use crate::sim::mechanics::control::dispatch::run_avx2;
+    use crate::sim::mechanics::control::four_link::Plant4;
+    use crate::sim::task::presets;
 
     #[test]
     fn four_link_kernel_computes_the_ideal_signal_of_the_generic_one() {
@@ -216,9 +208,12 @@ mod tests {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             let mut c = empty();
+            let job = IdealLoop {
+                exp: &exp,
+                out: &mut c,
+            };
             // SAFETY: AVX2 is present, checked above.
-            unsafe { simulate_ideal_avx2(&Plant4::new(&exp.plant).unwrap(), &exp, &mut c) }
-                .unwrap();
+            unsafe { run_avx2(&Plant4::new(&exp.plant).unwrap(), job) }.unwrap();
             assert_eq!(b, c);
         }
     }

@@ -4,12 +4,13 @@
 use nalgebra::{Matrix2, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::arm::{Arm, ArmParams};
-use super::control::{Plant, TaskPd};
 use super::curve::{Curve, CurvePoint, CurveSpec, Shifted};
-use super::error::{SimError, require_finite, require_positive};
-use super::gravity::{Gravity, GravitySettings};
-use super::integrate::half_step_index;
+use crate::sim::error::{SimError, require_finite, require_positive};
+use crate::sim::mechanics::arm::{Arm, ArmParams};
+use crate::sim::mechanics::control::{Plant, TaskPd};
+use crate::sim::mechanics::gravity::{Gravity, GravitySettings};
+use crate::sim::mechanics::integrate::half_step_index;
+use crate::sim::tools::checks::posture_from_deg;
 
 /// Every setting of an experiment. Field names are those of the preset files.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -277,4 +278,16 @@ impl<const N: usize> Experiment<N> {
             .map(|i| self.target_at(i).x.into())
             .collect()
     }
+}
+
+/// The arm and its start posture q(0) of a preset's settings, validated.
+pub fn arm_and_start<const N: usize>(
+    settings: &Settings,
+) -> Result<(Arm<N>, SVector<f64, N>), SimError> {
+    let arm = Arm::<N>::new(&settings.arm)?;
+    let q0 = posture_from_deg::<N>(
+        "task.initial_posture_deg",
+        &settings.task.initial_posture_deg,
+    )?;
+    Ok((arm, q0))
 }

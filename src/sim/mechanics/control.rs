@@ -7,25 +7,40 @@
 //!
 //! Both are evaluated in absolute link angles θ = L q, split into a posture part (what
 //! depends on θ only: H(θ) ready to solve, the velocity-term coefficients, J_θ, x) and a
-//! velocity part (what depends on θ̇). `Kernel` is that split; `Plant` implements it
-//! for any number of links and `Plant4` (in `control/four_link.rs`) for the paper's four,
-//! two links per SSE2 register. The run loops (ilc, ideal) are generic over the kernel and
-//! pick `Plant4` when N = 4 in the horizontal plane; the tests check that both kernels
-//! agree.
+//! velocity part (what depends on θ̇). `Kernel` (in `control/kernel.rs`) is that split;
+//! `Plant` implements it for any number of links and `Plant4` (in `control/four_link.rs`)
+//! for the paper's four, two links per SSE2 register. The run loops (`paper::ilc`,
+//! `paper::ideal`) are written once for any kernel (`KernelLoop`) and
+//! `run_on_best_kernel` (in `control/dispatch.rs`) picks `Plant4` when N = 4 in the
+//! horizontal plane, in its AVX2 build when the CPU has one; the tests check that the
+//! kernels agree. The divergence tests of a run are in `control/checks.rs`.
 
 // Index loops here spell out the subscripts of the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
 use nalgebra::Vector2;
 
-use super::arm::{Arm, LinkTrig};
-use super::curve::CurvePoint;
-use super::dynamics::Cholesky;
-use super::error::SimError;
+use super::arm::Arm;
 use super::gravity::Gravity;
+use super::linalg::Cholesky;
+use super::trig::LinkTrig;
 
-mod four_link;
-pub(crate) use four_link::Plant4;
+// The children build on the types defined here (`Plant`, `Posture`, …); this file uses
+// none of theirs but the checks, so the files import one another in one direction only.
+pub mod checks;
+pub(crate) mod dispatch;
+pub(crate) mod four_link;
+pub mod kernel;
+pub use checks::{MAX_JOINT_SPEED, MIN_SIGMA_J};
+
+/// x_d, ẋ_d and ẍ_d at one instant: the point the task-space controller tracks (the
+/// desired trajectories of `task::curve` produce them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePoint {
+    pub x: Vector2<f64>,
+    pub xd: Vector2<f64>,
+    pub xdd: Vector2<f64>,
+}
 
 /// The task-space PD feedback of eq. (41)/(45): a stiffness κ [N/m] and a damping ratio ζ1.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -271,279 +286,13 @@ impl<const N: usize> Plant<N> {
     }
 }
 
-/// A closed-loop evaluation in its two parts, posture then velocity (see [`Posture`]).
-/// [`Plant`] implements it for any number of links, [`Plant4`] in lane pairs for four.
-pub(crate) trait Kernel<const N: usize> {
-    /// The link trigonometry as the kernel holds it.
-    type Trig: Copy;
-    /// The posture-dependent part of the tracking loop.
-    type Posture: Copy;
-    /// The posture-dependent part of the constrained motion.
-    type Constrained: Copy;
-
-    fn trig(t: &LinkTrig<N>) -> Self::Trig;
-    fn link_trig(t: &Self::Trig) -> LinkTrig<N>;
-    /// See [`LinkTrig::rotated`].
-    fn rotated(t: &Self::Trig, d: &[f64; N]) -> Self::Trig;
-    /// See [`LinkTrig::rotated_half`].
-    fn rotated_half(t: &Self::Trig, d: &[f64; N]) -> Self::Trig;
-    fn posture(&self, t: &Self::Trig) -> Self::Posture;
-    /// H(θ) could be factored.
-    fn factored(p: &Self::Posture) -> bool;
-    /// The endpoint x(θ).
-    fn endpoint(p: &Self::Posture) -> Vector2<f64>;
-    /// [`state_ok`] at this posture.
-    fn state_ok(p: &Self::Posture, q: &[f64; N], qd: &[f64; N]) -> bool;
-    /// θ̈ and ẋ of the tracking loop, see [`Plant::tracking`].
-    fn tracking(
-        &self,
-        pd: &TaskPd,
-        kd: f64,
-        p: &Self::Posture,
-        w: &[f64; N],
-        target: &CurvePoint,
-        v: Vector2<f64>,
-    ) -> ([f64; N], Vector2<f64>);
-
-    fn constrained_posture(&self, t: &Self::Trig) -> Self::Constrained;
-    fn base(cp: &Self::Constrained) -> &Self::Posture;
-    /// H could be factored and J_θ H⁻¹ J_θᵀ is not singular.
-    fn solvable(cp: &Self::Constrained) -> bool;
-    /// θ̈ and v_d of the constrained motion, see [`Plant::constrained`].
-    fn constrained(
-        &self,
-        cp: &Self::Constrained,
-        w: &[f64; N],
-        target: &CurvePoint,
-    ) -> ([f64; N], Vector2<f64>);
-}
-
-impl<const N: usize> Kernel<N> for Plant<N> {
-    type Trig = LinkTrig<N>;
-    type Posture = Posture<N>;
-    type Constrained = ConstrainedPosture<N>;
-
-    #[inline(always)]
-    fn trig(t: &LinkTrig<N>) -> LinkTrig<N> {
-        *t
-    }
-
-    #[inline(always)]
-    fn link_trig(t: &LinkTrig<N>) -> LinkTrig<N> {
-        *t
-    }
-
-    #[inline(always)]
-    fn rotated(t: &LinkTrig<N>, d: &[f64; N]) -> LinkTrig<N> {
-        t.rotated(d)
-    }
-
-    #[inline(always)]
-    fn rotated_half(t: &LinkTrig<N>, d: &[f64; N]) -> LinkTrig<N> {
-        t.rotated_half(d)
-    }
-
-    #[inline(always)]
-    fn posture(&self, t: &LinkTrig<N>) -> Posture<N> {
-        Plant::posture(self, t)
-    }
-
-    #[inline(always)]
-    fn factored(p: &Posture<N>) -> bool {
-        p.ok
-    }
-
-    #[inline(always)]
-    fn endpoint(p: &Posture<N>) -> Vector2<f64> {
-        p.x
-    }
-
-    #[inline(always)]
-    fn state_ok(p: &Posture<N>, q: &[f64; N], qd: &[f64; N]) -> bool {
-        state_ok(q, qd, &p.jx, &p.jy)
-    }
-
-    #[inline(always)]
-    fn tracking(
-        &self,
-        pd: &TaskPd,
-        kd: f64,
-        p: &Posture<N>,
-        w: &[f64; N],
-        target: &CurvePoint,
-        v: Vector2<f64>,
-    ) -> ([f64; N], Vector2<f64>) {
-        Plant::tracking(self, pd, kd, p, w, target, v)
-    }
-
-    #[inline(always)]
-    fn constrained_posture(&self, t: &LinkTrig<N>) -> ConstrainedPosture<N> {
-        Plant::constrained_posture(self, t)
-    }
-
-    #[inline(always)]
-    fn base(cp: &ConstrainedPosture<N>) -> &Posture<N> {
-        &cp.p
-    }
-
-    #[inline(always)]
-    fn solvable(cp: &ConstrainedPosture<N>) -> bool {
-        cp.ok
-    }
-
-    #[inline(always)]
-    fn constrained(
-        &self,
-        cp: &ConstrainedPosture<N>,
-        w: &[f64; N],
-        target: &CurvePoint,
-    ) -> ([f64; N], Vector2<f64>) {
-        let (theta_dd, vd, _) = Plant::constrained(self, cp, w, target);
-        (theta_dd, vd)
-    }
-}
-
-/// Stepping a closed loop with RK4 while carrying the link trigonometry along:
-/// stage postures are reached from the step's start by angle addition, and the start
-/// of each step from the previous one, refreshed exactly every [`TRIG_REFRESH`] steps.
-pub(crate) struct TrigCarrier<const N: usize, K: Kernel<N>> {
-    pub base: K::Trig,
-    since_refresh: usize,
-}
-
-/// Steps between exact re-evaluations of the carried trigonometry.
-pub const TRIG_REFRESH: usize = 64;
-
-impl<const N: usize, K: Kernel<N>> TrigCarrier<N, K> {
-    /// Starts at absolute link angles θ.
-    pub fn new(theta: &[f64; N]) -> Self {
-        TrigCarrier {
-            base: K::trig(&LinkTrig::from_angles(theta)),
-            since_refresh: 0,
-        }
-    }
-
-    /// The trigonometry at θ_base + d, the posture of RK4 stage `stage`; the middle
-    /// stages are half steps (see [`LinkTrig::rotated_half`]).
-    #[inline(always)]
-    pub fn at(&self, stage: usize, d: &[f64; N]) -> K::Trig {
-        if stage < 3 {
-            K::rotated_half(&self.base, d)
-        } else {
-            K::rotated(&self.base, d)
-        }
-    }
-
-    /// The trigonometry at the base, as a [`LinkTrig`].
-    pub fn base_link_trig(&self) -> LinkTrig<N> {
-        K::link_trig(&self.base)
-    }
-
-    /// Moves the base by the increment `delta` of a step that ended at `theta_new`.
-    #[inline(always)]
-    pub fn advance(&mut self, theta_new: &[f64; N], delta: &[f64; N]) {
-        self.since_refresh += 1;
-        if self.since_refresh >= TRIG_REFRESH {
-            self.refresh(theta_new);
-        } else {
-            self.base = K::rotated(&self.base, delta);
-        }
-    }
-
-    // Out of line: the library sin/cos calls would otherwise force the whole step's
-    // registers onto the stack.
-    #[cold]
-    #[inline(never)]
-    fn refresh(&mut self, theta: &[f64; N]) {
-        self.base = K::trig(&LinkTrig::from_angles(theta));
-        self.since_refresh = 0;
-    }
-}
-
-/// Largest joint speed accepted before a run is declared diverged [rad/s].
-pub const MAX_JOINT_SPEED: f64 = 1.0e3;
-
-/// Smallest singular value of J accepted during a run [m/rad].
-pub const MIN_SIGMA_J: f64 = 1.0e-3;
-
-/// The test of [`check_state`] without its messages, from the posture's J_θ columns:
-/// cheap enough for every sample. `false` means [`check_state`] reports the error.
-#[inline(always)]
-pub(crate) fn state_ok<const N: usize, const M: usize>(
-    q: &[f64; N],
-    qd: &[f64; N],
-    jx: &[f64; M],
-    jy: &[f64; M],
-) -> bool {
-    // x · 0 is 0 for finite x and NaN otherwise; |q̇_i| ≤ limit also rejects NaN.
-    let mut zero = 0.0;
-    let mut slow = true;
-    for i in 0..N {
-        zero += q[i] * 0.0;
-        slow &= qd[i].abs() <= MAX_JOINT_SPEED;
-    }
-    slow & (zero == 0.0) & sigma_min_at_least(jx, jy, MIN_SIGMA_J)
-}
-
-/// σ_min(J) ≥ limit for J with columns Σ_{i ≥ m} (jx_i, jy_i) (J in relative angles from
-/// the columns of J_θ); see [`Arm::sigma_min_at_least`], whose arithmetic this repeats.
-#[inline(always)]
-fn sigma_min_at_least<const N: usize>(jx: &[f64; N], jy: &[f64; N], limit: f64) -> bool {
-    let (mut sx, mut sy) = (0.0, 0.0);
-    let (mut a, mut b, mut d) = (0.0, 0.0, 0.0);
-    for m in (0..N).rev() {
-        sx += jx[m];
-        sy += jy[m];
-        a += sx * sx;
-        b += sx * sy;
-        d += sy * sy;
-    }
-    let l2 = limit * limit;
-    let tr = a + d;
-    (a * d - b * b >= l2 * (tr - l2)) & (tr >= 2.0 * l2)
-}
-
-/// Checks a state at a sample time: finite, joint speeds bounded, J not singular.
-/// The hot loops call it only when [`state_ok`] failed, to build the error.
-#[cold]
-#[inline(never)]
-pub(crate) fn check_state<const N: usize>(
-    arm: &Arm<N>,
-    t: f64,
-    trig: &LinkTrig<N>,
-    q: &[f64; N],
-    qd: &[f64; N],
-) -> Result<(), SimError> {
-    if !q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
-        return Err(SimError::Diverged {
-            t,
-            what: "joint angles or speeds are not finite".into(),
-        });
-    }
-    let vmax = qd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if vmax > MAX_JOINT_SPEED {
-        return Err(SimError::Diverged {
-            t,
-            what: format!(
-                "a joint speed reached {vmax:.3e} rad/s (limit {MAX_JOINT_SPEED:.0e} rad/s)"
-            ),
-        });
-    }
-    if !arm.sigma_min_at_least(trig, MIN_SIGMA_J) {
-        let sigma_min = arm.jacobian_sigma_min_from(trig);
-        return Err(SimError::SingularJacobian {
-            t,
-            sigma_min,
-            limit: MIN_SIGMA_J,
-        });
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
+    use super::checks::{check_state, state_ok};
+    use super::four_link::Plant4;
+    use super::kernel::Kernel;
     use super::*;
-    use crate::sim::arm::paper_arm_params;
+    use crate::sim::mechanics::arm::paper_arm_params;
 
     fn plant() -> Plant<4> {
         Plant::new(Arm::new(&paper_arm_params()).unwrap(), 0.5)
@@ -619,7 +368,7 @@ mod tests {
     #[test]
     fn four_link_kernel_is_for_four_links_only() {
         let p3 = Plant::<3>::new(
-            Arm::new(&crate::sim::ArmParams {
+            Arm::new(&crate::sim::mechanics::arm::ArmParams {
                 lengths: vec![0.3, 0.3, 0.1],
                 masses: vec![2.0, 1.0, 0.4],
                 com: vec![0.1, 0.1, 0.05],

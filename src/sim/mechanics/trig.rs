@@ -1,0 +1,249 @@
+//! Trigonometry of the links: sin θ_i and cos θ_i of the absolute angles θ = L q, and
+//! their update by angle addition, sin(θ + d) = sin θ cos d + cos θ sin d, with short
+//! Taylor polynomials for the small increments of an integration step (exact to rounding
+//! below the stated bounds). The kinematics ([`super::arm`]), the dynamics and the
+//! closed-loop kernels ([`super::control`]) all start from a [`LinkTrig`].
+
+// Index loops here spell out the subscripts of the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::SVector;
+
+use super::lanes::F2;
+
+/// Sines and cosines of the absolute link angles θ_i.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkTrig<const N: usize> {
+    pub sin: [f64; N],
+    pub cos: [f64; N],
+}
+
+impl<const N: usize> LinkTrig<N> {
+    /// Evaluates the trigonometry of the absolute angles θ = L q.
+    #[inline]
+    pub fn new(q: &SVector<f64, N>) -> Self {
+        let mut theta = [0.0; N];
+        let mut acc = 0.0;
+        for i in 0..N {
+            acc += q[i];
+            theta[i] = acc;
+        }
+        Self::from_angles(&theta)
+    }
+
+    /// Evaluates the trigonometry of given absolute angles θ.
+    #[inline]
+    pub fn from_angles(theta: &[f64; N]) -> Self {
+        let mut sin = [0.0; N];
+        let mut cos = [0.0; N];
+        for i in 0..N {
+            let (s, c) = theta[i].sin_cos();
+            sin[i] = s;
+            cos[i] = c;
+        }
+        LinkTrig { sin, cos }
+    }
+
+    /// The trigonometry of θ + L δq from that of θ (δq in relative joint angles);
+    /// see [`LinkTrig::rotated`].
+    #[inline(always)]
+    pub fn advanced(&self, dq: &SVector<f64, N>) -> Self {
+        let mut d = [0.0; N];
+        let mut acc = 0.0;
+        for i in 0..N {
+            acc += dq[i];
+            d[i] = acc;
+        }
+        self.rotated(&d)
+    }
+
+    /// The trigonometry of θ + d from that of θ (d in absolute angles), by the
+    /// angle-addition formulas sin(θ + d) = sin θ cos d + cos θ sin d. Exact to rounding;
+    /// cheap because the increments of an integration step are small: below
+    /// [`TINY_ANGLE`] short Taylor polynomials suffice (see [`tiny_sin_cos`]).
+    #[inline(always)]
+    pub fn rotated(&self, d: &[f64; N]) -> Self {
+        // One test for all links keeps longer polynomials and library calls (and the
+        // register spills a call forces) off the common path.
+        if d.iter().all(|v| v.abs() < TINY_ANGLE) {
+            let mut sin = [0.0; N];
+            let mut cos = [0.0; N];
+            for i in 0..N {
+                let (sd, cd) = tiny_sin_cos(d[i]);
+                sin[i] = self.sin[i] * cd + self.cos[i] * sd;
+                cos[i] = self.cos[i] * cd - self.sin[i] * sd;
+            }
+            LinkTrig { sin, cos }
+        } else {
+            self.rotated_large(d)
+        }
+    }
+
+    /// [`LinkTrig::rotated`] for the half-step offsets of RK4's middle stages, h/2 θ̇:
+    /// below [`HALF_ANGLE`] the cosine needs one term less (see [`half_sin_cos`]);
+    /// larger offsets take [`LinkTrig::rotated`].
+    #[inline(always)]
+    pub fn rotated_half(&self, d: &[f64; N]) -> Self {
+        if d.iter().all(|v| v.abs() < HALF_ANGLE) {
+            let mut sin = [0.0; N];
+            let mut cos = [0.0; N];
+            for i in 0..N {
+                let (sd, cd) = half_sin_cos(d[i]);
+                sin[i] = self.sin[i] * cd + self.cos[i] * sd;
+                cos[i] = self.cos[i] * cd - self.sin[i] * sd;
+            }
+            LinkTrig { sin, cos }
+        } else {
+            self.rotated(d)
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn rotated_large(&self, d: &[f64; N]) -> Self {
+        let mut sin = [0.0; N];
+        let mut cos = [0.0; N];
+        for i in 0..N {
+            let (sd, cd) = small_sin_cos(d[i]);
+            sin[i] = self.sin[i] * cd + self.cos[i] * sd;
+            cos[i] = self.cos[i] * cd - self.sin[i] * sd;
+        }
+        LinkTrig { sin, cos }
+    }
+}
+
+/// Below this the Taylor polynomials of [`small_sin_cos`] are exact to rounding.
+pub const SMALL_ANGLE: f64 = 0.0625;
+
+/// Below this (2⁻⁷) the shorter polynomials of [`tiny_sin_cos`] are exact to rounding.
+/// An RK4 stage of 1 ms moves a link by h·|θ̇|, a few mrad in the paper's task.
+pub const TINY_ANGLE: f64 = 0.0078125;
+
+/// sin and cos of an angle, by Taylor polynomials when |d| < 1/16 (sin to d⁷, cos to d⁸:
+/// truncation below 5e-17) and by the library otherwise.
+#[inline(always)]
+pub fn small_sin_cos(d: f64) -> (f64, f64) {
+    if d.abs() < SMALL_ANGLE {
+        small_sin_cos_poly(d)
+    } else {
+        d.sin_cos()
+    }
+}
+
+/// Below this (2⁻⁸) the polynomials of [`half_sin_cos`] are exact to rounding.
+pub const HALF_ANGLE: f64 = 0.00390625;
+
+/// sin and cos of |d| < 2⁻⁸: sin to d⁵ as in [`tiny_sin_cos`], cos to d⁴ (truncated
+/// below d⁶/6! < 5e-18, a twentieth of an ulp of 1).
+#[inline(always)]
+pub fn half_sin_cos(d: f64) -> (f64, f64) {
+    let z = d * d;
+    let s = d + d * z * (TINY_S3 + z * TINY_S5);
+    let c = (1.0 + TINY_C2 * z) + (z * z) * TINY_C4;
+    (s, c)
+}
+
+/// [`half_sin_cos`] of two angles at once, in lane pairs.
+#[inline(always)]
+pub(crate) fn half_sin_cos_lanes(d: F2) -> (F2, F2) {
+    let k = F2::splat;
+    let z = d * d;
+    let s = d + d * z * (k(TINY_S3) + z * k(TINY_S5));
+    let c = (k(1.0) + k(TINY_C2) * z) + (z * z) * k(TINY_C4);
+    (s, c)
+}
+
+/// sin and cos of |d| < 2⁻⁷ by Taylor polynomials, sin to d⁵ and cos to d⁶: the
+/// truncation errors d⁷/7! < 4e-19 and d⁸/8! < 4e-22 are below half an ulp.
+#[inline(always)]
+pub fn tiny_sin_cos(d: f64) -> (f64, f64) {
+    // cos in Estrin's form, (1 + C2 z) + z² (C4 + C6 z): in RK4 the angle waits for the
+    // previous stage, and this is a shorter chain than Horner's.
+    let z = d * d;
+    let s = d + d * z * (TINY_S3 + z * TINY_S5);
+    let c = (1.0 + TINY_C2 * z) + (z * z) * (TINY_C4 + TINY_C6 * z);
+    (s, c)
+}
+
+// Taylor coefficients of [`tiny_sin_cos`].
+const TINY_S3: f64 = -1.0 / 6.0;
+const TINY_S5: f64 = 1.0 / 120.0;
+const TINY_C2: f64 = -0.5;
+const TINY_C4: f64 = 1.0 / 24.0;
+const TINY_C6: f64 = -1.0 / 720.0;
+
+/// [`tiny_sin_cos`] of two angles at once, in lane pairs.
+#[inline(always)]
+pub(crate) fn tiny_sin_cos_lanes(d: F2) -> (F2, F2) {
+    let k = F2::splat;
+    let z = d * d;
+    let s = d + d * z * (k(TINY_S3) + z * k(TINY_S5));
+    let c = (k(1.0) + k(TINY_C2) * z) + (z * z) * (k(TINY_C4) + k(TINY_C6) * z);
+    (s, c)
+}
+
+#[inline(always)]
+fn small_sin_cos_poly(d: f64) -> (f64, f64) {
+    // Taylor coefficients 1/k! (multiplications only: a division per term would cost more
+    // than the rest of a dynamics evaluation).
+    const S3: f64 = -1.0 / 6.0;
+    const S5: f64 = 1.0 / 120.0;
+    const S7: f64 = -1.0 / 5040.0;
+    const C2: f64 = -0.5;
+    const C4: f64 = 1.0 / 24.0;
+    const C6: f64 = -1.0 / 720.0;
+    const C8: f64 = 1.0 / 40_320.0;
+    let z = d * d;
+    let s = d + d * z * (S3 + z * (S5 + z * S7));
+    let c = 1.0 + z * (C2 + z * (C4 + z * (C6 + z * C8)));
+    (s, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::test_support::random_postures as postures;
+
+    #[test]
+    fn advanced_trig_equals_direct_evaluation() {
+        // Both sides carry the rounding of θ = Σ q_i (|θ| ≤ 4π, a few ulps of 4π).
+        for (q, dq) in postures(200, 21).iter().zip(postures(200, 22)) {
+            for scale in [1e-6, 1e-3, 0.01, 0.05, 0.3] {
+                let dq = dq * scale;
+                let a = LinkTrig::new(q).advanced(&dq);
+                let b = LinkTrig::new(&(q + dq));
+                for i in 0..4 {
+                    assert!(
+                        (a.sin[i] - b.sin[i]).abs() < 8e-15,
+                        "{scale}: {a:?} vs {b:?}"
+                    );
+                    assert!(
+                        (a.cos[i] - b.cos[i]).abs() < 8e-15,
+                        "{scale}: {a:?} vs {b:?}"
+                    );
+                }
+            }
+        }
+        for d in [-0.0624f64, -0.03, 1e-9, 0.01, 0.0624] {
+            let (s, c) = small_sin_cos(d);
+            assert!(
+                (s - d.sin()).abs() < 1e-16 && (c - d.cos()).abs() < 2e-16,
+                "{d}"
+            );
+        }
+        for d in [-0.0039f64, -0.002, -1e-7, 0.0, 3e-4, 0.0031, 0.0039] {
+            let (s, c) = half_sin_cos(d);
+            assert!(
+                (s - d.sin()).abs() <= 3e-16 * d.abs() && (c - d.cos()).abs() < 2e-16,
+                "{d}"
+            );
+        }
+        for d in [-0.0078f64, -0.005, -1e-7, 0.0, 3e-4, 0.0031, 0.0078] {
+            let (s, c) = tiny_sin_cos(d);
+            assert!(
+                (s - d.sin()).abs() <= 1e-16 * d.abs() && (c - d.cos()).abs() < 2e-16,
+                "{d}"
+            );
+        }
+    }
+}

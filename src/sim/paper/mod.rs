@@ -1,0 +1,23 @@
+//! The paper's experiments as pure maths: settings in, plain results out. Each builds on
+//! the mechanics, the tools and the task; one experiment imports another only for what it
+//! compares with (the ideal signal, learning sessions).
+//!
+//! | file | what |
+//! |---|---|
+//! | [`ideal`] | v_d(t), q_d(t) of Section 4 (eqs. (28)–(30)) |
+//! | [`ilc`] | the learning update (eq. (41)) and the record of one trial |
+//! | [`session`] | a learning session: trials one after another, their history |
+//! | [`gravity_report`] | Section 6: what gravity (eqs. (46)–(47), (53), (55)) does to the ideal motion |
+//! | [`reach`] | reaching by the virtual spring-damper, eqs. (13)–(15) |
+//! | [`geodesic`] | geodesics of the inertia metric to N_P', eqs. (6), (18)–(19) |
+//! | [`variability`] | perturbed initial postures, Section 8 |
+//! | [`contrast`] | pseudo-inverse IK + computed torque, eqs. (9)–(10) |
+
+pub mod contrast;
+pub mod geodesic;
+pub mod gravity_report;
+pub mod ideal;
+pub mod ilc;
+pub mod reach;
+pub mod session;
+pub mod variability;

@@ -1,0 +1,13 @@
+//! Tools the paper's experiments share, built on the mechanics only.
+//!
+//! | file | what |
+//! |---|---|
+//! | [`manifold`] | the posture manifold around N_P: ‖v‖_G, J⁺, I − J⁺J (eqs. (9), (19), (23)), a basis of ker J (W of eq. (22)), Newton projection onto the fibre (eq. (17)), straight-line Riemannian lengths |
+//! | [`paths`] | endpoint paths: length, straightness, resampling by arclength, comparison, peaks of profiles |
+//! | [`random`] | seeded xorshift64*: uniform, normal, unit vectors |
+//! | [`checks`] | a posture in degrees, a target inside the workspace, a state at time t |
+
+pub mod checks;
+pub mod manifold;
+pub mod paths;
+pub mod random;
