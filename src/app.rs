@@ -354,7 +354,8 @@ mod tests {
         assert!(app.set_mode(Dummy::KEY_STR));
         assert!(!app.set_mode("nope"));
         // Its frame lays out through the shared panels; its run goes through the runner.
-        let mut h = egui_kittest::Harness::new_ui_state(|ui, app: &mut BernsteinApp| app.frame(ui), app);
+        let mut h =
+            egui_kittest::Harness::new_ui_state(|ui, app: &mut BernsteinApp| app.frame(ui), app);
         h.run_steps(3);
         // In the picker and in the status bar.
         assert_eq!(h.get_all_by_label("Dummy").count(), 2);
@@ -364,7 +365,10 @@ mod tests {
         assert!(v.has_result() && v.error().is_none(), "{:?}", v.error());
         assert_eq!(
             fragment(h.state().settings(), Dummy::KEY_STR),
-            crate::urlstate::with_mode(crate::urlstate::to_fragment(&presets::paper()), Some("dummy"))
+            crate::urlstate::with_mode(
+                crate::urlstate::to_fragment(&presets::paper()),
+                Some("dummy")
+            )
         );
     }
 }

@@ -5,7 +5,9 @@
 use bernstein::sim::arm::Arm;
 use bernstein::sim::contrast::{self, ContrastSettings, NullSpaceTerm};
 use bernstein::sim::geodesic::{self, GeodesicSettings, GeodesicStart};
-use bernstein::sim::reach::{self, ReachProblem, ReachSettings, posture_from_deg};
+use bernstein::sim::reach::{self, ReachProblem, ReachSettings};
+use bernstein::sim::tools::checks::posture_from_deg;
+use bernstein::sim::tools::{manifold, paths};
 use bernstein::sim::variability::{self, PerturbMode, VariabilitySettings};
 use bernstein::sim::{Experiment, SimError, ideal_signal, presets};
 use nalgebra::{SVector, Vector2};
@@ -85,7 +87,7 @@ fn reach_converges_onto_the_ep_manifold() {
             s.final_joint_speed
         );
         let qf = Q::from_column_slice(&s.final_posture);
-        let on = geodesic::project_to_fibre(&arm, &qf, Vector2::from(target), 1e-13, 20).unwrap();
+        let on = manifold::project_to_fibre(&arm, &qf, Vector2::from(target), 1e-13, 20).unwrap();
         assert!(
             (on - qf).norm() < 1e-3,
             "{target:?}: {} rad off N_P'",
@@ -164,7 +166,7 @@ fn geodesics(target: [f64; 2]) -> (geodesic::Geodesic<4>, geodesic::Geodesic<4>)
 /// Riemannian length of a joint-space polyline, ∑ ‖Δq‖_G at the segment midpoints.
 fn polyline_length(arm: &Arm<4>, q: &[Q]) -> f64 {
     q.windows(2)
-        .map(|w| geodesic::metric_norm(arm, &((w[0] + w[1]) * 0.5), &(w[1] - w[0])))
+        .map(|w| manifold::metric_norm(arm, &((w[0] + w[1]) * 0.5), &(w[1] - w[0])))
         .sum()
 }
 
@@ -213,26 +215,26 @@ fn the_riemannian_distance_is_not_longer_than_other_curves_to_n_p_prime() {
     // The reaching motion of eq. (13), closed onto N_P' by a short joint segment.
     let run = run_reach(&reach_settings(target));
     let q_end = Q::from(run.q[run.q.len() - 1]);
-    let q_on = geodesic::project_to_fibre(&arm, &q_end, xd, 1e-13, 20).unwrap();
+    let q_on = manifold::project_to_fibre(&arm, &q_end, xd, 1e-13, 20).unwrap();
     let closed = run.riemannian_length[run.riemannian_length.len() - 1]
-        + geodesic::straight_line_length(&arm, &q_end, &q_on, 40);
+        + manifold::straight_line_length(&arm, &q_end, &q_on, 40);
     assert!(closed > d, "reaching {closed} vs {d}");
     // Straight joint-space lines to postures on N_P': the reaching posture, the
     // geodesic's own end, the minimum-norm IK posture, and postures around those.
     let q_geo = Q::from(t.q[t.q.len() - 1]);
-    let q_ik = geodesic::project_to_fibre(&arm, &q0, xd, 1e-13, 50).unwrap();
+    let q_ik = manifold::project_to_fibre(&arm, &q0, xd, 1e-13, 50).unwrap();
     let mut ends = vec![q_on, q_geo, q_ik];
     for base in [q_on, q_geo] {
-        let w = geodesic::null_basis(&arm, &base).unwrap();
+        let w = manifold::null_basis(&arm, &base).unwrap();
         for k in 0..6 {
             let a = k as f64 * std::f64::consts::TAU / 6.0;
             let step = (w[0] * a.cos() + w[1] * a.sin()) * 0.15;
-            ends.push(geodesic::project_to_fibre(&arm, &(base + step), xd, 1e-13, 50).unwrap());
+            ends.push(manifold::project_to_fibre(&arm, &(base + step), xd, 1e-13, 50).unwrap());
         }
     }
     for q in &ends {
         assert!((arm.endpoint(q) - xd).norm() < 1e-12);
-        let l = geodesic::straight_line_length(&arm, &q0, q, 400);
+        let l = manifold::straight_line_length(&arm, &q0, q, 400);
         assert!(l >= d, "line to {q:?}: {l} < {d}");
     }
     // Bent copies of the geodesic with the same ends are longer (it is a local minimum).
@@ -262,12 +264,12 @@ fn the_geodesic_endpoint_path_resembles_the_reaching_path() {
     let target = reach::DEFAULT_TARGET;
     let (t, _) = geodesics(target);
     let run = run_reach(&reach_settings(target));
-    let c = geodesic::compare_paths(&t.x, &run.x, 201);
+    let c = paths::compare_paths(&t.x, &run.x, 201);
     let dist = run.summary().distance;
     assert!(c.mean_distance < 0.1 * dist, "{c:?}");
     assert!(c.max_distance >= c.mean_distance);
     assert!(c.straightness_a < 0.1 && c.straightness_b < 0.1, "{c:?}");
-    let same = geodesic::compare_paths(&run.x, &run.x, 101);
+    let same = paths::compare_paths(&run.x, &run.x, 101);
     assert!(same.max_distance < 1e-15);
 }
 
@@ -394,7 +396,7 @@ fn ik_puts_the_endpoint_on_the_curve_and_nu_zero_stays_in_range_jt() {
     }
     let ik = contrast::resolved_rate_ik(&exp, &NullSpaceTerm::None).unwrap();
     for (q, v) in ik.q.iter().zip(&ik.q_dot) {
-        let p = geodesic::null_projector(&arm.jacobian(q)).unwrap();
+        let p = manifold::null_projector(&arm.jacobian(q)).unwrap();
         assert!((p * v).norm() <= 1e-12 * (1.0 + v.norm()));
     }
 }

@@ -50,7 +50,12 @@ fn violations(dir: &Path, forbidden: &[&str], skip: impl Fn(&Path) -> bool) -> V
         for (i, line) in text.lines().enumerate() {
             let code = line.split("//").next().unwrap_or("");
             if let Some(word) = forbidden.iter().find(|w| code.contains(*w)) {
-                out.push(format!("{}:{}: `{word}` in {}", f.display(), i + 1, line.trim()));
+                out.push(format!(
+                    "{}:{}: `{word}` in {}",
+                    f.display(),
+                    i + 1,
+                    line.trim()
+                ));
             }
         }
     }
@@ -83,7 +88,12 @@ fn the_experiment_layer_imports_no_graphics_outside_its_views() {
 fn the_renderer_imports_nothing_of_the_app() {
     let v = violations(
         &src("render"),
-        &["crate::app", "crate::ui", "crate::experiments", "crate::registry"],
+        &[
+            "crate::app",
+            "crate::ui",
+            "crate::experiments",
+            "crate::registry",
+        ],
         |_| false,
     );
     assert!(v.is_empty(), "{}", v.join("\n"));
@@ -102,7 +112,10 @@ fn the_checker_catches_a_violation() {
     std::fs::write(exp.join("view.rs"), "use egui::Ui;\n").unwrap();
     let v = violations(dir.path(), NO_GRAPHICS, is_view);
     assert_eq!(v.len(), 1, "{v:?}");
-    assert!(v[0].contains("mod.rs:2") && v[0].contains("crate::app"), "{v:?}");
+    assert!(
+        v[0].contains("mod.rs:2") && v[0].contains("crate::app"),
+        "{v:?}"
+    );
     // Without the view exemption, the view's egui is caught too.
     assert_eq!(violations(dir.path(), NO_GRAPHICS, |_| false).len(), 2);
 }

@@ -3,8 +3,8 @@
 
 use std::time::{Duration, Instant};
 
-use bernstein::sim::{LearningGain, presets};
 use bernstein::experiments::learning::{Command, Event, LearningEngine, LearningRunner};
+use bernstein::sim::{LearningGain, presets};
 
 fn collect_until_idle(w: &mut LearningRunner, timeout: Duration) -> Vec<Event> {
     let t0 = Instant::now();

@@ -8,14 +8,14 @@
 #![cfg(feature = "app")]
 
 use bernstein::app::mode_view::JobView;
-use bernstein::experiments::reach::Reach;
+use bernstein::app::mode_view::{JobModeView, ModeView};
 use bernstein::app::{AppInit, BernsteinApp};
+use bernstein::experiments::reach::Reach;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::viewport_for_rect;
 use bernstein::sim::gravity::{Compensation, InitialFeedforward};
 use bernstein::sim::{LearningGain, Settings, presets};
 use bernstein::ui::probe;
-use bernstein::app::mode_view::{JobModeView, ModeView};
 use bernstein::view::modes::with_camera;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -305,7 +305,9 @@ fn settle_mode(h: &mut Harness<'_, BernsteinApp>, max: usize) {
 }
 
 fn reach_view<'a>(h: &'a Harness<'_, BernsteinApp>) -> &'a JobView<Reach> {
-    h.state().view_as::<JobView<Reach>>().expect("the reaching mode")
+    h.state()
+        .view_as::<JobView<Reach>>()
+        .expect("the reaching mode")
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use egui::RichText;
 
 use crate::experiments::DynMode;
-use crate::sim::reach;
+use crate::sim::tools::paths;
 
 use super::fmt_num;
 
@@ -49,7 +49,7 @@ pub fn list(v: &[f64], digits: usize) -> String {
 /// The straightness of a path between its ends.
 pub fn straightness(path: &[[f64; 2]]) -> f64 {
     match (path.first(), path.last()) {
-        (Some(a), Some(b)) => reach::straightness(path, *a, *b),
+        (Some(a), Some(b)) => paths::straightness(path, *a, *b),
         _ => f64::NAN,
     }
 }

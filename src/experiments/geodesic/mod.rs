@@ -24,10 +24,11 @@ use serde_json::json;
 use super::reach::ReachOptions;
 use super::{JobMode, Report};
 use crate::sim::arm::Arm;
-use crate::sim::geodesic::{self, Geodesic, GeodesicSettings, GeodesicStart, PathComparison};
-use crate::sim::reach::{
-    self, ReachProblem, ReachResult, ReachSettings, ReachSummary, arm_and_start,
-};
+use crate::sim::experiment::arm_and_start;
+use crate::sim::geodesic::{self, Geodesic, GeodesicSettings, GeodesicStart};
+use crate::sim::tools::manifold::{project_to_fibre, straight_line_length};
+use crate::sim::tools::paths::{PathComparison, compare_paths, straightness};
+use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
 use crate::sim::{PAPER_DOF, Settings, SimError};
 
 type Q = SVector<f64, PAPER_DOF>;
@@ -91,7 +92,7 @@ pub fn geodesics(settings: &Settings, p: &GeodesicParams) -> Result<GeodesicOutc
     let g = geodesic::shoot(&arm, &q0, &gs)?;
     gs.start = GeodesicStart::RangeJt;
     let range_jt = geodesic::shoot(&arm, &q0, &gs)?;
-    let comparison = geodesic::compare_paths(&g.x, &reach.x, 201);
+    let comparison = compare_paths(&g.x, &reach.x, 201);
     let kinetic_energy =
         g.q.iter()
             .zip(&g.q_dot)
@@ -100,12 +101,12 @@ pub fn geodesics(settings: &Settings, p: &GeodesicParams) -> Result<GeodesicOutc
     // Other curves from q⁰ to N_P'.
     let target = Vector2::from(rs.target);
     let q_reach = Q::from(reach.q[reach.q.len() - 1]);
-    let q_reach_on = geodesic::project_to_fibre(&arm, &q_reach, target, 1e-12, 50)?;
+    let q_reach_on = project_to_fibre(&arm, &q_reach, target, 1e-12, 50)?;
     let q_geo = Q::from(g.q[g.q.len() - 1]);
-    let q_ik = geodesic::project_to_fibre(&arm, &q0, target, 1e-12, 50)?;
-    let line = |q: &Q| geodesic::straight_line_length(&arm, &q0, q, 400);
+    let q_ik = project_to_fibre(&arm, &q0, target, 1e-12, 50)?;
+    let line = |q: &Q| straight_line_length(&arm, &q0, q, 400);
     let reach_closed = reach_summary.riemannian_length
-        + geodesic::straight_line_length(&arm, &q_reach, &q_reach_on, 40);
+        + straight_line_length(&arm, &q_reach, &q_reach_on, 40);
     let other_paths = vec![
         ("reach_closed", reach_closed),
         ("line_to_reach_posture", line(&q_reach_on)),
@@ -152,9 +153,9 @@ fn geodesic_json(g: &Geodesic<PAPER_DOF>, reach_path: &[[f64; 2]]) -> serde_json
         "start_range_deviation": g.start_range_deviation,
         "end_range_deviation": g.end_range_deviation,
         "energy_drift": g.energy_drift,
-        "straightness": reach::straightness(&g.x, a, b),
+        "straightness": straightness(&g.x, a, b),
         "end_posture": g.q[g.q.len() - 1],
-        "vs_reach": geodesic::compare_paths(&g.x, reach_path, 201),
+        "vs_reach": compare_paths(&g.x, reach_path, 201),
     })
 }
 

@@ -20,7 +20,8 @@ use serde_json::json;
 use super::cli::parse_pair;
 use super::{JobMode, Report, deg};
 use crate::sim::arm::Arm;
-use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary, arm_and_start};
+use crate::sim::experiment::arm_and_start;
+use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
 use crate::sim::{PAPER_DOF, Settings, SimError};
 
 /// The reaching experiment.

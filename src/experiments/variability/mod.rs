@@ -15,9 +15,11 @@ use std::fmt::Write as _;
 use clap::Args;
 use nalgebra::SVector;
 
-use super::{JobMode, Report};
+use super::{JobMode, Report, Steps};
 use crate::sim::arm::Arm;
-use crate::sim::variability::{self, PerturbMode, VariabilityResult, VariabilitySettings};
+use crate::sim::variability::{
+    self, PerturbMode, VariabilityResult, VariabilityRun, VariabilitySettings,
+};
 use crate::sim::{PAPER_DOF, Settings, SimError};
 
 type Q = SVector<f64, PAPER_DOF>;
@@ -41,8 +43,16 @@ pub fn cases(
     settings: &Settings,
     vs: &VariabilitySettings,
 ) -> Result<VariabilityOutcome, SimError> {
-    let arm = Arm::<PAPER_DOF>::new(&settings.arm)?;
     let result = variability::run::<PAPER_DOF>(settings, vs)?;
+    outcome(settings, result)
+}
+
+/// The outcome of a finished run: each case's endpoint path.
+fn outcome(
+    settings: &Settings,
+    result: VariabilityResult,
+) -> Result<VariabilityOutcome, SimError> {
+    let arm = Arm::<PAPER_DOF>::new(&settings.arm)?;
     let endpoint_paths = result
         .trial_q
         .iter()
@@ -62,6 +72,43 @@ pub fn cases(
         endpoint_paths,
         dt: settings.task.dt,
     })
+}
+
+/// The cases learnt a batch per slice: as many as there are cores natively (one slice
+/// keeps them all busy), one in the browser (a case of the paper's 10 trials costs a few
+/// tens of milliseconds there).
+struct CaseSteps {
+    base: Settings,
+    run: Option<VariabilityRun<PAPER_DOF>>,
+    start: Option<VariabilitySettings>,
+    batch: usize,
+}
+
+impl Steps<VariabilityOutcome> for CaseSteps {
+    fn step(&mut self) -> Option<Result<VariabilityOutcome, SimError>> {
+        if let Some(s) = self.start.take() {
+            // Drawing the postures is the first slice.
+            return match VariabilityRun::new(&self.base, &s) {
+                Ok(r) => {
+                    self.run = Some(r);
+                    None
+                }
+                Err(e) => Some(Err(e)),
+            };
+        }
+        let run = self.run.as_mut()?;
+        if !run.is_done() {
+            return run.run_next(self.batch).err().map(Err);
+        }
+        let run = self.run.take()?;
+        Some(outcome(&self.base, run.finish()))
+    }
+
+    fn progress(&self) -> f64 {
+        self.run.as_ref().map_or(0.0, |r| {
+            r.cases_done() as f64 / r.cases().max(1) as f64
+        })
+    }
 }
 
 /// Parses a perturbation kind: `dq` or `null`.
@@ -125,6 +172,24 @@ impl JobMode for Variability {
         }
     }
 
+    fn start(
+        &'static self,
+        base: Settings,
+        params: VariabilitySettings,
+    ) -> Box<dyn Steps<VariabilityOutcome>> {
+        let batch = if cfg!(target_arch = "wasm32") {
+            1
+        } else {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        };
+        Box::new(CaseSteps {
+            base,
+            run: None,
+            start: Some(params),
+            batch,
+        })
+    }
+
     fn compute(
         &self,
         base: &Settings,
@@ -170,5 +235,64 @@ impl JobMode for Variability {
             summary: out,
             json: serde_json::to_value(r).unwrap_or(serde_json::Value::Null),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::Cancel;
+    use crate::sim::presets;
+
+    #[test]
+    fn the_sliced_run_equals_the_whole_run_and_reports_progress() {
+        let s = presets::paper();
+        let p = VariabilitySettings {
+            cases: 3,
+            trials: 2,
+            ..VariabilitySettings::default()
+        };
+        let whole = cases(&s, &p).unwrap();
+        let mut steps = CaseSteps {
+            base: s.clone(),
+            run: None,
+            start: Some(p.clone()),
+            batch: 1,
+        };
+        let mut seen = Vec::new();
+        let sliced = loop {
+            if let Some(r) = steps.step() {
+                break r.unwrap();
+            }
+            seen.push(steps.progress());
+        };
+        assert_eq!(sliced.result, whole.result);
+        assert_eq!(sliced.endpoint_paths, whole.endpoint_paths);
+        // Postures drawn, then one case a slice.
+        assert_eq!(seen, [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]);
+    }
+
+    #[test]
+    fn a_cancelled_run_stops_between_cases() {
+        let s = presets::paper();
+        let p = VariabilitySettings {
+            cases: 4,
+            trials: 1,
+            ..VariabilitySettings::default()
+        };
+        let cancel = Cancel::new();
+        let mut calls = 0;
+        let r = Variability.run(
+            &s,
+            &p,
+            &mut |_| {
+                calls += 1;
+                if calls == 2 {
+                    cancel.cancel();
+                }
+            },
+            &cancel,
+        );
+        assert_eq!(r.err(), Some(crate::experiments::RunError::Cancelled));
     }
 }

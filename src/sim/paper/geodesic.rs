@@ -33,14 +33,7 @@ use crate::sim::error::{SimError, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{State, rk4_step};
 use crate::sim::tools::checks::{check_state, check_target};
-use crate::sim::tools::manifold::singular;
-
-// Compatibility re-exports: these tools used to live here (prune once callers import them
-// from `sim::tools::{manifold, paths}`).
-pub use crate::sim::tools::manifold::{
-    metric_norm, null_basis, null_projector, project_to_fibre, pseudo_inverse, straight_line_length,
-};
-pub use crate::sim::tools::paths::{PathComparison, compare_paths};
+use crate::sim::tools::manifold::{metric_norm, null_projector, singular};
 
 /// Default RK4 steps over the geodesic.
 pub const DEFAULT_STEPS: usize = 500;

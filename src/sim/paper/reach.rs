@@ -26,17 +26,9 @@ use crate::sim::error::{SimError, require_finite, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{STAGE_TIME, State, rk4_step};
 use crate::sim::task::curve::min_jerk;
+use crate::sim::task::experiment::arm_and_start;
 use crate::sim::task::experiment::{Settings, step_count};
-use crate::sim::tools::checks::at_time;
-
-// Compatibility re-exports: these tools used to live here (prune once callers import them
-// from `sim::tools::{checks, paths}` and `sim::experiment`).
-pub use crate::sim::task::experiment::arm_and_start;
-pub use crate::sim::tools::checks::{check_state, check_target, posture_from_deg};
-pub use crate::sim::tools::paths::{
-    count_peaks, distance_to_segment, path_length, peak_indices, resample_by_arclength,
-    straightness,
-};
+use crate::sim::tools::checks::{at_time, check_state, check_target};
 
 mod result;
 pub use result::{PEAK_PROMINENCE, ReachResult, ReachSummary, SETTLE_FRACTION};
@@ -294,6 +286,7 @@ mod tests {
     use super::*;
     use crate::sim::mechanics::arm::paper_arm_params;
     use crate::sim::task::presets;
+    use crate::sim::tools::checks::posture_from_deg;
 
     fn problem(target: [f64; 2]) -> ReachProblem<4> {
         let settings = presets::paper();

@@ -37,9 +37,7 @@ use crate::sim::mechanics::arm::Arm;
 use crate::sim::task::experiment::{Anchor, Settings, arm_and_start};
 use crate::sim::tools::manifold::{null_basis, project_to_fibre};
 
-// Compatibility re-export: the generator used to live here (prune once callers import it
-// from `sim::tools::random`).
-pub use crate::sim::tools::random::XorShift;
+use crate::sim::tools::random::XorShift;
 
 mod spread;
 pub use spread::{Spread, SpreadSeries, spread, spread_with_series};
@@ -171,101 +169,174 @@ pub struct VariabilityResult {
     pub ideal_series: SpreadSeries,
 }
 
+/// Most threads a batch of cases runs on.
+const MAX_THREADS: usize = 8;
+
+/// A variability experiment under way: the perturbed cases, learnt a few at a time
+/// ([`VariabilityRun::run_next`]), so that a caller can show progress, stop between
+/// cases, or run them in slices (the browser). Each case alone is deterministic, so the
+/// result does not depend on how the cases are grouped or on the threads.
+pub struct VariabilityRun<const N: usize> {
+    settings: VariabilitySettings,
+    arm: Arm<N>,
+    postures: Vec<SVector<f64, N>>,
+    x0: nalgebra::Vector2<f64>,
+    case_settings: Vec<Settings>,
+    done: Vec<CaseOutcome<N>>,
+}
+
+impl<const N: usize> VariabilityRun<N> {
+    /// Validates `s` and draws the perturbed postures of the preset `settings`.
+    pub fn new(settings: &Settings, s: &VariabilitySettings) -> Result<Self, SimError> {
+        validate(s)?;
+        let (arm, q0) = arm_and_start::<N>(settings)?;
+        let postures = perturbed_postures(&arm, &q0, s)?;
+        let x0 = arm.endpoint(&q0);
+        let case_settings: Vec<Settings> = postures
+            .iter()
+            .map(|q| {
+                let mut c = settings.clone();
+                c.task.anchor = Anchor::Arm;
+                c.task.initial_posture_deg = q.iter().map(|v| v.to_degrees()).collect();
+                c
+            })
+            .collect();
+        Ok(VariabilityRun {
+            settings: s.clone(),
+            arm,
+            postures,
+            x0,
+            done: Vec::with_capacity(case_settings.len()),
+            case_settings,
+        })
+    }
+
+    /// The number of cases C.
+    pub fn cases(&self) -> usize {
+        self.case_settings.len()
+    }
+
+    /// The cases learnt so far.
+    pub fn cases_done(&self) -> usize {
+        self.done.len()
+    }
+
+    /// Whether every case is learnt.
+    pub fn is_done(&self) -> bool {
+        self.done.len() == self.case_settings.len()
+    }
+
+    /// Learns the next `count` cases (at least one), on as many threads as there are
+    /// cases in the batch, at most `available_parallelism` (one after another where there
+    /// is no second thread, e.g. in the browser).
+    pub fn run_next(&mut self, count: usize) -> Result<(), SimError> {
+        let start = self.done.len();
+        let end = (start + count.max(1)).min(self.case_settings.len());
+        let batch = &self.case_settings[start..end];
+        let trials = self.settings.trials;
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .clamp(1, MAX_THREADS)
+            .min(batch.len().max(1));
+        let mut results: Vec<Option<Result<CaseOutcome<N>, SimError>>> =
+            (0..batch.len()).map(|_| None).collect();
+        if threads == 1 {
+            for (c, r) in batch.iter().zip(results.iter_mut()) {
+                *r = Some(run_case(c, trials));
+            }
+        } else {
+            std::thread::scope(|scope| {
+                let chunk = batch.len().div_ceil(threads);
+                let handles: Vec<_> = batch
+                    .chunks(chunk)
+                    .zip(results.chunks_mut(chunk))
+                    .map(|(cs, rs)| {
+                        scope.spawn(move || {
+                            for (c, r) in cs.iter().zip(rs.iter_mut()) {
+                                *r = Some(run_case(c, trials));
+                            }
+                        })
+                    })
+                    .collect();
+                for h in handles {
+                    let _ = h.join();
+                }
+            });
+        }
+        for r in results {
+            let case = r.unwrap_or_else(|| {
+                Err(SimError::Diverged {
+                    t: 0.0,
+                    what: "a case's worker thread stopped".into(),
+                })
+            })?;
+            self.done.push(case);
+        }
+        Ok(())
+    }
+
+    /// The spreads of the cases learnt (all of them, once [`Self::is_done`]).
+    pub fn finish(self) -> VariabilityResult {
+        let mut trial_q = Vec::with_capacity(self.done.len());
+        let mut ideal_q = Vec::with_capacity(self.done.len());
+        let mut err2 = 0.0;
+        for (tq, iq, e) in self.done {
+            trial_q.push(tq);
+            ideal_q.push(iq);
+            err2 += e * e;
+        }
+        let (trial, trial_series) = spread_with_series(&self.arm, &trial_q);
+        let (ideal, ideal_series) = spread_with_series(&self.arm, &ideal_q);
+        let (arm, x0) = (&self.arm, self.x0);
+        VariabilityResult {
+            settings: self.settings,
+            initial_postures: self
+                .postures
+                .iter()
+                .map(|q| q.iter().copied().collect())
+                .collect(),
+            start_offsets: self
+                .postures
+                .iter()
+                .map(|q| (arm.endpoint(q) - x0).norm())
+                .collect::<Vec<f64>>(),
+            trial,
+            ideal,
+            tracking_error: (err2 / trial_q.len() as f64).sqrt(),
+            trial_q: trial_q
+                .iter()
+                .map(|c| c.iter().map(|q| q.to_vec()).collect())
+                .collect(),
+            trial_series,
+            ideal_series,
+        }
+    }
+}
+
+/// Learns one case for `trials` trials: trial k's joint path, the ideal q_d and trial
+/// k's RMS endpoint error. Only the records of the first and the last trial are kept.
+fn run_case<const N: usize>(c: &Settings, trials: usize) -> Result<CaseOutcome<N>, SimError> {
+    let mut session = Session::<N>::new(c)?.with_record_limit(2);
+    session.run(trials)?;
+    let ideal = session.ideal().map_err(|e| e.clone())?;
+    let rec = session
+        .records()
+        .last()
+        .ok_or_else(|| SimError::invalid("variability.trials", 0.0, "no trial was run"))?;
+    Ok((rec.q.clone(), ideal.q.clone(), rec.metrics.rms_pos_err))
+}
+
 /// Runs the experiment: C cases of the preset `settings` with perturbed q⁰, each learnt
-/// for k trials; cases run on up to `available_parallelism` threads (each case alone is
-/// deterministic, so the result does not depend on the threads).
+/// for k trials; cases run on up to `available_parallelism` threads (at most 8 at once).
 pub fn run<const N: usize>(
     settings: &Settings,
     s: &VariabilitySettings,
 ) -> Result<VariabilityResult, SimError> {
-    validate(s)?;
-    let (arm, q0) = arm_and_start::<N>(settings)?;
-    let postures = perturbed_postures(&arm, &q0, s)?;
-    let x0 = arm.endpoint(&q0);
-    let case_settings: Vec<Settings> = postures
-        .iter()
-        .map(|q| {
-            let mut c = settings.clone();
-            c.task.anchor = Anchor::Arm;
-            c.task.initial_posture_deg = q.iter().map(|v| v.to_degrees()).collect();
-            c
-        })
-        .collect();
-    let run_case = |c: &Settings| -> Result<CaseOutcome<N>, SimError> {
-        let mut session = Session::<N>::new(c)?;
-        session.run(s.trials)?;
-        let ideal = session.ideal().map_err(|e| e.clone())?;
-        let rec = session
-            .records()
-            .last()
-            .ok_or_else(|| SimError::invalid("variability.trials", 0.0, "no trial was run"))?;
-        Ok((rec.q.clone(), ideal.q.clone(), rec.metrics.rms_pos_err))
-    };
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .clamp(1, 8);
-    let mut results: Vec<Option<Result<_, SimError>>> =
-        (0..case_settings.len()).map(|_| None).collect();
-    if threads == 1 {
-        // No second thread to be had (e.g. in the browser): the cases one after another.
-        for (c, r) in case_settings.iter().zip(results.iter_mut()) {
-            *r = Some(run_case(c));
-        }
-    } else {
-        std::thread::scope(|scope| {
-            let chunk = case_settings.len().div_ceil(threads);
-            let handles: Vec<_> = case_settings
-                .chunks(chunk)
-                .zip(results.chunks_mut(chunk))
-                .map(|(cs, rs)| {
-                    scope.spawn(move || {
-                        for (c, r) in cs.iter().zip(rs.iter_mut()) {
-                            *r = Some(run_case(c));
-                        }
-                    })
-                })
-                .collect();
-            for h in handles {
-                let _ = h.join();
-            }
-        });
+    let mut r = VariabilityRun::<N>::new(settings, s)?;
+    while !r.is_done() {
+        r.run_next(r.cases())?;
     }
-    let mut trial_q = Vec::with_capacity(postures.len());
-    let mut ideal_q = Vec::with_capacity(postures.len());
-    let mut err2 = 0.0;
-    for r in results {
-        let (tq, iq, e) = r.unwrap_or_else(|| {
-            Err(SimError::Diverged {
-                t: 0.0,
-                what: "a case's worker thread stopped".into(),
-            })
-        })?;
-        trial_q.push(tq);
-        ideal_q.push(iq);
-        err2 += e * e;
-    }
-    let (trial, trial_series) = spread_with_series(&arm, &trial_q);
-    let (ideal, ideal_series) = spread_with_series(&arm, &ideal_q);
-    Ok(VariabilityResult {
-        settings: s.clone(),
-        initial_postures: postures
-            .iter()
-            .map(|q| q.iter().copied().collect())
-            .collect(),
-        start_offsets: postures
-            .iter()
-            .map(|q| (arm.endpoint(q) - x0).norm())
-            .collect::<Vec<f64>>(),
-        trial,
-        ideal,
-        tracking_error: (err2 / trial_q.len() as f64).sqrt(),
-        trial_q: trial_q
-            .iter()
-            .map(|c| c.iter().map(|q| q.to_vec()).collect())
-            .collect(),
-        trial_series,
-        ideal_series,
-    })
+    Ok(r.finish())
 }
 
 #[cfg(test)]
