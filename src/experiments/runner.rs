@@ -80,7 +80,7 @@ impl<E: Engine> Runner<E> {
                 .spawn(move || {
                     let engine = for_thread.lock().ok().and_then(|mut e| e.take());
                     if let Some(engine) = engine {
-                        thread_main(engine, crx, mtx);
+                        thread_main(*engine, crx, mtx);
                     }
                 });
             match started {
@@ -210,7 +210,7 @@ impl<E: Engine> Runner<E> {
 
 #[cfg(not(target_arch = "wasm32"))]
 fn thread_main<E: Engine>(
-    mut engine: Box<E>,
+    mut engine: E,
     commands: Receiver<(u64, E::Command)>,
     messages: Sender<Message<E::Event>>,
 ) {
@@ -269,10 +269,13 @@ pub enum JobEvent<O> {
     },
 }
 
+/// A job in flight: its number and its run.
+type Job<O> = (u64, Box<dyn Steps<O>>);
+
 /// The engine of a [`JobMode`]: the newest job runs, slice by slice.
 pub struct JobEngine<M: JobMode> {
     mode: &'static M,
-    current: Option<(u64, Box<dyn Steps<M::Outcome>>)>,
+    current: Option<Job<M::Outcome>>,
 }
 
 impl<M: JobMode> JobEngine<M> {
