@@ -17,7 +17,7 @@ use super::Learning;
 use super::engine::{Command, Event, LearningEngine, LearningRunner};
 use crate::app::canvas::{self, CanvasContent, CanvasState};
 use crate::app::history::TrialHistory;
-use crate::app::mode_view::{ModeView, NewView};
+use crate::app::mode_view::{ModeView, NewView, Throttle};
 use crate::app::{LOAD_THROTTLE, MAX_CANVAS_PATHS, MAX_PLOT_TRIALS};
 use crate::experiments::DynMode;
 use crate::render::Scene;
@@ -50,7 +50,8 @@ pub struct LearningView {
     relearn_goal: usize,
     /// Settings edited since the last Load.
     dirty: bool,
-    last_load_time: f64,
+    /// Loads go out at most every [`LOAD_THROTTLE`] s while a slider is dragged.
+    throttle: Throttle,
     /// T of the settings as edited (shown before a session is loaded) [s].
     edited_duration: f64,
     error: Option<String>,
@@ -92,7 +93,7 @@ impl LearningView {
             run_after_load: 0,
             relearn_goal: 0,
             dirty: false,
-            last_load_time: f64::NEG_INFINITY,
+            throttle: Throttle::new(LOAD_THROTTLE),
             edited_duration: settings.task.duration,
             error: None,
             notes: Vec::new(),
@@ -191,7 +192,7 @@ impl LearningView {
         self.load_pending = true;
         self.queued = 0;
         self.dirty = false;
-        self.last_load_time = now;
+        self.throttle.sent(now);
     }
 
     pub(crate) fn run(&mut self, n: usize) {
@@ -460,7 +461,7 @@ impl ModeView for LearningView {
 
     fn update(&mut self, base: &Settings, now: f64, pointer_down: bool) {
         self.edited_duration = base.task.duration;
-        if self.dirty && (!pointer_down || now - self.last_load_time >= LOAD_THROTTLE) {
+        if self.dirty && self.throttle.due(now, pointer_down) {
             self.send_load(base, now);
         }
     }
