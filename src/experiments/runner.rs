@@ -14,9 +14,8 @@
 
 use std::collections::VecDeque;
 use std::sync::Arc;
-use std::sync::mpsc::TryRecvError;
 #[cfg(not(target_arch = "wasm32"))]
-use std::sync::mpsc::{Receiver, Sender};
+use std::sync::mpsc::{Receiver, Sender, TryRecvError};
 
 use super::{JobMode, Steps};
 use crate::sim::{Settings, SimError};
@@ -34,6 +33,7 @@ pub trait Engine: Send + 'static {
 }
 
 /// What the engine's side sends back: an event, or "idle after command n".
+#[cfg(not(target_arch = "wasm32"))]
 enum Message<Ev> {
     Event(Ev),
     Idle(u64),
