@@ -25,6 +25,8 @@ pub mod urlstate;
 #[cfg(feature = "app")]
 pub mod app;
 #[cfg(feature = "app")]
+pub mod figures;
+#[cfg(feature = "app")]
 pub mod render;
 #[cfg(feature = "app")]
 pub mod ui;
