@@ -9,11 +9,15 @@
 //!   builds and tests with `--no-default-features`.
 //! * `render` (feature `app`): a plain [`render::Scene`] drawn by our own wgpu
 //!   pipelines, in an egui paint callback or into an offscreen texture.
+//! * [`output`] (native, no graphics): output files checked before the work and written
+//!   atomically, and numbers in messages in short form.
 //! * [`worker`] (no graphics) runs a session on a thread or time-sliced, so the UI
 //!   never waits; [`urlstate`] is the shareable state as a URL fragment.
 //! * `ui` / `app` / `view` (feature `app`): egui panels, the eframe application and
 //!   the scene built from simulation results; `web` is the wasm entry point.
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod output;
 pub mod sim;
 pub mod urlstate;
 pub mod worker;

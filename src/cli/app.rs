@@ -59,20 +59,6 @@ impl AppArgs {
     }
 }
 
-/// Fails early (before a window opens) when the PNG cannot be written.
-fn check_writable(path: &std::path::Path) -> Result<()> {
-    let existed = path.exists();
-    std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)
-        .with_context(|| format!("cannot write the screenshot {}", path.display()))?;
-    if !existed {
-        let _ = std::fs::remove_file(path);
-    }
-    Ok(())
-}
-
 pub fn app(a: &AppArgs) -> Result<()> {
     if !(200..=8192).contains(&a.width) || !(200..=8192).contains(&a.height) {
         bail!(
@@ -88,7 +74,8 @@ pub fn app(a: &AppArgs) -> Result<()> {
         bail!("--exit-after-frames must be at least 1");
     }
     if let Some(p) = &a.screenshot {
-        check_writable(p)?;
+        // Fails early (before a window opens) when the PNG cannot be written.
+        bernstein::output::check_file("--screenshot", p, &["png"])?;
     }
     let Some(mode) = Mode::from_key(&a.mode) else {
         let known: Vec<&str> = Mode::ALL.iter().map(|m| m.key()).collect();

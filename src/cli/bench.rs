@@ -10,10 +10,10 @@ use bernstein::sim::{Session4, presets};
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// How many times to run the experiment (after one warm-up run).
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 30, allow_negative_numbers = true)]
     pub repeat: usize,
     /// Trials per experiment.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
     pub trials: usize,
 }
 

@@ -1,16 +1,27 @@
 //! `bernstein run`: learning trials headless.
+//!
+//! The run streams: every trial's metrics are kept, its time series only as long as the
+//! CSV of that trial takes to write, so memory does not grow with the trial count. The
+//! outputs are checked before the work starts and written atomically ([`output`]); Ctrl-C
+//! or SIGTERM stops after the trial in progress and writes what finished.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
+use std::io::{self, IsTerminal as _, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
+use bernstein::output::{self, CsvDir, short_numbers};
 use bernstein::sim::gravity::{self, GravityReport};
 use bernstein::sim::ilc::check_trial_count;
-use bernstein::sim::{IdealSolution, PAPER_DOF, Session4, TrialMetrics, TrialRecord};
+use bernstein::sim::{
+    Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError, TrialMetrics, TrialRecord,
+};
 
 use super::SettingsArgs;
 
@@ -19,14 +30,93 @@ pub struct RunArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     /// Number of learning trials (1 ..= 10 000).
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
     pub trials: usize,
-    /// Write the results as JSON to a file, or `-` for standard output.
+    /// Write the results as JSON to a file (.json), or `-` for standard output.
     #[arg(long)]
     pub json: Option<String>,
     /// Write the time series of every trial and of the ideal solution as CSV files into DIR.
     #[arg(long, value_name = "DIR")]
     pub csv: Option<PathBuf>,
+    /// Replace the files of an earlier run found in the --csv directory.
+    #[arg(long, requires = "csv")]
+    pub force: bool,
+}
+
+/// Most memory a run may need; settings that need more are refused before the work.
+pub const MEMORY_LIMIT: u64 = 1 << 30;
+
+/// Memory a streamed run of `steps` time steps needs at its peak [bytes], from the sizes of
+/// what is alive at once, per sample: the target at whole and half steps (2 × 48 B), the
+/// ideal solution (152 B), three trial records (the first, the latest and the one being
+/// computed, 3 × 136 B) and two copies of the learned signal (2 × 16 B); 10 % more for
+/// the allocator, and 16 MiB for the program.
+pub fn memory_needed(steps: usize) -> u64 {
+    let per_sample = 2 * 48 + 152 + 3 * 136 + 2 * 16;
+    (16 << 20) + (steps as u64 + 1) * per_sample * 11 / 10
+}
+
+/// The experiment of `settings`, refused when a run of it would need more than
+/// [`MEMORY_LIMIT`] (`extra_per_sample` bytes per time sample on top of a plain run).
+pub fn experiment_within_memory(
+    settings: &Settings,
+    extra_per_sample: u64,
+) -> Result<Experiment<PAPER_DOF>> {
+    let exp = Experiment::<PAPER_DOF>::new(settings)?;
+    let need = memory_needed(exp.steps) + (exp.steps as u64 + 1) * extra_per_sample;
+    if need > MEMORY_LIMIT {
+        bail!(
+            "`task.dt` = {}: {} steps over {} s need about {:.1} GB of memory, more than the \
+             {} GB allowed; choose a larger dt (--dt) or a shorter task.duration",
+            short_numbers(&settings.task.dt.to_string()),
+            exp.steps,
+            exp.duration(),
+            need as f64 / 1e9,
+            MEMORY_LIMIT >> 30
+        );
+    }
+    Ok(exp)
+}
+
+/// A note when `--compensation` is given but there is no gravity to compensate.
+pub fn note_settings(args: &SettingsArgs, settings: &Settings) {
+    if let (Some(c), true) = (args.compensation, settings.gravity.acceleration == 0.0) {
+        let c: gravity::Compensation = c.into();
+        eprintln!(
+            "note: --compensation {} has no effect without gravity (g = 0); \
+             add --gravity 9.81 to put the arm in a vertical plane",
+            c.name()
+        );
+    }
+}
+
+/// Set by Ctrl-C (SIGINT), SIGTERM or SIGHUP; a second signal ends the program at once.
+pub fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let seen = flag.clone();
+    let installed = ctrlc::set_handler(move || {
+        if seen.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    if let Err(e) = installed {
+        eprintln!("note: Ctrl-C will end the run without writing its results ({e})");
+    }
+    flag
+}
+
+/// A progress bar on stderr when it is a terminal, hidden otherwise.
+pub fn progress(trials: usize) -> ProgressBar {
+    if !io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(trials as u64);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{bar:30} trial {pos}/{len}, {elapsed} (about {eta} left) {msg}",
+    ) {
+        bar.set_style(style);
+    }
+    bar
 }
 
 fn opt(v: Option<f64>, scale: f64) -> String {
@@ -75,29 +165,78 @@ fn gravity_lines(g: &GravityReport) -> String {
     )
 }
 
+/// Why the trials stopped before the last one.
+enum Stop {
+    Failed(SimError),
+    Interrupted,
+    Output(output::OutputError),
+}
+
+/// The name of a trial's CSV file.
+fn trial_file(trial: usize) -> String {
+    format!("trial-{trial:03}.csv")
+}
+
+/// Whether `name` is a file `run --csv` writes: `trial-<k>.csv` or `ideal.csv`.
+fn is_run_file(name: &str) -> bool {
+    name == "ideal.csv"
+        || name
+            .strip_prefix("trial-")
+            .and_then(|n| n.strip_suffix(".csv"))
+            .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+}
+
 pub fn run(a: &RunArgs) -> Result<()> {
+    run_checked(a).map_err(|e| anyhow!(short_numbers(&format!("{e:#}"))))
+}
+
+fn run_checked(a: &RunArgs) -> Result<()> {
     let settings = a.settings.load()?;
     check_trial_count(a.trials)?;
-    let mut session = Session4::new(&settings)?;
-    if let Some(dir) = &a.csv {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let to_stdout = a.json.as_deref() == Some("-");
+    let json_path = a.json.as_deref().filter(|_| !to_stdout).map(Path::new);
+    if let Some(p) = json_path {
+        output::check_file("--json", p, &["json"])?;
     }
-    let mut failure = None;
+    let mut csv = match &a.csv {
+        Some(dir) => Some(CsvDir::check("--csv", dir, a.force, is_run_file)?),
+        None => None,
+    };
+    note_settings(&a.settings, &settings);
+    let exp = experiment_within_memory(&settings, 0)?;
+    let interrupted = interrupt_flag();
+    // The first and the latest record stay (the fewest a session keeps); CSVs are written
+    // from the record each step returns.
+    let mut session = Session4::from_experiment(Arc::new(exp)).with_record_limit(2);
+    if let Some(c) = &csv {
+        c.create()?;
+    }
+    let bar = progress(a.trials);
+    let mut stop = None;
     for _ in 0..a.trials {
-        match session.step() {
-            Ok(rec) => {
-                if let Some(dir) = &a.csv {
-                    write_trial_csv(dir, &session, &rec)?;
-                }
-            }
+        if interrupted.load(Ordering::SeqCst) {
+            stop = Some(Stop::Interrupted);
+            break;
+        }
+        let rec = match session.step() {
+            Ok(rec) => rec,
             Err(e) => {
-                failure = Some(e);
+                stop = Some(Stop::Failed(e));
+                break;
+            }
+        };
+        bar.inc(1);
+        bar.set_message(format!("rms|dx| {:.3} mm", rec.metrics.rms_pos_err * 1e3));
+        if let Some(c) = csv.as_mut() {
+            let exp = session.experiment();
+            if let Err(e) = c.write(&trial_file(rec.trial), |w| write_trial_csv(w, exp, &rec)) {
+                stop = Some(Stop::Output(e));
                 break;
             }
         }
     }
+    bar.finish_and_clear();
     let exp = session.experiment();
-    let to_stdout = a.json.as_deref() == Some("-");
     let out = table(session.metrics());
     if to_stdout {
         eprint!("{out}");
@@ -108,8 +247,14 @@ pub fn run(a: &RunArgs) -> Result<()> {
     if let Err(e) = session.ideal() {
         eprintln!("note: no ideal signal: {e}");
     }
-    if let (Some(dir), Some(id)) = (&a.csv, ideal) {
-        write_ideal_csv(dir, &session, id)?;
+    if let Some(mut c) = csv.take() {
+        let written = match (&stop, ideal) {
+            (Some(Stop::Output(_)), _) | (_, None) => Ok(()),
+            (_, Some(id)) => c.write("ideal.csv", |w| write_ideal_csv(w, exp, id)),
+        };
+        if let Err(e) = written.and_then(|()| c.finish()) {
+            stop.get_or_insert(Stop::Output(e));
+        }
     }
     let gravity = match ideal {
         Some(id) => gravity::report(exp, id)?,
@@ -123,7 +268,13 @@ pub fn run(a: &RunArgs) -> Result<()> {
             print!("{text}");
         }
     }
-    if let Some(dest) = &a.json {
+    let done = session.trial_count();
+    let stop_text = stop.as_ref().map(|s| match s {
+        Stop::Failed(e) => e.to_string(),
+        Stop::Interrupted => format!("interrupted at trial {}", done + 1),
+        Stop::Output(e) => e.to_string(),
+    });
+    if a.json.is_some() {
         let doc = json!({
             "params": &exp.settings,
             "dt": exp.dt,
@@ -133,77 +284,108 @@ pub fn run(a: &RunArgs) -> Result<()> {
             "ideal_error": session.ideal().err().map(|e| e.to_string()),
             "trials": session.metrics(),
             "gravity": gravity,
-            "error": failure.as_ref().map(|e| e.to_string()),
+            "error": stop_text,
         });
         let text = serde_json::to_string_pretty(&doc)?;
-        if to_stdout {
-            println!("{text}");
-        } else {
-            std::fs::write(dest, text + "\n").with_context(|| format!("cannot write {dest}"))?;
+        match json_path {
+            None => println!("{text}"),
+            Some(p) => output::write_text("--json", p, &(text + "\n"))?,
         }
     }
-    match failure {
-        Some(e) => Err(e).context(format!(
-            "trial {} failed ({} trials finished)",
-            session.trial_count() + 1,
-            session.trial_count()
+    match stop {
+        Some(Stop::Failed(e)) => Err(e).context(format!(
+            "trial {} failed ({done} trials finished)",
+            done + 1
         )),
+        Some(Stop::Interrupted) => bail!(
+            "interrupted at trial {} ({done} trials finished and written)",
+            done + 1
+        ),
+        Some(Stop::Output(e)) => Err(e).context(format!("stopped after {done} trials")),
         None => Ok(()),
     }
 }
 
-fn header(cols: &mut String, prefix: &str, n: usize) {
+fn header(w: &mut dyn Write, prefix: &str, n: usize) -> io::Result<()> {
     for i in 1..=n {
-        let _ = write!(cols, ",{prefix}{i}");
+        write!(w, ",{prefix}{i}")?;
     }
-}
-
-fn write_file(path: &Path, text: &str) -> Result<()> {
-    let mut f =
-        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
-    f.write_all(text.as_bytes())?;
     Ok(())
 }
 
-fn write_trial_csv(dir: &Path, s: &Session4, rec: &TrialRecord<PAPER_DOF>) -> Result<()> {
-    let exp = s.experiment();
-    let mut out = String::from("t");
-    header(&mut out, "q", PAPER_DOF);
-    header(&mut out, "qdot", PAPER_DOF);
-    out.push_str(",x,y,xdot,ydot,xd,yd,xd_dot,yd_dot,vx,vy,vx_next,vy_next\n");
+fn write_trial_csv(
+    w: &mut dyn Write,
+    exp: &Experiment<PAPER_DOF>,
+    rec: &TrialRecord<PAPER_DOF>,
+) -> io::Result<()> {
+    w.write_all(b"t")?;
+    header(w, "q", PAPER_DOF)?;
+    header(w, "qdot", PAPER_DOF)?;
+    w.write_all(b",x,y,xdot,ydot,xd,yd,xd_dot,yd_dot,vx,vy,vx_next,vy_next\n")?;
     for i in 0..rec.t.len() {
         let tg = exp.target_at(i);
-        let _ = write!(out, "{}", rec.t[i]);
+        write!(w, "{}", rec.t[i])?;
         for v in rec.q[i].iter().chain(&rec.q_dot[i]) {
-            let _ = write!(out, ",{v}");
+            write!(w, ",{v}")?;
         }
         let (x, xd, v, vn) = (rec.x[i], rec.x_dot[i], rec.v[i], rec.v_next[i]);
-        let _ = writeln!(
-            out,
+        writeln!(
+            w,
             ",{},{},{},{},{},{},{},{},{},{},{},{}",
             x[0], x[1], xd[0], xd[1], tg.x.x, tg.x.y, tg.xd.x, tg.xd.y, v[0], v[1], vn[0], vn[1]
-        );
+        )?;
     }
-    write_file(&dir.join(format!("trial-{:03}.csv", rec.trial)), &out)
+    Ok(())
 }
 
-fn write_ideal_csv(dir: &Path, s: &Session4, id: &IdealSolution<PAPER_DOF>) -> Result<()> {
-    let exp = s.experiment();
-    let mut out = String::from("t");
-    header(&mut out, "q", PAPER_DOF);
-    header(&mut out, "qdot", PAPER_DOF);
-    out.push_str(",x,y,xd,yd,vdx,vdy\n");
+fn write_ideal_csv(
+    w: &mut dyn Write,
+    exp: &Experiment<PAPER_DOF>,
+    id: &IdealSolution<PAPER_DOF>,
+) -> io::Result<()> {
+    w.write_all(b"t")?;
+    header(w, "q", PAPER_DOF)?;
+    header(w, "qdot", PAPER_DOF)?;
+    w.write_all(b",x,y,xd,yd,vdx,vdy\n")?;
     for i in 0..id.t.len() {
         let tg = exp.target_at(i);
-        let _ = write!(out, "{}", id.t[i]);
+        write!(w, "{}", id.t[i])?;
         for v in id.q[i].iter().chain(&id.q_dot[i]) {
-            let _ = write!(out, ",{v}");
+            write!(w, ",{v}")?;
         }
-        let _ = writeln!(
-            out,
+        writeln!(
+            w,
             ",{},{},{},{},{},{}",
             id.x[i][0], id.x[i][1], tg.x.x, tg.x.y, id.v[i][0], id.v[i][1]
-        );
+        )?;
     }
-    write_file(&dir.join("ideal.csv"), &out)
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_files_are_recognised_and_nothing_else() {
+        for name in ["ideal.csv", "trial-001.csv", "trial-12345.csv"] {
+            assert!(is_run_file(name), "{name}");
+        }
+        for name in [
+            "trial-.csv",
+            "trial-1a.csv",
+            "notes.csv",
+            "trial-001.csv.tmp",
+        ] {
+            assert!(!is_run_file(name), "{name}");
+        }
+        assert!(is_run_file(&trial_file(7)));
+    }
+
+    #[test]
+    fn the_memory_estimate_allows_the_presets_and_refuses_the_finest_steps() {
+        assert!(memory_needed(2_000) < 20 << 20);
+        assert!(memory_needed(1_000_000) < MEMORY_LIMIT);
+        assert!(memory_needed(2_000_000) > MEMORY_LIMIT);
+    }
 }

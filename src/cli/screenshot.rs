@@ -1,40 +1,60 @@
 //! `bernstein screenshot`: the canvas after N trials, rendered offscreen to a PNG.
+//!
+//! Only PNG is written (lossless, with the canvas's alpha; other encoders would add crates
+//! for no use here): any other extension is refused before the work, and the file is
+//! written atomically. The trials stream: only the paths the canvas draws are kept.
 
+use std::collections::VecDeque;
 use std::path::PathBuf;
+use std::sync::Arc;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use glam::UVec2;
+use image::ImageEncoder as _;
+use image::codecs::png::PngEncoder;
 
+use bernstein::output::{self, short_numbers};
 use bernstein::render::OffscreenRenderer;
 use bernstein::sim::Session4;
 use bernstein::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 
 use super::SettingsArgs;
+use super::run::{experiment_within_memory, note_settings};
 
 #[derive(Debug, Args)]
 pub struct ScreenshotArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     /// Learning trials to run before rendering (0 shows the arm at rest).
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
     pub trials: usize,
-    #[arg(long, default_value_t = 1280)]
+    #[arg(long, default_value_t = 1280, allow_negative_numbers = true)]
     pub width: u32,
-    #[arg(long, default_value_t = 720)]
+    #[arg(long, default_value_t = 720, allow_negative_numbers = true)]
     pub height: u32,
     /// Time of the drawn posture within the last trial [s] (default: the end, T).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub time: Option<f64>,
     /// Also draw the ideal endpoint path x(q_d).
     #[arg(long)]
     pub ideal: bool,
-    /// The PNG to write.
+    /// The PNG to write (.png).
     #[arg(long)]
     pub out: PathBuf,
 }
 
 pub fn screenshot(a: &ScreenshotArgs) -> Result<()> {
+    screenshot_checked(a).map_err(|e| anyhow!(short_numbers(&format!("{e:#}"))))
+}
+
+/// Bytes per time sample of the paths kept and drawn: [`ViewOptions::max_paths`] paths of
+/// 8-byte points, kept once and copied once into the scene.
+fn path_bytes_per_sample(opts: &ViewOptions) -> u64 {
+    2 * 8 * opts.max_paths as u64
+}
+
+fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
     if a.width == 0 || a.height == 0 || a.width > 8192 || a.height > 8192 {
         bail!(
             "--width/--height must be 1..=8192, got {}×{}",
@@ -46,32 +66,51 @@ pub fn screenshot(a: &ScreenshotArgs) -> Result<()> {
         bail!("--time must be a finite time ≥ 0 s, got {t}");
     }
     let settings = a.settings.load()?;
-    let mut session = Session4::new(&settings)?;
     if a.trials > 0 {
-        session.run(a.trials)?;
+        bernstein::sim::ilc::check_trial_count(a.trials)?;
     }
-    let exp = session.experiment().clone();
-    let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
-    let last = session.records().last().cloned();
-    let input = CanvasInput {
-        experiment: &exp,
-        ideal: session.ideal().ok().map(|a| a.as_ref()),
-        paths: &paths,
-        animated: last.as_deref(),
-        time: a.time.unwrap_or(exp.duration()),
-    };
-    let viewport = UVec2::new(a.width, a.height);
+    output::check_file("--out", &a.out, &["png"])?;
+    note_settings(&a.settings, &settings);
     let opts = ViewOptions {
         show_ideal: a.ideal,
         ..ViewOptions::default()
     };
+    let exp = experiment_within_memory(&settings, path_bytes_per_sample(&opts))?;
+    let mut session = Session4::from_experiment(Arc::new(exp)).with_record_limit(2);
+    // The canvas draws the latest `max_paths` trials: keep those paths, not the records.
+    let keep = opts.max_paths.max(1);
+    let mut paths: VecDeque<TrialPath> = VecDeque::with_capacity(keep + 1);
+    for _ in 0..a.trials {
+        let rec = session.step()?;
+        if paths.len() == keep {
+            paths.pop_front();
+        }
+        paths.push_back(TrialPath::of(&rec));
+    }
+    let exp = session.experiment().clone();
+    let last = session.records().last().cloned();
+    let input = CanvasInput {
+        experiment: &exp,
+        ideal: session.ideal().ok().map(|a| a.as_ref()),
+        paths: paths.make_contiguous(),
+        animated: last.as_deref(),
+        time: a.time.unwrap_or(exp.duration()),
+    };
+    let viewport = UVec2::new(a.width, a.height);
     let scene = canvas_scene(&input, fit_camera(&exp, viewport), &opts);
     let mut renderer =
         OffscreenRenderer::new().context("cannot render without a graphics adapter")?;
     let image = renderer.render(&scene)?;
-    image
-        .save(&a.out)
-        .with_context(|| format!("cannot write {}", a.out.display()))?;
+    output::write_file("--out", &a.out, |w| {
+        PngEncoder::new(w)
+            .write_image(
+                image.as_raw(),
+                image.width(),
+                image.height(),
+                image::ExtendedColorType::Rgba8,
+            )
+            .map_err(std::io::Error::other)
+    })?;
     println!(
         "wrote {} ({}×{}, {} trials)",
         a.out.display(),

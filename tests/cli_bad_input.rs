@@ -1,0 +1,96 @@
+//! Bad command lines: each gives its exit code and a first line of stderr that names the
+//! option or field, in a few words (no number printed in hundreds of digits).
+
+use std::process::Command;
+
+/// argv, the exit code, and words the first line of stderr must contain.
+type Case = (&'static [&'static str], i32, &'static [&'static str]);
+
+const CASES: &[Case] = &[
+    // clap's own errors (exit 2) name the option; negative numbers reach the parser.
+    (&["run", "--trials", "-1"], 2, &["'-1'", "--trials"]),
+    (&["run", "--trials", "x"], 2, &["--trials"]),
+    (&["bench", "--trials", "-1"], 2, &["--trials"]),
+    // Our validation (exit 1) names the field and its value.
+    (&["run", "--trials", "0"], 1, &["trials", "0"]),
+    (&["run", "--trials", "10001"], 1, &["trials", "10001"]),
+    (&["run", "--dt", "-inf"], 1, &["task.dt", "-inf"]),
+    (&["run", "--dt", "-0.001"], 1, &["task.dt", "-0.001"]),
+    (&["run", "--dt", "nan"], 1, &["task.dt", "NaN"]),
+    (&["run", "--dt", "1e-300"], 1, &["task.dt", "1e-300"]),
+    (&["run", "--dt", "1e-6"], 1, &["task.dt", "GB", "larger dt"]),
+    (&["run", "--gravity", "-inf"], 1, &["gravity", "-inf"]),
+    (&["run", "--preset", "nope"], 1, &["nope"]),
+    (
+        &["run", "--json", "/proc/x.json"],
+        1,
+        &["--json", "/proc/x.json"],
+    ),
+    (
+        &["run", "--json", "results.txt"],
+        1,
+        &["--json", "results.txt", ".json"],
+    ),
+    (&["run", "--csv", "/proc/csv"], 1, &["--csv", "/proc/csv"]),
+    // A setting that does nothing is said, and the run goes on.
+    (
+        &["run", "--trials", "1", "--compensation", "full"],
+        0,
+        &["note", "--compensation full", "gravity"],
+    ),
+];
+
+#[cfg(feature = "app")]
+const APP_CASES: &[Case] = &[
+    (
+        &["screenshot", "--out", "k.jpg"],
+        1,
+        &["--out", "k.jpg", ".png"],
+    ),
+    (
+        &["screenshot", "--trials", "-1", "--out", "a.png"],
+        2,
+        &["--trials"],
+    ),
+    (
+        &["screenshot", "--time", "-inf", "--out", "a.png"],
+        1,
+        &["--time", "-inf"],
+    ),
+    (
+        &["screenshot", "--width", "-5", "--out", "a.png"],
+        2,
+        &["--width"],
+    ),
+    (
+        &["screenshot", "--dt", "1e-300", "--out", "a.png"],
+        1,
+        &["task.dt", "1e-300"],
+    ),
+];
+
+#[cfg(not(feature = "app"))]
+const APP_CASES: &[Case] = &[];
+
+#[test]
+fn every_bad_input_names_its_option_in_one_short_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut failures = Vec::new();
+    for (args, code, words) in CASES.iter().chain(APP_CASES) {
+        let out = Command::new(env!("CARGO_BIN_EXE_bernstein"))
+            .args(*args)
+            .current_dir(dir.path())
+            .output()
+            .expect("the binary starts");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let line = stderr.lines().next().unwrap_or("");
+        let missing: Vec<&&str> = words.iter().filter(|w| !line.contains(**w)).collect();
+        if out.status.code() != Some(*code) || !missing.is_empty() || line.len() > 300 {
+            failures.push(format!(
+                "{args:?}: exit {:?} (want {code}), first line {line:?}, missing {missing:?}",
+                out.status.code()
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "\n{}", failures.join("\n"));
+}
