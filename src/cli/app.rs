@@ -75,7 +75,8 @@ pub fn app(a: &AppArgs) -> Result<()> {
     }
     if let Some(p) = &a.screenshot {
         // Fails early (before a window opens) when the PNG cannot be written.
-        bernstein::output::check_file("--screenshot", p, &["png"])?;
+        bernstein::output::check_file("--screenshot", p, &["png"])
+            .context("cannot write the screenshot")?;
     }
     let Some(mode) = Mode::from_key(&a.mode) else {
         let known: Vec<&str> = Mode::ALL.iter().map(|m| m.key()).collect();

@@ -57,13 +57,14 @@ pub fn memory_needed(steps: usize) -> u64 {
 }
 
 /// The experiment of `settings`, refused when a run of it would need more than
-/// [`MEMORY_LIMIT`] (`extra_per_sample` bytes per time sample on top of a plain run).
+/// [`MEMORY_LIMIT`]: [`memory_needed`] and, on top, `extra.0` bytes and `extra.1` bytes
+/// per time sample.
 pub fn experiment_within_memory(
     settings: &Settings,
-    extra_per_sample: u64,
+    extra: (u64, u64),
 ) -> Result<Experiment<PAPER_DOF>> {
     let exp = Experiment::<PAPER_DOF>::new(settings)?;
-    let need = memory_needed(exp.steps) + (exp.steps as u64 + 1) * extra_per_sample;
+    let need = memory_needed(exp.steps) + extra.0 + (exp.steps as u64 + 1) * extra.1;
     if need > MEMORY_LIMIT {
         bail!(
             "`task.dt` = {}: {} steps over {} s need about {:.1} GB of memory, more than the \
@@ -203,7 +204,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         None => None,
     };
     note_settings(&a.settings, &settings);
-    let exp = experiment_within_memory(&settings, 0)?;
+    let exp = experiment_within_memory(&settings, (0, 0))?;
     let interrupted = interrupt_flag();
     // The first and the latest record stay (the fewest a session keeps); CSVs are written
     // from the record each step returns.

@@ -48,10 +48,12 @@ pub fn screenshot(a: &ScreenshotArgs) -> Result<()> {
     screenshot_checked(a).map_err(|e| anyhow!(short_numbers(&format!("{e:#}"))))
 }
 
-/// Bytes per time sample of the paths kept and drawn: [`ViewOptions::max_paths`] paths of
-/// 8-byte points, kept once and copied once into the scene.
-fn path_bytes_per_sample(opts: &ViewOptions) -> u64 {
-    2 * 8 * opts.max_paths as u64
+/// Memory drawing takes on top of the run, measured with the software Vulkan driver:
+/// ≈ 150 MB for the renderer, and per time sample 24 B for each of the
+/// [`ViewOptions::max_paths`] paths kept and drawn (8 B kept, its copy in the scene and its
+/// triangles) and 256 B for the target, the ideal path and the animated trial.
+fn drawing_memory(opts: &ViewOptions) -> (u64, u64) {
+    (160 << 20, 24 * opts.max_paths as u64 + 256)
 }
 
 fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
@@ -75,7 +77,7 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
         show_ideal: a.ideal,
         ..ViewOptions::default()
     };
-    let exp = experiment_within_memory(&settings, path_bytes_per_sample(&opts))?;
+    let exp = experiment_within_memory(&settings, drawing_memory(&opts))?;
     let mut session = Session4::from_experiment(Arc::new(exp)).with_record_limit(2);
     // The canvas draws the latest `max_paths` trials: keep those paths, not the records.
     let keep = opts.max_paths.max(1);
