@@ -112,9 +112,9 @@ pub fn progress(trials: usize) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(trials as u64);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{bar:30} trial {pos}/{len}, {elapsed} (about {eta} left) {msg}",
-    ) {
+    // Short enough for an 80-column terminal: a wrapped bar redraws on two lines.
+    if let Ok(style) = ProgressStyle::with_template("{bar:20} {pos}/{len} trials  eta {eta}  {msg}")
+    {
         bar.set_style(style);
     }
     bar
