@@ -4,10 +4,13 @@
 //! summary goes to standard output (standard error when the JSON takes it); the JSON is in
 //! SI units, its fields documented in each experiment's module.
 
-use anyhow::{Context, Result};
+use std::path::Path;
+
+use anyhow::Result;
 use clap::{Arg, ArgMatches, Args, FromArgMatches};
 
 use bernstein::experiments::{self, Cancel};
+use bernstein::output;
 use bernstein::registry::Entry;
 
 use super::SettingsArgs;
@@ -26,9 +29,28 @@ pub fn subcommands() -> Vec<clap::Command> {
 
 /// Runs the mode of `entry` on the command line `m`.
 pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
-    let base = SettingsArgs::from_arg_matches(m)?.load()?;
     let json = m.get_one::<String>("json").cloned();
-    let report = entry.mode.run_cli(&base, m, &mut |_| {}, &Cancel::new())?;
+    // The output path is checked before the work.
+    if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
+        output::check_file("--json", Path::new(dest), &["json"])?;
+    }
+    let base = SettingsArgs::from_arg_matches(m)?.load()?;
+    // Ctrl-C or SIGTERM stops the run between slices (a variability case, …).
+    let cancel = Cancel::from_flag(super::run::interrupt_flag());
+    let bar = progress_bar();
+    let report = entry.mode.run_cli(
+        &base,
+        m,
+        &mut |f| bar.set_position((100.0 * f).round() as u64),
+        &cancel,
+    );
+    bar.finish_and_clear();
+    let report = match report {
+        Err(experiments::CliError::Run(experiments::RunError::Cancelled)) => {
+            anyhow::bail!("{}: interrupted; nothing was written", entry.mode.key())
+        }
+        r => r?,
+    };
     for n in &report.notes {
         eprintln!("note: {n}");
     }
@@ -43,8 +65,21 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
         if to_stdout {
             println!("{text}");
         } else {
-            std::fs::write(&dest, text + "\n").with_context(|| format!("cannot write {dest}"))?;
+            output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
         }
     }
     Ok(())
+}
+
+/// A percentage bar on stderr when it is a terminal, hidden otherwise.
+fn progress_bar() -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(100);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:20} {pos} %  eta {eta}") {
+        bar.set_style(style);
+    }
+    bar
 }

@@ -65,6 +65,11 @@ impl Cancel {
         Self::default()
     }
 
+    /// A flag set elsewhere (e.g. by a signal handler) cancels the run.
+    pub fn from_flag(flag: Arc<AtomicBool>) -> Self {
+        Cancel(flag)
+    }
+
     pub fn cancel(&self) {
         self.0.store(true, Ordering::Relaxed);
     }
