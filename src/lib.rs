@@ -14,10 +14,14 @@
 //!   tests read. [`urlstate`] is the shareable state as a URL fragment.
 //! * `render` (feature `app`): a plain [`render::Scene`] drawn by our own wgpu
 //!   pipelines, in an egui paint callback or into an offscreen texture.
+//! * [`output`] (native, no graphics): output files checked before the work and written
+//!   atomically, and numbers in messages in short form.
 //! * `ui` / `app` / `view` (feature `app`): egui widgets, the eframe application and
 //!   the scenes built from simulation results; `web` is the wasm entry point.
 
 pub mod experiments;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod output;
 pub mod registry;
 pub mod sim;
 pub mod urlstate;
