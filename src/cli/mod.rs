@@ -11,6 +11,8 @@ use bernstein::sim::{Settings, presets};
 #[cfg(feature = "app")]
 mod app;
 mod bench;
+#[cfg(feature = "app")]
+mod figure;
 mod modes;
 mod run;
 #[cfg(feature = "app")]
@@ -41,6 +43,9 @@ pub enum Command {
     /// Render the canvas after N learned trials to a PNG, without a window.
     #[cfg(feature = "app")]
     Screenshot(screenshot::ScreenshotArgs),
+    /// Write one of the paper's figures (5, 6, 7 or the error per trial) as SVG or PNG.
+    #[cfg(feature = "app")]
+    Figure(figure::FigureArgs),
 }
 
 /// The command line: the commands above and one per experiment of the registry
@@ -130,6 +135,8 @@ pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
         Some(Command::Bench(a)) => bench::bench(&a),
         #[cfg(feature = "app")]
         Some(Command::Screenshot(a)) => screenshot::screenshot(&a),
+        #[cfg(feature = "app")]
+        Some(Command::Figure(a)) => figure::figure(&a),
         Some(Command::Presets) => {
             for name in presets::names() {
                 let s = presets::builtin(name).context("built-in preset")?;

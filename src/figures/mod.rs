@@ -302,13 +302,12 @@ pub fn png(svg_text: &str, dpi: f64) -> Result<Vec<u8>, PngError> {
     fonts.set_sans_serif_family("Ubuntu");
     let options = resvg::usvg::Options {
         fontdb: Arc::new(fonts),
-        dpi: dpi as f32,
         ..Default::default()
     };
     let tree = resvg::usvg::Tree::from_str(svg_text, &options)
         .map_err(|e| PngError::Parse(e.to_string()))?;
     let size = tree.size();
-    // usvg reads mm at 96 dpi; scale to the asked resolution.
+    // usvg reads mm at its default 96 dpi; scale to the asked resolution.
     let scale = (dpi / 96.0) as f32;
     let (width, height) = (
         (size.width() * scale).round() as u32,

@@ -11,6 +11,11 @@ const SMALL: f64 = 2.6;
 /// Font size of axis labels [mm].
 const LABEL: f64 = 3.0;
 
+/// A length rounded to µm of the figure (compact files, same numbers every time).
+pub fn r(v: f64) -> f64 {
+    (v * 1000.0).round() / 1000.0
+}
+
 /// `#rrggbb` of a colour.
 pub fn hex(c: Rgba) -> String {
     let b = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
@@ -76,7 +81,7 @@ impl Axis {
     }
 
     /// Tick values and their labels.
-    fn ticks(&self) -> Vec<(f64, String)> {
+    pub(crate) fn ticks(&self) -> Vec<(f64, String)> {
         if self.log {
             let (lo, hi) = (
                 self.min.log10().round() as i32,
@@ -180,8 +185,8 @@ impl Plot {
             svg::node::element::Definitions::new().add(
                 svg::node::element::ClipPath::new().set("id", clip_id).add(
                     Rectangle::new()
-                        .set("x", l)
-                        .set("y", t)
+                        .set("x", r(l))
+                        .set("y", r(t))
                         .set("width", w)
                         .set("height", h),
                 ),
@@ -189,8 +194,8 @@ impl Plot {
         );
         g = g.add(
             Rectangle::new()
-                .set("x", l)
-                .set("y", t)
+                .set("x", r(l))
+                .set("y", r(t))
                 .set("width", w)
                 .set("height", h)
                 .set("fill", "none")
@@ -238,10 +243,10 @@ impl Plot {
             let (x0, y0) = (l + w - lw - 1.5, t + 1.5);
             g = g.add(
                 Rectangle::new()
-                    .set("x", x0)
-                    .set("y", y0)
-                    .set("width", lw)
-                    .set("height", 1.5 + 3.6 * rows)
+                    .set("x", r(x0))
+                    .set("y", r(y0))
+                    .set("width", r(lw))
+                    .set("height", r(1.5 + 3.6 * rows))
                     .set("fill", "#ffffff")
                     .set("fill-opacity", 0.85)
                     .set("stroke", "#c8c8c8")
@@ -250,10 +255,10 @@ impl Plot {
             for (i, (label, colour, dashed)) in self.legend.iter().enumerate() {
                 let y = y0 + 2.9 + 3.6 * i as f64;
                 let mut line = Line::new()
-                    .set("x1", x0 + 1.5)
-                    .set("y1", y - 0.8)
-                    .set("x2", x0 + 7.0)
-                    .set("y2", y - 0.8)
+                    .set("x1", r(x0 + 1.5))
+                    .set("y1", r(y - 0.8))
+                    .set("x2", r(x0 + 7.0))
+                    .set("y2", r(y - 0.8))
                     .set("stroke", hex(*colour))
                     .set("stroke-width", 0.6);
                 if *dashed {
@@ -268,10 +273,10 @@ impl Plot {
 
 fn tick(x1: f64, y1: f64, x2: f64, y2: f64) -> Line {
     Line::new()
-        .set("x1", x1)
-        .set("y1", y1)
-        .set("x2", x2)
-        .set("y2", y2)
+        .set("x1", r(x1))
+        .set("y1", r(y1))
+        .set("x2", r(x2))
+        .set("y2", r(y2))
         .set("stroke", "#202024")
         .set("stroke-width", 0.25)
 }
@@ -279,8 +284,8 @@ fn tick(x1: f64, y1: f64, x2: f64, y2: f64) -> Line {
 /// A text label at (x, y) [mm].
 pub fn text(x: f64, y: f64, s: &str, size: f64, anchor: &str) -> Text {
     Text::new(s)
-        .set("x", x)
-        .set("y", y)
+        .set("x", r(x))
+        .set("y", r(y))
         .set("font-family", "Ubuntu, DejaVu Sans, sans-serif")
         .set("font-size", size)
         .set("text-anchor", anchor)

@@ -1,0 +1,91 @@
+//! `bernstein figure`: one of the paper's figures from a learning run, as SVG (vector,
+//! for papers) or PNG (at `--dpi`), chosen by the extension of `--out`. The output path
+//! and the figure are checked before the work; the file is written atomically. Only the
+//! records of the chosen trials are kept.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Result, bail};
+use clap::Args;
+
+use bernstein::experiments::cli::{NumberList, parse_number_list};
+use bernstein::figures::{self, Figure, FigureData};
+use bernstein::output;
+use bernstein::sim::{MAX_TRIALS, Session4};
+
+use super::SettingsArgs;
+
+#[derive(Debug, Args)]
+pub struct FigureArgs {
+    #[command(flatten)]
+    pub settings: SettingsArgs,
+    /// Which figure: 5 (endpoint paths and postures), 6 (v_k vs v_d), 7 (v_x over the
+    /// trials) or error (the endpoint error per trial).
+    #[arg(long, value_enum)]
+    pub fig: Figure,
+    /// The trials shown, comma-separated (the last one is also the one of Fig. 6 and of
+    /// the postures; the error figure shows every trial up to it).
+    #[arg(long, value_parser = parse_number_list, default_value = "1,3,5,10", allow_hyphen_values = true)]
+    pub trials: NumberList,
+    /// Resolution of a PNG [dots per inch]; the figure is 160 × 110 mm.
+    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
+    pub dpi: f64,
+    /// The file to write: FILE.svg or FILE.png.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// The chosen trials, sorted, each a whole number in 1 ..= MAX_TRIALS.
+fn trials(list: &NumberList) -> Result<Vec<usize>> {
+    let mut out = Vec::new();
+    for &v in &list.0 {
+        if !(v.is_finite() && v.fract() == 0.0 && v >= 1.0 && v <= MAX_TRIALS as f64) {
+            bail!("--trials: `{v}` is not a trial number (1 ..= {MAX_TRIALS})");
+        }
+        out.push(v as usize);
+    }
+    out.sort_unstable();
+    out.dedup();
+    if out.is_empty() {
+        bail!("--trials: no trial given");
+    }
+    Ok(out)
+}
+
+pub fn figure(a: &FigureArgs) -> Result<()> {
+    output::check_file("--out", &a.out, &["svg", "png"])?;
+    let png = a
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if png && !(a.dpi.is_finite() && (10.0..=2400.0).contains(&a.dpi)) {
+        bail!("--dpi: {} is outside 10 ..= 2400", a.dpi);
+    }
+    let chosen = trials(&a.trials)?;
+    let last = *chosen.last().unwrap_or(&1);
+    let settings = a.settings.load()?;
+    let mut session = Session4::new(&settings)?.with_record_limit(2);
+    let mut records = Vec::with_capacity(chosen.len());
+    for k in 1..=last {
+        let record = session.step()?;
+        if chosen.contains(&k) {
+            records.push(Arc::clone(&record));
+        }
+    }
+    let data = FigureData {
+        experiment: session.experiment(),
+        ideal: session.ideal().ok().map(|a| a.as_ref()),
+        records: &records,
+        metrics: session.metrics(),
+    };
+    let svg = figures::svg(a.fig, &data);
+    if png {
+        let bytes = figures::png(&svg, a.dpi)?;
+        output::write_file("--out", &a.out, |w| w.write_all(&bytes))?;
+    } else {
+        output::write_text("--out", Path::new(&a.out), &svg)?;
+    }
+    println!("wrote {}", a.out.display());
+    Ok(())
+}
