@@ -14,6 +14,8 @@ mod bench;
 #[cfg(feature = "app")]
 mod figure;
 mod modes;
+#[cfg(feature = "app")]
+mod record;
 mod run;
 #[cfg(feature = "app")]
 mod screenshot;
@@ -46,6 +48,9 @@ pub enum Command {
     /// Write one of the paper's figures (5, 6, 7 or the error per trial) as SVG or PNG.
     #[cfg(feature = "app")]
     Figure(figure::FigureArgs),
+    /// Record the learning as an animated GIF: the arm writing trial 1, 2, … N.
+    #[cfg(feature = "app")]
+    Record(record::RecordArgs),
 }
 
 /// The command line: the commands above and one per experiment of the registry
@@ -137,6 +142,8 @@ pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
         Some(Command::Screenshot(a)) => screenshot::screenshot(&a),
         #[cfg(feature = "app")]
         Some(Command::Figure(a)) => figure::figure(&a),
+        #[cfg(feature = "app")]
+        Some(Command::Record(a)) => record::record(&a),
         Some(Command::Presets) => {
             for name in presets::names() {
                 let s = presets::builtin(name).context("built-in preset")?;

@@ -37,7 +37,7 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
     let base = SettingsArgs::from_arg_matches(m)?.load()?;
     // Ctrl-C or SIGTERM stops the run between slices (a variability case, …).
     let cancel = Cancel::from_flag(super::run::interrupt_flag());
-    let bar = progress_bar();
+    let bar = progress_bar(100);
     let report = entry.mode.run_cli(
         &base,
         m,
@@ -71,14 +71,14 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
     Ok(())
 }
 
-/// A percentage bar on stderr when it is a terminal, hidden otherwise.
-fn progress_bar() -> indicatif::ProgressBar {
+/// A bar of `len` steps on stderr when it is a terminal, hidden otherwise.
+pub fn progress_bar(len: u64) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
-    let bar = indicatif::ProgressBar::new(100);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:20} {pos} %  eta {eta}") {
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:20} {pos}/{len}  eta {eta}") {
         bar.set_style(style);
     }
     bar
