@@ -41,6 +41,8 @@ pub const MAX_CANVAS_PATHS: usize = 40;
 pub const MAX_PLOT_TRIALS: usize = 8;
 /// While a slider is dragged, settings are sent at most this often [s].
 pub const LOAD_THROTTLE: f64 = 0.25;
+/// Trials learnt and played when the app greets a first visit.
+pub const GREETING_TRIALS: usize = 10;
 /// Frame interval asked for while animating or learning.
 const FRAME: Duration = Duration::from_millis(16);
 
@@ -52,6 +54,8 @@ pub struct AppInit {
     /// frames (the web, and tests that want every step in order).
     pub threaded: bool,
     pub notes: Vec<String>,
+    /// Greet a first visit: learn the paper's 10 trials and play them in turn.
+    pub greet: bool,
 }
 
 impl AppInit {
@@ -60,6 +64,7 @@ impl AppInit {
             settings,
             threaded,
             notes: Vec::new(),
+            greet: false,
         }
     }
 
@@ -132,6 +137,9 @@ impl BernsteinApp {
             automation: None,
         };
         app.learning_mut().notes = init.notes;
+        if init.greet {
+            app.learning_mut().greet(GREETING_TRIALS);
+        }
         app
     }
 

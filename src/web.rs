@@ -122,6 +122,11 @@ pub fn start() {
     wasm_bindgen_futures::spawn_local(async move {
         let mut init = AppInit::new(settings, false);
         init.notes = notes;
+        // A first visit (no settings in the link) is greeted by the learning itself.
+        init.greet = hash.trim_start_matches('#').is_empty()
+            && !query.contains("notour")
+            && !still
+            && crate::app::web_state::tour_on_open();
         let result = eframe::WebRunner::new()
             .start(
                 canvas,

@@ -76,7 +76,9 @@ try {
   };
 
   const t0 = Date.now();
-  await page.goto(base + "?backend=webgl", { waitUntil: "load" });
+  // `notour`: a still arm, as a visitor who chose not to be greeted (the greeting of a
+  // plain first open is checked at the end).
+  await page.goto(base + "?backend=webgl&notour", { waitUntil: "load" });
   let s = await waitFor("the first rendered frame", (s) => s.frames >= 1, 60000);
   results.first_frame_ms = Date.now() - t0;
   // Let the layout settle (the first frames size the panels).
@@ -174,6 +176,14 @@ try {
     if (s.mode_error) fail(`${mode}: ${s.mode_error}`);
     results.modes[mode] = Date.now() - m0;
   }
+
+  // A plain first open greets the visitor: the paper's 10 trials are learnt in the
+  // background and played in turn, trial 1 first.
+  const g0 = Date.now();
+  await page.goto(base + "?backend=webgl&greet", { waitUntil: "load" });
+  s = await waitFor("the greeting's first trial", (s) => s.tour && s.selected === 1 && s.trials >= 1, 60000);
+  s = await waitFor("the greeting's 10 trials, trial 2 shown", (s) => s.trials >= 10 && s.selected >= 2, 60000);
+  results.greeting_ms = Date.now() - g0;
 
   // The app's own timing of the paper experiment in the page.
   await page.goto(base + "?backend=webgl&bench", { waitUntil: "load" });

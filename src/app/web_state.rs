@@ -98,7 +98,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?}}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -114,7 +114,9 @@ impl BernsteinApp {
                 mode,
                 mode_done,
                 mode_error.map_or("null".into(), |e| format!("{e:?}")),
-                keys
+                keys,
+                learning.is_touring(),
+                learning.selected()
             )
         });
         if let Some(el) = web_sys::window()
@@ -123,5 +125,23 @@ impl BernsteinApp {
         {
             el.set_text_content(Some(&json));
         }
+    }
+}
+
+/// The browser's storage key of the "play the trials on open" choice.
+const TOUR_KEY: &str = "bernstein.tour-on-open";
+
+/// Whether a first open plays the trials (unless the visitor chose not to, in this browser).
+pub fn tour_on_open() -> bool {
+    web_sys::window()
+        .and_then(|w| w.local_storage().ok().flatten())
+        .and_then(|s| s.get_item(TOUR_KEY).ok().flatten())
+        .is_none_or(|v| v != "off")
+}
+
+/// Keeps the visitor's choice in the browser's storage.
+pub fn set_tour_on_open(on: bool) {
+    if let Some(s) = web_sys::window().and_then(|w| w.local_storage().ok().flatten()) {
+        let _ = s.set_item(TOUR_KEY, if on { "on" } else { "off" });
     }
 }

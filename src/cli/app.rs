@@ -47,6 +47,10 @@ pub struct AppArgs {
         value_parser = clap::builder::PossibleValuesParser::new(registry::keys())
     )]
     pub mode: String,
+    /// Open on a still arm: do not learn and play the paper's trials on open (the
+    /// greeting of a plain `bernstein`).
+    #[arg(long)]
+    pub no_tour: bool,
 }
 
 impl AppArgs {
@@ -111,7 +115,12 @@ pub fn app(a: &AppArgs) -> Result<()> {
             0
         },
     });
-    let init = AppInit::new(settings, true);
+    let mut init = AppInit::new(settings, true);
+    // A plain open is greeted by the learning itself; a scripted or asked-for one is not.
+    init.greet = !a.no_tour
+        && a.trials == 0
+        && a.exit_after_frames.is_none()
+        && mode == registry::default_key();
     let trials = if a.learn_after_frames > 0 {
         0
     } else {

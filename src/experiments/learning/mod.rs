@@ -4,6 +4,7 @@
 //! runner, and its command line is `bernstein run` (streamed trial by trial, with CSV).
 
 pub mod engine;
+pub mod tour;
 #[cfg(feature = "app")]
 pub mod view;
 

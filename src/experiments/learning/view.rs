@@ -14,6 +14,7 @@ use egui::{Key, Modifiers};
 use glam::UVec2;
 
 use super::Learning;
+use super::tour::{Tour, TourStep};
 use super::engine::{Command, Event, LearningEngine, LearningRunner};
 use crate::app::canvas::{self, CanvasContent, CanvasState};
 use crate::app::history::TrialHistory;
@@ -62,7 +63,14 @@ pub struct LearningView {
     trials_ui: TrialsUi,
     plots_ui: PlotsUi,
     canvas: CanvasState,
+    /// The greeting of a first open, while it plays.
+    tour: Option<Tour>,
 }
+
+/// The hint shown while the greeting plays.
+pub const TOUR_HINT: &str = "The paper's first 10 trials play in turn, each closer to α. \
+     Try next: drag κ or Φ on the left (it re-learns at once), or step back through the \
+     trials with Shift + ← / →.";
 
 impl NewView for Learning {
     fn new_view(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
@@ -105,6 +113,7 @@ impl LearningView {
             trials_ui: TrialsUi::default(),
             plots_ui: PlotsUi::default(),
             canvas: CanvasState::default(),
+            tour: None,
         };
         v.send_load(settings, 0.0);
         v
@@ -116,6 +125,51 @@ impl LearningView {
             self.run_after_load = self.run_after_load.max(n);
         } else {
             self.run(n);
+        }
+    }
+
+    /// Greets a first visit: learns `trials` trials in the background and plays them one
+    /// after another from trial 1, with a hint of what to try next.
+    pub fn greet(&mut self, trials: usize) {
+        self.learn(trials);
+        self.tour = Some(Tour::new(trials));
+        self.trials_ui.playing = true;
+        self.notes.push(TOUR_HINT.into());
+    }
+
+    /// The trial shown (0: none yet).
+    pub fn selected(&self) -> usize {
+        self.trials_ui.selected
+    }
+
+    /// Whether the greeting plays.
+    pub fn is_touring(&self) -> bool {
+        self.tour.is_some()
+    }
+
+    /// Ends the greeting (the user took over).
+    fn end_tour(&mut self) {
+        if self.tour.take().is_some() {
+            self.notes.retain(|n| n != TOUR_HINT);
+            self.trials_ui.follow_latest = self.trials_ui.selected == self.history.len();
+        }
+    }
+
+    /// One step of the greeting, after the animation advanced.
+    fn tour_step(&mut self) {
+        let Some(tour) = &mut self.tour else { return };
+        match tour.step(self.history.len(), self.trials_ui.time, self.trials_ui.selected) {
+            TourStep::Wait => {}
+            TourStep::Show(k) => {
+                if self.trials_ui.selected != k {
+                    self.trials_ui.selected = k;
+                    if k == 1 {
+                        self.trials_ui.time = 0.0;
+                    }
+                }
+                self.trials_ui.follow_latest = false;
+            }
+            TourStep::Done => self.end_tour(),
         }
     }
 
@@ -176,6 +230,9 @@ impl LearningView {
 
     /// Starts a new session with the edited settings.
     pub(crate) fn send_load(&mut self, settings: &Settings, now: f64) {
+        if self.loads_sent > 0 {
+            self.end_tour();
+        }
         let relearn = if self.trials_ui.relearn {
             (self.history.len() + self.queued).max(self.relearn_goal)
         } else {
@@ -283,6 +340,7 @@ impl LearningView {
     }
 
     pub(crate) fn apply(&mut self, action: TrialsAction) {
+        self.end_tour();
         match action {
             TrialsAction::Run(n) => self.run(n),
             TrialsAction::Reset => {
@@ -331,6 +389,25 @@ impl LearningView {
     }
 
     pub(crate) fn left_panel(&mut self, ui: &mut egui::Ui, settings: &mut Settings) {
+        if self.tour.is_some() {
+            let mut stop = false;
+            ui.horizontal_wrapped(|ui| {
+                ui.label(egui::RichText::new("Playing the paper's trials in turn").small().strong());
+                stop = ui.small_button("stop").clicked();
+                #[cfg(target_arch = "wasm32")]
+                if ui
+                    .small_button("don't play on open")
+                    .on_hover_text("Open on a still arm next time (kept in this browser)")
+                    .clicked()
+                {
+                    crate::app::web_state::set_tour_on_open(false);
+                    stop = true;
+                }
+            });
+            if stop {
+                self.end_tour();
+            }
+        }
         let info = TrialsInfo {
             trials: self.history.len(),
             queued: self.queued,
@@ -441,6 +518,7 @@ impl ModeView for LearningView {
         if self.animating() {
             self.trials_ui.advance(dt, self.duration());
         }
+        self.tour_step();
     }
 
     fn panel(&mut self, ui: &mut egui::Ui, base: &mut Settings) {
@@ -471,7 +549,7 @@ impl ModeView for LearningView {
     }
 
     fn wants_repaint(&self) -> bool {
-        self.animating() || self.is_learning() || self.dirty
+        self.animating() || self.is_learning() || self.dirty || self.tour.is_some()
     }
 
     fn has_result(&self) -> bool {
@@ -532,5 +610,33 @@ mod tests {
         assert_eq!(v.trial_count(), 2);
         assert!(!v.is_learning());
         assert!(v.default_scene(&s, UVec2::new(320, 200)).is_ok());
+    }
+
+    #[test]
+    fn the_greeting_plays_trial_1_then_2_and_a_choice_ends_it() {
+        let s = presets::paper();
+        let mut v = LearningView::new(&s, false);
+        v.greet(3);
+        let ctx = egui::Context::default();
+        let mut frame = |v: &mut LearningView| {
+            v.poll();
+            v.begin_frame(&ctx, 0.05);
+        };
+        for _ in 0..5 {
+            frame(&mut v);
+        }
+        assert_eq!(v.trial_count(), 3);
+        assert!(v.is_touring() && v.notes.iter().any(|n| n == TOUR_HINT));
+        assert_eq!(v.trials_ui.selected, 1, "trial 1 first, though 3 have arrived");
+        // T = 2 s at 0.05 s a frame (clamped to 0.1 s by the animation): trial 2 next.
+        for _ in 0..40 {
+            frame(&mut v);
+        }
+        assert_eq!(v.trials_ui.selected, 2);
+        // The user picks a trial: the tour ends, the hint goes.
+        v.trials_ui.select(1, 3);
+        frame(&mut v);
+        assert!(!v.is_touring() && !v.notes.iter().any(|n| n == TOUR_HINT));
+        assert_eq!(v.trials_ui.selected, 1);
     }
 }
