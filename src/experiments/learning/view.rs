@@ -618,7 +618,7 @@ mod tests {
         let mut v = LearningView::new(&s, false);
         v.greet(3);
         let ctx = egui::Context::default();
-        let mut frame = |v: &mut LearningView| {
+        let frame = |v: &mut LearningView| {
             v.poll();
             v.begin_frame(&ctx, 0.05);
         };
