@@ -102,6 +102,15 @@ pub struct ContrastOutcome {
 
 /// Runs the ideal motion and the IK contrast with both indices.
 pub fn contrast_runs(settings: &Settings, p: &ContrastParams) -> Result<ContrastOutcome, SimError> {
+    for (i, d) in p.centre_deg.iter().enumerate() {
+        if !(d.is_finite() && d.abs() <= 720.0) {
+            return Err(SimError::invalid(
+                format!("contrast.centre_deg[{i}] (--centre-deg)"),
+                *d,
+                "a joint angle must be finite, within ±720°",
+            ));
+        }
+    }
     let experiment = Arc::new(Experiment::<PAPER_DOF>::new(settings)?);
     let (ideal, ideal_error) = match ideal_signal(&experiment) {
         Ok(id) => (Some(Arc::new(id)), None),

@@ -54,6 +54,15 @@ fn fixed<const N: usize>(field: &str, values: &[f64]) -> Result<[f64; N], SimErr
     })
 }
 
+/// Largest link length accepted [m].
+pub const MAX_LENGTH: f64 = 100.0;
+/// Largest link mass accepted [kg].
+pub const MAX_MASS: f64 = 1e6;
+/// Largest link inertia accepted [kg·m²].
+pub const MAX_INERTIA: f64 = 1e6;
+/// Largest joint damping accepted [N·m·s].
+pub const MAX_DAMPING: f64 = 1e6;
+
 impl<const N: usize> Arm<N> {
     /// Builds an arm from parameters, checking every value (finite; lengths, masses and
     /// inertias > 0; the centre of mass inside its link; damping ≥ 0).
@@ -67,6 +76,21 @@ impl<const N: usize> Arm<N> {
             require_positive(&format!("arm.lengths[{i}]"), lengths[i])?;
             require_positive(&format!("arm.masses[{i}]"), masses[i])?;
             require_positive(&format!("arm.inertias[{i}]"), inertias[i])?;
+            // Far beyond any arm, and where the inertia matrix would overflow.
+            for (field, v, max) in [
+                ("lengths", lengths[i], MAX_LENGTH),
+                ("masses", masses[i], MAX_MASS),
+                ("inertias", inertias[i], MAX_INERTIA),
+                ("joint_damping", joint_damping[i], MAX_DAMPING),
+            ] {
+                if v > max {
+                    return Err(SimError::invalid(
+                        format!("arm.{field}[{i}]"),
+                        v,
+                        "is beyond any arm (lengths ≤ 100 m, masses ≤ 10⁶ kg, inertias ≤ 10⁶ kg·m², dampings ≤ 10⁶ N·m·s)",
+                    ));
+                }
+            }
             let c = require_finite(&format!("arm.com[{i}]"), com[i])?;
             if !(0.0..=lengths[i]).contains(&c) {
                 return Err(SimError::invalid(

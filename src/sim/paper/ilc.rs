@@ -79,7 +79,10 @@ fn v_at_stage(v0: Vector2<f64>, v1: Vector2<f64>, stage: usize) -> Vector2<f64> 
 fn not_positive_definite(t: f64) -> SimError {
     SimError::Diverged {
         t,
-        what: "the inertia matrix is not positive definite (non-finite state)".into(),
+        what: format!(
+            "the inertia matrix is not positive definite (non-finite state); {}",
+            crate::sim::mechanics::control::checks::SMALLER_STEP
+        ),
     }
 }
 

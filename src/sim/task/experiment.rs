@@ -78,6 +78,9 @@ pub enum Anchor {
 /// The largest start mismatch accepted with `anchor = "curve"` [m].
 pub const MAX_START_OFFSET: f64 = 0.005;
 
+/// Longest duration accepted [s].
+pub const MAX_DURATION: f64 = 3600.0;
+
 /// Longest simulation accepted, in time steps.
 pub const MAX_STEPS: usize = 2_000_000;
 
@@ -109,17 +112,61 @@ pub fn step_count(prefix: &str, duration: f64, dt: f64) -> Result<(usize, f64), 
             "must not exceed the duration",
         ));
     }
+    if duration > MAX_DURATION {
+        return Err(SimError::invalid(
+            format!("{prefix}duration"),
+            duration,
+            "too long: at most 3600 s",
+        ));
+    }
     let steps_f = (duration / dt).round();
     if steps_f > MAX_STEPS as f64 {
         return Err(SimError::invalid(
             format!("{prefix}dt"),
             dt,
-            "too small: more than 2 000 000 steps",
+            "too small for the duration: more than 2 000 000 steps",
         ));
     }
     let steps = (steps_f as usize).max(1);
     Ok((steps, duration / steps as f64))
 }
+
+/// The curve as written must be a drawing the arm could make: finite, within a few reaches
+/// of the base (far away, anchoring it on the arm would cancel all its digits) and no
+/// larger than the workspace.
+fn check_curve_geometry(curve: &dyn Curve, reach: f64) -> Result<(), SimError> {
+    let n = 256;
+    let (mut lo, mut hi) = (
+        Vector2::repeat(f64::INFINITY),
+        Vector2::repeat(f64::NEG_INFINITY),
+    );
+    for i in 0..=n {
+        let p = curve.eval(curve.duration() * i as f64 / n as f64).x;
+        for (k, v) in [p.x, p.y].into_iter().enumerate() {
+            if !v.is_finite() || v.abs() > CURVE_PLACE_REACHES * reach {
+                return Err(SimError::invalid(
+                    format!("task.curve (coordinate {})", ["x", "y"][k]),
+                    v,
+                    "the curve must lie within 10 arm reaches of the base",
+                ));
+            }
+        }
+        lo = lo.inf(&p);
+        hi = hi.sup(&p);
+    }
+    let size = (hi - lo).norm();
+    if size > 2.0 * reach {
+        return Err(SimError::invalid(
+            "task.curve (size)",
+            size,
+            "the curve is larger than the arm's workspace (its diameter, twice the reach)",
+        ));
+    }
+    Ok(())
+}
+
+/// How far from the base a curve may be written, in arm reaches.
+const CURVE_PLACE_REACHES: f64 = 10.0;
 
 /// A validated experiment: the plant, the gains, the target sampled on the half-step grid.
 #[derive(Debug)]
@@ -183,6 +230,7 @@ impl<const N: usize> Experiment<N> {
         }
         let start = arm.endpoint(&q0);
         let raw = task.curve.build(duration)?;
+        check_curve_geometry(raw.as_ref(), arm.reach())?;
         let x0 = raw.eval(0.0).x;
         let offset = start - x0;
         let (curve, ideal_offset): (Box<dyn Curve>, _) = match task.anchor {

@@ -27,16 +27,90 @@ pub fn names() -> Vec<&'static str> {
     BUILTIN.iter().map(|(n, _)| *n).collect()
 }
 
-/// Parses preset TOML; the error names the offending key and line.
+/// Parses preset TOML; the error is one line with the line and column of the problem.
 pub fn parse(name: &str, source: &str) -> Result<Settings, SimError> {
     let mut s: Settings = toml::from_str(source).map_err(|e| SimError::Preset {
         name: name.to_string(),
-        message: e.to_string().trim_end().to_string(),
+        message: parse_message(source, &e),
     })?;
     if s.name.is_empty() {
         s.name = name.to_string();
     }
     Ok(s)
+}
+
+/// Longest message kept of a parse error [characters].
+const MAX_MESSAGE: usize = 240;
+
+/// One line for a TOML error: "line L, column C: what", in our words where the parser's
+/// are about our types, cut to [`MAX_MESSAGE`] characters (never echoing a long line).
+fn parse_message(source: &str, e: &toml::de::Error) -> String {
+    let raw = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    let what = if raw.contains("untagged enum LearningGain") {
+        "`gains.learning_gain` must be a number φ (Φ = φ I) or a 2 × 2 matrix [[a, b], [c, d]]"
+            .to_string()
+    } else if raw.contains("invalid length")
+        && let Some(field) = bad_point(source)
+    {
+        format!("`{field}` must be a point [x, y] in metres ({raw})")
+    } else {
+        raw
+    };
+    let what: String = if what.chars().count() > MAX_MESSAGE {
+        what.chars().take(MAX_MESSAGE).chain("…".chars()).collect()
+    } else {
+        what
+    };
+    match e.span() {
+        Some(span) => {
+            let before = &source[..span.start.min(source.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            let key = enclosing_key(source, span.start);
+            format!("line {line}, column {column}{key}: {what}")
+        }
+        None => what,
+    }
+}
+
+/// The first point of the curve's point lists that is not [x, y], as `task.curve.KEY[i]`.
+fn bad_point(source: &str) -> Option<String> {
+    let table: toml::Table = source.parse().ok()?;
+    let curve = table.get("task")?.get("curve")?.as_table()?;
+    curve.iter().find_map(|(key, v)| {
+        let list = v.as_array()?;
+        list.iter().enumerate().find_map(|(i, p)| {
+            let p = p.as_array()?;
+            (p.len() != 2).then(|| format!("task.curve.{key}[{i}]"))
+        })
+    })
+}
+
+/// ` (in `table.key`)` for the key whose value holds byte `at`, when there is one.
+fn enclosing_key(source: &str, at: usize) -> String {
+    let mut table = String::new();
+    let mut key = None;
+    let mut pos = 0;
+    for line in source.split_inclusive('\n') {
+        if pos > at {
+            break;
+        }
+        let t = line.trim();
+        if let Some(h) = t.strip_prefix('[').and_then(|h| h.split(']').next()) {
+            table = h.trim_matches('[').trim().to_string();
+            key = None;
+        } else if let Some((k, _)) = t.split_once('=')
+            && !t.starts_with('#')
+        {
+            key = Some(k.trim().to_string());
+        }
+        pos += line.len();
+    }
+    match key {
+        Some(k) if table.is_empty() => format!(" (in `{k}`)"),
+        Some(k) => format!(" (in `{table}.{k}`)"),
+        None => String::new(),
+    }
 }
 
 /// A built-in preset by name.

@@ -49,6 +49,10 @@ fn sigma_min_at_least<const N: usize>(jx: &[f64; N], jy: &[f64; N], limit: f64) 
     (a * d - b * b >= l2 * (tr - l2)) & (tr >= 2.0 * l2)
 }
 
+/// The advice of a diverging learning run.
+pub(crate) const SMALLER_STEP: &str =
+    "a smaller time step (`task.dt`, --dt) or smaller gains may keep it stable";
+
 /// Checks a state at a sample time: finite, joint speeds bounded, J not singular.
 /// The hot loops call it only when [`state_ok`] failed, to build the error.
 #[cold]
@@ -63,7 +67,7 @@ pub(crate) fn check_state<const N: usize>(
     if !q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
         return Err(SimError::Diverged {
             t,
-            what: "joint angles or speeds are not finite".into(),
+            what: format!("joint angles or speeds are not finite; {SMALLER_STEP}"),
         });
     }
     let vmax = qd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -71,7 +75,7 @@ pub(crate) fn check_state<const N: usize>(
         return Err(SimError::Diverged {
             t,
             what: format!(
-                "a joint speed reached {vmax:.3e} rad/s (limit {MAX_JOINT_SPEED:.0e} rad/s)"
+                "a joint speed reached {vmax:.3e} rad/s (limit {MAX_JOINT_SPEED:.0e} rad/s); {SMALLER_STEP}"
             ),
         });
     }
