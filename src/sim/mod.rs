@@ -17,6 +17,7 @@
 //! | | `random` | seeded xorshift64* |
 //! | | `checks` | postures in degrees, targets, states at time t |
 //! | [`task`] | [`curve`] | x_d(t): the α of eqs. (43)–(44), user polylines |
+//! | | `strokes`, `letters`, `svg`, `spec` | written curves with pen lifts, words, SVG paths; the preset's `[task.curve]` |
 //! | | [`experiment`] | settings (presets) and their validation |
 //! | | [`presets`] | the built-in presets |
 //! | [`paper`] | [`ideal`] | v_d(t), q_d(t) of Section 4 |
@@ -43,7 +44,7 @@ pub mod tools;
 
 pub use mechanics::{arm, control, dynamics, integrate};
 pub use paper::{contrast, geodesic, ideal, ilc, reach, variability};
-pub use task::{curve, experiment, presets};
+pub use task::{curve, experiment, letters, presets, spec, strokes, svg};
 
 /// Gravity, Section 6: the model ([`mechanics::gravity`]) and the report
 /// ([`paper::gravity_report`]) under the one name `sim::gravity`.

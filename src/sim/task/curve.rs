@@ -1,10 +1,10 @@
 //! Desired endpoint trajectories x_d(t) with their first two time derivatives: the α of
-//! eqs. (43)–(44), user polylines, and the minimum-jerk time law.
+//! eqs. (43)–(44), user polylines, and the minimum-jerk time law. How a preset writes a
+//! curve is [`super::spec::CurveSpec`].
 
 use std::f64::consts::TAU;
 
 use nalgebra::Vector2;
-use serde::{Deserialize, Serialize};
 
 use crate::sim::error::{SimError, require_finite, require_positive};
 /// x_d, ẋ_d and ẍ_d at one instant (defined with the controller that tracks it).
@@ -16,6 +16,14 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     fn duration(&self) -> f64;
     /// x_d(t), ẋ_d(t), ẍ_d(t); t is clamped to [0, T].
     fn eval(&self, t: f64) -> CurvePoint;
+    /// Whether the pen writes at t (false on the pen-up moves of [`super::strokes`]).
+    fn inked(&self, _t: f64) -> bool {
+        true
+    }
+    /// Whether the curve has pen-up moves at all.
+    fn has_pen_ups(&self) -> bool {
+        false
+    }
 }
 
 /// The minimum-jerk time law σ(s) = 10 s³ − 15 s⁴ + 6 s⁵ on s ∈ [0, 1] and its derivatives.
@@ -205,59 +213,6 @@ impl Curve for PolylineCurve {
     }
 }
 
-/// How a curve is written in a preset.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum CurveSpec {
-    /// The α of eq. (43).
-    Alpha {
-        /// Centre c [m].
-        center: [f64; 2],
-        /// Amplitudes (a_x, a_y) [m].
-        amplitude: [f64; 2],
-        /// Frequency ratio r of the y component (1.5 in the paper).
-        frequency_ratio: f64,
-    },
-    /// A user curve through points [m], see [`PolylineCurve`].
-    Polyline { points: Vec<[f64; 2]> },
-}
-
-impl CurveSpec {
-    /// The paper's α.
-    pub fn paper_alpha() -> Self {
-        CurveSpec::Alpha {
-            center: [0.0, 0.30],
-            amplitude: [0.075, 0.100],
-            frequency_ratio: 1.5,
-        }
-    }
-
-    /// Builds the curve for a duration T, validating every value.
-    pub fn build(&self, duration: f64) -> Result<Box<dyn Curve>, SimError> {
-        require_positive("task.duration", duration)?;
-        match self {
-            CurveSpec::Alpha {
-                center,
-                amplitude,
-                frequency_ratio,
-            } => {
-                require_finite("task.curve.center[0]", center[0])?;
-                require_finite("task.curve.center[1]", center[1])?;
-                require_positive("task.curve.amplitude[0]", amplitude[0])?;
-                require_positive("task.curve.amplitude[1]", amplitude[1])?;
-                require_positive("task.curve.frequency_ratio", *frequency_ratio)?;
-                Ok(Box::new(AlphaCurve {
-                    center: Vector2::from(*center),
-                    amplitude: Vector2::from(*amplitude),
-                    ratio: *frequency_ratio,
-                    duration,
-                }))
-            }
-            CurveSpec::Polyline { points } => Ok(Box::new(PolylineCurve::new(points, duration)?)),
-        }
-    }
-}
-
 /// A curve translated by a constant offset (used to anchor a curve on the arm's endpoint).
 #[derive(Debug)]
 pub struct Shifted {
@@ -273,6 +228,12 @@ impl Curve for Shifted {
         let mut p = self.curve.eval(t);
         p.x += self.offset;
         p
+    }
+    fn inked(&self, t: f64) -> bool {
+        self.curve.inked(t)
+    }
+    fn has_pen_ups(&self) -> bool {
+        self.curve.has_pen_ups()
     }
 }
 

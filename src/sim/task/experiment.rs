@@ -4,7 +4,8 @@
 use nalgebra::{Matrix2, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::curve::{Curve, CurvePoint, CurveSpec, Shifted};
+use super::curve::{Curve, CurvePoint, Shifted};
+use super::spec::CurveSpec;
 use crate::sim::error::{SimError, require_finite, require_positive};
 use crate::sim::mechanics::arm::{Arm, ArmParams};
 use crate::sim::mechanics::control::{Plant, TaskPd};

@@ -4,9 +4,17 @@
 //! | file | what |
 //! |---|---|
 //! | [`curve`] | x_d(t): the α of eqs. (43)–(44), user polylines, the minimum-jerk law |
+//! | [`strokes`] | strokes with pen lifts, each a rest-to-rest minimum-jerk segment; resampling a drawn stroke |
+//! | [`letters`] | words in the Hershey single-stroke fonts, fitted into a box |
+//! | [`svg`] | the path data of an SVG file as strokes |
+//! | [`spec`] | how a preset writes its curve, and building it |
 //! | [`experiment`] | settings (presets) and their validation into an [`experiment::Experiment`]: the plant of eq. (45), Φ of eq. (41), x_d sampled for RK4 |
 //! | [`presets`] | the built-in presets (Table 2, Section 6) and preset files |
 
 pub mod curve;
+pub mod letters;
+pub mod spec;
+pub mod strokes;
+pub mod svg;
 pub mod experiment;
 pub mod presets;
