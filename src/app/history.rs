@@ -227,6 +227,7 @@ mod tests {
                 trial: k,
                 rms_pos_err: 1.0 / k as f64,
                 max_pos_err: 2.0 / k as f64,
+                rms_pos_err_inked: None,
                 rms_vel_err: 0.0,
                 rms_v_err: None,
                 rms_v_applied_err: None,

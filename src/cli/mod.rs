@@ -11,6 +11,7 @@ use bernstein::sim::{Settings, presets};
 #[cfg(feature = "app")]
 mod app;
 mod bench;
+mod curve_args;
 mod modes;
 mod run;
 #[cfg(feature = "app")]

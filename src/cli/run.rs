@@ -13,11 +13,14 @@ use bernstein::sim::ilc::check_trial_count;
 use bernstein::sim::{IdealSolution, PAPER_DOF, Session4, TrialMetrics, TrialRecord};
 
 use super::SettingsArgs;
+use super::curve_args::CurveArgs;
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
+    #[command(flatten)]
+    pub curve: CurveArgs,
     /// Number of learning trials (1 ..= 10 000).
     #[arg(long, default_value_t = 10)]
     pub trials: usize,
@@ -76,7 +79,7 @@ fn gravity_lines(g: &GravityReport) -> String {
 }
 
 pub fn run(a: &RunArgs) -> Result<()> {
-    let settings = a.settings.load()?;
+    let settings = a.curve.apply(a.settings.load()?)?;
     check_trial_count(a.trials)?;
     let mut session = Session4::new(&settings)?;
     if let Some(dir) = &a.csv {

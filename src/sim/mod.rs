@@ -44,7 +44,7 @@ pub mod tools;
 
 pub use mechanics::{arm, control, dynamics, integrate};
 pub use paper::{contrast, geodesic, ideal, ilc, reach, variability};
-pub use task::{curve, experiment, letters, presets, spec, strokes, svg};
+pub use task::{curve, experiment, letters, presets, spec, strokes, svg, written};
 
 /// Gravity, Section 6: the model ([`mechanics::gravity`]) and the report
 /// ([`paper::gravity_report`]) under the one name `sim::gravity`.

@@ -32,6 +32,10 @@ pub struct TrialMetrics {
     pub rms_pos_err: f64,
     /// max over time of ‖x(q_k(t)) − x_d(t)‖ [m].
     pub max_pos_err: f64,
+    /// RMS of ‖x(q_k(t)) − x_d(t)‖ over the inked samples only (the pen-up moves left
+    /// out) [m]; absent for a curve without pen-up moves (it equals `rms_pos_err`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rms_pos_err_inked: Option<f64>,
     /// RMS over time of ‖ẋ_k(t) − ẋ_d(t)‖ [m/s].
     pub rms_vel_err: f64,
     /// RMS over time of ‖v_k(t) − v_d(t)‖ for the signal v_k learned from this trial
@@ -133,6 +137,15 @@ pub fn run_trial<const N: usize>(
     m.rms_pos_err = (sum_pos / count).sqrt();
     m.rms_vel_err = (sum_vel / count).sqrt();
     m.max_pos_err = max_pos;
+    if let Some(mask) = &exp.inked {
+        m.rms_pos_err_inked = Some(rms_of_squares(
+            rec.x
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| mask[*i])
+                .map(|(i, x)| dist2(x, &exp.target_at(i).x.into())),
+        ));
+    }
     if let Some(id) = ideal {
         let rms = |a: &[[f64; 2]], b: &[[f64; 2]]| {
             rms_of_squares(a.iter().zip(b).map(|(a, b)| dist2(a, b)))

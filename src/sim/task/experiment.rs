@@ -140,6 +140,9 @@ pub struct Experiment<const N: usize> {
     pub(crate) ideal_curve_offset: Vector2<f64>,
     /// x_d, ẋ_d, ẍ_d at t = j·dt/2, j = 0..=2·steps.
     pub(crate) target: Vec<CurvePoint>,
+    /// Whether the pen writes at t_i, i = 0..=steps; `None` when the curve has no
+    /// pen-up moves (every sample inked).
+    pub inked: Option<Vec<bool>>,
 }
 
 impl<const N: usize> Experiment<N> {
@@ -220,6 +223,9 @@ impl<const N: usize> Experiment<N> {
             }
             target.push(p);
         }
+        let inked = curve
+            .has_pen_ups()
+            .then(|| (0..=steps).map(|i| curve.inked(i as f64 * dt)).collect());
         let gravity = Gravity::new(&arm, &settings.gravity)?;
         Ok(Experiment {
             settings: settings.clone(),
@@ -232,6 +238,7 @@ impl<const N: usize> Experiment<N> {
             curve,
             ideal_curve_offset: ideal_offset,
             target,
+            inked,
         })
     }
 

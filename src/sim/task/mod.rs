@@ -8,6 +8,7 @@
 //! | [`letters`] | words in the Hershey single-stroke fonts, fitted into a box |
 //! | [`svg`] | the path data of an SVG file as strokes |
 //! | [`spec`] | how a preset writes its curve, and building it |
+//! | [`written`] | curve files (SVG, JSON, TOML) placed in the workspace, drawn strokes prepared, T from the length |
 //! | [`experiment`] | settings (presets) and their validation into an [`experiment::Experiment`]: the plant of eq. (45), Φ of eq. (41), x_d sampled for RK4 |
 //! | [`presets`] | the built-in presets (Table 2, Section 6) and preset files |
 
@@ -16,5 +17,6 @@ pub mod letters;
 pub mod spec;
 pub mod strokes;
 pub mod svg;
+pub mod written;
 pub mod experiment;
 pub mod presets;

@@ -1,0 +1,204 @@
+//! From user input to a written curve: point lists (JSON, TOML) and SVG files read as
+//! strokes, placed in the workspace (fitted into a box, or scaled and moved), resampled
+//! by arc length and rounded to a grid, and a duration that follows the length.
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::curve::AlphaCurve;
+use super::letters::{self, fit_into};
+use super::spec::CurveSpec;
+use super::strokes::{StrokesCurve, peaks, resample_stroke, split_at_corners};
+use super::svg;
+use crate::sim::error::SimError;
+
+/// The grid written points are rounded to [m] (10 µm): what the link stores.
+pub const QUANTUM: f64 = 1e-5;
+
+/// The arc-length spacing of resampled strokes [m].
+pub const SPACING: f64 = 0.002;
+
+/// Strokes shorter than this are dropped (a click without a drag) [m].
+pub const MIN_STROKE: f64 = 0.002;
+
+/// Where a curve read from a file goes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Placement {
+    /// Scaled uniformly and centred into (x0, y0, x1, y1) [m].
+    Fit([f64; 4]),
+    /// p ↦ offset + scale·p.
+    ScaleOffset { scale: f64, offset: [f64; 2] },
+    /// The coordinates are metres already.
+    AsWritten,
+}
+
+/// A point list file: `points = [[x, y], …]` (one stroke) or `strokes = [[[x, y], …], …]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointTable {
+    points: Option<Vec<[f64; 2]>>,
+    strokes: Option<Vec<Vec<[f64; 2]>>>,
+}
+
+/// A JSON point list: a table as above, a bare list of points or a bare list of strokes.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum PointJson {
+    Points(Vec<[f64; 2]>),
+    Strokes(Vec<Vec<[f64; 2]>>),
+    Table(PointTable),
+}
+
+fn from_table(name: &str, t: PointTable) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
+    match (t.points, t.strokes) {
+        (Some(p), None) => Ok(vec![p]),
+        (None, Some(s)) => Ok(s),
+        _ => Err(SimError::InvalidCurve(format!(
+            "{name}: give either `points` (one stroke) or `strokes`, not both or neither"
+        ))),
+    }
+}
+
+/// The strokes of a curve file by its extension (`.svg`, `.json`, `.toml`), in the file's
+/// units (y up), and whether it is an SVG (whose units are not metres).
+pub fn parse_curve_file(name: &str, text: &str) -> Result<(Vec<Vec<[f64; 2]>>, bool), SimError> {
+    let ext = Path::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let bad = |m: String| SimError::InvalidCurve(format!("{name}: {m}"));
+    match ext.as_deref() {
+        Some("svg") => Ok((svg::strokes_from_svg(text)?, true)),
+        Some("json") => {
+            let j: PointJson = serde_json::from_str(text).map_err(|e| {
+                bad(format!(
+                    "not a point list ([[x, y], …], [[[x, y], …], …] or {{\"strokes\": …}}): {e}"
+                ))
+            })?;
+            match j {
+                PointJson::Points(p) => Ok((vec![p], false)),
+                PointJson::Strokes(s) => Ok((s, false)),
+                PointJson::Table(t) => Ok((from_table(name, t)?, false)),
+            }
+        }
+        Some("toml") => {
+            let t: PointTable = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
+            Ok((from_table(name, t)?, false))
+        }
+        _ => Err(bad("the curve file must end in .svg, .json or .toml".into())),
+    }
+}
+
+/// Reads a curve file, see [`parse_curve_file`].
+pub fn read_curve_file(path: &Path) -> Result<(Vec<Vec<[f64; 2]>>, bool), SimError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SimError::InvalidCurve(format!("{name}: cannot read the file: {e}")))?;
+    parse_curve_file(&name, &text)
+}
+
+/// Strokes placed in the workspace.
+pub fn place(strokes: &[Vec<[f64; 2]>], placement: Placement) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
+    match placement {
+        Placement::Fit(b) => {
+            letters::check_box("fit", b)?;
+            Ok(fit_into(strokes, b))
+        }
+        Placement::ScaleOffset { scale, offset } => {
+            crate::sim::error::require_positive("scale", scale)?;
+            crate::sim::error::require_finite("offset[0]", offset[0])?;
+            crate::sim::error::require_finite("offset[1]", offset[1])?;
+            Ok(svg::scale_offset(strokes, scale, offset))
+        }
+        Placement::AsWritten => Ok(strokes.to_vec()),
+    }
+}
+
+fn length(s: &[[f64; 2]]) -> f64 {
+    s.windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum()
+}
+
+/// Strokes [m] made ready to write: strokes shorter than [`MIN_STROKE`] dropped, each
+/// resampled every [`SPACING`] and rounded to [`QUANTUM`]. `drawn`: a hand-drawn stroke
+/// (resampled first, then cut at its corners, so that the jitter of the pointer makes no
+/// corners); otherwise cut at the corners first (kept exact).
+pub fn prepare(strokes: &[Vec<[f64; 2]>], drawn: bool) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
+    let mut out = Vec::new();
+    for s in strokes.iter().filter(|s| length(s) >= MIN_STROKE) {
+        if drawn {
+            out.extend(split_at_corners(&resample_stroke(s, SPACING, QUANTUM)));
+        } else {
+            for piece in split_at_corners(s) {
+                out.push(resample_stroke(&piece, SPACING, QUANTUM));
+            }
+        }
+    }
+    out.retain(|s| s.len() >= 2);
+    if out.is_empty() {
+        return Err(SimError::InvalidCurve(format!(
+            "nothing to write: every stroke is shorter than {} mm",
+            MIN_STROKE * 1e3
+        )));
+    }
+    Ok(out)
+}
+
+/// The duration T [s] for writing `strokes` about as fast as the paper's α is written:
+/// the peak speed and the peak acceleration at most the α's, rounded up to 0.5 s.
+pub fn suggested_duration(strokes: &[Vec<[f64; 2]>]) -> Result<f64, SimError> {
+    let unit = StrokesCurve::new(strokes, 1.0)?;
+    let (v1, a1) = peaks(&unit);
+    let (va, aa) = peaks(&AlphaCurve::paper());
+    // Speed scales with 1/T, acceleration with 1/T².
+    let t = (v1 / va).max((a1 / aa).sqrt()).max(0.5);
+    Ok((t * 2.0).ceil() / 2.0)
+}
+
+/// The preset curve of prepared strokes.
+pub fn strokes_spec(strokes: Vec<Vec<[f64; 2]>>) -> CurveSpec {
+    CurveSpec::Strokes { strokes }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn point_files_in_every_form() {
+        let one = r#"[[0, 0.3], [0.01, 0.31]]"#;
+        let (s, svg) = parse_curve_file("a.json", one).unwrap();
+        assert_eq!((s.len(), svg), (1, false));
+        let many = r#"{"strokes": [[[0, 0.3], [0.01, 0.31]], [[0.02, 0.3], [0.03, 0.3]]]}"#;
+        assert_eq!(parse_curve_file("a.json", many).unwrap().0.len(), 2);
+        let bare = r#"[[[0, 0.3], [0.01, 0.31]], [[0.02, 0.3], [0.03, 0.3]]]"#;
+        assert_eq!(parse_curve_file("a.json", bare).unwrap().0.len(), 2);
+        let t = "points = [[0.0, 0.3], [0.01, 0.31]]";
+        assert_eq!(parse_curve_file("a.TOML", t).unwrap().0.len(), 1);
+        for (name, text) in [
+            ("a.json", "{\"points\": 3}"),
+            ("a.toml", "points = [[0.0, 0.3]]\nstrokes = []"),
+            ("a.txt", "0 0"),
+            ("a.svg", "<svg/>"),
+        ] {
+            let e = parse_curve_file(name, text).unwrap_err().to_string();
+            assert!(e.contains(name) || e.contains("SVG"), "{e}");
+        }
+    }
+
+    #[test]
+    fn prepared_strokes_are_on_the_grid_and_the_duration_follows_the_length() {
+        let s = vec![vec![[0.0, 0.3], [0.05, 0.3]], vec![[0.0, 0.31], [0.0, 0.3100001]]];
+        let p = prepare(&s, true).unwrap();
+        assert_eq!(p.len(), 1, "the click is dropped");
+        for v in p.iter().flatten().flatten() {
+            assert_eq!((v / QUANTUM).round() * QUANTUM, *v);
+        }
+        let short = suggested_duration(&p).unwrap();
+        let long = suggested_duration(&place(&p, Placement::ScaleOffset { scale: 4.0, offset: [0.0, 0.0] }).unwrap()).unwrap();
+        assert!(long > short, "{short} {long}");
+        assert!(prepare(&[vec![[0.0, 0.0], [0.0, 0.001]]], false).is_err());
+    }
+}
