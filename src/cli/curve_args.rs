@@ -18,9 +18,12 @@ pub struct CurveArgs {
     /// `points = …` or `strokes = …`); each stroke is written with the pen lifted between.
     #[arg(long, value_name = "FILE.svg|FILE.json|FILE.toml", conflicts_with = "text")]
     pub curve: Option<PathBuf>,
-    /// Learn this word, written in the Hershey Roman simplex font.
+    /// Learn this word, written in a Hershey single-stroke font (see --font).
     #[arg(long, value_name = "WORD")]
     pub text: Option<String>,
+    /// The font of --text: roman, or greek (the Latin letters give the Greek ones: b → β).
+    #[arg(long, value_enum, default_value_t = FontArg::Roman)]
+    pub font: FontArg,
     /// Fit the curve into this box [m], aspect kept, centred (an SVG's and a word's
     /// default: −0.16,0.25,0.16,0.37, around the α's place).
     #[arg(
@@ -44,6 +47,23 @@ pub struct CurveArgs {
     pub duration: Option<f64>,
 }
 
+/// [`Font`] on the command line.
+#[derive(Debug, Clone, Copy, Default, clap::ValueEnum)]
+pub enum FontArg {
+    #[default]
+    Roman,
+    Greek,
+}
+
+impl From<FontArg> for Font {
+    fn from(f: FontArg) -> Self {
+        match f {
+            FontArg::Roman => Font::Roman,
+            FontArg::Greek => Font::Greek,
+        }
+    }
+}
+
 impl CurveArgs {
     /// `settings` with the curve of these options (unchanged without --curve or --text).
     pub fn apply(&self, mut settings: Settings) -> Result<Settings> {
@@ -63,7 +83,7 @@ impl CurveArgs {
             }
             let spec = CurveSpec::Text {
                 text: text.clone(),
-                font: Font::Roman,
+                font: self.font.into(),
                 fit: fit.unwrap_or(DEFAULT_BOX),
             };
             let strokes = spec.strokes().transpose()?.unwrap_or_default();

@@ -17,6 +17,31 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "paper-alpha-gravity-uncompensated",
         include_str!("../../../assets/presets/paper-alpha-gravity-uncompensated.toml"),
     ),
+    // The gallery of written curves.
+    (
+        "greek-beta",
+        include_str!("../../../assets/presets/greek-beta.toml"),
+    ),
+    (
+        "letter-a",
+        include_str!("../../../assets/presets/letter-a.toml"),
+    ),
+    (
+        "letter-e",
+        include_str!("../../../assets/presets/letter-e.toml"),
+    ),
+    (
+        "figure-eight",
+        include_str!("../../../assets/presets/figure-eight.toml"),
+    ),
+    (
+        "spiral",
+        include_str!("../../../assets/presets/spiral.toml"),
+    ),
+    (
+        "word-bernstein",
+        include_str!("../../../assets/presets/word-bernstein.toml"),
+    ),
 ];
 
 /// The default preset: the paper's α experiment.
