@@ -11,7 +11,7 @@
 //!   parameters, run in slices, JSON and summary; and, with feature `app`, its view), the
 //!   one [`experiments::runner`] (a thread natively, time-sliced on the web) and, in
 //!   [`registry`], the one list of experiments that the app, the CLI, the link and the
-//!   tests read. [`urlstate`] is the shareable state as a URL fragment.
+//!   tests read. [`urlstate`] is the shareable state as a URL fragment, [`urlcurve`] its curve.
 //! * `render` (feature `app`): a plain [`render::Scene`] drawn by our own wgpu
 //!   pipelines, in an egui paint callback or into an offscreen texture.
 //! * `ui` / `app` / `view` (feature `app`): egui widgets, the eframe application and
@@ -20,6 +20,7 @@
 pub mod experiments;
 pub mod registry;
 pub mod sim;
+pub mod urlcurve;
 pub mod urlstate;
 
 #[cfg(feature = "app")]

@@ -2,6 +2,8 @@
 //! (`#preset=paper-alpha&kappa=10&zeta1=2.5&...`). Pure string handling, so it is tested
 //! natively and used by the web entry point.
 //!
+//! A curve other than the preset's rides along as `curve=…` ([`crate::urlcurve`]).
+//!
 //! The app's mode (`mode=reach`, …) may follow; it is read by [`mode_key`] and left out
 //! for the learning experiment, the default.
 //!
@@ -11,6 +13,7 @@
 use crate::sim::experiment::LearningGain;
 use crate::sim::gravity::{Compensation, InitialFeedforward};
 use crate::sim::{Experiment, PAPER_DOF, Settings, presets};
+use crate::urlcurve;
 
 fn fmt(v: f64) -> String {
     // Shortest representation that round-trips.
@@ -54,7 +57,28 @@ pub fn to_fragment(s: &Settings) -> String {
         let hold = grav.initial_feedforward == InitialFeedforward::Hold;
         parts.push(format!("ghold={}", u8::from(hold)));
     }
+    if let Some(c) = curve_value(s).filter(|c| c.len() <= urlcurve::MAX_CURVE_CHARS) {
+        parts.push(format!("curve={c}"));
+    }
     parts.join("&")
+}
+
+/// The link value of the settings' curve; `None` when it is the preset's own.
+fn curve_value(s: &Settings) -> Option<String> {
+    let preset = presets::builtin(&s.name).ok().map(|p| p.task.curve);
+    (preset.as_ref() != Some(&s.task.curve)).then(|| urlcurve::encode(&s.task.curve))
+}
+
+/// A note when the curve is too long for the link (which then leaves it out).
+pub fn curve_note(s: &Settings) -> Option<String> {
+    let n = curve_value(s)?.len();
+    (n > urlcurve::MAX_CURVE_CHARS).then(|| {
+        format!(
+            "the curve is too long for the link ({n} characters, at most {}): the link \
+             opens the preset's curve; use \"Save as preset\" to keep it",
+            urlcurve::MAX_CURVE_CHARS
+        )
+    })
 }
 
 /// `fragment` with the mode appended (`&mode=reach`); unchanged for `None` (Learning).
@@ -84,7 +108,7 @@ fn parse_num(v: &str) -> Option<f64> {
     v.trim().parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
-fn percent_decode(s: &str) -> String {
+pub(crate) fn percent_decode(s: &str) -> String {
     let bytes = s.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
@@ -179,16 +203,26 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
                     _ => None,
                 }
                 .map(|h| s.gravity.initial_feedforward = h),
+                "curve" => urlcurve::decode(value).map(|c| s.task.curve = c),
                 _ => {
                     notes.push(format!("ignored unknown link setting `{key}`"));
                     continue;
                 }
             }
         };
+        // A curve is long: its note shows the start.
+        let value: String = if key == "curve" && value.chars().count() > 24 {
+            value.chars().take(24).chain("…".chars()).collect()
+        } else {
+            value.clone()
+        };
         if applied.is_none() {
-            notes.push(format!(
-                "ignored `{key}={value}` in the link: not a number (or list) of the right size"
-            ));
+            let why = if key == "curve" {
+                "not a curve (damaged or cut short)"
+            } else {
+                "not a number (or list) of the right size"
+            };
+            notes.push(format!("ignored `{key}={value}` in the link: {why}"));
             continue;
         }
         match Experiment::<PAPER_DOF>::new(&candidate) {
@@ -271,6 +305,56 @@ mod tests {
             mode_key("#kappa=3&mode=con%74rast").as_deref(),
             Some("contrast")
         );
+    }
+
+    #[test]
+    fn a_written_curve_rides_in_the_link_bit_for_bit() {
+        let drawn = vec![
+            vec![[0.0, 0.3], [0.013, 0.318], [0.031, 0.327], [0.05, 0.31]],
+            vec![[0.06, 0.33], [0.07, 0.29]],
+        ];
+        let mut s = presets::paper();
+        s.task.curve = crate::sim::written::strokes_spec(
+            crate::sim::written::prepare(&drawn, true).unwrap(),
+        );
+        s.task.duration = 2.5;
+        let frag = to_fragment(&s);
+        assert!(frag.contains("&curve=s"), "{frag}");
+        let (back, notes) = from_fragment(&frag);
+        assert!(notes.is_empty(), "{notes:?}");
+        assert_eq!(back, s);
+        // The preset's own curve is not repeated, a word is short.
+        assert!(!to_fragment(&presets::paper()).contains("curve="));
+        let word = presets::builtin("word-bernstein").unwrap();
+        assert!(!to_fragment(&word).contains("curve="));
+        s.task.curve = word.task.curve.clone();
+        s.task.duration = word.task.duration;
+        let (back, notes) = from_fragment(&to_fragment(&s));
+        assert!(notes.is_empty(), "{notes:?}");
+        assert_eq!(back, s);
+        assert_eq!(curve_note(&s), None);
+    }
+
+    #[test]
+    fn a_bad_or_too_long_curve_is_noted() {
+        let (s, notes) = from_fragment("curve=sZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZ");
+        assert_eq!(s, presets::paper());
+        assert!(notes[0].contains("damaged") && notes[0].contains('…'), "{notes:?}");
+        // Out of reach: refused by the experiment's validation, named.
+        let far = crate::sim::spec::CurveSpec::Strokes {
+            strokes: vec![vec![[0.0, 0.3], [0.9, 0.3]]],
+        };
+        let (_, notes) = from_fragment(&format!("curve={}", urlcurve::encode(&far)));
+        assert!(notes[0].contains("workspace"), "{notes:?}");
+        let mut big = presets::paper();
+        let points: Vec<[f64; 2]> = (0..3000)
+            .map(|i| [(i as f64 * 0.37).sin() * 0.05, 0.3 + (i as f64 * 0.23).cos() * 0.05])
+            .collect();
+        big.task.curve = crate::sim::spec::CurveSpec::Strokes {
+            strokes: vec![points],
+        };
+        assert!(curve_note(&big).unwrap().contains("too long"));
+        assert!(!to_fragment(&big).contains("curve="));
     }
 
     #[test]

@@ -190,15 +190,16 @@ pub fn check_peaks(curve: &dyn Curve) -> Result<(), SimError> {
 }
 
 /// Resamples a drawn stroke by arc length at `spacing` [m] (first and last point kept) and
-/// rounds every point to the grid `quantum` [m] (0: no rounding). The spline through the
+/// rounds every point to a grid of `per_metre` points a metre (0: no rounding), as
+/// n / per_metre with n whole (so that the value is the closest to the grid point). The spline through the
 /// result stays within `spacing / 2` of the drawn points on strokes whose curvature radius
 /// is above the spacing (see the tests).
-pub fn resample_stroke(points: &[[f64; 2]], spacing: f64, quantum: f64) -> Vec<[f64; 2]> {
+pub fn resample_stroke(points: &[[f64; 2]], spacing: f64, per_metre: f64) -> Vec<[f64; 2]> {
     let q = |p: Vector2<f64>| -> [f64; 2] {
-        if quantum > 0.0 {
+        if per_metre > 0.0 {
             [
-                (p.x / quantum).round() * quantum,
-                (p.y / quantum).round() * quantum,
+                (p.x * per_metre).round() / per_metre,
+                (p.y * per_metre).round() / per_metre,
             ]
         } else {
             [p.x, p.y]
@@ -317,7 +318,7 @@ mod tests {
             })
             .collect();
         let spacing = 0.003;
-        let pts = resample_stroke(&drawn, spacing, 1e-4);
+        let pts = resample_stroke(&drawn, spacing, 1e4);
         assert_eq!(pts[0], [0.04, 0.3]);
         let c = PolylineCurve::new(&pts, 1.0).unwrap();
         let samples: Vec<Vector2<f64>> = (0..=20000)

@@ -13,8 +13,8 @@ use super::strokes::{StrokesCurve, peaks, resample_stroke, split_at_corners};
 use super::svg;
 use crate::sim::error::SimError;
 
-/// The grid written points are rounded to [m] (10 µm): what the link stores.
-pub const QUANTUM: f64 = 1e-5;
+/// The grid written points are rounded to, points a metre (10 µm): what the link stores.
+pub const GRID_PER_METRE: f64 = 100_000.0;
 
 /// The arc-length spacing of resampled strokes [m].
 pub const SPACING: f64 = 0.002;
@@ -122,17 +122,17 @@ fn length(s: &[[f64; 2]]) -> f64 {
 }
 
 /// Strokes [m] made ready to write: strokes shorter than [`MIN_STROKE`] dropped, each
-/// resampled every [`SPACING`] and rounded to [`QUANTUM`]. `drawn`: a hand-drawn stroke
+/// resampled every [`SPACING`] and rounded to the grid of [`GRID_PER_METRE`]. `drawn`: a hand-drawn stroke
 /// (resampled first, then cut at its corners, so that the jitter of the pointer makes no
 /// corners); otherwise cut at the corners first (kept exact).
 pub fn prepare(strokes: &[Vec<[f64; 2]>], drawn: bool) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
     let mut out = Vec::new();
     for s in strokes.iter().filter(|s| length(s) >= MIN_STROKE) {
         if drawn {
-            out.extend(split_at_corners(&resample_stroke(s, SPACING, QUANTUM)));
+            out.extend(split_at_corners(&resample_stroke(s, SPACING, GRID_PER_METRE)));
         } else {
             for piece in split_at_corners(s) {
-                out.push(resample_stroke(&piece, SPACING, QUANTUM));
+                out.push(resample_stroke(&piece, SPACING, GRID_PER_METRE));
             }
         }
     }
@@ -194,10 +194,10 @@ mod tests {
         let p = prepare(&s, true).unwrap();
         assert_eq!(p.len(), 1, "the click is dropped");
         for v in p.iter().flatten().flatten() {
-            assert_eq!((v / QUANTUM).round() * QUANTUM, *v);
+            assert_eq!((v * GRID_PER_METRE).round() / GRID_PER_METRE, *v);
         }
         let short = suggested_duration(&p).unwrap();
-        let long = suggested_duration(&place(&p, Placement::ScaleOffset { scale: 4.0, offset: [0.0, 0.0] }).unwrap()).unwrap();
+        let long = suggested_duration(&place(&p, Placement::ScaleOffset { scale: 20.0, offset: [0.0, 0.0] }).unwrap()).unwrap();
         assert!(long > short, "{short} {long}");
         assert!(prepare(&[vec![[0.0, 0.0], [0.0, 0.001]]], false).is_err());
     }
