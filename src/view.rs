@@ -121,16 +121,41 @@ pub fn fit_camera(exp: &Experiment<PAPER_DOF>, viewport: UVec2) -> Camera2d {
     Camera2d::fit(lo, hi, viewport, 24.0)
 }
 
-/// The canvas scene: grid, target curve (dashed ink), every trial's endpoint path
+/// A written target in runs: the inked parts solid ink, the pen-up moves faint dashes.
+fn pen_runs(target: &[Vec2], inked: &[bool]) -> Vec<Polyline> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for i in 1..=target.len() {
+        if i == target.len() || inked[i] != inked[start] {
+            // Runs share their end points, so the path has no gaps.
+            let pts = target[start..(i + 1).min(target.len())].to_vec();
+            out.push(if inked[start] {
+                Polyline::new(pts, TARGET, 1.8)
+            } else {
+                let mut faint = TARGET;
+                faint[3] *= 0.3;
+                Polyline::new(pts, faint, 1.2).dashed(3.0, 4.0)
+            });
+            start = i;
+        }
+    }
+    out
+}
+
+/// The canvas scene: grid, target curve (dashed ink; a written one solid where inked and
+/// faint on its pen-up moves), every trial's endpoint path
 /// coloured by trial number (the latest opaque and thicker), the optional ideal path,
 /// ghost postures, the arm at the animation time with the pen tip and the target point.
 pub fn canvas_scene(input: &CanvasInput<'_>, camera: Camera2d, opts: &ViewOptions) -> Scene {
     let exp = input.experiment;
     let mut scene = Scene::new(camera);
     let target: Vec<Vec2> = exp.target_path().into_iter().map(to_vec2).collect();
-    scene
-        .polylines
-        .push(Polyline::new(target, TARGET, 1.6).dashed(7.0, 4.0));
+    match &exp.inked {
+        None => scene
+            .polylines
+            .push(Polyline::new(target, TARGET, 1.6).dashed(7.0, 4.0)),
+        Some(inked) => scene.polylines.extend(pen_runs(&target, inked)),
+    }
     let shown = &input.paths[input.paths.len().saturating_sub(opts.max_paths.max(1))..];
     let n = shown.len();
     for (k, path) in shown.iter().enumerate() {

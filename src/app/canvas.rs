@@ -18,6 +18,15 @@ pub struct CanvasState {
     /// `None`: fitted to the experiment every frame (until the user pans or zooms).
     pub camera: Option<Camera2d>,
     pub view: ViewOptions,
+    /// A drag draws (the caller reads it from [`Shown`]) instead of panning.
+    pub drawing: bool,
+}
+
+/// Where the canvas was drawn this frame, for a caller that reads the pointer.
+pub struct Shown {
+    pub rect: Rect,
+    pub response: egui::Response,
+    pub camera: Camera2d,
 }
 
 /// What the canvas shows this frame: the scene's inputs (paths oldest first, the last
@@ -27,8 +36,12 @@ pub struct CanvasContent<'a> {
     pub trials: usize,
 }
 
-/// Draws the canvas into all of `ui`'s remaining space.
-pub fn show(ui: &mut egui::Ui, st: &mut CanvasState, content: Option<CanvasContent<'_>>) {
+/// Draws the canvas into all of `ui`'s remaining space; `None` before anything is loaded.
+pub fn show(
+    ui: &mut egui::Ui,
+    st: &mut CanvasState,
+    content: Option<CanvasContent<'_>>,
+) -> Option<Shown> {
     let (rect, resp) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
     let ppp = ui.ctx().pixels_per_point();
     let Some(c) = content else {
@@ -40,17 +53,32 @@ pub fn show(ui: &mut egui::Ui, st: &mut CanvasState, content: Option<CanvasConte
             FontId::proportional(16.0),
             Color32::from_gray(90),
         );
-        return;
+        return None;
     };
 
     let exp = c.input.experiment;
-    let camera = navigate(ui, &resp, rect, &mut st.camera, |vp| fit_camera(exp, vp));
+    let camera = if st.drawing {
+        // The drag is the pen's: no panning, and the view holds still under it.
+        let vp = viewport_for_rect(rect, ppp);
+        let cam = st
+            .camera
+            .map_or_else(|| fit_camera(exp, vp), |c| c.with_viewport(vp));
+        st.camera = Some(cam);
+        cam
+    } else {
+        navigate(ui, &resp, rect, &mut st.camera, |vp| fit_camera(exp, vp))
+    };
     let scene = Arc::new(canvas_scene(&c.input, camera, &st.view));
     ui.painter()
         .add(CanvasCallback::paint_callback(rect, ppp, scene));
 
     legend(ui, rect, c.input.paths, c.trials, st.view.show_ideal);
     overlay_controls(ui, rect, st);
+    Some(Shown {
+        rect,
+        response: resp,
+        camera,
+    })
 }
 
 /// Pan (drag), zoom (wheel or pinch, about the cursor) and fit (double-click) of a canvas

@@ -9,6 +9,7 @@
 //! | [`trials`] | step / run / reset, trial selector, animation |
 //! | [`plots`] | error per trial, v_k vs v_d (Fig. 6), v_x over trials (Fig. 7), q_k vs q_d |
 //! | [`status`] | the status bar |
+//! | [`write`] | write your own: the Draw tool, a word, a dropped file, undo, save as preset |
 //! | [`modes`] | the mode picker; the rows of the modes' summaries |
 //! | [`mode_plots`] | what the modes' plots share |
 //!
@@ -23,6 +24,7 @@ pub mod plots;
 pub mod probe;
 pub mod status;
 pub mod trials;
+pub mod write;
 
 use std::ops::RangeInclusive;
 

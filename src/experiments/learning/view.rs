@@ -62,7 +62,14 @@ pub struct LearningView {
     trials_ui: TrialsUi,
     plots_ui: PlotsUi,
     canvas: CanvasState,
+    /// Write your own: the Draw tool, a word, a file.
+    pub write: ui::write::WriteUi,
+    /// A written curve was applied: learn at once when it is loaded.
+    learn_written: bool,
 }
+
+/// Trials learned at once on a curve just drawn, typed or dropped.
+pub const WRITTEN_TRIALS: usize = 10;
 
 impl NewView for Learning {
     fn new_view(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
@@ -105,6 +112,8 @@ impl LearningView {
             trials_ui: TrialsUi::default(),
             plots_ui: PlotsUi::default(),
             canvas: CanvasState::default(),
+            write: ui::write::WriteUi::default(),
+            learn_written: false,
         };
         v.send_load(settings, 0.0);
         v
@@ -353,6 +362,15 @@ impl LearningView {
             .show(ui, |ui| {
                 changed |= ui::gains::show(ui, settings, &mut self.gains_ui);
             });
+        egui::CollapsingHeader::new("Write your own")
+            .id_salt("write_panel")
+            .default_open(true)
+            .show(ui, |ui| {
+                if ui::write::panel(ui, &mut self.write, settings) {
+                    changed = true;
+                    self.learn_written = true;
+                }
+            });
         egui::CollapsingHeader::new("Arm and task")
             .id_salt("arm_panel")
             .default_open(true)
@@ -405,7 +423,11 @@ impl LearningView {
             },
             trials: self.history.len(),
         };
-        canvas::show(ui, &mut self.canvas, Some(content));
+        self.canvas.drawing = self.write.drawing;
+        if let Some(shown) = canvas::show(ui, &mut self.canvas, Some(content)) {
+            self.write.canvas_input(ui, &shown);
+            self.write.overlay(ui, &shown);
+        }
     }
 
     pub(crate) fn status_bar(&self, ui: &mut egui::Ui) {
@@ -463,6 +485,9 @@ impl ModeView for LearningView {
         self.edited_duration = base.task.duration;
         if self.dirty && self.throttle.due(now, pointer_down) {
             self.send_load(base, now);
+            if std::mem::take(&mut self.learn_written) {
+                self.run_after_load = self.run_after_load.max(WRITTEN_TRIALS);
+            }
         }
     }
 

@@ -1,0 +1,359 @@
+//! "Write your own": the Draw tool of the learning canvas (press, drag, release draws a
+//! stroke; every stroke of the drawing is one curve, the pen lifted between strokes), a
+//! word in the single-stroke font, a dropped SVG/JSON/TOML file, undo and clear, and
+//! "Save as preset". A curve the arm cannot write is refused with a red marker where it
+//! leaves the workspace, and the previous curve is kept.
+
+use egui::{Color32, Pos2, Stroke};
+
+use crate::app::canvas::{Shown, world_at};
+use crate::sim::letters::{DEFAULT_BOX, Font};
+use crate::sim::spec::CurveSpec;
+use crate::sim::written::{self, Placement};
+use crate::sim::{Experiment, PAPER_DOF, Settings, SimError};
+
+/// The state of the panel and the pen.
+#[derive(Debug, Clone, Default)]
+pub struct WriteUi {
+    /// The Draw tool is on: a drag on the canvas draws.
+    pub drawing: bool,
+    /// The strokes of the drawing so far [m], as drawn (world coordinates).
+    pub strokes: Vec<Vec<[f64; 2]>>,
+    /// The stroke under the pen.
+    current: Vec<[f64; 2]>,
+    /// The curve and T before the drawing (or word) replaced them, for Clear.
+    before: Option<(CurveSpec, f64)>,
+    /// Curves replaced by a drawing, word or file, for Undo (newest last).
+    undo: Vec<(CurveSpec, f64)>,
+    /// A refused curve: its strokes (red) and the point where it leaves the workspace.
+    pub refused: Option<Refused>,
+    pub word: String,
+    pub font: Font,
+    pub save_path: String,
+    /// The last message of the panel (why a curve was refused, where a preset went).
+    pub message: Option<String>,
+    /// A curve asked for on the canvas, applied by the panel (which holds the settings).
+    pending: Option<Proposal>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refused {
+    pub strokes: Vec<Vec<[f64; 2]>>,
+    pub at: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Clone)]
+enum Proposal {
+    Drawing(Vec<Vec<[f64; 2]>>),
+    File(String, String),
+}
+
+/// The settings with `spec` and T, or why not (and where the curve leaves the reach).
+pub fn propose(
+    settings: &Settings,
+    spec: CurveSpec,
+    duration: f64,
+) -> Result<Settings, (String, Option<[f64; 2]>)> {
+    let mut s = settings.clone();
+    s.task.curve = spec;
+    s.task.duration = duration;
+    match Experiment::<PAPER_DOF>::new(&s) {
+        Ok(_) => Ok(s),
+        Err(e @ SimError::OutsideWorkspace { x, y, .. }) => Err((e.to_string(), Some([x, y]))),
+        Err(e) => Err((e.to_string(), None)),
+    }
+}
+
+impl WriteUi {
+    /// Tries `spec` with T `duration` (or the suggested T of its strokes); on success the
+    /// settings change and the old curve goes on the undo stack. Returns whether they
+    /// changed.
+    fn try_apply(
+        &mut self,
+        settings: &mut Settings,
+        spec: CurveSpec,
+        strokes: &[Vec<[f64; 2]>],
+    ) -> bool {
+        let duration = match written::suggested_duration(strokes) {
+            Ok(t) => t,
+            Err(e) => {
+                self.message = Some(e.to_string());
+                return false;
+            }
+        };
+        match propose(settings, spec, duration) {
+            Ok(s) => {
+                let old = (settings.task.curve.clone(), settings.task.duration);
+                self.before.get_or_insert_with(|| old.clone());
+                self.undo.push(old);
+                *settings = s;
+                self.refused = None;
+                self.message = crate::urlstate::curve_note(settings);
+                true
+            }
+            Err((m, at)) => {
+                self.refused = Some(Refused {
+                    strokes: strokes.to_vec(),
+                    at,
+                });
+                self.message = Some(format!("refused, the previous curve is kept: {m}"));
+                false
+            }
+        }
+    }
+
+    /// The drawing as a curve: prepared strokes.
+    fn apply_drawing(&mut self, settings: &mut Settings, strokes: Vec<Vec<[f64; 2]>>) -> bool {
+        match written::prepare(&strokes, true) {
+            Ok(p) => {
+                let ok = self.try_apply(settings, written::strokes_spec(p.clone()), &p);
+                if ok {
+                    self.strokes = strokes;
+                }
+                ok
+            }
+            Err(e) => {
+                self.message = Some(e.to_string());
+                false
+            }
+        }
+    }
+
+    fn apply_file(&mut self, settings: &mut Settings, name: &str, text: &str) -> bool {
+        let strokes = written::parse_curve_file(name, text).and_then(|(raw, is_svg)| {
+            let place = if is_svg {
+                Placement::Fit(DEFAULT_BOX)
+            } else {
+                Placement::AsWritten
+            };
+            written::prepare(&written::place(&raw, place)?, false)
+        });
+        match strokes {
+            Ok(p) => self.try_apply(settings, written::strokes_spec(p.clone()), &p),
+            Err(e) => {
+                self.message = Some(e.to_string());
+                false
+            }
+        }
+    }
+
+    /// The canvas's pointer: a press starts a stroke, a drag extends it, a release asks
+    /// for the drawing with the new stroke (applied by [`panel`]).
+    pub fn canvas_input(&mut self, ui: &egui::Ui, shown: &Shown) {
+        if !self.drawing {
+            return;
+        }
+        let ppp = ui.ctx().pixels_per_point();
+        let r = &shown.response;
+        if let Some(pos) = r.interact_pointer_pos().filter(|_| r.is_pointer_button_down_on()) {
+            let w = world_at(&shown.camera, shown.rect, ppp, pos);
+            let p = [f64::from(w.x), f64::from(w.y)];
+            if self.current.last() != Some(&p) {
+                self.current.push(p);
+            }
+        }
+        let released = ui.input(|i| i.pointer.any_released());
+        if released && !self.current.is_empty() {
+            let mut strokes = self.strokes.clone();
+            strokes.push(std::mem::take(&mut self.current));
+            self.pending = Some(Proposal::Drawing(strokes));
+        }
+        // A dropped file (read natively; a browser reads files only asynchronously).
+        let dropped = ui.input(|i| i.raw.dropped_files.clone());
+        if let Some(f) = dropped.first() {
+            let name = f.path().display().to_string();
+            #[cfg(not(target_arch = "wasm32"))]
+            match f.bytes() {
+                Ok(b) => {
+                    let text = String::from_utf8_lossy(&b).into_owned();
+                    self.pending = Some(Proposal::File(name, text));
+                }
+                Err(e) => self.message = Some(format!("cannot read the dropped file {name}: {e}")),
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                self.message = Some(format!(
+                    "{name}: dropped files are read by the native app; here, paste a link"
+                ));
+            }
+        }
+    }
+
+    /// The stroke being drawn (ink) and a refused curve (red, with a ring where it leaves
+    /// the workspace), over the canvas.
+    pub fn overlay(&self, ui: &egui::Ui, shown: &Shown) {
+        let painter = ui.painter_at(shown.rect);
+        let ppp = ui.ctx().pixels_per_point();
+        let to_screen = |p: &[f64; 2]| {
+            let s = shown
+                .camera
+                .world_to_screen(glam::Vec2::new(p[0] as f32, p[1] as f32));
+            Pos2::new(shown.rect.min.x + s.x / ppp, shown.rect.min.y + s.y / ppp)
+        };
+        let line = |pts: &[[f64; 2]], stroke: Stroke| {
+            let pts: Vec<Pos2> = pts.iter().map(to_screen).collect();
+            painter.add(egui::Shape::line(pts, stroke));
+        };
+        line(&self.current, Stroke::new(2.0, Color32::from_rgb(40, 40, 40)));
+        if let Some(r) = &self.refused {
+            let red = Color32::from_rgb(210, 30, 30);
+            for s in &r.strokes {
+                line(s, Stroke::new(2.0, red));
+            }
+            if let Some(at) = &r.at {
+                painter.circle_stroke(to_screen(at), 8.0, Stroke::new(2.5, red));
+            }
+        }
+    }
+
+    /// Undo: the curve before the last change.
+    fn undo(&mut self, settings: &mut Settings) -> bool {
+        match self.undo.pop() {
+            Some((c, t)) => {
+                settings.task.curve = c;
+                settings.task.duration = t;
+                self.strokes.pop();
+                self.refused = None;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Clear: the curve before any drawing, an empty drawing.
+    fn clear(&mut self, settings: &mut Settings) -> bool {
+        self.strokes.clear();
+        self.current.clear();
+        self.refused = None;
+        self.undo.clear();
+        match self.before.take() {
+            Some((c, t)) => {
+                settings.task.curve = c;
+                settings.task.duration = t;
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+/// Writes settings as preset TOML, atomically (a temporary file beside it, renamed).
+pub fn save_preset(settings: &Settings, path: &std::path::Path) -> Result<(), String> {
+    let text = crate::sim::presets::to_toml(settings).map_err(|e| e.to_string())?;
+    let tmp = path.with_extension("toml.tmp");
+    std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// The panel; returns whether the settings changed (the caller reloads and learns).
+pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bool {
+    let mut changed = false;
+    match st.pending.take() {
+        Some(Proposal::Drawing(strokes)) => changed |= st.apply_drawing(settings, strokes),
+        Some(Proposal::File(name, text)) => changed |= st.apply_file(settings, &name, &text),
+        None => {}
+    }
+    ui.horizontal(|ui| {
+        ui.toggle_value(&mut st.drawing, "✏ Draw")
+            .on_hover_text("Press, drag and release on the canvas to draw a stroke; more strokes make one curve, the pen lifted between them");
+        if ui.button("Undo").clicked() {
+            changed |= st.undo(settings);
+        }
+        if ui.button("Clear").clicked() {
+            changed |= st.clear(settings);
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::TextEdit::singleline(&mut st.word)
+                .hint_text("a word")
+                .desired_width(110.0),
+        );
+        egui::ComboBox::from_id_salt("write_font")
+            .selected_text(st.font.name())
+            .width(60.0)
+            .show_ui(ui, |ui| {
+                for f in Font::ALL {
+                    ui.selectable_value(&mut st.font, f, f.name());
+                }
+            });
+        if ui.button("Write").clicked() {
+            let spec = CurveSpec::Text {
+                text: st.word.clone(),
+                font: st.font,
+                fit: DEFAULT_BOX,
+            };
+            match spec.strokes().transpose() {
+                Ok(strokes) => {
+                    let strokes = strokes.unwrap_or_default();
+                    if st.try_apply(settings, spec, &strokes) {
+                        st.strokes.clear();
+                        changed = true;
+                    }
+                }
+                Err(e) => st.message = Some(e.to_string()),
+            }
+        }
+    });
+    ui.label(
+        egui::RichText::new("drop an SVG, JSON or TOML curve file on the window")
+            .small()
+            .weak(),
+    );
+    #[cfg(not(target_arch = "wasm32"))]
+    ui.horizontal(|ui| {
+        if st.save_path.is_empty() {
+            st.save_path = "my-letter.toml".into();
+        }
+        ui.add(egui::TextEdit::singleline(&mut st.save_path).desired_width(120.0));
+        if ui
+            .button("Save as preset")
+            .on_hover_text("A preset file that `bernstein run --config FILE` reads back")
+            .clicked()
+        {
+            let path = std::path::PathBuf::from(&st.save_path);
+            st.message = Some(match save_preset(settings, &path) {
+                Ok(()) => format!("saved {}", path.display()),
+                Err(e) => e,
+            });
+        }
+    });
+    if let Some(m) = &st.message {
+        ui.label(egui::RichText::new(m).small().color(Color32::from_rgb(150, 60, 20)));
+    }
+    changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::presets;
+
+    #[test]
+    fn a_saved_preset_reads_back_identically() {
+        let mut s = presets::paper();
+        let drawn = vec![vec![[0.0, 0.3], [0.02, 0.31], [0.04, 0.3]], vec![[0.05, 0.32], [0.05, 0.28]]];
+        let mut st = WriteUi::default();
+        assert!(st.apply_drawing(&mut s, drawn));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("mine.toml");
+        save_preset(&s, &path).unwrap();
+        let back = presets::from_file(&path).unwrap();
+        assert_eq!(back, s);
+        assert!(!dir.path().join("mine.toml.tmp").exists());
+        // Undo returns the α, Clear too.
+        assert!(st.undo(&mut s));
+        assert_eq!(s.task.curve, presets::paper().task.curve);
+    }
+
+    #[test]
+    fn an_out_of_reach_drawing_is_refused_and_the_curve_kept() {
+        let mut s = presets::paper();
+        let mut st = WriteUi::default();
+        assert!(!st.apply_drawing(&mut s, vec![vec![[0.0, 0.3], [0.9, 0.3]]]));
+        assert_eq!(s, presets::paper());
+        let r = st.refused.as_ref().unwrap();
+        assert!(r.at.is_some());
+        assert!(st.message.as_ref().unwrap().contains("workspace"));
+    }
+}
