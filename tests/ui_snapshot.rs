@@ -442,3 +442,63 @@ fn gravity_on_the_arm_panel_puts_the_arm_in_a_vertical_plane() {
     );
     h.render().expect("renders");
 }
+
+/// A drag over the canvas from `from` by `by` in `n` moves (logical points).
+fn draw_stroke(h: &mut Harness<'_, BernsteinApp>, from: egui::Pos2, by: egui::Vec2, n: usize) {
+    h.hover_at(from);
+    h.drag_at(from);
+    h.step();
+    for i in 1..=n {
+        let f = i as f32 / n as f32;
+        // A bow, not a straight line.
+        let bow = egui::vec2(-by.y, by.x) * 0.3 * (std::f32::consts::PI * f).sin();
+        h.hover_at(from + by * f + bow);
+        h.step();
+    }
+    h.drop_at(from + by);
+    h.step();
+}
+
+#[test]
+fn a_stroke_drawn_on_the_canvas_becomes_the_curve_and_is_learned() {
+    let mut h = harness(presets::paper(), 1);
+    settle(&mut h, 20);
+    h.state_mut().learning_mut().write.drawing = true;
+    h.step();
+    draw_stroke(&mut h, egui::pos2(760.0, 260.0), egui::vec2(70.0, 40.0), 8);
+    // A second stroke: one curve, the pen lifted between.
+    draw_stroke(&mut h, egui::pos2(860.0, 250.0), egui::vec2(0.0, 60.0), 5);
+    settle(&mut h, 200);
+    let s = h.state().settings().clone();
+    match &s.task.curve {
+        bernstein::sim::spec::CurveSpec::Strokes { strokes } => assert!(strokes.len() >= 2),
+        other => panic!("not a drawn curve: {other:?}"),
+    }
+    assert!(h.state().learning().write.refused.is_none());
+    assert_eq!(h.state().trial_count(), 10, "learning starts at once");
+    let m = h.state().history().metrics();
+    assert!(m.last().unwrap().rms_pos_err_inked.is_some());
+    assert!(m.last().unwrap().rms_pos_err < m[0].rms_pos_err, "it learns");
+    // The link carries the drawing.
+    let frag = bernstein::urlstate::to_fragment(&s);
+    let (back, notes) = bernstein::urlstate::from_fragment(&frag);
+    assert!(notes.is_empty(), "{notes:?}");
+    assert_eq!(back.task.curve, s.task.curve);
+}
+
+#[test]
+fn a_stroke_out_of_reach_is_refused_in_red_and_the_curve_kept() {
+    let mut h = harness(presets::paper(), 1);
+    settle(&mut h, 20);
+    let before = h.state().settings().clone();
+    h.state_mut().learning_mut().write.drawing = true;
+    h.step();
+    draw_stroke(&mut h, egui::pos2(700.0, 300.0), egui::vec2(560.0, -260.0), 10);
+    h.run_steps(5);
+    let w = &h.state().learning().write;
+    let refused = w.refused.as_ref().expect("refused");
+    assert!(refused.at.is_some(), "the marker shows where it leaves the reach");
+    assert!(w.message.as_ref().unwrap().contains("workspace"), "{:?}", w.message);
+    assert_eq!(h.state().settings(), &before, "the previous curve is kept");
+    assert_eq!(h.state().trial_count(), 1);
+}

@@ -254,7 +254,7 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
         None => {}
     }
     ui.horizontal(|ui| {
-        ui.toggle_value(&mut st.drawing, "✏ Draw")
+        ui.toggle_value(&mut st.drawing, "Draw")
             .on_hover_text("Press, drag and release on the canvas to draw a stroke; more strokes make one curve, the pen lifted between them");
         if ui.button("Undo").clicked() {
             changed |= st.undo(settings);
@@ -269,7 +269,7 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
                 .hint_text("a word")
                 .desired_width(110.0),
         );
-        egui::ComboBox::from_id_salt("write_font")
+        egui::ComboBox::from_label("font")
             .selected_text(st.font.name())
             .width(60.0)
             .show_ui(ui, |ui| {
@@ -305,7 +305,11 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
         if st.save_path.is_empty() {
             st.save_path = "my-letter.toml".into();
         }
-        ui.add(egui::TextEdit::singleline(&mut st.save_path).desired_width(120.0));
+        ui.add(
+            egui::TextEdit::singleline(&mut st.save_path)
+                .hint_text("preset file")
+                .desired_width(120.0),
+        );
         if ui
             .button("Save as preset")
             .on_hover_text("A preset file that `bernstein run --config FILE` reads back")

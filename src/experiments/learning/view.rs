@@ -362,6 +362,13 @@ impl LearningView {
             .show(ui, |ui| {
                 changed |= ui::gains::show(ui, settings, &mut self.gains_ui);
             });
+        egui::CollapsingHeader::new("Arm and task")
+            .id_salt("arm_panel")
+            .default_open(true)
+            .show(ui, |ui| {
+                changed |= ui::arm::show(ui, settings, &mut self.arm_ui);
+            });
+        // Last, below the fold of the paper's layout.
         egui::CollapsingHeader::new("Write your own")
             .id_salt("write_panel")
             .default_open(true)
@@ -370,12 +377,6 @@ impl LearningView {
                     changed = true;
                     self.learn_written = true;
                 }
-            });
-        egui::CollapsingHeader::new("Arm and task")
-            .id_salt("arm_panel")
-            .default_open(true)
-            .show(ui, |ui| {
-                changed |= ui::arm::show(ui, settings, &mut self.arm_ui);
             });
         if changed {
             self.dirty = true;
