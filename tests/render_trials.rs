@@ -88,3 +88,22 @@ fn gravity_views_with_and_without_the_remedy() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The word "Bernstein" (gallery preset `word-bernstein`) after 20 trials: inked parts
+/// solid, pen-up moves faint.
+#[test]
+fn the_word_bernstein_after_20_trials() {
+    let mut renderer = match OffscreenRenderer::new() {
+        Ok(r) => r,
+        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
+    };
+    let mut session = Session4::new(&presets::builtin("word-bernstein").unwrap()).unwrap();
+    session.run(20).unwrap();
+    let camera = fit_camera(session.experiment(), UVec2::new(960, 540));
+    let image = render_at_mid_trial(&mut renderer, &session, camera);
+    let reference = format!(
+        "{}/tests/snapshots/word_bernstein_20.png",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    compare_or_update(&reference, &image).unwrap();
+}
