@@ -105,11 +105,17 @@ fn decode_strokes(text: &str) -> Option<Vec<Vec<[f64; 2]>>> {
 }
 
 fn nums(vs: &[f64]) -> String {
-    vs.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(",")
+    vs.iter()
+        .map(|v| format!("{v}"))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 fn parse_nums<const K: usize>(v: &str) -> Option<[f64; K]> {
-    let xs: Vec<f64> = v.split(',').map(|x| x.parse().ok()).collect::<Option<_>>()?;
+    let xs: Vec<f64> = v
+        .split(',')
+        .map(|x| x.parse().ok())
+        .collect::<Option<_>>()?;
     xs.try_into().ok()
 }
 
@@ -148,7 +154,13 @@ pub fn encode(spec: &CurveSpec) -> String {
         } => {
             out = format!(
                 "a_{}",
-                nums(&[center[0], center[1], amplitude[0], amplitude[1], *frequency_ratio])
+                nums(&[
+                    center[0],
+                    center[1],
+                    amplitude[0],
+                    amplitude[1],
+                    *frequency_ratio
+                ])
             );
         }
     }
@@ -191,13 +203,17 @@ mod tests {
 
     #[test]
     fn strokes_on_the_grid_round_trip_bit_for_bit() {
-        let strokes = vec![
+        let strokes = [
             vec![[0.01234, 0.30001], [-0.05, 0.41], [0.0, 0.0]],
             vec![[0.1, -0.2], [0.09999, 0.33333]],
         ];
         let strokes: Vec<Vec<[f64; 2]>> = strokes
             .iter()
-            .map(|s| s.iter().map(|p| [from_grid(grid(p[0])), from_grid(grid(p[1]))]).collect())
+            .map(|s| {
+                s.iter()
+                    .map(|p| [from_grid(grid(p[0])), from_grid(grid(p[1]))])
+                    .collect()
+            })
             .collect();
         let spec = CurveSpec::Strokes { strokes };
         let text = encode(&spec);
@@ -222,7 +238,17 @@ mod tests {
 
     #[test]
     fn damaged_values_are_refused() {
-        for v in ["", "x", "s", "sB", "s!!", "pCAA", "t_serif_0,0,1,1_a", "t_roman_0,1_a", "a_1,2"] {
+        for v in [
+            "",
+            "x",
+            "s",
+            "sB",
+            "s!!",
+            "pCAA",
+            "t_serif_0,0,1,1_a",
+            "t_roman_0,1_a",
+            "a_1,2",
+        ] {
             assert_eq!(decode(v), None, "{v}");
         }
         let good = encode(&CurveSpec::Strokes {

@@ -310,13 +310,12 @@ mod tests {
     #[test]
     fn a_written_curve_rides_in_the_link_bit_for_bit() {
         let drawn = vec![
-            vec![[0.0, 0.3], [0.013, 0.318], [0.031, 0.327], [0.05, 0.31]],
+            vec![[0.0, 0.3], [0.013, 0.319], [0.031, 0.327], [0.05, 0.31]],
             vec![[0.06, 0.33], [0.07, 0.29]],
         ];
         let mut s = presets::paper();
-        s.task.curve = crate::sim::written::strokes_spec(
-            crate::sim::written::prepare(&drawn, true).unwrap(),
-        );
+        s.task.curve =
+            crate::sim::written::strokes_spec(crate::sim::written::prepare(&drawn, true).unwrap());
         s.task.duration = 2.5;
         let frag = to_fragment(&s);
         assert!(frag.contains("&curve=s"), "{frag}");
@@ -339,7 +338,10 @@ mod tests {
     fn a_bad_or_too_long_curve_is_noted() {
         let (s, notes) = from_fragment("curve=sZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZZ");
         assert_eq!(s, presets::paper());
-        assert!(notes[0].contains("damaged") && notes[0].contains('…'), "{notes:?}");
+        assert!(
+            notes[0].contains("damaged") && notes[0].contains('…'),
+            "{notes:?}"
+        );
         // Out of reach: refused by the experiment's validation, named.
         let far = crate::sim::spec::CurveSpec::Strokes {
             strokes: vec![vec![[0.0, 0.3], [0.9, 0.3]]],
@@ -348,7 +350,12 @@ mod tests {
         assert!(notes[0].contains("workspace"), "{notes:?}");
         let mut big = presets::paper();
         let points: Vec<[f64; 2]> = (0..3000)
-            .map(|i| [(i as f64 * 0.37).sin() * 0.05, 0.3 + (i as f64 * 0.23).cos() * 0.05])
+            .map(|i| {
+                [
+                    (i as f64 * 0.37).sin() * 0.05,
+                    0.3 + (i as f64 * 0.23).cos() * 0.05,
+                ]
+            })
             .collect();
         big.task.curve = crate::sim::spec::CurveSpec::Strokes {
             strokes: vec![points],

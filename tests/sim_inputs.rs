@@ -1,9 +1,9 @@
 //! Bad input gets a typed error naming the field, value or time; never a panic, a hang
 //! or a corrupted session. Presets round-trip through TOML.
 
-use bernstein::sim::spec::CurveSpec;
 use bernstein::sim::experiment::LearningGain;
 use bernstein::sim::ilc::check_trial_count;
+use bernstein::sim::spec::CurveSpec;
 use bernstein::sim::{Anchor, Experiment, MAX_TRIALS, Session4, Settings, SimError, presets};
 
 fn paper() -> Settings {

@@ -478,7 +478,10 @@ fn a_stroke_drawn_on_the_canvas_becomes_the_curve_and_is_learned() {
     assert_eq!(h.state().trial_count(), 10, "learning starts at once");
     let m = h.state().history().metrics();
     assert!(m.last().unwrap().rms_pos_err_inked.is_some());
-    assert!(m.last().unwrap().rms_pos_err < m[0].rms_pos_err, "it learns");
+    assert!(
+        m.last().unwrap().rms_pos_err < m[0].rms_pos_err,
+        "it learns"
+    );
     // The link carries the drawing.
     let frag = bernstein::urlstate::to_fragment(&s);
     let (back, notes) = bernstein::urlstate::from_fragment(&frag);
@@ -493,12 +496,24 @@ fn a_stroke_out_of_reach_is_refused_in_red_and_the_curve_kept() {
     let before = h.state().settings().clone();
     h.state_mut().learning_mut().write.drawing = true;
     h.step();
-    draw_stroke(&mut h, egui::pos2(700.0, 300.0), egui::vec2(560.0, -260.0), 10);
+    draw_stroke(
+        &mut h,
+        egui::pos2(700.0, 300.0),
+        egui::vec2(560.0, -260.0),
+        10,
+    );
     h.run_steps(5);
     let w = &h.state().learning().write;
     let refused = w.refused.as_ref().expect("refused");
-    assert!(refused.at.is_some(), "the marker shows where it leaves the reach");
-    assert!(w.message.as_ref().unwrap().contains("workspace"), "{:?}", w.message);
+    assert!(
+        refused.at.is_some(),
+        "the marker shows where it leaves the reach"
+    );
+    assert!(
+        w.message.as_ref().unwrap().contains("workspace"),
+        "{:?}",
+        w.message
+    );
     assert_eq!(h.state().settings(), &before, "the previous curve is kept");
     assert_eq!(h.state().trial_count(), 1);
 }

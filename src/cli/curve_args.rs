@@ -16,7 +16,11 @@ pub struct CurveArgs {
     /// Learn this curve instead of the preset's: the path data of an SVG file, or a point
     /// list in metres (JSON `[[x, y], …]`, `[[[x, y], …], …]` or `{"strokes": …}`; TOML
     /// `points = …` or `strokes = …`); each stroke is written with the pen lifted between.
-    #[arg(long, value_name = "FILE.svg|FILE.json|FILE.toml", conflicts_with = "text")]
+    #[arg(
+        long,
+        value_name = "FILE.svg|FILE.json|FILE.toml",
+        conflicts_with = "text"
+    )]
     pub curve: Option<PathBuf>,
     /// Learn this word, written in a Hershey single-stroke font (see --font).
     #[arg(long, value_name = "WORD")]
@@ -39,7 +43,12 @@ pub struct CurveArgs {
     #[arg(long, value_name = "S")]
     pub scale: Option<f64>,
     /// Then move them by X,Y [m].
-    #[arg(long, value_name = "X,Y", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "X,Y",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub offset: Option<Vec<f64>>,
     /// The duration T [s] of a curve given by --curve or --text (default: as fast as the
     /// paper's α is written, from its length).

@@ -20,7 +20,7 @@ pub struct RunArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     #[command(flatten)]
-    pub curve: CurveArgs,
+    pub curve: Box<CurveArgs>,
     /// Number of learning trials (1 ..= 10 000).
     #[arg(long, default_value_t = 10)]
     pub trials: usize,

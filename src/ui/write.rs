@@ -145,7 +145,10 @@ impl WriteUi {
         }
         let ppp = ui.ctx().pixels_per_point();
         let r = &shown.response;
-        if let Some(pos) = r.interact_pointer_pos().filter(|_| r.is_pointer_button_down_on()) {
+        if let Some(pos) = r
+            .interact_pointer_pos()
+            .filter(|_| r.is_pointer_button_down_on())
+        {
             let w = world_at(&shown.camera, shown.rect, ppp, pos);
             let p = [f64::from(w.x), f64::from(w.y)];
             if self.current.last() != Some(&p) {
@@ -194,7 +197,10 @@ impl WriteUi {
             let pts: Vec<Pos2> = pts.iter().map(to_screen).collect();
             painter.add(egui::Shape::line(pts, stroke));
         };
-        line(&self.current, Stroke::new(2.0, Color32::from_rgb(40, 40, 40)));
+        line(
+            &self.current,
+            Stroke::new(2.0, Color32::from_rgb(40, 40, 40)),
+        );
         if let Some(r) = &self.refused {
             let red = Color32::from_rgb(210, 30, 30);
             for s in &r.strokes {
@@ -323,7 +329,11 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
         }
     });
     if let Some(m) = &st.message {
-        ui.label(egui::RichText::new(m).small().color(Color32::from_rgb(150, 60, 20)));
+        ui.label(
+            egui::RichText::new(m)
+                .small()
+                .color(Color32::from_rgb(150, 60, 20)),
+        );
     }
     changed
 }
@@ -336,7 +346,10 @@ mod tests {
     #[test]
     fn a_saved_preset_reads_back_identically() {
         let mut s = presets::paper();
-        let drawn = vec![vec![[0.0, 0.3], [0.02, 0.31], [0.04, 0.3]], vec![[0.05, 0.32], [0.05, 0.28]]];
+        let drawn = vec![
+            vec![[0.0, 0.3], [0.02, 0.31], [0.04, 0.3]],
+            vec![[0.05, 0.32], [0.05, 0.28]],
+        ];
         let mut st = WriteUi::default();
         assert!(st.apply_drawing(&mut s, drawn));
         let dir = tempfile::tempdir().unwrap();

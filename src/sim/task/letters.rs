@@ -187,7 +187,12 @@ mod tests {
                 assert_eq!(g.strokes.is_empty(), c == ' ', "{font:?} {c:?}");
             }
         }
-        assert!(glyph(Font::Roman, 'é').unwrap_err().to_string().contains("'é'"));
+        assert!(
+            glyph(Font::Roman, 'é')
+                .unwrap_err()
+                .to_string()
+                .contains("'é'")
+        );
     }
 
     #[test]

@@ -13,10 +13,10 @@
 //! | [`presets`] | the built-in presets (Table 2, Section 6) and preset files |
 
 pub mod curve;
+pub mod experiment;
 pub mod letters;
+pub mod presets;
 pub mod spec;
 pub mod strokes;
 pub mod svg;
 pub mod written;
-pub mod experiment;
-pub mod presets;

@@ -120,7 +120,10 @@ mod tests {
         let c = spec.build(4.0).unwrap();
         assert!(c.has_pen_ups());
         let strokes = CurveSpec::Strokes {
-            strokes: vec![vec![[0.0, 0.3], [0.01, 0.31]], vec![[0.02, 0.3], [0.03, 0.3]]],
+            strokes: vec![
+                vec![[0.0, 0.3], [0.01, 0.31]],
+                vec![[0.02, 0.3], [0.03, 0.3]],
+            ],
         };
         let back: CurveSpec = toml::from_str(&toml::to_string(&strokes).unwrap()).unwrap();
         assert_eq!(back, strokes);

@@ -47,7 +47,9 @@ impl StrokesCurve {
     pub fn new(strokes: &[Vec<[f64; 2]>], duration: f64) -> Result<Self, SimError> {
         require_positive("task.duration", duration)?;
         if strokes.is_empty() {
-            return Err(SimError::InvalidCurve("a written curve needs at least one stroke".into()));
+            return Err(SimError::InvalidCurve(
+                "a written curve needs at least one stroke".into(),
+            ));
         }
         // (points, inked, stroke number) of every piece, pen-up moves included.
         let mut pieces: Vec<(Vec<[f64; 2]>, bool, usize)> = Vec::new();
@@ -223,7 +225,11 @@ pub fn resample_stroke(points: &[[f64; 2]], spacing: f64, per_metre: f64) -> Vec
             j += 1;
         }
         let h = cum.get(j + 1).copied().unwrap_or(total) - cum[j];
-        let f = if h > 0.0 { ((s - cum[j]) / h).clamp(0.0, 1.0) } else { 0.0 };
+        let f = if h > 0.0 {
+            ((s - cum[j]) / h).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let p = pts[j] + (pts.get(j + 1).copied().unwrap_or(pts[j]) - pts[j]) * f;
         let p = q(p);
         if out.last().is_none_or(|l| dist(l, &p) > 1e-12) {
@@ -258,7 +264,10 @@ mod tests {
             let xd = (b.x - a.x) / (2.0 * h);
             let xdd = (b.xd - a.xd) / (2.0 * h);
             assert!((xd - p.xd).norm() < 1e-5 * (1.0 + p.xd.norm()), "ẋ at {t}");
-            assert!((xdd - p.xdd).norm() < 1e-3 * (1.0 + p.xdd.norm()), "ẍ at {t}");
+            assert!(
+                (xdd - p.xdd).norm() < 1e-3 * (1.0 + p.xdd.norm()),
+                "ẍ at {t}"
+            );
             // ẍ_d continuous: no jump across any instant (also the segment joints).
             assert!((b.xdd - a.xdd).norm() < 1e-2, "ẍ jumps at {t}");
         }
@@ -292,8 +301,8 @@ mod tests {
 
     #[test]
     fn degenerate_strokes_are_refused_by_number() {
-        let e = StrokesCurve::new(&[vec![[0.0, 0.3], [0.1, 0.3]], vec![[0.2, 0.3]]], 1.0)
-            .unwrap_err();
+        let e =
+            StrokesCurve::new(&[vec![[0.0, 0.3], [0.1, 0.3]], vec![[0.2, 0.3]]], 1.0).unwrap_err();
         assert!(e.to_string().contains("stroke 2"), "{e}");
         assert!(StrokesCurve::new(&[], 1.0).is_err());
         let e = StrokesCurve::new(&[vec![[0.0, 0.3], [f64::NAN, 0.3]]], 1.0).unwrap_err();
@@ -321,12 +330,14 @@ mod tests {
         let pts = resample_stroke(&drawn, spacing, 1e4);
         assert_eq!(pts[0], [0.04, 0.3]);
         let c = PolylineCurve::new(&pts, 1.0).unwrap();
-        let samples: Vec<Vector2<f64>> = (0..=20000)
-            .map(|i| c.eval(i as f64 / 20000.0).x)
-            .collect();
+        let samples: Vec<Vector2<f64>> =
+            (0..=20000).map(|i| c.eval(i as f64 / 20000.0).x).collect();
         for p in &drawn {
             let p = Vector2::new(p[0], p[1]);
-            let d = samples.iter().map(|s| (s - p).norm()).fold(f64::MAX, f64::min);
+            let d = samples
+                .iter()
+                .map(|s| (s - p).norm())
+                .fold(f64::MAX, f64::min);
             assert!(d < spacing / 2.0, "{p}: {d}");
         }
         // Points on the 0.1 mm grid.

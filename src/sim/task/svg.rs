@@ -91,17 +91,21 @@ pub fn strokes_from_svg(source: &str) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
             s.push([p.x, -p.y]);
         }
     };
-    kurbo::flatten(all.elements().iter().copied(), size * RELATIVE_TOLERANCE, |el| match el {
-        PathEl::MoveTo(p) => {
-            start = p;
-            strokes.push(Vec::new());
-            push(&mut strokes, p);
-        }
-        PathEl::LineTo(p) => push(&mut strokes, p),
-        PathEl::ClosePath => push(&mut strokes, start),
-        // flatten emits lines only.
-        PathEl::QuadTo(_, p) | PathEl::CurveTo(_, _, p) => push(&mut strokes, p),
-    });
+    kurbo::flatten(
+        all.elements().iter().copied(),
+        size * RELATIVE_TOLERANCE,
+        |el| match el {
+            PathEl::MoveTo(p) => {
+                start = p;
+                strokes.push(Vec::new());
+                push(&mut strokes, p);
+            }
+            PathEl::LineTo(p) => push(&mut strokes, p),
+            PathEl::ClosePath => push(&mut strokes, start),
+            // flatten emits lines only.
+            PathEl::QuadTo(_, p) | PathEl::CurveTo(_, _, p) => push(&mut strokes, p),
+        },
+    );
     if count > MAX_POINTS {
         return Err(bad(format!(
             "the paths flatten to {count} points, at most {MAX_POINTS} are accepted"
@@ -171,9 +175,13 @@ mod tests {
 
     #[test]
     fn malformed_files_say_what_is_wrong() {
-        let e = strokes_from_svg("<svg><path d='M 0 0 L'/>").unwrap_err().to_string();
+        let e = strokes_from_svg("<svg><path d='M 0 0 L'/>")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not XML"), "{e}");
-        let e = strokes_from_svg("<svg><rect/></svg>").unwrap_err().to_string();
+        let e = strokes_from_svg("<svg><rect/></svg>")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no <path>"), "{e}");
         let e = strokes_from_svg("<svg><path d='M 0 0 L 1 x'/></svg>")
             .unwrap_err()
@@ -183,7 +191,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("transform"), "{e}");
-        let e = strokes_from_svg("<svg><path d='M 5 5'/></svg>").unwrap_err().to_string();
+        let e = strokes_from_svg("<svg><path d='M 5 5'/></svg>")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no extent") || e.contains("nothing"), "{e}");
     }
 }

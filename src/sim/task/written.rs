@@ -22,6 +22,9 @@ pub const SPACING: f64 = 0.002;
 /// Strokes shorter than this are dropped (a click without a drag) [m].
 pub const MIN_STROKE: f64 = 0.002;
 
+/// Strokes of points [m] (or file units).
+pub type Strokes = Vec<Vec<[f64; 2]>>;
+
 /// Where a curve read from a file goes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Placement {
@@ -62,7 +65,7 @@ fn from_table(name: &str, t: PointTable) -> Result<Vec<Vec<[f64; 2]>>, SimError>
 
 /// The strokes of a curve file by its extension (`.svg`, `.json`, `.toml`), in the file's
 /// units (y up), and whether it is an SVG (whose units are not metres).
-pub fn parse_curve_file(name: &str, text: &str) -> Result<(Vec<Vec<[f64; 2]>>, bool), SimError> {
+pub fn parse_curve_file(name: &str, text: &str) -> Result<(Strokes, bool), SimError> {
     let ext = Path::new(name)
         .extension()
         .and_then(|e| e.to_str())
@@ -91,7 +94,7 @@ pub fn parse_curve_file(name: &str, text: &str) -> Result<(Vec<Vec<[f64; 2]>>, b
 }
 
 /// Reads a curve file, see [`parse_curve_file`].
-pub fn read_curve_file(path: &Path) -> Result<(Vec<Vec<[f64; 2]>>, bool), SimError> {
+pub fn read_curve_file(path: &Path) -> Result<(Strokes, bool), SimError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| SimError::InvalidCurve(format!("{name}: cannot read the file: {e}")))?;
@@ -99,7 +102,10 @@ pub fn read_curve_file(path: &Path) -> Result<(Vec<Vec<[f64; 2]>>, bool), SimErr
 }
 
 /// Strokes placed in the workspace.
-pub fn place(strokes: &[Vec<[f64; 2]>], placement: Placement) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
+pub fn place(
+    strokes: &[Vec<[f64; 2]>],
+    placement: Placement,
+) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
     match placement {
         Placement::Fit(b) => {
             letters::check_box("fit", b)?;
@@ -129,7 +135,11 @@ pub fn prepare(strokes: &[Vec<[f64; 2]>], drawn: bool) -> Result<Vec<Vec<[f64; 2
     let mut out = Vec::new();
     for s in strokes.iter().filter(|s| length(s) >= MIN_STROKE) {
         if drawn {
-            out.extend(split_at_corners(&resample_stroke(s, SPACING, GRID_PER_METRE)));
+            out.extend(split_at_corners(&resample_stroke(
+                s,
+                SPACING,
+                GRID_PER_METRE,
+            )));
         } else {
             for piece in split_at_corners(s) {
                 out.push(resample_stroke(&piece, SPACING, GRID_PER_METRE));
@@ -190,14 +200,27 @@ mod tests {
 
     #[test]
     fn prepared_strokes_are_on_the_grid_and_the_duration_follows_the_length() {
-        let s = vec![vec![[0.0, 0.3], [0.05, 0.3]], vec![[0.0, 0.31], [0.0, 0.3100001]]];
+        let s = vec![
+            vec![[0.0, 0.3], [0.05, 0.3]],
+            vec![[0.0, 0.31], [0.0, 0.3100001]],
+        ];
         let p = prepare(&s, true).unwrap();
         assert_eq!(p.len(), 1, "the click is dropped");
         for v in p.iter().flatten().flatten() {
             assert_eq!((v * GRID_PER_METRE).round() / GRID_PER_METRE, *v);
         }
         let short = suggested_duration(&p).unwrap();
-        let long = suggested_duration(&place(&p, Placement::ScaleOffset { scale: 20.0, offset: [0.0, 0.0] }).unwrap()).unwrap();
+        let long = suggested_duration(
+            &place(
+                &p,
+                Placement::ScaleOffset {
+                    scale: 20.0,
+                    offset: [0.0, 0.0],
+                },
+            )
+            .unwrap(),
+        )
+        .unwrap();
         assert!(long > short, "{short} {long}");
         assert!(prepare(&[vec![[0.0, 0.0], [0.0, 0.001]]], false).is_err());
     }
