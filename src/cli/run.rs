@@ -24,11 +24,14 @@ use bernstein::sim::{
 };
 
 use super::SettingsArgs;
+use super::curve_args::CurveArgs;
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
+    #[command(flatten)]
+    pub curve: Box<CurveArgs>,
     /// Number of learning trials (1 ..= 10 000).
     #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
     pub trials: usize,
@@ -192,7 +195,7 @@ pub fn run(a: &RunArgs) -> Result<()> {
 }
 
 fn run_checked(a: &RunArgs) -> Result<()> {
-    let settings = a.settings.load()?;
+    let settings = a.curve.apply(a.settings.load()?)?;
     check_trial_count(a.trials)?;
     let to_stdout = a.json.as_deref() == Some("-");
     let json_path = a.json.as_deref().filter(|_| !to_stdout).map(Path::new);

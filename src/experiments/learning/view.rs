@@ -65,12 +65,19 @@ pub struct LearningView {
     canvas: CanvasState,
     /// The greeting of a first open, while it plays.
     tour: Option<Tour>,
+    /// Write your own: the Draw tool, a word, a file.
+    pub write: ui::write::WriteUi,
+    /// A written curve was applied: learn at once when it is loaded.
+    learn_written: bool,
 }
 
 /// The hint shown while the greeting plays.
 pub const TOUR_HINT: &str = "The paper's first 10 trials play in turn, each closer to α. \
      Try next: drag κ or Φ on the left (it re-learns at once), or step back through the \
      trials with Shift + ← / →.";
+
+/// Trials learned at once on a curve just drawn, typed or dropped.
+pub const WRITTEN_TRIALS: usize = 10;
 
 impl NewView for Learning {
     fn new_view(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
@@ -114,6 +121,8 @@ impl LearningView {
             plots_ui: PlotsUi::default(),
             canvas: CanvasState::default(),
             tour: None,
+            write: ui::write::WriteUi::default(),
+            learn_written: false,
         };
         v.send_load(settings, 0.0);
         v
@@ -436,6 +445,16 @@ impl LearningView {
             .show(ui, |ui| {
                 changed |= ui::arm::show(ui, settings, &mut self.arm_ui);
             });
+        // Last, below the fold of the paper's layout.
+        egui::CollapsingHeader::new("Write your own")
+            .id_salt("write_panel")
+            .default_open(true)
+            .show(ui, |ui| {
+                if ui::write::panel(ui, &mut self.write, settings) {
+                    changed = true;
+                    self.learn_written = true;
+                }
+            });
         if changed {
             self.dirty = true;
         }
@@ -482,7 +501,11 @@ impl LearningView {
             },
             trials: self.history.len(),
         };
-        canvas::show(ui, &mut self.canvas, Some(content));
+        self.canvas.drawing = self.write.drawing;
+        if let Some(shown) = canvas::show(ui, &mut self.canvas, Some(content)) {
+            self.write.canvas_input(ui, &shown);
+            self.write.overlay(ui, &shown);
+        }
     }
 
     pub(crate) fn status_bar(&self, ui: &mut egui::Ui) {
@@ -541,6 +564,9 @@ impl ModeView for LearningView {
         self.edited_duration = base.task.duration;
         if self.dirty && self.throttle.due(now, pointer_down) {
             self.send_load(base, now);
+            if std::mem::take(&mut self.learn_written) {
+                self.run_after_load = self.run_after_load.max(WRITTEN_TRIALS);
+            }
         }
     }
 

@@ -4,9 +4,19 @@
 //! | file | what |
 //! |---|---|
 //! | [`curve`] | x_d(t): the α of eqs. (43)–(44), user polylines, the minimum-jerk law |
+//! | [`strokes`] | strokes with pen lifts, each a rest-to-rest minimum-jerk segment; resampling a drawn stroke |
+//! | [`letters`] | words in the Hershey single-stroke fonts, fitted into a box |
+//! | [`svg`] | the path data of an SVG file as strokes |
+//! | [`spec`] | how a preset writes its curve, and building it |
+//! | [`written`] | curve files (SVG, JSON, TOML) placed in the workspace, drawn strokes prepared, T from the length |
 //! | [`experiment`] | settings (presets) and their validation into an [`experiment::Experiment`]: the plant of eq. (45), Φ of eq. (41), x_d sampled for RK4 |
 //! | [`presets`] | the built-in presets (Table 2, Section 6) and preset files |
 
 pub mod curve;
 pub mod experiment;
+pub mod letters;
 pub mod presets;
+pub mod spec;
+pub mod strokes;
+pub mod svg;
+pub mod written;
