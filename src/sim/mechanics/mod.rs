@@ -10,6 +10,7 @@
 //! | [`dynamics`] | G(q), (½Ġ + S)q̇, Christoffel symbols (eq. (7)), forward dynamics (eq. (1)) |
 //! | [`gravity`] | the vertical plane of Section 6: g(q), the split of eq. (47), compensation |
 //! | [`integrate`] | fixed-step RK4 |
+//! | [`spatial`] | the spatial 4-DOF writing arm of Sections 7–8 (proposed): x, 3 × 4 J, J̇q̇, G = blockdiag(G11, G_p), gravity |
 //! | [`control`] | task-space PD + feedforward (eq. (45)), the constrained ideal motion (Section 4), the kernels and their dispatch |
 
 pub mod arm;
@@ -19,4 +20,5 @@ pub mod gravity;
 pub mod integrate;
 pub(crate) mod lanes;
 pub(crate) mod linalg;
+pub mod spatial;
 pub mod trig;
