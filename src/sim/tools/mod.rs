@@ -5,9 +5,11 @@
 //! | [`manifold`] | the posture manifold around N_P: ‖v‖_G, J⁺, I − J⁺J (eqs. (9), (19), (23)), a basis of ker J (W of eq. (22)), Newton projection onto the fibre (eq. (17)), straight-line Riemannian lengths |
 //! | [`paths`] | endpoint paths: length, straightness, resampling by arclength, comparison, peaks of profiles |
 //! | [`random`] | seeded xorshift64*: uniform, normal, unit vectors |
+//! | [`surface`] | writing surfaces φ(x) = 0 (plane, sphere, cylinder): φ, ∇φ, Hessian, a chart (u, v) ↦ X with its derivatives (Section 7) |
 //! | [`checks`] | a posture in degrees, a target inside the workspace, a state at time t |
 
 pub mod checks;
 pub mod manifold;
 pub mod paths;
 pub mod random;
+pub mod surface;
