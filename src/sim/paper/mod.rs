@@ -8,6 +8,7 @@
 //! | [`ilc`] | the learning update (eq. (41)) and the record of one trial |
 //! | [`session`] | a learning session: trials one after another, their history |
 //! | [`gravity_report`] | Section 6: what gravity (eqs. (46)–(47), (53), (55)) does to the ideal motion |
+//! | [`handwriting`] | handwriting on a surface with pressing-force learning, Sections 7–8 (eqs. (58)–(77)) |
 //! | [`reach`] | reaching by the virtual spring-damper, eqs. (13)–(15) |
 //! | [`geodesic`] | geodesics of the inertia metric to N_P', eqs. (6), (18)–(19) |
 //! | [`variability`] | perturbed initial postures, Section 8 |
@@ -16,6 +17,7 @@
 pub mod contrast;
 pub mod geodesic;
 pub mod gravity_report;
+pub mod handwriting;
 pub mod ideal;
 pub mod ilc;
 pub mod reach;
