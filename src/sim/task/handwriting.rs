@@ -539,3 +539,4 @@ mod tests {
         assert_eq!(f.at(2.0), 2.0);
     }
 }
+

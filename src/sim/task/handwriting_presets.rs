@@ -1,0 +1,130 @@
+//! The built-in handwriting presets (`assets/presets/handwriting-*.toml`, embedded) and
+//! handwriting preset files. They are [`HandwritingSettings`], not the planar
+//! [`super::experiment::Settings`], so they have a list of their own.
+
+use super::handwriting::HandwritingSettings;
+use crate::sim::error::SimError;
+
+/// (name, TOML source) of every built-in handwriting preset.
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "handwriting-table",
+        include_str!("../../../assets/presets/handwriting-table.toml"),
+    ),
+    (
+        "handwriting-incline",
+        include_str!("../../../assets/presets/handwriting-incline.toml"),
+    ),
+    (
+        "handwriting-sphere",
+        include_str!("../../../assets/presets/handwriting-sphere.toml"),
+    ),
+    (
+        "handwriting-cylinder",
+        include_str!("../../../assets/presets/handwriting-cylinder.toml"),
+    ),
+];
+
+/// The default handwriting preset.
+pub const DEFAULT_PRESET: &str = "handwriting-table";
+
+/// Names of the built-in handwriting presets.
+pub fn names() -> Vec<&'static str> {
+    BUILTIN.iter().map(|(n, _)| *n).collect()
+}
+
+/// Whether `name` is a built-in handwriting preset.
+pub fn is_builtin(name: &str) -> bool {
+    BUILTIN.iter().any(|(n, _)| *n == name)
+}
+
+/// Parses handwriting preset TOML; the error names the offending key and line.
+pub fn parse(name: &str, source: &str) -> Result<HandwritingSettings, SimError> {
+    let mut s: HandwritingSettings = toml::from_str(source).map_err(|e| SimError::Preset {
+        name: name.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    if s.name.is_empty() {
+        s.name = name.to_string();
+    }
+    Ok(s)
+}
+
+/// A built-in handwriting preset by name; also accepts the surface alone (`table`, …).
+pub fn builtin(name: &str) -> Result<HandwritingSettings, SimError> {
+    let full = if name.starts_with("handwriting-") {
+        name.to_string()
+    } else {
+        format!("handwriting-{name}")
+    };
+    let (n, src) = BUILTIN
+        .iter()
+        .find(|(n, _)| *n == full)
+        .ok_or_else(|| SimError::Preset {
+            name: name.to_string(),
+            message: format!(
+                "no such built-in handwriting preset (known: {})",
+                names().join(", ")
+            ),
+        })?;
+    parse(n, src)
+}
+
+/// The default preset (the table).
+pub fn default_settings() -> HandwritingSettings {
+    // The embedded preset is checked by the tests; failing here would be a build defect.
+    builtin(DEFAULT_PRESET).expect("the built-in handwriting preset parses")
+}
+
+/// Reads a handwriting preset file.
+pub fn from_file(path: &std::path::Path) -> Result<HandwritingSettings, SimError> {
+    let name = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| SimError::Preset {
+        name: name.clone(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse(&name, &src)
+}
+
+/// Writes settings as preset TOML.
+pub fn to_toml(s: &HandwritingSettings) -> Result<String, SimError> {
+    toml::to_string_pretty(s).map_err(|e| SimError::Preset {
+        name: s.name.clone(),
+        message: format!("cannot serialise: {e}"),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::task::handwriting::HandwritingTask;
+
+    #[test]
+    fn every_builtin_parses_validates_and_round_trips() {
+        for name in names() {
+            let s = builtin(name).unwrap();
+            assert_eq!(s.name, name);
+            assert_eq!(s.model, "proposed");
+            assert!(s.description.contains("PROPOSED MODEL"));
+            HandwritingTask::new(&s).unwrap();
+            let back = parse(name, &to_toml(&s).unwrap()).unwrap();
+            assert_eq!(back, s);
+        }
+        // The table preset is the settings of HANDWRITING.md.
+        let mut want = HandwritingSettings::proposed_table();
+        let got = default_settings();
+        want.description = got.description.clone();
+        assert_eq!(got.arm.lengths, want.arm.lengths);
+        assert_eq!(got.gains, want.gains);
+        assert_eq!(got.task, want.task);
+        assert_eq!(builtin("sphere").unwrap().name, "handwriting-sphere");
+    }
+
+    #[test]
+    fn unknown_keys_and_names_are_refused() {
+        let src = BUILTIN[0].1.replace("force_gain", "forse_gain");
+        let e = parse("x", &src).unwrap_err().to_string();
+        assert!(e.contains("forse_gain"), "{e}");
+        assert!(builtin("nope").is_err());
+    }
+}
