@@ -26,7 +26,12 @@ pub fn subcommands() -> Vec<clap::Command> {
 
 /// Runs the mode of `entry` on the command line `m`.
 pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
-    let base = SettingsArgs::from_arg_matches(m)?.load()?;
+    // A mode with settings of its own (handwriting) reads `--preset` / `--config` itself.
+    let base = if entry.mode.own_settings() {
+        bernstein::sim::presets::paper()
+    } else {
+        SettingsArgs::from_arg_matches(m)?.load()?
+    };
     let json = m.get_one::<String>("json").cloned();
     let report = entry.mode.run_cli(&base, m, &mut |_| {}, &Cancel::new())?;
     for n in &report.notes {

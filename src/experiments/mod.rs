@@ -17,6 +17,7 @@
 //! | [`geodesic`] | the geodesic from q(0) to N_P', eqs. (6), (18), (19) |
 //! | [`variability`] | perturbed initial postures, Section 8 |
 //! | [`contrast`] | pseudo-inverse IK + computed torque, eqs. (9)–(10) |
+//! | [`handwriting`] | handwriting on a 3-D surface with pressing-force learning, Sections 7–8 |
 //! | [`runner`] | the one runner: a thread natively, time-sliced inline on the web |
 //! | [`cli`] | the registry's CLI subcommands (clap) |
 //!
@@ -34,6 +35,7 @@ crate::registry::registry! {
     geodesic => GeodesicMode,
     variability => Variability,
     contrast => Contrast,
+    handwriting => Handwriting,
 }
 
 #[cfg(test)]
@@ -107,6 +109,10 @@ pub trait JobMode: Send + Sync + 'static {
     /// The paper's experiment is in the horizontal plane: gravity of the learning
     /// settings is left out (with a note). `false` for experiments that use it.
     const LEAVES_GRAVITY_OUT: bool = true;
+    /// The mode reads settings of its own (handwriting): the CLI's common `--preset` /
+    /// `--config` name its presets, not the planar learning settings, which are then the
+    /// default ones.
+    const OWN_SETTINGS: bool = false;
 
     /// The paper's defaults for the learning settings `base`.
     fn default_params(&self, base: &Settings) -> Self::Params;
@@ -166,6 +172,10 @@ pub trait DynMode: Send + Sync + 'static {
     fn label(&self) -> &'static str;
     fn blurb(&self) -> &'static str;
     fn leaves_gravity_out(&self) -> bool;
+    /// See [`JobMode::OWN_SETTINGS`].
+    fn own_settings(&self) -> bool {
+        false
+    }
     /// Its CLI command, or `None` when the mode has a command of its own (learning:
     /// `run`).
     fn cli_command(&self) -> Option<clap::Command>;
@@ -205,6 +215,10 @@ impl<M: JobMode> DynMode for M {
 
     fn leaves_gravity_out(&self) -> bool {
         M::LEAVES_GRAVITY_OUT
+    }
+
+    fn own_settings(&self) -> bool {
+        M::OWN_SETTINGS
     }
 
     fn cli_command(&self) -> Option<clap::Command> {

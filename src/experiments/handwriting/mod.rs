@@ -1,0 +1,403 @@
+//! Handwriting (3-D), Sections 7–8: a 4-DOF arm (a proposed geometry) learns to write on a
+//! surface with the tangential signal v_k and the pressing term σ_k of eqs. (76)–(77); the
+//! maths is `sim::paper::handwriting`.
+//!
+//! Settings: the handwriting presets (`handwriting-table`, `-incline`, `-sphere`,
+//! `-cylinder`, `assets/presets/`), not the planar learning settings. On the command line
+//! the common `--preset NAME | --config FILE` name a **handwriting** preset (the mode says
+//! so with [`JobMode::OWN_SETTINGS`], and the planar loader leaves them alone); `--surface`
+//! swaps in a built-in surface with its start posture, `--dt` overrides the step.
+//!
+//! JSON (`bernstein handwriting --json`): `params` (the settings), `surface` (its kind and
+//! placement), `dt`, `duration` [s], `ideal` (`sigma_d_range` [N], `v_max` [N]),
+//! `trials` (per trial: `trial`, `rms_tangential_err`, `max_tangential_err` [m],
+//! `rms_force_err`, `max_force_err`, `min_force` [N], `lift_fraction` [–], `max_phi` [m],
+//! `rms_v_err`, `rms_sigma_err` [N], `rms_q_err` [rad]), `error` (a run stopped by the
+//! simulation keeps its trials so far; null otherwise).
+
+#[cfg(feature = "app")]
+pub mod view;
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::{ArgMatches, Args, FromArgMatches};
+
+use super::{JobMode, Report, Steps};
+use crate::sim::error::SimError;
+use crate::sim::paper::handwriting::{HandwritingRun, MAX_HANDWRITING_TRIALS};
+use crate::sim::task::handwriting::HandwritingSettings;
+use crate::sim::task::handwriting_presets as hw_presets;
+use crate::sim::tools::surface::SURFACE_NAMES;
+use crate::sim::{Settings, presets};
+
+/// The handwriting experiment.
+pub struct Handwriting;
+
+/// Trials of a run at the defaults.
+pub const DEFAULT_TRIALS: usize = 10;
+
+/// The parameters: the handwriting settings and how many trials.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HandwritingParams {
+    pub settings: HandwritingSettings,
+    pub trials: usize,
+}
+
+impl Default for HandwritingParams {
+    fn default() -> Self {
+        HandwritingParams {
+            settings: hw_presets::default_settings(),
+            trials: DEFAULT_TRIALS,
+        }
+    }
+}
+
+/// A finished run (or one stopped by the simulation after some trials: `error`).
+#[derive(Debug, Clone)]
+pub struct HandwritingOutcome {
+    pub run: HandwritingRun,
+    pub error: Option<String>,
+}
+
+/// Puts the built-in surface `name` into `s`, with the start posture of its preset.
+pub fn with_surface(s: &mut HandwritingSettings, name: &str) -> Result<(), SimError> {
+    let preset = hw_presets::builtin(name)?;
+    s.surface = preset.surface;
+    s.task.initial_posture_deg = preset.task.initial_posture_deg;
+    s.task.assemble = true;
+    Ok(())
+}
+
+/// The options of `bernstein handwriting` of its own.
+#[derive(Debug, Args, Clone)]
+pub struct HandwritingOptions {
+    /// A built-in surface with its placement and start posture: table, incline, sphere,
+    /// cylinder (replaces the preset's).
+    #[arg(long, value_parser = SURFACE_NAMES)]
+    pub surface: Option<String>,
+    /// Number of trials (1 ..= 500).
+    #[arg(long, default_value_t = DEFAULT_TRIALS)]
+    pub trials: usize,
+    /// The pressing force f_d [N] (constant).
+    #[arg(long, allow_negative_numbers = true)]
+    pub pressing_force: Option<f64>,
+    /// ψ of eq. (77), in (0, 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub force_gain: Option<f64>,
+}
+
+/// The command line of the mode: its options and the handwriting settings named by the
+/// common `--preset` / `--config` (loaded while the command line is read, so a bad name
+/// is a usage error).
+#[derive(Debug, Clone)]
+pub struct HandwritingCli {
+    pub settings: HandwritingSettings,
+    pub trials: usize,
+}
+
+fn usage(e: impl std::fmt::Display) -> clap::Error {
+    clap::Error::raw(clap::error::ErrorKind::InvalidValue, format!("{e}\n"))
+}
+
+/// A common option of the command (absent when the command has no such argument).
+fn common<T: Clone + Send + Sync + 'static>(m: &ArgMatches, id: &str) -> Option<T> {
+    m.try_get_one::<T>(id).ok().flatten().cloned()
+}
+
+impl FromArgMatches for HandwritingCli {
+    fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
+        let opts = HandwritingOptions::from_arg_matches(m)?;
+        let preset: Option<String> = common(m, "preset");
+        let config: Option<PathBuf> = common(m, "config");
+        let mut s = match (config, preset) {
+            (Some(path), _) => hw_presets::from_file(&path).map_err(usage)?,
+            (None, Some(name)) => hw_presets::builtin(&name).map_err(usage)?,
+            (None, None) => hw_presets::default_settings(),
+        };
+        if let Some(name) = &opts.surface {
+            with_surface(&mut s, name).map_err(usage)?;
+        }
+        if let Some(dt) = common::<f64>(m, "dt") {
+            s.task.dt = dt;
+        }
+        if let Some(g) = common::<f64>(m, "gravity") {
+            s.gravity.acceleration = g;
+        }
+        if let Some(f) = opts.pressing_force {
+            s.task.pressing_force = crate::sim::task::handwriting::PressingForce::Constant(f);
+        }
+        if let Some(psi) = opts.force_gain {
+            s.gains.force_gain = psi;
+        }
+        Ok(HandwritingCli {
+            settings: s,
+            trials: opts.trials,
+        })
+    }
+
+    fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(m)?;
+        Ok(())
+    }
+}
+
+impl Args for HandwritingCli {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        HandwritingOptions::augment_args(cmd)
+    }
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        HandwritingOptions::augment_args_for_update(cmd)
+    }
+}
+
+/// The ideal signal in the first slice, then one trial per slice.
+struct TrialSteps {
+    params: Option<HandwritingParams>,
+    run: Option<HandwritingRun>,
+    trials: usize,
+}
+
+impl Steps<HandwritingOutcome> for TrialSteps {
+    fn step(&mut self) -> Option<Result<HandwritingOutcome, SimError>> {
+        if let Some(p) = self.params.take() {
+            if p.trials == 0 || p.trials > MAX_HANDWRITING_TRIALS {
+                return Some(Err(SimError::invalid(
+                    "trials",
+                    p.trials as f64,
+                    "must be between 1 and 500",
+                )));
+            }
+            return match HandwritingRun::new(&p.settings) {
+                Ok(r) => {
+                    self.run = Some(r);
+                    None
+                }
+                Err(e) => Some(Err(e)),
+            };
+        }
+        let run = self.run.as_mut()?;
+        if run.trials.len() < self.trials {
+            match run.step() {
+                Ok(_) => {
+                    if run.trials.len() < self.trials {
+                        return None;
+                    }
+                }
+                Err(e) => {
+                    let run = self.run.take()?;
+                    return Some(Ok(HandwritingOutcome {
+                        run,
+                        error: Some(e.to_string()),
+                    }));
+                }
+            }
+        }
+        let run = self.run.take()?;
+        Some(Ok(HandwritingOutcome { run, error: None }))
+    }
+
+    fn progress(&self) -> f64 {
+        self.run.as_ref().map_or(0.0, |r| {
+            (1 + r.trials.len()) as f64 / (1 + self.trials).max(1) as f64
+        })
+    }
+}
+
+/// Runs the whole experiment at once.
+pub fn compute(p: &HandwritingParams) -> Result<HandwritingOutcome, SimError> {
+    let mut steps = TrialSteps {
+        params: Some(p.clone()),
+        run: None,
+        trials: p.trials,
+    };
+    loop {
+        if let Some(r) = steps.step() {
+            return r;
+        }
+    }
+}
+
+/// The JSON of a run (see the module doc).
+pub fn json(p: &HandwritingParams, o: &HandwritingOutcome) -> serde_json::Value {
+    let task = &o.run.task;
+    serde_json::json!({
+        "params": p.settings,
+        "surface": p.settings.surface,
+        "dt": task.dt,
+        "duration": task.settings.task.duration,
+        "ideal": {
+            "sigma_d_range": o.run.ideal.sigma_d_range,
+            "v_max": o.run.ideal.v_max,
+        },
+        "trials": o.run.metrics(),
+        "error": o.error,
+    })
+}
+
+/// The per-trial table.
+pub fn table(p: &HandwritingParams, o: &HandwritingOutcome) -> String {
+    let mut out = String::new();
+    let id = &o.run.ideal;
+    let _ = writeln!(
+        out,
+        "handwriting on {} ({}; proposed arm): {} trials, dt = {} ms; ideal σ_d ∈ [{:.3}, {:.3}] N, max ‖v_d‖ {:.3} N",
+        p.settings.name,
+        p.settings.surface.kind(),
+        o.run.trials.len(),
+        o.run.task.dt * 1e3,
+        id.sigma_d_range[0],
+        id.sigma_d_range[1],
+        id.v_max,
+    );
+    let _ = writeln!(
+        out,
+        "{:>5} {:>12} {:>12} {:>11} {:>11} {:>9} {:>7} {:>10} {:>10} {:>10} {:>10}",
+        "trial",
+        "rms Δx_t mm",
+        "max Δx_t mm",
+        "rms Δf N",
+        "max Δf N",
+        "min f N",
+        "lift %",
+        "max|φ| m",
+        "‖Ptv−vd‖",
+        "|σ−σd|",
+        "‖q−qd‖"
+    );
+    for m in o.run.metrics() {
+        let _ = writeln!(
+            out,
+            "{:>5} {:>12.4} {:>12.4} {:>11.4} {:>11.4} {:>9.3} {:>7.2} {:>10.2e} {:>10.4} {:>10.4} {:>10.5}",
+            m.trial,
+            m.rms_tangential_err * 1e3,
+            m.max_tangential_err * 1e3,
+            m.rms_force_err,
+            m.max_force_err,
+            m.min_force,
+            m.lift_fraction * 100.0,
+            m.max_phi,
+            m.rms_v_err,
+            m.rms_sigma_err,
+            m.rms_q_err
+        );
+    }
+    if let Some(e) = &o.error {
+        let _ = writeln!(out, "stopped: {e}");
+    }
+    out
+}
+
+impl JobMode for Handwriting {
+    type Params = HandwritingParams;
+    type Outcome = HandwritingOutcome;
+    type Cli = HandwritingCli;
+
+    const KEY: &'static str = "handwriting";
+    const LABEL: &'static str = "Handwriting (3-D)";
+    const BLURB: &'static str = "Sections 7–8: a 4-DOF arm (proposed geometry) writes on a surface φ(x) = 0, \
+         learning v_{k+1} = v_k − Φ Δẋ_k and σ_{k+1} = σ_k + ψ (f_d − f_k) with \
+         u = g_c + Jᵀ[−κΔx − ζ√κΔẋ + v_k − σ_k n] (eqs. 76–77, signs made consistent).";
+    const ABOUT: &'static str =
+        "Sections 7–8: handwriting on a 3-D surface with pressing-force learning (proposed arm).";
+    /// The experiment has its own gravity (the handwriting settings'), so the planar
+    /// settings' gravity is not "left out".
+    const LEAVES_GRAVITY_OUT: bool = false;
+    const OWN_SETTINGS: bool = true;
+
+    fn default_params(&self, _base: &Settings) -> HandwritingParams {
+        HandwritingParams::default()
+    }
+
+    fn cli_params(&self, _base: &Settings, cli: &HandwritingCli) -> HandwritingParams {
+        HandwritingParams {
+            settings: cli.settings.clone(),
+            trials: cli.trials,
+        }
+    }
+
+    fn start(
+        &'static self,
+        _base: Settings,
+        params: HandwritingParams,
+    ) -> Box<dyn Steps<HandwritingOutcome>> {
+        let trials = params.trials;
+        Box::new(TrialSteps {
+            params: Some(params),
+            run: None,
+            trials,
+        })
+    }
+
+    fn compute(
+        &self,
+        _base: &Settings,
+        p: &HandwritingParams,
+    ) -> Result<HandwritingOutcome, SimError> {
+        compute(p)
+    }
+
+    fn report(&self, p: &HandwritingParams, o: &HandwritingOutcome) -> Report {
+        Report {
+            notes: vec![
+                "the arm is a proposed model: the paper gives no geometry for its handwriting robot"
+                    .into(),
+            ],
+            summary: table(p, o),
+            json: json(p, o),
+        }
+    }
+}
+
+/// The planar settings the runner passes along (unused by this mode).
+pub fn base_settings() -> Settings {
+    presets::paper()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sliced_run_has_one_trial_per_slice_and_reports_progress() {
+        let mut p = HandwritingParams::default();
+        p.trials = 3;
+        let mut steps = Handwriting.start(base_settings(), p.clone());
+        let mut seen = Vec::new();
+        let out = loop {
+            if let Some(r) = steps.step() {
+                break r.unwrap();
+            }
+            seen.push(steps.progress());
+        };
+        assert_eq!(out.run.trials.len(), 3);
+        assert_eq!(seen, [0.25, 0.5, 0.75]);
+        let rep = Handwriting.report(&p, &out);
+        let j = &rep.json;
+        assert_eq!(j["trials"].as_array().unwrap().len(), 3);
+        for key in [
+            "trial",
+            "rms_tangential_err",
+            "max_tangential_err",
+            "rms_force_err",
+            "max_force_err",
+            "min_force",
+            "lift_fraction",
+            "max_phi",
+            "rms_v_err",
+            "rms_q_err",
+        ] {
+            assert!(j["trials"][0][key].is_number(), "{key}");
+        }
+        assert!(j["ideal"]["sigma_d_range"][1].as_f64().unwrap() > 1.0);
+        assert!(j["error"].is_null());
+    }
+
+    #[test]
+    fn bad_trial_counts_are_refused() {
+        let mut p = HandwritingParams::default();
+        p.trials = 0;
+        let e = compute(&p).unwrap_err().to_string();
+        assert!(e.contains("trials"), "{e}");
+    }
+}

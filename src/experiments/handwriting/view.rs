@@ -1,0 +1,346 @@
+//! The app side of handwriting: the surface and the gains in the panel, the numbers of the
+//! last trial, the plots (f_k against f_d, σ_k against σ_d, the per-trial errors on a log
+//! scale with the (1 − ψ)^k line, P_t v_k against v_d, q_k against q_d) and the canvas.
+//!
+//! The canvas is the **unrolled paper**: the target and every trial's ink mapped back
+//! through the surface's chart (u to the writer's right, v away from the writer), drawn by
+//! the 2-D renderer; the ink is coloured per trial, its width follows the pressing force
+//! and it has gaps where f < 0 (the pen would lift). The 3-D canvas with a depth buffer of
+//! HANDWRITING.md §8 is not built yet.
+
+use egui_plot::{Line, LineStyle};
+use glam::Vec2;
+
+use super::{Handwriting, HandwritingOutcome, HandwritingParams, with_surface};
+use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::render::colour::TARGET;
+use crate::render::{Marker, Polyline, Scene};
+use crate::sim::gravity::Compensation;
+use crate::sim::task::handwriting::{LearningGain3, PressingForce};
+use crate::sim::tools::surface::SURFACE_NAMES;
+use crate::ui::mode_plots::{INK, plot, side_by_side};
+use crate::ui::modes::{grid, row};
+use crate::ui::plots::series;
+use crate::ui::{Param, colour32, param_slider};
+use crate::view::modes::{case_colour, empty_scene};
+
+const STIFFNESS: Param = Param {
+    label: "κ stiffness",
+    unit: " N/m",
+    slider: 1.0..=100.0,
+    accepted: 1e-3..=1e5,
+    logarithmic: true,
+    hover: "κ of the task-space PD of eq. (76).",
+};
+const DAMPING: Param = Param {
+    label: "ζ damping",
+    unit: "",
+    slider: 0.5..=4.0,
+    accepted: 1e-3..=1e3,
+    logarithmic: false,
+    hover: "ζ of eq. (76): the damping ζ√κ (the paper: in [0.5, 2]).",
+};
+const PHI: Param = Param {
+    label: "Φ learning gain",
+    unit: " N·s/m",
+    slider: 0.0..=30.0,
+    accepted: 0.0..=1e4,
+    logarithmic: false,
+    hover: "Φ of eq. (77), a multiple of the 3 × 3 identity: v_{k+1} = v_k − Φ Δẋ_k.",
+};
+const PSI: Param = Param {
+    label: "ψ force gain",
+    unit: "",
+    slider: 0.05..=0.95,
+    accepted: 0.001..=0.999,
+    logarithmic: false,
+    hover: "ψ of eq. (77), in (0, 1): σ_{k+1} = σ_k + ψ (f_d − f_k).",
+};
+const FORCE: Param = Param {
+    label: "f_d pressing force",
+    unit: " N",
+    slider: 0.1..=5.0,
+    accepted: 0.001..=100.0,
+    logarithmic: false,
+    hover: "The desired pressing force f_d (constant).",
+};
+const TRIALS: Param = Param {
+    label: "trials",
+    unit: "",
+    slider: 1.0..=40.0,
+    accepted: 1.0..=500.0,
+    logarithmic: false,
+    hover: "How many trials to learn.",
+};
+
+/// The surface of the current settings, by its built-in name (if it is one).
+fn surface_name(p: &HandwritingParams) -> &'static str {
+    SURFACE_NAMES
+        .iter()
+        .copied()
+        .find(|n| {
+            crate::sim::tools::surface::SurfaceSpec::named(n).as_ref() == Some(&p.settings.surface)
+        })
+        .unwrap_or("custom")
+}
+
+fn params_panel(ui: &mut egui::Ui, p: &mut HandwritingParams, note: &mut Option<String>) -> bool {
+    let mut changed = false;
+    let current = surface_name(p);
+    ui.horizontal(|ui| {
+        ui.label("surface");
+        for name in SURFACE_NAMES {
+            if ui.selectable_label(current == name, name).clicked() && current != name {
+                changed |= with_surface(&mut p.settings, name).is_ok();
+            }
+        }
+    });
+    let g = &mut p.settings.gains;
+    changed |= param_slider(ui, &STIFFNESS, &mut g.stiffness, note);
+    changed |= param_slider(ui, &DAMPING, &mut g.damping_ratio, note);
+    let mut phi = match g.learning_gain {
+        LearningGain3::Scalar(s) => s,
+        LearningGain3::Matrix(m) => (m[0][0] + m[1][1] + m[2][2]) / 3.0,
+    };
+    if param_slider(ui, &PHI, &mut phi, note) {
+        g.learning_gain = LearningGain3::Scalar(phi);
+        changed = true;
+    }
+    changed |= param_slider(ui, &PSI, &mut g.force_gain, note);
+    let mut f = match &p.settings.task.pressing_force {
+        PressingForce::Constant(f) => *f,
+        PressingForce::Profile { values, .. } => values.first().copied().unwrap_or(1.0),
+    };
+    if param_slider(ui, &FORCE, &mut f, note) {
+        p.settings.task.pressing_force = PressingForce::Constant(f);
+        changed = true;
+    }
+    let mut trials = p.trials as f64;
+    if param_slider(ui, &TRIALS, &mut trials, note) {
+        p.trials = trials.round().clamp(1.0, 500.0) as usize;
+        changed = true;
+    }
+    ui.horizontal(|ui| {
+        ui.label("gravity compensation");
+        for c in Compensation::ALL {
+            let on = p.settings.gravity.compensation == c;
+            if ui.selectable_label(on, c.name()).clicked() && !on {
+                p.settings.gravity.compensation = c;
+                changed = true;
+            }
+        }
+    });
+    changed
+}
+
+fn summary(ui: &mut egui::Ui, o: &HandwritingOutcome) {
+    let id = &o.run.ideal;
+    grid(ui, "handwriting_summary", |ui| {
+        row(
+            ui,
+            "ideal σ_d",
+            format!("{:.3} … {:.3} N", id.sigma_d_range[0], id.sigma_d_range[1]),
+        );
+        if let Some(m) = o.run.trials.last().map(|t| t.metrics) {
+            row(ui, "trial", m.trial.to_string());
+            row(
+                ui,
+                "RMS tangential error",
+                format!("{:.4} mm", m.rms_tangential_err * 1e3),
+            );
+            row(ui, "max |f − f_d|", format!("{:.4} N", m.max_force_err));
+            row(
+                ui,
+                "min f (lift)",
+                format!("{:.3} N ({:.1} %)", m.min_force, m.lift_fraction * 100.0),
+            );
+            row(ui, "max |φ|", format!("{:.2e} m", m.max_phi));
+            row(ui, "‖P_t v − v_d‖ RMS", format!("{:.4} N", m.rms_v_err));
+        }
+        if let Some(e) = &o.error {
+            row(ui, "stopped", e.clone());
+        }
+    });
+}
+
+fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
+    let run = &o.run;
+    let t = run.task.times();
+    let n = t.len();
+    let k = run.trials.len();
+    let psi = run.task.force_gain;
+    side_by_side(ui, 4, |ui, i| match i {
+        0 => {
+            plot("hw_force", "t [s]", "f [N]").show(ui, |p| {
+                for (j, tr) in run.trials.iter().enumerate() {
+                    p.line(
+                        Line::new(format!("f_{}", j + 1), series(&t, n, |i| tr.force[i]))
+                            .color(colour32(case_colour(j, k)))
+                            .width(1.4),
+                    );
+                }
+                p.line(
+                    Line::new("f_d", series(&t, n, |i| run.task.pressing_force[i]))
+                        .color(INK)
+                        .style(LineStyle::dashed_loose())
+                        .width(2.0),
+                );
+            });
+        }
+        1 => {
+            plot("hw_sigma", "t [s]", "σ [N]").show(ui, |p| {
+                if let Some(tr) = run.trials.last() {
+                    p.line(
+                        Line::new("σ_k − nᵀv_k", series(&t, n, |i| {
+                            let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
+                            tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
+                        }))
+                        .color(colour32(case_colour(k.saturating_sub(1), k)))
+                        .width(1.8),
+                    );
+                }
+                p.line(
+                    Line::new("σ_d", series(&t, n, |i| run.ideal.sigma[i]))
+                        .color(INK)
+                        .style(LineStyle::dashed_loose())
+                        .width(2.0),
+                );
+            });
+        }
+        2 => {
+            plot("hw_errors", "trial k", "log10 error").show(ui, |p| {
+                let m = run.metrics();
+                let pts = |f: &dyn Fn(&crate::sim::paper::handwriting::HandwritingMetrics) -> f64| {
+                    m.iter()
+                        .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
+                        .collect::<Vec<_>>()
+                };
+                p.line(Line::new("RMS Δx_t [mm]", pts(&|m| m.rms_tangential_err * 1e3)).width(2.0));
+                p.line(Line::new("max |f − f_d| [N]", pts(&|m| m.max_force_err)).width(2.0));
+                if let Some(f) = m.first() {
+                    let line: Vec<[f64; 2]> = m
+                        .iter()
+                        .map(|x| {
+                            [
+                                x.trial as f64,
+                                (f.rms_force_err * (1.0 - psi).powi(x.trial as i32 - 1))
+                                    .max(1e-300)
+                                    .log10(),
+                            ]
+                        })
+                        .collect();
+                    p.line(
+                        Line::new("(1 − ψ)^k · RMS Δf_1", line)
+                            .color(INK)
+                            .style(LineStyle::dashed_loose()),
+                    );
+                }
+            });
+        }
+        _ => {
+            plot("hw_q", "t [s]", "q [rad]").show(ui, |p| {
+                for j in 0..4 {
+                    p.line(
+                        Line::new(format!("q_d{}", j + 1), series(&t, n, |i| run.ideal.q[i][j]))
+                            .color(INK)
+                            .style(LineStyle::dashed_loose()),
+                    );
+                    if let Some(tr) = run.trials.last() {
+                        p.line(
+                            Line::new(format!("q_{}", j + 1), series(&t, n, |i| tr.q[i][j]))
+                                .width(1.6),
+                        );
+                    }
+                }
+            });
+        }
+    });
+}
+
+fn v2(p: [f64; 2]) -> Vec2 {
+    Vec2::new(p[0] as f32, p[1] as f32)
+}
+
+/// The unrolled paper: the target (dashed) and each trial's ink, width ∝ f, gaps where
+/// f < 0.
+pub fn paper_scene(o: &HandwritingOutcome) -> Scene {
+    let mut scene = empty_scene();
+    let run = &o.run;
+    let task = &run.task;
+    let surf = &task.surface;
+    let target: Vec<Vec2> = (0..=task.steps)
+        .map(|i| v2(surf.unchart(&task.target[2 * i].x)))
+        .collect();
+    scene
+        .polylines
+        .push(Polyline::new(target.clone(), TARGET, 1.2).dashed(5.0, 4.0));
+    let k = run.trials.len();
+    let f_ref = task.pressing_force.iter().cloned().fold(0.0, f64::max).max(1e-9);
+    for (j, tr) in run.trials.iter().enumerate() {
+        let colour = case_colour(j, k);
+        let pts: Vec<Vec2> = tr
+            .x
+            .iter()
+            .map(|x| v2(surf.unchart(&nalgebra::Vector3::from(*x))))
+            .collect();
+        // Chunks of 40 samples, each as wide as its mean force; none where f < 0.
+        let chunk = 40;
+        let mut i = 0;
+        while i + 1 < pts.len() {
+            let end = (i + chunk).min(pts.len() - 1);
+            let f: f64 = tr.force[i..=end].iter().sum::<f64>() / (end - i + 1) as f64;
+            if tr.force[i..=end].iter().all(|f| *f >= 0.0) {
+                let w = (0.6 + 1.8 * (f / f_ref)).clamp(0.5, 5.0) as f32;
+                scene
+                    .polylines
+                    .push(Polyline::new(pts[i..=end].to_vec(), colour, w));
+            }
+            i = end;
+        }
+    }
+    if let Some(p) = target.first() {
+        scene.markers.push(Marker::disc(*p, 3.5, TARGET));
+    }
+    scene
+}
+
+impl JobModeView for Handwriting {
+    fn instance() -> &'static Self {
+        &Handwriting
+    }
+
+    fn params_ui(
+        &self,
+        ui: &mut egui::Ui,
+        p: &mut HandwritingParams,
+        note: &mut Option<String>,
+    ) -> bool {
+        params_panel(ui, p, note)
+    }
+
+    fn summary_ui(&self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
+        summary(ui, o);
+    }
+
+    fn plots_ui(&self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
+        plots(ui, o);
+    }
+
+    fn scene(&self, o: &HandwritingOutcome, _p: &HandwritingParams, _refused: bool) -> Scene {
+        paper_scene(o)
+    }
+
+    fn legend(&self, o: &HandwritingOutcome) -> Vec<LegendRow> {
+        let k = o.run.trials.len();
+        let mut rows = vec![("target x_d (unrolled, dashed)".into(), TARGET, true)];
+        if k > 0 {
+            rows.push(("ink of trial 1 (width ∝ f, gaps: f < 0)".into(), case_colour(0, k), false));
+            rows.push((format!("ink of trial {k}"), case_colour(k - 1, k), false));
+        }
+        rows
+    }
+
+    fn canvas_hint(&self) -> &'static str {
+        "the unrolled paper (u right, v away from the writer) · drag: pan · wheel: zoom · double-click: fit"
+    }
+}
