@@ -37,5 +37,21 @@ fn paper(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, paper);
+fn handwriting(c: &mut Criterion) {
+    use bernstein::sim::paper::handwriting::HandwritingRun;
+    use bernstein::sim::task::handwriting_presets;
+    let settings = handwriting_presets::default_settings();
+    let mut g = c.benchmark_group("handwriting");
+    g.sample_size(20);
+    g.bench_function("experiment: ideal + 10 trials (table)", |b| {
+        b.iter(|| {
+            let mut r = HandwritingRun::new(black_box(&settings)).unwrap();
+            r.run(10).unwrap();
+            black_box(r.metrics().last().copied())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, paper, handwriting);
 criterion_main!(benches);

@@ -5,6 +5,8 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 
+use bernstein::sim::paper::handwriting::HandwritingRun;
+use bernstein::sim::task::handwriting_presets;
 use bernstein::sim::{Session4, presets};
 
 #[derive(Debug, Args)]
@@ -22,6 +24,27 @@ pub fn paper_experiment(trials: usize) -> Result<f64> {
     let mut s = Session4::new(&presets::paper())?;
     s.run(trials)?;
     Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
+}
+
+/// Ideal signal + `trials` trials of the handwriting table preset; returns the final RMS
+/// tangential error [m].
+pub fn handwriting_experiment(trials: usize) -> Result<f64> {
+    let mut r = HandwritingRun::new(&handwriting_presets::default_settings())?;
+    r.run(trials)?;
+    Ok(r.metrics().last().map_or(f64::NAN, |m| m.rms_tangential_err))
+}
+
+/// Median, min and max wall time [ms] of `repeat` runs of `f` after one warm-up run.
+fn time(repeat: usize, f: impl Fn() -> Result<f64>) -> Result<(f64, f64, f64)> {
+    f()?;
+    let mut times = Vec::with_capacity(repeat);
+    for _ in 0..repeat {
+        let t0 = Instant::now();
+        std::hint::black_box(f()?);
+        times.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok((times[times.len() / 2], times[0], times[times.len() - 1]))
 }
 
 pub fn bench(a: &BenchArgs) -> Result<()> {
@@ -42,5 +65,11 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
         times[times.len() - 1]
     );
     println!("median {median:.3} ms per experiment");
+    let (median, lo, hi) = time(repeat, || handwriting_experiment(a.trials))?;
+    println!(
+        "handwriting experiment (table, ideal signal + {} trials, dt = 1 ms, RK4 with the contact force every stage), {repeat} runs: min {lo:.3} ms, max {hi:.3} ms",
+        a.trials
+    );
+    println!("median {median:.3} ms per handwriting experiment");
     Ok(())
 }

@@ -101,10 +101,10 @@ pub(crate) fn contact_with(
     qd: &Vector4<f64>,
     u: &Vector4<f64>,
     g: &Vector4<f64>,
+    local: SurfaceLocal,
     t: f64,
 ) -> Result<Contact, SimError> {
     let x_dot = ev.jac * qd;
-    let local = task.surface.local(&ev.x);
     let n = local.normal;
     let inertia = InertiaSolve::new(ev, t)?;
     let damping = task.arm.damping_torque(task.zeta0, qd);
@@ -144,7 +144,8 @@ pub fn constrained_motion(
 ) -> Result<Contact, SimError> {
     let ev = task.arm.eval(q, qd);
     let g = task.arm.gravity_torque(&task.gravity, q);
-    contact_with(task, &ev, qd, u, &g, t)
+    let local = task.surface.local(&ev.x);
+    contact_with(task, &ev, qd, u, &g, local, t)
 }
 
 /// The closed loop of eq. (76) with the signs of this module's parent:
@@ -161,13 +162,14 @@ pub fn closed_loop(
     let ev = task.arm.eval(q, qd);
     let g = task.arm.gravity_torque(&task.gravity, q);
     let x_dot = ev.jac * qd;
-    let n = task.surface.gradient(&ev.x);
+    let local = task.surface.local(&ev.x);
+    let n = local.normal;
     let kappa = task.stiffness;
     let force = -(ev.x - target.x) * kappa - (x_dot - target.xd) * (task.damping_ratio * kappa.sqrt())
         + v
         - n * sigma;
     let u = compensation_torque(task, &ev, &g) + ev.jac.transpose() * force;
-    contact_with(task, &ev, qd, &u, &g, t)
+    contact_with(task, &ev, qd, &u, &g, local, t)
 }
 
 /// P_t = I − n nᵀ.

@@ -81,7 +81,16 @@ pub fn run_trial(
     let n = task.steps;
     assert!(v.len() == n + 1 && sigma.len() == n + 1, "one sample per step");
     let dt = task.dt;
-    let mut rec = HandwritingTrial::default();
+    let mut rec = HandwritingTrial {
+        q: Vec::with_capacity(n + 1),
+        x: Vec::with_capacity(n + 1),
+        x_dot: Vec::with_capacity(n + 1),
+        force: Vec::with_capacity(n + 1),
+        phi: Vec::with_capacity(n + 1),
+        v_next: Vec::with_capacity(n + 1),
+        sigma_next: Vec::with_capacity(n + 1),
+        ..HandwritingTrial::default()
+    };
     let mut s = State::at_rest(task.q0);
     let record = |c: &Contact, s: &State<4>, rec: &mut HandwritingTrial| {
         rec.q.push(s.q.into());
