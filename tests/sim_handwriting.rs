@@ -22,9 +22,15 @@ fn every_surface_learns_to_write_and_press() {
         // Tens of mm at first, well below a millimetre after 12 trials.
         assert!(first.rms_tangential_err > 0.01, "{name}: {first:?}");
         assert!(last.rms_tangential_err < 1e-3, "{name}: {last:?}");
-        assert!(last.max_force_err < 0.5 * first.max_force_err, "{name}: {last:?}");
+        assert!(
+            last.max_force_err < 0.5 * first.max_force_err,
+            "{name}: {last:?}"
+        );
         // Early trials would lift the pen on a few per cent of the samples; reported.
-        assert!(first.lift_fraction > 0.0 && first.min_force < 0.0, "{name}: {first:?}");
+        assert!(
+            first.lift_fraction > 0.0 && first.min_force < 0.0,
+            "{name}: {first:?}"
+        );
         assert_eq!(last.lift_fraction, 0.0, "{name}");
         assert!(m.iter().all(|m| m.max_phi < 1e-8), "{name}: contact drift");
     }
@@ -45,21 +51,42 @@ fn bad_inputs_are_refused_with_the_field_named() {
     s.task.assemble = false;
     s.task.initial_posture_deg[1] += 2.0;
     let e = HandwritingTask::new(&s).unwrap_err().to_string();
-    assert!(e.contains("task.initial_posture_deg") && e.contains("assemble"), "{e}");
-    let src = include_str!("../assets/presets/handwriting-sphere.toml").replace("radius = 0.20", "radius = -0.20");
-    let e = HandwritingTask::new(&hw::parse("bad", &src).unwrap()).unwrap_err().to_string();
+    assert!(
+        e.contains("task.initial_posture_deg") && e.contains("assemble"),
+        "{e}"
+    );
+    let src = include_str!("../assets/presets/handwriting-sphere.toml")
+        .replace("radius = 0.20", "radius = -0.20");
+    let e = HandwritingTask::new(&hw::parse("bad", &src).unwrap())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("surface.radius"), "{e}");
 }
 
 #[test]
 fn the_command_writes_the_table_and_the_json() {
     let out = bin()
-        .args(["handwriting", "--preset", "handwriting-incline", "--trials", "2", "--json", "-"])
+        .args([
+            "handwriting",
+            "--preset",
+            "handwriting-incline",
+            "--trials",
+            "2",
+            "--json",
+            "-",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("rms Δx_t mm") && err.contains("proposed"), "{err}");
+    assert!(
+        err.contains("rms Δx_t mm") && err.contains("proposed"),
+        "{err}"
+    );
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["surface"]["kind"], "plane");
     assert_eq!(j["dt"], 0.001);
@@ -68,24 +95,46 @@ fn the_command_writes_the_table_and_the_json() {
     let trials = j["trials"].as_array().unwrap();
     assert_eq!(trials.len(), 2);
     for key in [
-        "trial", "rms_tangential_err", "max_tangential_err", "rms_force_err", "max_force_err",
-        "min_force", "lift_fraction", "max_phi", "rms_v_err", "rms_q_err",
+        "trial",
+        "rms_tangential_err",
+        "max_tangential_err",
+        "rms_force_err",
+        "max_force_err",
+        "min_force",
+        "lift_fraction",
+        "max_phi",
+        "rms_v_err",
+        "rms_q_err",
     ] {
         assert!(trials[1][key].is_number(), "{key}");
     }
     assert!(j["error"].is_null());
     // --surface swaps the surface; a bad preset name or value is a usage error.
     let out = bin()
-        .args(["handwriting", "--surface", "cylinder", "--trials", "1", "--json", "-"])
+        .args([
+            "handwriting",
+            "--surface",
+            "cylinder",
+            "--trials",
+            "1",
+            "--json",
+            "-",
+        ])
         .output()
         .unwrap();
     assert!(out.status.success());
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["surface"]["kind"], "cylinder");
-    let out = bin().args(["handwriting", "--preset", "nope"]).output().unwrap();
+    let out = bin()
+        .args(["handwriting", "--preset", "nope"])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no such built-in handwriting preset"));
-    let out = bin().args(["handwriting", "--force-gain", "1.2", "--trials", "1"]).output().unwrap();
+    let out = bin()
+        .args(["handwriting", "--force-gain", "1.2", "--trials", "1"])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("gains.force_gain"));
 }

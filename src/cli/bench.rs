@@ -31,7 +31,9 @@ pub fn paper_experiment(trials: usize) -> Result<f64> {
 pub fn handwriting_experiment(trials: usize) -> Result<f64> {
     let mut r = HandwritingRun::new(&handwriting_presets::default_settings())?;
     r.run(trials)?;
-    Ok(r.metrics().last().map_or(f64::NAN, |m| m.rms_tangential_err))
+    Ok(r.metrics()
+        .last()
+        .map_or(f64::NAN, |m| m.rms_tangential_err))
 }
 
 /// Median, min and max wall time [ms] of `repeat` runs of `f` after one warm-up run.

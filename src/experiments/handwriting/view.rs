@@ -2,11 +2,13 @@
 //! last trial, the plots (f_k against f_d, σ_k against σ_d, the per-trial errors on a log
 //! scale with the (1 − ψ)^k line, P_t v_k against v_d, q_k against q_d) and the canvas.
 //!
-//! The canvas is the **unrolled paper**: the target and every trial's ink mapped back
-//! through the surface's chart (u to the writer's right, v away from the writer), drawn by
-//! the 2-D renderer; the ink is coloured per trial, its width follows the pressing force
-//! and it has gaps where f < 0 (the pen would lift). The 3-D canvas with a depth buffer of
-//! HANDWRITING.md §8 is not built yet.
+//! The canvas (2-D renderer) shows two views side by side: on the left the **view from
+//! above** (world (−y, x): the writer's right to the right, forward up) with the arm's
+//! postures at 0 and T, the target and the ink; on the right the **unrolled paper**: the
+//! target and the ink mapped back through the surface's chart (u to the writer's right, v
+//! away from the writer). The ink is coloured per trial, its width follows the pressing
+//! force and it has gaps where f < 0 (the pen would lift). The 3-D canvas with a depth
+//! buffer of HANDWRITING.md §8 is not built yet.
 
 use egui_plot::{Line, LineStyle};
 use glam::Vec2;
@@ -14,7 +16,7 @@ use glam::Vec2;
 use super::{Handwriting, HandwritingOutcome, HandwritingParams, with_surface};
 use crate::app::mode_view::{JobModeView, LegendRow};
 use crate::render::colour::TARGET;
-use crate::render::{Marker, Polyline, Scene};
+use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::gravity::Compensation;
 use crate::sim::task::handwriting::{LearningGain3, PressingForce};
 use crate::sim::tools::surface::SURFACE_NAMES;
@@ -261,42 +263,79 @@ fn v2(p: [f64; 2]) -> Vec2 {
     Vec2::new(p[0] as f32, p[1] as f32)
 }
 
-/// The unrolled paper: the target (dashed) and each trial's ink, width ∝ f, gaps where
+/// Where the unrolled paper sits beside the view from above [m].
+const PAPER_OFFSET: Vec2 = Vec2::new(0.22, 0.42);
+
+/// A point of E³ seen from above: (−y, x).
+fn above(x: &[f64; 3]) -> Vec2 {
+    Vec2::new(-x[1] as f32, x[0] as f32)
+}
+
+/// Ink as polylines of chunks of 40 samples, each as wide as its mean force; none where
 /// f < 0.
+fn ink(scene: &mut Scene, pts: &[Vec2], force: &[f64], f_ref: f64, colour: crate::render::scene::Rgba) {
+    let chunk = 40;
+    let mut i = 0;
+    while i + 1 < pts.len() {
+        let end = (i + chunk).min(pts.len() - 1);
+        let f: f64 = force[i..=end].iter().sum::<f64>() / (end - i + 1) as f64;
+        if force[i..=end].iter().all(|f| *f >= 0.0) {
+            let w = (0.6 + 1.8 * (f / f_ref)).clamp(0.5, 5.0) as f32;
+            scene
+                .polylines
+                .push(Polyline::new(pts[i..=end].to_vec(), colour, w));
+        }
+        i = end;
+    }
+}
+
+/// The view from above with the postures at 0 and T, and the unrolled paper beside it.
 pub fn paper_scene(o: &HandwritingOutcome) -> Scene {
     let mut scene = empty_scene();
     let run = &o.run;
     let task = &run.task;
     let surf = &task.surface;
+    let f_ref = task.pressing_force.iter().cloned().fold(0.0, f64::max).max(1e-9);
+    let k = run.trials.len();
+    // From above.
     let target: Vec<Vec2> = (0..=task.steps)
-        .map(|i| v2(surf.unchart(&task.target[2 * i].x)))
+        .map(|i| above(&task.target[2 * i].x.into()))
         .collect();
     scene
         .polylines
-        .push(Polyline::new(target.clone(), TARGET, 1.2).dashed(5.0, 4.0));
-    let k = run.trials.len();
-    let f_ref = task.pressing_force.iter().cloned().fold(0.0, f64::max).max(1e-9);
+        .push(Polyline::new(target, TARGET, 1.2).dashed(5.0, 4.0));
+    let posture = |q: &[f64; 4]| -> Vec<Vec2> {
+        task.arm
+            .joint_positions(&nalgebra::Vector4::from(*q))
+            .iter()
+            .map(|p| above(&(*p).into()))
+            .collect()
+    };
+    if let Some(last) = run.trials.last() {
+        if let Some(q) = last.q.first() {
+            scene.arms.push(ArmPose::new(posture(q)).ghost(0.3));
+        }
+        if let Some(q) = last.q.last() {
+            scene.arms.push(ArmPose::new(posture(q)).ghost(0.85));
+        }
+    }
     for (j, tr) in run.trials.iter().enumerate() {
-        let colour = case_colour(j, k);
+        let pts: Vec<Vec2> = tr.x.iter().map(above).collect();
+        ink(&mut scene, &pts, &tr.force, f_ref, case_colour(j, k));
+    }
+    // Unrolled.
+    let unrolled = |x: &nalgebra::Vector3<f64>| v2(surf.unchart(x)) + PAPER_OFFSET;
+    let target: Vec<Vec2> = (0..=task.steps).map(|i| unrolled(&task.target[2 * i].x)).collect();
+    scene
+        .polylines
+        .push(Polyline::new(target.clone(), TARGET, 1.2).dashed(5.0, 4.0));
+    for (j, tr) in run.trials.iter().enumerate() {
         let pts: Vec<Vec2> = tr
             .x
             .iter()
-            .map(|x| v2(surf.unchart(&nalgebra::Vector3::from(*x))))
+            .map(|x| unrolled(&nalgebra::Vector3::from(*x)))
             .collect();
-        // Chunks of 40 samples, each as wide as its mean force; none where f < 0.
-        let chunk = 40;
-        let mut i = 0;
-        while i + 1 < pts.len() {
-            let end = (i + chunk).min(pts.len() - 1);
-            let f: f64 = tr.force[i..=end].iter().sum::<f64>() / (end - i + 1) as f64;
-            if tr.force[i..=end].iter().all(|f| *f >= 0.0) {
-                let w = (0.6 + 1.8 * (f / f_ref)).clamp(0.5, 5.0) as f32;
-                scene
-                    .polylines
-                    .push(Polyline::new(pts[i..=end].to_vec(), colour, w));
-            }
-            i = end;
-        }
+        ink(&mut scene, &pts, &tr.force, f_ref, case_colour(j, k));
     }
     if let Some(p) = target.first() {
         scene.markers.push(Marker::disc(*p, 3.5, TARGET));
@@ -332,7 +371,10 @@ impl JobModeView for Handwriting {
 
     fn legend(&self, o: &HandwritingOutcome) -> Vec<LegendRow> {
         let k = o.run.trials.len();
-        let mut rows = vec![("target x_d (unrolled, dashed)".into(), TARGET, true)];
+        let mut rows = vec![
+            ("left: from above, postures at 0 and T · right: the unrolled paper".into(), [0.35, 0.35, 0.38, 0.8], false),
+            ("target x_d (dashed)".into(), TARGET, true),
+        ];
         if k > 0 {
             rows.push(("ink of trial 1 (width ∝ f, gaps: f < 0)".into(), case_colour(0, k), false));
             rows.push((format!("ink of trial {k}"), case_colour(k - 1, k), false));
@@ -341,6 +383,6 @@ impl JobModeView for Handwriting {
     }
 
     fn canvas_hint(&self) -> &'static str {
-        "the unrolled paper (u right, v away from the writer) · drag: pan · wheel: zoom · double-click: fit"
+        "left: from above · right: the unrolled paper · drag: pan · wheel: zoom · double-click: fit"
     }
 }

@@ -120,22 +120,20 @@ fn pitch_of(q: &Vector4<f64>) -> SVector<f64, 3> {
 impl SpatialArm {
     /// Builds the arm, checking every value (field names `arm.*`).
     pub fn new(p: &SpatialArmParams) -> Result<Self, SimError> {
-        let damping: [f64; 4] =
-            <[f64; 4]>::try_from(p.joint_damping.as_slice()).map_err(|_| {
-                SimError::WrongLength {
-                    field: "arm.joint_damping".into(),
-                    got: p.joint_damping.len(),
-                    expected: 4,
-                }
-            })?;
-        let axial: [f64; 3] =
-            <[f64; 3]>::try_from(p.axial_inertias.as_slice()).map_err(|_| {
-                SimError::WrongLength {
-                    field: "arm.axial_inertias".into(),
-                    got: p.axial_inertias.len(),
-                    expected: 3,
-                }
-            })?;
+        let damping: [f64; 4] = <[f64; 4]>::try_from(p.joint_damping.as_slice()).map_err(|_| {
+            SimError::WrongLength {
+                field: "arm.joint_damping".into(),
+                got: p.joint_damping.len(),
+                expected: 4,
+            }
+        })?;
+        let axial: [f64; 3] = <[f64; 3]>::try_from(p.axial_inertias.as_slice()).map_err(|_| {
+            SimError::WrongLength {
+                field: "arm.axial_inertias".into(),
+                got: p.axial_inertias.len(),
+                expected: 3,
+            }
+        })?;
         for (i, a) in axial.iter().enumerate() {
             require_positive(&format!("arm.axial_inertias[{i}]"), *a)?;
         }
@@ -215,7 +213,11 @@ impl SpatialArm {
     /// Smallest singular value of J(q) [m/rad].
     pub fn jacobian_sigma_min(&self, q: &Vector4<f64>) -> f64 {
         let j = self.jacobian(q);
-        (j * j.transpose()).symmetric_eigenvalues().min().max(0.0).sqrt()
+        (j * j.transpose())
+            .symmetric_eigenvalues()
+            .min()
+            .max(0.0)
+            .sqrt()
     }
 
     /// x, J, J̇q̇, G and (½Ġ + S)q̇ at (q, q̇), in one pass.
@@ -289,8 +291,8 @@ impl SpatialArm {
             for j in 0..i {
                 d_theta[j] += 2.0 * m * rc * (-arm.lengths[j] * t.sin[j]);
             }
-            d_theta[i] += 2.0 * m * rc * (-arm.com[i] * t.sin[i])
-                + 2.0 * (ia - ip) * t.sin[i] * t.cos[i];
+            d_theta[i] +=
+                2.0 * m * rc * (-arm.com[i] * t.sin[i]) + 2.0 * (ia - ip) * t.sin[i] * t.cos[i];
             base += arm.lengths[i] * t.cos[i];
         }
         // ∂/∂q_m = Σ_{j ≥ m} ∂/∂θ_j.
@@ -376,7 +378,10 @@ mod tests {
             let jdot = (arm.jacobian(&(q + qd * h)) - arm.jacobian(&(q - qd * h))) / (2.0 * h);
             let want = jdot * qd;
             let got = arm.eval(q, qd).jdot_qdot;
-            assert!((want - got).norm() < 1e-7 * (1.0 + want.norm()), "{want} vs {got}");
+            assert!(
+                (want - got).norm() < 1e-7 * (1.0 + want.norm()),
+                "{want} vs {got}"
+            );
         }
     }
 
@@ -455,9 +460,15 @@ mod tests {
             });
             let want = gdot * qd - dtdq;
             let got = arm.eval(q, qd).velocity;
-            assert!((want - got).norm() < 1e-7 * (1.0 + want.norm()), "{want} vs {got}");
+            assert!(
+                (want - got).norm() < 1e-7 * (1.0 + want.norm()),
+                "{want} vs {got}"
+            );
             let quad = qd.dot(&(gdot * qd)) - 2.0 * qd.dot(&got);
-            assert!(quad.abs() < 1e-7 * (1.0 + want.norm()), "q̇ᵀ(Ġ − 2C)q̇ = {quad}");
+            assert!(
+                quad.abs() < 1e-7 * (1.0 + want.norm()),
+                "q̇ᵀ(Ġ − 2C)q̇ = {quad}"
+            );
         }
     }
 
@@ -515,9 +526,19 @@ mod tests {
         assert!(e.contains("arm.joint_damping[2]"), "{e}");
         let mut p = SpatialArmParams::proposed();
         p.axial_inertias = vec![1.0];
-        assert!(SpatialArm::new(&p).unwrap_err().to_string().contains("arm.axial_inertias"));
+        assert!(
+            SpatialArm::new(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("arm.axial_inertias")
+        );
         let mut p = SpatialArmParams::proposed();
         p.lengths[1] = 0.0;
-        assert!(SpatialArm::new(&p).unwrap_err().to_string().contains("arm.lengths[1]"));
+        assert!(
+            SpatialArm::new(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("arm.lengths[1]")
+        );
     }
 }

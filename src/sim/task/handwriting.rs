@@ -18,8 +18,8 @@ use serde::{Deserialize, Serialize};
 use super::curve::{Curve, CurveSpec};
 use super::experiment::step_count;
 use crate::sim::error::{SimError, require_finite, require_positive};
-use crate::sim::mechanics::gravity::{GravitySettings, MAX_GRAVITY, STANDARD_GRAVITY};
 use crate::sim::mechanics::gravity::{Compensation, InitialFeedforward};
+use crate::sim::mechanics::gravity::{GravitySettings, MAX_GRAVITY, STANDARD_GRAVITY};
 use crate::sim::mechanics::spatial::{SpatialArm, SpatialArmParams};
 use crate::sim::tools::surface::{Surface, SurfaceSpec};
 
@@ -243,7 +243,11 @@ pub struct HandwritingTask {
 }
 
 /// Moves q onto the tip position `x`: q ← q − J⁺(x(q) − x) (Newton on the fibre).
-pub fn assemble(arm: &SpatialArm, q: Vector4<f64>, x: &Vector3<f64>) -> Result<Vector4<f64>, SimError> {
+pub fn assemble(
+    arm: &SpatialArm,
+    q: Vector4<f64>,
+    x: &Vector3<f64>,
+) -> Result<Vector4<f64>, SimError> {
     let mut q = q;
     let mut res = f64::INFINITY;
     for _ in 0..50 {
@@ -459,7 +463,8 @@ mod tests {
                 worst[0] = worst[0].max(l.phi.abs());
                 worst[1] = worst[1].max(l.normal.dot(&p.xd).abs());
                 // d²φ/dt² = nᵀẍ + ẋᵀHẋ = 0 along the curve.
-                worst[2] = worst[2].max((l.normal.dot(&p.xdd) + p.xd.dot(&(l.hessian * p.xd))).abs());
+                worst[2] =
+                    worst[2].max((l.normal.dot(&p.xdd) + p.xd.dot(&(l.hessian * p.xd))).abs());
             }
             assert!(worst[0] < 1e-12, "{name}: φ(x_d) = {}", worst[0]);
             assert!(worst[1] < 1e-12, "{name}: nᵀẋ_d = {}", worst[1]);
@@ -504,7 +509,10 @@ mod tests {
         };
         check(&|s| s.gains.force_gain = 1.0, "gains.force_gain");
         check(&|s| s.gains.force_gain = 0.0, "gains.force_gain");
-        check(&|s| s.task.pressing_force = PressingForce::Constant(0.0), "task.pressing_force");
+        check(
+            &|s| s.task.pressing_force = PressingForce::Constant(0.0),
+            "task.pressing_force",
+        );
         check(
             &|s| {
                 s.task.pressing_force = PressingForce::Profile {
@@ -524,7 +532,10 @@ mod tests {
             "surface.radius",
         );
         check(&|s| s.task.assemble = false, "task.assemble = true");
-        check(&|s| s.task.stabilisation_time = 0.001, "task.stabilisation_time");
+        check(
+            &|s| s.task.stabilisation_time = 0.001,
+            "task.stabilisation_time",
+        );
         check(&|s| s.gains.stiffness = -1.0, "gains.stiffness");
     }
 
@@ -539,4 +550,3 @@ mod tests {
         assert_eq!(f.at(2.0), 2.0);
     }
 }
-

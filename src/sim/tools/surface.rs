@@ -386,7 +386,9 @@ mod tests {
                 let (u, v) = (-0.08 + 0.04 * i as f64, -0.08 + 0.04 * j as f64);
                 let c = s.chart(u, v);
                 let n = s.gradient(&c.x);
-                out.push(c.x + n * (0.003 * (i as f64 - 2.0)) + Vector3::new(0.0, 0.001 * j as f64, 0.0));
+                out.push(
+                    c.x + n * (0.003 * (i as f64 - 2.0)) + Vector3::new(0.0, 0.001 * j as f64, 0.0),
+                );
             }
         }
         out
@@ -434,7 +436,10 @@ mod tests {
                     assert!(s.phi(&c.x).abs() < 1e-15, "{s:?}: φ = {}", s.phi(&c.x));
                     let du = (s.chart(u + h, v).x - s.chart(u - h, v).x) / (2.0 * h);
                     let dv = (s.chart(u, v + h).x - s.chart(u, v - h).x) / (2.0 * h);
-                    assert!((du - c.xu).norm() < 1e-9 && (dv - c.xv).norm() < 1e-9, "{s:?}");
+                    assert!(
+                        (du - c.xu).norm() < 1e-9 && (dv - c.xv).norm() < 1e-9,
+                        "{s:?}"
+                    );
                     let duu = (s.chart(u + h, v).xu - s.chart(u - h, v).xu) / (2.0 * h);
                     let duv = (s.chart(u, v + h).xu - s.chart(u, v - h).xu) / (2.0 * h);
                     let dvv = (s.chart(u, v + h).xv - s.chart(u, v - h).xv) / (2.0 * h);

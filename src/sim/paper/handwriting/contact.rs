@@ -165,9 +165,9 @@ pub fn closed_loop(
     let local = task.surface.local(&ev.x);
     let n = local.normal;
     let kappa = task.stiffness;
-    let force = -(ev.x - target.x) * kappa - (x_dot - target.xd) * (task.damping_ratio * kappa.sqrt())
-        + v
-        - n * sigma;
+    let force =
+        -(ev.x - target.x) * kappa - (x_dot - target.xd) * (task.damping_ratio * kappa.sqrt()) + v
+            - n * sigma;
     let u = compensation_torque(task, &ev, &g) + ev.jac.transpose() * force;
     contact_with(task, &ev, qd, &u, &g, local, t)
 }

@@ -74,9 +74,18 @@ fn the_contact_force_does_no_work_energy_is_conserved_without_torque_and_damping
         };
         let (d1, phi, exchanged) = drift_at(0.001);
         let (d2, _, _) = drift_at(0.0005);
-        assert!(exchanged > 0.05, "{name}: the arm should fall ({exchanged} J)");
-        assert!(d1 < 1e-5 * exchanged, "{name}: energy drift {d1:.3e} J of {exchanged:.3} J exchanged");
-        assert!(d1 / d2 > 10.0, "{name}: drift {d1:.3e} → {d2:.3e} J when dt halves");
+        assert!(
+            exchanged > 0.05,
+            "{name}: the arm should fall ({exchanged} J)"
+        );
+        assert!(
+            d1 < 1e-5 * exchanged,
+            "{name}: energy drift {d1:.3e} J of {exchanged:.3} J exchanged"
+        );
+        assert!(
+            d1 / d2 > 10.0,
+            "{name}: drift {d1:.3e} → {d2:.3e} J when dt halves"
+        );
         assert!(phi < 1e-7, "{name}: |φ| = {phi:.3e}");
     }
 }
@@ -101,7 +110,10 @@ fn baumgarte_pulls_an_offset_pen_back_to_the_surface() {
         let phi = task.surface.phi(&task.arm.tip(&last.q));
         assert!(phi.abs() < 1e-3 * phi0, "{name}: φ(10 T_s) = {phi:.3e}");
         // Critically damped: φ (1 + t/T_s) e^(−t/T_s) at 10 T_s is 5.0e-4 φ0.
-        assert!(phi > 0.0 && phi > 1e-4 * phi0, "{name}: φ(10 T_s) = {phi:.3e}");
+        assert!(
+            phi > 0.0 && phi > 1e-4 * phi0,
+            "{name}: φ(10 T_s) = {phi:.3e}"
+        );
     }
 }
 
@@ -113,7 +125,9 @@ fn sigma_does_not_change_the_motion_and_shifts_the_force_exactly() {
         .map(|i| Vector3::new(0.3 * (i as f64 * 0.003).sin(), 0.1, -0.2))
         .collect();
     let sigma_a: Vec<f64> = vec![1.0; n];
-    let delta: Vec<f64> = (0..n).map(|i| 0.7 + 0.5 * (i as f64 * 0.004).cos()).collect();
+    let delta: Vec<f64> = (0..n)
+        .map(|i| 0.7 + 0.5 * (i as f64 * 0.004).cos())
+        .collect();
     let sigma_b: Vec<f64> = sigma_a.iter().zip(&delta).map(|(a, d)| a + d).collect();
     let a = run_trial(&task, None, &v, &sigma_a, 1).unwrap();
     let b = run_trial(&task, None, &v, &sigma_b, 1).unwrap();
@@ -136,8 +150,16 @@ fn the_ideal_motion_writes_the_curve_and_its_residual_is_in_the_range_of_jt() {
             let dt = task.dt;
             for i in 0..=task.steps {
                 let x = Vector3::from(id.x[i]);
-                assert!((x - task.target[2 * i].x).norm() < 1e-9, "{name}: x(q_d) ≠ x_d at {i}");
-                assert!(Vector3::from(id.v[i]).dot(&Vector3::from(id.normal[i])).abs() < 1e-12);
+                assert!(
+                    (x - task.target[2 * i].x).norm() < 1e-9,
+                    "{name}: x(q_d) ≠ x_d at {i}"
+                );
+                assert!(
+                    Vector3::from(id.v[i])
+                        .dot(&Vector3::from(id.normal[i]))
+                        .abs()
+                        < 1e-12
+                );
             }
             // Eq. (74): G q̈_d + h + C0 q̇_d + g − g_c = Jᵀ F, so (I − J⁺J) of it vanishes;
             // q̈_d by central differences of q̇_d.
@@ -146,17 +168,26 @@ fn the_ideal_motion_writes_the_curve_and_its_residual_is_in_the_range_of_jt() {
             for i in (1..task.steps).step_by(37) {
                 let q = Vector4::from(id.q[i]);
                 let qd = Vector4::from(id.q_dot[i]);
-                let qdd = (Vector4::from(id.q_dot[i + 1]) - Vector4::from(id.q_dot[i - 1])) / (2.0 * dt);
+                let qdd =
+                    (Vector4::from(id.q_dot[i + 1]) - Vector4::from(id.q_dot[i - 1])) / (2.0 * dt);
                 let ev = task.arm.eval(&q, &qd);
                 let g = task.arm.gravity_torque(&task.gravity, &q);
                 let gc = contact::compensation_torque(&task, &ev, &g);
-                let r = ev.mass_matrix() * qdd + ev.velocity + task.arm.damping_torque(task.zeta0, &qd) + g - gc;
+                let r = ev.mass_matrix() * qdd
+                    + ev.velocity
+                    + task.arm.damping_torque(task.zeta0, &qd)
+                    + g
+                    - gc;
                 let j = ev.jac;
-                let p = Matrix4::identity() - j.transpose() * (j * j.transpose()).try_inverse().unwrap() * j;
+                let p = Matrix4::identity()
+                    - j.transpose() * (j * j.transpose()).try_inverse().unwrap() * j;
                 worst = worst.max((p * r).norm());
                 scale = scale.max(r.norm());
             }
-            assert!(worst < 1e-5 * (1.0 + scale), "{name} {comp:?}: null-space residual {worst:.3e}");
+            assert!(
+                worst < 1e-5 * (1.0 + scale),
+                "{name} {comp:?}: null-space residual {worst:.3e}"
+            );
         }
     }
 }
@@ -168,7 +199,11 @@ fn the_ideal_starts_at_rest_with_v_zero_and_sigma_f_d_and_f_d_shifts_only_sigma(
     s2.task.pressing_force = PressingForce::Constant(2.5);
     let a = ideal_signal(&task_of(&s1)).unwrap();
     let b = ideal_signal(&task_of(&s2)).unwrap();
-    assert!(Vector3::from(a.v[0]).norm() < 1e-12, "v_d(0) = {:?}", a.v[0]);
+    assert!(
+        Vector3::from(a.v[0]).norm() < 1e-12,
+        "v_d(0) = {:?}",
+        a.v[0]
+    );
     assert!((a.sigma[0] - 1.0).abs() < 1e-12, "σ_d(0) = {}", a.sigma[0]);
     assert_eq!(a.q, b.q);
     assert_eq!(a.v, b.v);
@@ -194,7 +229,10 @@ fn replaying_the_ideal_signal_reproduces_q_d_and_f_d_at_second_order() {
     }
     let (q2, f2) = errs[0];
     let (q1, f1) = errs[1];
-    assert!(q1 < 1e-5 && f1 < 1e-3, "‖q − q_d‖ = {q1:.3e} rad, |f − f_d| = {f1:.3e} N");
+    assert!(
+        q1 < 1e-5 && f1 < 1e-3,
+        "‖q − q_d‖ = {q1:.3e} rad, |f − f_d| = {f1:.3e} N"
+    );
     assert!(q2 / q1 > 3.0 && f2 / f1 > 3.0, "not second order: {errs:?}");
 }
 
@@ -209,7 +247,11 @@ fn with_phi_zero_the_force_error_contracts_by_one_minus_psi() {
     for k in 1..m.len() {
         let want = m[0].rms_force_err * 0.7f64.powi(k as i32);
         let got = m[k].rms_force_err;
-        assert!((got - want).abs() < 1e-9 * (1.0 + want), "trial {}: {got} vs {want}", k + 1);
+        assert!(
+            (got - want).abs() < 1e-9 * (1.0 + want),
+            "trial {}: {got} vs {want}",
+            k + 1
+        );
         // The motion is the same every trial.
         assert!((m[k].rms_tangential_err - m[0].rms_tangential_err).abs() < 1e-12);
     }
@@ -221,8 +263,17 @@ fn learning_converges_to_the_ideal_signal_on_the_table() {
     run.run(12).unwrap();
     let m = run.metrics();
     let (first, last) = (m[0], m[m.len() - 1]);
-    assert!(last.rms_tangential_err < 0.02 * first.rms_tangential_err, "{first:?} → {last:?}");
-    assert!(last.rms_v_err < 0.2 * first.rms_v_err, "P_t v_k → v_d: {first:?} → {last:?}");
-    assert!(last.rms_sigma_err < 0.2 * first.rms_sigma_err, "σ_k − nᵀv_k → σ_d: {first:?} → {last:?}");
+    assert!(
+        last.rms_tangential_err < 0.02 * first.rms_tangential_err,
+        "{first:?} → {last:?}"
+    );
+    assert!(
+        last.rms_v_err < 0.2 * first.rms_v_err,
+        "P_t v_k → v_d: {first:?} → {last:?}"
+    );
+    assert!(
+        last.rms_sigma_err < 0.2 * first.rms_sigma_err,
+        "σ_k − nᵀv_k → σ_d: {first:?} → {last:?}"
+    );
     assert!(last.max_phi < 1e-8, "drift {}", last.max_phi);
 }

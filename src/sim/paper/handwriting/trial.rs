@@ -79,7 +79,10 @@ pub fn run_trial(
     trial: usize,
 ) -> Result<HandwritingTrial, SimError> {
     let n = task.steps;
-    assert!(v.len() == n + 1 && sigma.len() == n + 1, "one sample per step");
+    assert!(
+        v.len() == n + 1 && sigma.len() == n + 1,
+        "one sample per step"
+    );
     let dt = task.dt;
     let mut rec = HandwritingTrial {
         q: Vec::with_capacity(n + 1),
