@@ -360,8 +360,10 @@ mod tests {
 
     #[test]
     fn the_sliced_run_has_one_trial_per_slice_and_reports_progress() {
-        let mut p = HandwritingParams::default();
-        p.trials = 3;
+        let p = HandwritingParams {
+            trials: 3,
+            ..Default::default()
+        };
         let mut steps = Handwriting.start(base_settings(), p.clone());
         let mut seen = Vec::new();
         let out = loop {
@@ -395,8 +397,10 @@ mod tests {
 
     #[test]
     fn bad_trial_counts_are_refused() {
-        let mut p = HandwritingParams::default();
-        p.trials = 0;
+        let p = HandwritingParams {
+            trials: 0,
+            ..Default::default()
+        };
         let e = compute(&p).unwrap_err().to_string();
         assert!(e.contains("trials"), "{e}");
     }

@@ -259,7 +259,7 @@ pub fn assemble(
         let j = arm.jacobian(&q);
         let jjt = (j * j.transpose())
             .cholesky()
-            .ok_or_else(|| SimError::SingularJacobian {
+            .ok_or(SimError::SingularJacobian {
                 t: 0.0,
                 sigma_min: 0.0,
                 limit: MIN_START_SIGMA,

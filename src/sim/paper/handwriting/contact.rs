@@ -117,7 +117,7 @@ pub(crate) fn contact_with(
         - 2.0 / t_s * n.dot(&x_dot)
         - local.phi / (t_s * t_s);
     let schur = jtn.dot(&b);
-    if !(schur > 1e-12) {
+    if schur.is_nan() || schur <= 1e-12 {
         return Err(SimError::SingularJacobian {
             t,
             sigma_min: schur.max(0.0).sqrt(),

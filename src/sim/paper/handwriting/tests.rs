@@ -1,5 +1,8 @@
 //! Structural tests of HANDWRITING.md §7 for the contact, the ideal and the learning.
 
+// Index loops compare samples of several series at once.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{Matrix4, Vector3, Vector4};
 
 use super::*;
