@@ -51,6 +51,13 @@ fn time(repeat: usize, f: impl Fn() -> Result<f64>) -> Result<(f64, f64, f64)> {
 
 pub fn bench(a: &BenchArgs) -> Result<()> {
     let repeat = a.repeat.clamp(1, 100_000);
+    // The handwriting experiment first: the paper's median stays the last line.
+    let (hw_median, lo, hi) = time(repeat, || handwriting_experiment(a.trials))?;
+    println!(
+        "handwriting experiment (table, ideal signal + {} trials, dt = 1 ms, RK4 with the contact force every stage), {repeat} runs: min {lo:.3} ms, max {hi:.3} ms",
+        a.trials
+    );
+    println!("median {hw_median:.3} ms per handwriting experiment");
     paper_experiment(a.trials)?;
     let mut times = Vec::with_capacity(repeat);
     for _ in 0..repeat {
@@ -67,11 +74,5 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
         times[times.len() - 1]
     );
     println!("median {median:.3} ms per experiment");
-    let (median, lo, hi) = time(repeat, || handwriting_experiment(a.trials))?;
-    println!(
-        "handwriting experiment (table, ideal signal + {} trials, dt = 1 ms, RK4 with the contact force every stage), {repeat} runs: min {lo:.3} ms, max {hi:.3} ms",
-        a.trials
-    );
-    println!("median {median:.3} ms per handwriting experiment");
     Ok(())
 }
