@@ -34,7 +34,12 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
         output::check_file("--json", Path::new(dest), &["json"])?;
     }
-    let base = SettingsArgs::from_arg_matches(m)?.load()?;
+    // A mode with settings of its own (handwriting) reads `--preset` / `--config` itself.
+    let base = if entry.mode.own_settings() {
+        bernstein::sim::presets::paper()
+    } else {
+        SettingsArgs::from_arg_matches(m)?.load()?
+    };
     // Ctrl-C or SIGTERM stops the run between slices (a variability case, …).
     let cancel = Cancel::from_flag(super::run::interrupt_flag());
     let bar = progress_bar(100);
