@@ -8,6 +8,7 @@
 #   run --trials TRIALS --json FILE
 #   run --trials TRIALS --csv DIR       (≈ 0.8 MB of CSV per trial at dt = 1 ms, removed after)
 #   run --dt 1.44e-6 --trials 3         (the finest step the memory check accepts at T = 2 s)
+#   variability --cases 8 --trials TRIALS  (each case keeps only its first and last records)
 # and prints the maximum resident set size of each. The target is ≤ 100 MB for the first two
 # and ≤ 1 GB for the last.
 set -eu
@@ -42,3 +43,4 @@ peak "run --trials $trials --json" run --trials "$trials" --json "$work/out.json
 peak "run --trials $trials --csv" run --trials "$trials" --csv "$work/csv"
 rm -rf "$work/csv"
 peak "run --dt 1.44e-6 --trials 3" run --dt 1.44e-6 --trials 3
+peak "variability --cases 8 --trials $trials" variability --cases 8 --trials "$trials" --json "$work/var.json"
