@@ -9,8 +9,8 @@
 #   run --trials TRIALS --csv DIR       (≈ 0.8 MB of CSV per trial at dt = 1 ms, removed after)
 #   run --dt 1.44e-6 --trials 3         (the finest step the memory check accepts at T = 2 s)
 #   variability --cases 8 --trials TRIALS  (each case keeps only its first and last records)
-# and prints the maximum resident set size of each. The target is ≤ 100 MB for the first two
-# and ≤ 1 GB for the last.
+# and prints the maximum resident set size of each. The targets: ≤ 100 MB for the first two,
+# ≤ 1 GB for the third, ≤ 200 MB for variability.
 set -eu
 
 trials=${1:-10000}
