@@ -238,7 +238,7 @@ fn dashed_row(painter: &egui::Painter, x0: f32, y: f32, label: &str, colour: Col
 /// Fit button and view toggles, top right; a hint, bottom left.
 fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
     let area = Rect::from_min_max(
-        Pos2::new(rect.max.x - 360.0, rect.min.y + 8.0),
+        Pos2::new(rect.max.x - 430.0, rect.min.y + 8.0),
         Pos2::new(rect.max.x - 8.0, rect.min.y + 40.0),
     );
     ui.scope_builder(
@@ -255,6 +255,11 @@ fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
             }
             ui.checkbox(&mut st.view.show_ghosts, "postures at 0 and T");
             ui.checkbox(&mut st.view.show_ideal, "ideal path");
+            ui.toggle_value(&mut st.drawing, "Draw").on_hover_text(
+                "Write your own: press, drag and release on the canvas to draw a stroke \
+                 (more strokes make one curve, the pen lifted between them); the arm \
+                 learns it at once. Undo, Clear and words: the panel on the left.",
+            );
         },
     );
     ui.painter_at(rect).text(

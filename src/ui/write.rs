@@ -10,7 +10,7 @@ use crate::app::canvas::{Shown, world_at};
 use crate::sim::letters::{DEFAULT_BOX, Font};
 use crate::sim::spec::CurveSpec;
 use crate::sim::written::{self, Placement};
-use crate::sim::{Experiment, PAPER_DOF, Settings, SimError};
+use crate::sim::{Anchor, Experiment, PAPER_DOF, Settings, SimError, TaskSettings};
 
 /// The state of the panel and the pen.
 #[derive(Debug, Clone, Default)]
@@ -22,9 +22,12 @@ pub struct WriteUi {
     /// The stroke under the pen.
     current: Vec<[f64; 2]>,
     /// The curve and T before the drawing (or word) replaced them, for Clear.
-    before: Option<(CurveSpec, f64)>,
+    before: Option<TaskSettings>,
     /// Curves replaced by a drawing, word or file, for Undo (newest last).
-    undo: Vec<(CurveSpec, f64)>,
+    undo: Vec<TaskSettings>,
+    /// Move q(0) along the arm so that the pen starts on the stroke (else the curve is
+    /// shifted onto the pen).
+    pub move_arm: bool,
     /// A refused curve: its strokes (red) and the point where it leaves the workspace.
     pub refused: Option<Refused>,
     pub word: String,
@@ -53,15 +56,49 @@ pub fn propose(
     settings: &Settings,
     spec: CurveSpec,
     duration: f64,
+    move_arm: bool,
 ) -> Result<Settings, (String, Option<[f64; 2]>)> {
     let mut s = settings.clone();
     s.task.curve = spec;
     s.task.duration = duration;
+    if move_arm {
+        move_arm_to_start(&mut s)?;
+    }
     match Experiment::<PAPER_DOF>::new(&s) {
         Ok(_) => Ok(s),
         Err(e @ SimError::OutsideWorkspace { x, y, .. }) => Err((e.to_string(), Some([x, y]))),
         Err(e) => Err((e.to_string(), None)),
     }
+}
+
+/// q(0) moved along the arm (the nearest posture, by Newton steps onto the fibre
+/// x(q) = x_d(0), eq. (17)) so that the pen starts where the curve does; the curve then
+/// stays where it was written (`anchor = "curve"`).
+fn move_arm_to_start(s: &mut Settings) -> Result<(), (String, Option<[f64; 2]>)> {
+    let start = s
+        .task
+        .curve
+        .build(s.task.duration)
+        .map_err(|e| (e.to_string(), None))?
+        .eval(0.0)
+        .x;
+    let arm = crate::sim::Arm::<PAPER_DOF>::new(&s.arm).map_err(|e| (e.to_string(), None))?;
+    let q0 = crate::sim::tools::checks::posture_from_deg::<PAPER_DOF>(
+        "task.initial_posture_deg",
+        &s.task.initial_posture_deg,
+    )
+    .map_err(|e| (e.to_string(), None))?;
+    let q = crate::sim::tools::manifold::project_to_fibre(&arm, &q0, start, 1e-12, 50).map_err(
+        |e| {
+            (
+                format!("the arm cannot start on the stroke: {e}"),
+                Some([start.x, start.y]),
+            )
+        },
+    )?;
+    s.task.initial_posture_deg = q.iter().map(|v| v.to_degrees()).collect();
+    s.task.anchor = Anchor::Curve;
+    Ok(())
 }
 
 impl WriteUi {
@@ -81,9 +118,9 @@ impl WriteUi {
                 return false;
             }
         };
-        match propose(settings, spec, duration) {
+        match propose(settings, spec, duration, self.move_arm) {
             Ok(s) => {
-                let old = (settings.task.curve.clone(), settings.task.duration);
+                let old = settings.task.clone();
                 self.before.get_or_insert_with(|| old.clone());
                 self.undo.push(old);
                 *settings = s;
@@ -215,9 +252,8 @@ impl WriteUi {
     /// Undo: the curve before the last change.
     fn undo(&mut self, settings: &mut Settings) -> bool {
         match self.undo.pop() {
-            Some((c, t)) => {
-                settings.task.curve = c;
-                settings.task.duration = t;
+            Some(task) => {
+                settings.task = task;
                 self.strokes.pop();
                 self.refused = None;
                 true
@@ -233,9 +269,8 @@ impl WriteUi {
         self.refused = None;
         self.undo.clear();
         match self.before.take() {
-            Some((c, t)) => {
-                settings.task.curve = c;
-                settings.task.duration = t;
+            Some(task) => {
+                settings.task = task;
                 true
             }
             None => false,
@@ -269,6 +304,8 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
             changed |= st.clear(settings);
         }
     });
+    ui.checkbox(&mut st.move_arm, "move the arm to the stroke")
+        .on_hover_text("q(0) moves along the arm so that the pen starts where the stroke does; off: the stroke is shifted onto the pen at q(0)");
     ui.horizontal(|ui| {
         ui.add(
             egui::TextEdit::singleline(&mut st.word)
@@ -372,5 +409,25 @@ mod tests {
         let r = st.refused.as_ref().unwrap();
         assert!(r.at.is_some());
         assert!(st.message.as_ref().unwrap().contains("workspace"));
+    }
+
+    #[test]
+    fn moving_the_arm_puts_the_pen_on_the_stroke_and_undo_brings_it_back() {
+        let mut s = presets::paper();
+        let mut st = WriteUi {
+            move_arm: true,
+            ..WriteUi::default()
+        };
+        let drawn = vec![vec![[0.10, 0.35], [0.12, 0.36], [0.14, 0.35], [0.15, 0.33]]];
+        assert!(st.apply_drawing(&mut s, drawn), "{:?}", st.message);
+        assert_eq!(s.task.anchor, Anchor::Curve);
+        let exp = Experiment::<PAPER_DOF>::new(&s).unwrap();
+        let pen = exp.arm().endpoint(&exp.q0);
+        let start = s.task.curve.build(s.task.duration).unwrap().eval(0.0).x;
+        assert!((pen - start).norm() < 1e-9, "the pen starts on the stroke");
+        assert!((start - nalgebra::Vector2::new(0.10, 0.35)).norm() < 2e-3);
+        assert_ne!(s.task.initial_posture_deg, presets::paper().task.initial_posture_deg);
+        assert!(st.undo(&mut s));
+        assert_eq!(s.task, presets::paper().task);
     }
 }

@@ -502,7 +502,10 @@ impl LearningView {
             trials: self.history.len(),
         };
         self.canvas.drawing = self.write.drawing;
-        if let Some(shown) = canvas::show(ui, &mut self.canvas, Some(content)) {
+        let shown = canvas::show(ui, &mut self.canvas, Some(content));
+        // The canvas has a Draw toggle of its own.
+        self.write.drawing = self.canvas.drawing;
+        if let Some(shown) = shown {
             self.write.canvas_input(ui, &shown);
             self.write.overlay(ui, &shown);
         }
