@@ -4,7 +4,9 @@
 // state probe (#app-state, written by the app every frame) that 3 trials ran and the
 // gain changed, compares a canvas screenshot with web/snapshots/canvas.png, opens each of
 // the registry's other experiments (their keys come from the page's state probe) by its
-// link (#mode=reach, …) and waits for its run, and fails on
+// link (#mode=reach, …) and waits for its run, draws a stroke with the mouse (Draw) and
+// checks the arm learns it and its link reopens it, checks the greeting of a plain first
+// open, and fails on
 // any console error or page error. Prints the numbers it measured.
 //
 // Usage: node web/test.mjs   (after web/build.sh; UPDATE_SNAPSHOTS=1 refreshes the reference)
@@ -176,6 +178,35 @@ try {
     if (s.mode_error) fail(`${mode}: ${s.mode_error}`);
     results.modes[mode] = Date.now() - m0;
   }
+
+  // Write your own: Draw on the canvas, one stroke with the mouse; the arm learns it at
+  // once, and the link reopens the drawn curve.
+  await page.goto(base + "?backend=webgl&notour&draw", { waitUntil: "load" });
+  s = await waitFor("the learning canvas", (s) => s.frames >= 2 && s.draw_button && s.canvas && !s.busy, 60000);
+  {
+    const [x, y] = centre(s.draw_button);
+    await page.mouse.click(x, y);
+  }
+  await page.waitForTimeout(300);
+  const c = s.canvas;
+  // A loop near the α (the camera fits the arm; the α is up and left of the middle).
+  const cx = c[0] + c[2] * 0.45, cy = c[1] + c[3] * 0.33;
+  const d0 = Date.now();
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  for (let k = 1; k <= 24; k++) {
+    const a = (k / 24) * 2 * Math.PI;
+    await page.mouse.move(cx + 40 * Math.sin(a), cy + 25 * (1 - Math.cos(a)));
+  }
+  await page.mouse.up();
+  s = await waitFor("the drawn curve, learnt", (s) => s.curve === "strokes" && s.trials >= 1, 60000);
+  results.draw_to_first_trial_ms = Date.now() - d0;
+  if (!s.hash.includes("curve=")) fail("the link does not carry the drawn curve: " + s.hash);
+  s = await waitFor("the drawn curve's trials", (s) => s.trials >= 10 && !s.busy, 90000);
+  const drawnHash = s.hash;
+  await page.goto(`${base}?backend=webgl&notour&reopen${drawnHash}`, { waitUntil: "load" });
+  s = await waitFor("the drawn curve from its link", (s) => s.frames >= 2 && s.curve === "strokes", 60000);
+  if (s.hash !== drawnHash) fail(`the link did not reopen the same curve:\n${drawnHash}\n${s.hash}`);
 
   // A plain first open greets the visitor: the paper's 10 trials are learnt in the
   // background and played in turn, trial 1 first.

@@ -73,6 +73,7 @@ pub fn show(
         .add(CanvasCallback::paint_callback(rect, ppp, scene));
 
     legend(ui, rect, c.input.paths, c.trials, st.view.show_ideal);
+    crate::ui::probe::record(ui.ctx(), crate::ui::probe::LEARNING_CANVAS, rect);
     overlay_controls(ui, rect, st);
     Some(Shown {
         rect,
@@ -255,11 +256,12 @@ fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
             }
             ui.checkbox(&mut st.view.show_ghosts, "postures at 0 and T");
             ui.checkbox(&mut st.view.show_ideal, "ideal path");
-            ui.toggle_value(&mut st.drawing, "Draw").on_hover_text(
+            let draw = ui.toggle_value(&mut st.drawing, "Draw").on_hover_text(
                 "Write your own: press, drag and release on the canvas to draw a stroke \
                  (more strokes make one curve, the pen lifted between them); the arm \
                  learns it at once. Undo, Clear and words: the panel on the left.",
             );
+            crate::ui::probe::record(ui.ctx(), crate::ui::probe::DRAW_BUTTON, draw.rect);
         },
     );
     ui.painter_at(rect).text(

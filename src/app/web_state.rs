@@ -98,7 +98,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{}}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\"}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -116,7 +116,10 @@ impl BernsteinApp {
                 mode_error.map_or("null".into(), |e| format!("{e:?}")),
                 keys,
                 learning.is_touring(),
-                learning.selected()
+                learning.selected(),
+                rect_json(probe::get(ctx, probe::DRAW_BUTTON)),
+                rect_json(probe::get(ctx, probe::LEARNING_CANVAS)),
+                self.settings().task.curve.kind_name()
             )
         });
         if let Some(el) = web_sys::window()

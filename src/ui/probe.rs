@@ -22,3 +22,9 @@ pub fn slider_name(label: &str) -> String {
 
 /// Probe name of the canvas of the modes other than Learning.
 pub const MODE_CANVAS: &str = "mode_canvas";
+
+/// Probe name of the learning canvas.
+pub const LEARNING_CANVAS: &str = "learning_canvas";
+
+/// Probe name of the learning canvas's Draw toggle.
+pub const DRAW_BUTTON: &str = "draw_button";

@@ -37,7 +37,12 @@ pub struct WriteUi {
     pub message: Option<String>,
     /// A curve asked for on the canvas, applied by the panel (which holds the settings).
     pending: Option<Proposal>,
+    /// A dropped file read (in the browser, asynchronously): its name and text, or why not.
+    dropped: DroppedText,
 }
+
+/// The text of a dropped file once read.
+type DroppedText = std::sync::Arc<std::sync::Mutex<Option<Result<(String, String), String>>>>;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Refused {
@@ -177,6 +182,7 @@ impl WriteUi {
     /// The canvas's pointer: a press starts a stroke, a drag extends it, a release asks
     /// for the drawing with the new stroke (applied by [`panel`]).
     pub fn canvas_input(&mut self, ui: &egui::Ui, shown: &Shown) {
+        self.take_dropped(ui);
         if !self.drawing {
             return;
         }
@@ -198,7 +204,11 @@ impl WriteUi {
             strokes.push(std::mem::take(&mut self.current));
             self.pending = Some(Proposal::Drawing(strokes));
         }
-        // A dropped file (read natively; a browser reads files only asynchronously).
+    }
+
+    /// A file dropped on the window (an SVG, or a JSON/TOML point list): read natively at
+    /// once, in the browser asynchronously (its text arrives in a later frame).
+    fn take_dropped(&mut self, ui: &egui::Ui) {
         let dropped = ui.input(|i| i.raw.dropped_files.clone());
         if let Some(f) = dropped.first() {
             let name = f.path().display().to_string();
@@ -212,10 +222,25 @@ impl WriteUi {
             }
             #[cfg(target_arch = "wasm32")]
             {
-                self.message = Some(format!(
-                    "{name}: dropped files are read by the native app; here, paste a link"
-                ));
+                // The browser reads files asynchronously: the text arrives in a later frame.
+                let (file, slot, ctx) = (f.clone(), self.dropped.clone(), ui.ctx().clone());
+                wasm_bindgen_futures::spawn_local(async move {
+                    let read = file.bytes_async().await;
+                    if let Ok(mut s) = slot.lock() {
+                        *s = Some(match read {
+                            Ok(b) => Ok((name, String::from_utf8_lossy(&b).into_owned())),
+                            Err(e) => Err(format!("cannot read the dropped file {name}: {e}")),
+                        });
+                    }
+                    ctx.request_repaint();
+                });
             }
+        }
+        let read = self.dropped.lock().ok().and_then(|mut s| s.take());
+        match read {
+            Some(Ok((name, text))) => self.pending = Some(Proposal::File(name, text)),
+            Some(Err(e)) => self.message = Some(e),
+            None => {}
         }
     }
 
@@ -426,7 +451,10 @@ mod tests {
         let start = s.task.curve.build(s.task.duration).unwrap().eval(0.0).x;
         assert!((pen - start).norm() < 1e-9, "the pen starts on the stroke");
         assert!((start - nalgebra::Vector2::new(0.10, 0.35)).norm() < 2e-3);
-        assert_ne!(s.task.initial_posture_deg, presets::paper().task.initial_posture_deg);
+        assert_ne!(
+            s.task.initial_posture_deg,
+            presets::paper().task.initial_posture_deg
+        );
         assert!(st.undo(&mut s));
         assert_eq!(s.task, presets::paper().task);
     }

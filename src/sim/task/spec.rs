@@ -42,6 +42,16 @@ fn default_box() -> [f64; 4] {
 }
 
 impl CurveSpec {
+    /// The `kind` of the curve, as in a preset (`alpha`, `polyline`, `strokes`, `text`).
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            CurveSpec::Alpha { .. } => "alpha",
+            CurveSpec::Polyline { .. } => "polyline",
+            CurveSpec::Strokes { .. } => "strokes",
+            CurveSpec::Text { .. } => "text",
+        }
+    }
+
     /// The paper's α.
     pub fn paper_alpha() -> Self {
         CurveSpec::Alpha {
