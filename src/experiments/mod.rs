@@ -17,6 +17,7 @@
 //! | [`geodesic`] | the geodesic from q(0) to N_P', eqs. (6), (18), (19) |
 //! | [`variability`] | perturbed initial postures, Section 8 |
 //! | [`contrast`] | pseudo-inverse IK + computed torque, eqs. (9)–(10) |
+//! | [`sweep`] | the gain map: a grid of whole learning experiments over two gains |
 //! | [`runner`] | the one runner: a thread natively, time-sliced inline on the web |
 //! | [`cli`] | the registry's CLI subcommands (clap) |
 //!
@@ -34,12 +35,14 @@ crate::registry::registry! {
     geodesic => GeodesicMode,
     variability => Variability,
     contrast => Contrast,
+    sweep => GainMap,
 }
 
 #[cfg(test)]
 pub(crate) mod dummy;
 
 use std::fmt::Debug;
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -126,6 +129,17 @@ pub trait JobMode: Send + Sync + 'static {
     /// The summary and JSON of an outcome.
     fn report(&self, params: &Self::Params, outcome: &Self::Outcome) -> Report;
 
+    /// The files a command line asks for besides the JSON (e.g. `--csv`, `--png`);
+    /// none by default.
+    fn cli_files(
+        &self,
+        _cli: &Self::Cli,
+        _params: &Self::Params,
+        _outcome: &Self::Outcome,
+    ) -> Result<Vec<OutputFile>, String> {
+        Ok(Vec::new())
+    }
+
     /// Runs to the end, reporting progress in [0, 1] and stopping when `cancel` is set
     /// (between slices).
     fn run(
@@ -135,18 +149,49 @@ pub trait JobMode: Send + Sync + 'static {
         progress: &mut dyn FnMut(f64),
         cancel: &Cancel,
     ) -> Result<Self::Outcome, RunError> {
-        let mut steps = self.start(base.clone(), params.clone());
-        loop {
-            if cancel.is_cancelled() {
-                return Err(RunError::Cancelled);
-            }
-            if let Some(r) = steps.step() {
-                progress(1.0);
-                return r.map_err(RunError::from);
-            }
-            progress(steps.progress());
-        }
+        let steps = self.start(base.clone(), params.clone());
+        drive(steps, progress, cancel, false).map(|(o, _)| o)
     }
+}
+
+/// Runs `steps` to the end (progress in [0, 1], stopping between slices when `cancel` is
+/// set). Cancelled with `keep_partial`, the partial outcome if the run has one
+/// ([`Steps::partial`]); the flag says whether the outcome is partial.
+pub(crate) fn drive<O>(
+    mut steps: Box<dyn Steps<O>>,
+    progress: &mut dyn FnMut(f64),
+    cancel: &Cancel,
+    keep_partial: bool,
+) -> Result<(O, bool), RunError> {
+    loop {
+        if cancel.is_cancelled() {
+            return match steps.partial().filter(|_| keep_partial) {
+                Some(o) => Ok((o, true)),
+                None => Err(RunError::Cancelled),
+            };
+        }
+        if let Some(r) = steps.step() {
+            progress(1.0);
+            return r.map(|o| (o, false)).map_err(RunError::from);
+        }
+        progress(steps.progress());
+    }
+}
+
+/// A file a command line writes: where, and its bytes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputFile {
+    pub path: PathBuf,
+    pub bytes: Vec<u8>,
+}
+
+/// What a mode's command line produced: the report and the files its options ask for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CliRun {
+    pub report: Report,
+    pub files: Vec<OutputFile>,
+    /// Cancelled (Ctrl-C) with the results that had finished kept.
+    pub interrupted: bool,
 }
 
 /// The note of an experiment that leaves gravity out, when the learning settings have it.
@@ -176,7 +221,7 @@ pub trait DynMode: Send + Sync + 'static {
         matches: &clap::ArgMatches,
         progress: &mut dyn FnMut(f64),
         cancel: &Cancel,
-    ) -> Result<Report, CliError>;
+    ) -> Result<CliRun, CliError>;
 }
 
 /// A command line a mode could not run.
@@ -188,6 +233,8 @@ pub enum CliError {
     Run(#[from] RunError),
     #[error("`{0}` has no command of its own")]
     NoCommand(&'static str),
+    #[error("{0}")]
+    Output(String),
 }
 
 impl<M: JobMode> DynMode for M {
@@ -219,15 +266,28 @@ impl<M: JobMode> DynMode for M {
         matches: &clap::ArgMatches,
         progress: &mut dyn FnMut(f64),
         cancel: &Cancel,
-    ) -> Result<Report, CliError> {
+    ) -> Result<CliRun, CliError> {
         let cli = <M::Cli as clap::FromArgMatches>::from_arg_matches(matches)?;
         let params = self.cli_params(base, &cli);
-        let outcome = self.run(base, &params, progress, cancel)?;
+        let steps = self.start(base.clone(), params.clone());
+        let (outcome, interrupted) = drive(steps, progress, cancel, true)?;
         let mut report = self.report(&params, &outcome);
         if let Some(n) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
             report.notes.insert(0, n);
         }
-        Ok(report)
+        if interrupted {
+            report
+                .notes
+                .push("interrupted: the results that had finished are kept".into());
+        }
+        let files = self
+            .cli_files(&cli, &params, &outcome)
+            .map_err(CliError::Output)?;
+        Ok(CliRun {
+            report,
+            files,
+            interrupted,
+        })
     }
 }
 

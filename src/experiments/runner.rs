@@ -262,6 +262,9 @@ pub enum JobCommand<P> {
 pub enum JobEvent<O> {
     /// How far job `id` is, in [0, 1].
     Progress { id: u64, fraction: f64 },
+    /// Job `id`'s outcome as far as it has come (after each slice of a run that has
+    /// partial results, [`Steps::partial`]).
+    Partial { id: u64, outcome: Arc<O> },
     /// Job `id` is over; `None`: replaced or cancelled before it finished.
     Finished {
         id: u64,
@@ -315,6 +318,12 @@ impl<M: JobMode> Engine for JobEngine<M> {
                     id,
                     fraction: steps.progress(),
                 });
+                if let Some(o) = steps.partial() {
+                    out(JobEvent::Partial {
+                        id,
+                        outcome: Arc::new(o),
+                    });
+                }
                 true
             }
             Some(result) => {
@@ -355,7 +364,7 @@ mod tests {
             .iter()
             .filter_map(|e| match e {
                 JobEvent::Finished { id, result } => Some((*id, result.is_some())),
-                JobEvent::Progress { .. } => None,
+                JobEvent::Progress { .. } | JobEvent::Partial { .. } => None,
             })
             .collect()
     }

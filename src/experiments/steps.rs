@@ -12,6 +12,14 @@ pub trait Steps<O>: Send {
     fn progress(&self) -> f64 {
         0.0
     }
+
+    /// The outcome as far as the run has come, for runs whose partial results mean
+    /// something (a map that fills cell by cell); `None` (the default): nothing to show
+    /// before the end. The runner sends it after each slice; a cancelled command-line run
+    /// keeps it.
+    fn partial(&self) -> Option<O> {
+        None
+    }
 }
 
 /// A run done in a single slice.

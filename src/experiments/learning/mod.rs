@@ -9,7 +9,7 @@ pub mod view;
 
 pub use engine::{Command, Event, LearningEngine, LearningRunner};
 
-use super::{Cancel, CliError, DynMode, Report};
+use super::{Cancel, CliError, CliRun, DynMode};
 use crate::sim::Settings;
 
 /// The learning experiment.
@@ -47,7 +47,7 @@ impl DynMode for Learning {
         _matches: &clap::ArgMatches,
         _progress: &mut dyn FnMut(f64),
         _cancel: &Cancel,
-    ) -> Result<Report, CliError> {
+    ) -> Result<CliRun, CliError> {
         Err(CliError::NoCommand(Self::KEY))
     }
 }

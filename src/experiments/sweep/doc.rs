@@ -1,0 +1,208 @@
+//! A gain map as a document: its JSON (SI units), its CSV table, and the merge of shards.
+//!
+//! JSON: `axes` {`x`, `y`: `name`, `unit`, `scale`, `min`, `max`, `count`, `values`},
+//! `trials`, `threshold` [m], `metric`, `shard` {`k`, `n`}, `cells_total` (of the whole
+//! grid), `complete` (every cell of the shard, or of the grid once merged, is there),
+//! `cells` [{`ix`, `iy`, `x`, `y`, `rms_per_trial` [m], `final_rms` [m], `trials_to`,
+//! `monotone`, `v_err` [N], `error` {`kind`, `trial`, `t` [s], `message`} or null}],
+//! `seconds` (wall clock; merged: the sum over the shards), `settings` (the learning
+//! settings the cells start from).
+
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use super::cell::Cell;
+use super::grid::{Axis, Param, Scale, Shard};
+use super::run::{Metric, SweepOutcome, SweepParams};
+use crate::sim::Settings;
+
+/// One axis in the JSON.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AxisDoc {
+    pub name: Param,
+    pub unit: String,
+    pub scale: Scale,
+    pub min: f64,
+    pub max: f64,
+    pub count: usize,
+    pub values: Vec<f64>,
+}
+
+impl AxisDoc {
+    fn new(a: &Axis) -> Self {
+        AxisDoc {
+            name: a.param,
+            unit: a.param.unit().to_string(),
+            scale: a.scale,
+            min: a.min,
+            max: a.max,
+            count: a.count,
+            values: a.values(),
+        }
+    }
+
+    fn axis(&self) -> Axis {
+        Axis::new(self.name, self.min, self.max, self.scale, self.count)
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axes {
+    pub x: AxisDoc,
+    pub y: AxisDoc,
+}
+
+/// The JSON of a gain map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepDoc {
+    pub axes: Axes,
+    pub trials: usize,
+    pub threshold: f64,
+    pub metric: Metric,
+    pub shard: Shard,
+    pub cells_total: usize,
+    pub complete: bool,
+    pub cells: Vec<Cell>,
+    pub seconds: f64,
+    pub settings: Settings,
+}
+
+impl SweepDoc {
+    pub fn new(o: &SweepOutcome) -> Self {
+        let p = &o.params;
+        SweepDoc {
+            axes: Axes {
+                x: AxisDoc::new(&p.x),
+                y: AxisDoc::new(&p.y),
+            },
+            trials: p.trials,
+            threshold: p.threshold,
+            metric: p.metric,
+            shard: p.shard,
+            cells_total: p.cell_count(),
+            complete: o.is_complete(),
+            cells: o.cells.iter().flatten().cloned().collect(),
+            seconds: o.seconds,
+            settings: o.base.clone(),
+        }
+    }
+
+    /// The map again (cells not in the document are missing).
+    pub fn outcome(&self) -> Result<SweepOutcome, String> {
+        let params = SweepParams {
+            x: self.axes.x.axis(),
+            y: self.axes.y.axis(),
+            trials: self.trials,
+            threshold: self.threshold,
+            metric: self.metric,
+            shard: self.shard,
+        };
+        params.validate().map_err(|e| e.to_string())?;
+        let (nx, n) = (params.x.count, params.cell_count());
+        let mut cells = vec![None; n];
+        for c in &self.cells {
+            if c.ix >= nx || c.iy >= params.y.count {
+                return Err(format!("cell ({}, {}) lies outside the grid", c.ix, c.iy));
+            }
+            cells[c.iy * nx + c.ix] = Some(c.clone());
+        }
+        let total = params.shard_cells().len();
+        Ok(SweepOutcome {
+            params,
+            base: self.settings.clone(),
+            done: self.cells.len(),
+            total,
+            cells,
+            seconds: self.seconds,
+        })
+    }
+}
+
+/// Joins the shards of one map: the same axes, trials, threshold and settings, no cell
+/// twice. The result is the whole map (`shard` 1/1), `complete` when no cell is missing.
+pub fn merge(docs: &[SweepDoc]) -> Result<SweepDoc, String> {
+    let Some(first) = docs.first() else {
+        return Err("no maps to merge".into());
+    };
+    let mut cells: Vec<Option<Cell>> = vec![None; first.cells_total];
+    let mut seconds = 0.0;
+    for (i, d) in docs.iter().enumerate() {
+        let same = d.axes == first.axes
+            && d.trials == first.trials
+            && d.threshold == first.threshold
+            && d.settings == first.settings
+            && d.cells_total == first.cells_total;
+        if !same {
+            return Err(format!(
+                "map {} is of another sweep than map 1 (axes, trials, threshold or settings differ)",
+                i + 1
+            ));
+        }
+        let nx = d.axes.x.count;
+        for c in &d.cells {
+            let at = c.iy * nx + c.ix;
+            let slot = cells
+                .get_mut(at)
+                .ok_or_else(|| format!("map {}: cell ({}, {}) outside the grid", i + 1, c.ix, c.iy))?;
+            if slot.as_ref().is_some_and(|old| old != c) {
+                return Err(format!(
+                    "cell ({}, {}) is in two maps with different results",
+                    c.ix, c.iy
+                ));
+            }
+            *slot = Some(c.clone());
+        }
+        seconds += d.seconds;
+    }
+    let complete = cells.iter().all(Option::is_some);
+    Ok(SweepDoc {
+        shard: Shard::ALL,
+        complete,
+        cells: cells.into_iter().flatten().collect(),
+        seconds,
+        ..first.clone()
+    })
+}
+
+fn opt<T: std::fmt::Display>(v: Option<T>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
+}
+
+/// The CSV table: one row per cell, SI units.
+pub fn csv(doc: &SweepDoc) -> String {
+    let (xn, yn) = (doc.axes.x.name, doc.axes.y.name);
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "ix,iy,{xn},{yn},final_rms_m,trials_to,monotone,peak_growth,v_err_n,error,error_trial,error_t_s"
+    );
+    for k in 1..=doc.trials {
+        let _ = write!(s, ",rms_trial_{k}_m");
+    }
+    s.push('\n');
+    for c in &doc.cells {
+        let e = c.error.as_ref();
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            c.ix,
+            c.iy,
+            c.x,
+            c.y,
+            opt(c.final_rms),
+            opt(c.trials_to),
+            c.monotone,
+            c.peak_growth(),
+            opt(c.v_err),
+            e.map_or("", |e| e.kind.as_str()),
+            opt(e.map(|e| e.trial)),
+            opt(e.and_then(|e| e.t)),
+        );
+        for k in 0..doc.trials {
+            let _ = write!(s, ",{}", opt(c.rms_per_trial.get(k)));
+        }
+        s.push('\n');
+    }
+    s
+}

@@ -1,0 +1,397 @@
+//! The grid of a gain map: two axes, each one of κ, ζ1, ζ0, Φ, T or dt over a range,
+//! linear or logarithmic, with a number of values; the rest of the settings stay.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::sim::{LearningGain, Settings};
+
+/// Most values on one axis.
+pub const MAX_COUNT: usize = 256;
+
+/// A parameter a gain map can sweep (the field of the learning settings it sets).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Param {
+    /// κ, `gains.stiffness` [N/m].
+    Kappa,
+    /// ζ1, `gains.damping_ratio` [–].
+    Zeta1,
+    /// ζ0, `gains.joint_damping_scale` [–].
+    Zeta0,
+    /// Φ (scalar, Φ = φ I₂), `gains.learning_gain` [N·s/m].
+    Phi,
+    /// T, `task.duration` [s].
+    #[serde(rename = "T")]
+    Duration,
+    /// `task.dt` [s].
+    Dt,
+}
+
+impl Param {
+    pub const ALL: [Param; 6] = [
+        Param::Kappa,
+        Param::Zeta1,
+        Param::Zeta0,
+        Param::Phi,
+        Param::Duration,
+        Param::Dt,
+    ];
+
+    /// The name on the command line and in the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::Kappa => "kappa",
+            Param::Zeta1 => "zeta1",
+            Param::Zeta0 => "zeta0",
+            Param::Phi => "phi",
+            Param::Duration => "T",
+            Param::Dt => "dt",
+        }
+    }
+
+    /// The symbol, for axes and summaries.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Param::Kappa => "κ",
+            Param::Zeta1 => "ζ1",
+            Param::Zeta0 => "ζ0",
+            Param::Phi => "Φ",
+            Param::Duration => "T",
+            Param::Dt => "dt",
+        }
+    }
+
+    /// The SI unit ("" for a pure number).
+    pub fn unit(self) -> &'static str {
+        match self {
+            Param::Kappa => "N/m",
+            Param::Zeta1 | Param::Zeta0 => "",
+            Param::Phi => "N·s/m",
+            Param::Duration | Param::Dt => "s",
+        }
+    }
+
+    /// The field of the learning settings it sets.
+    pub fn field(self) -> &'static str {
+        match self {
+            Param::Kappa => "gains.stiffness",
+            Param::Zeta1 => "gains.damping_ratio",
+            Param::Zeta0 => "gains.joint_damping_scale",
+            Param::Phi => "gains.learning_gain",
+            Param::Duration => "task.duration",
+            Param::Dt => "task.dt",
+        }
+    }
+
+    /// Its value in `s` (Φ: the mean of the diagonal of a matrix gain).
+    pub fn get(self, s: &Settings) -> f64 {
+        match self {
+            Param::Kappa => s.gains.stiffness,
+            Param::Zeta1 => s.gains.damping_ratio,
+            Param::Zeta0 => s.gains.joint_damping_scale,
+            Param::Phi => match s.gains.learning_gain {
+                LearningGain::Scalar(v) => v,
+                LearningGain::Matrix(m) => 0.5 * (m[0][0] + m[1][1]),
+            },
+            Param::Duration => s.task.duration,
+            Param::Dt => s.task.dt,
+        }
+    }
+
+    /// Sets it in `s` (Φ becomes the scalar gain φ I₂).
+    pub fn set(self, s: &mut Settings, v: f64) {
+        match self {
+            Param::Kappa => s.gains.stiffness = v,
+            Param::Zeta1 => s.gains.damping_ratio = v,
+            Param::Zeta0 => s.gains.joint_damping_scale = v,
+            Param::Phi => s.gains.learning_gain = LearningGain::Scalar(v),
+            Param::Duration => s.task.duration = v,
+            Param::Dt => s.task.dt = v,
+        }
+    }
+
+    /// An axis label with its unit: "κ [N/m]".
+    pub fn label(self) -> String {
+        match self.unit() {
+            "" => self.symbol().to_string(),
+            u => format!("{} [{u}]", self.symbol()),
+        }
+    }
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Param {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let p = match s.trim() {
+            "kappa" | "κ" | "stiffness" => Param::Kappa,
+            "zeta1" | "ζ1" | "damping_ratio" | "damping-ratio" => Param::Zeta1,
+            "zeta0" | "ζ0" | "joint_damping_scale" | "joint-damping" => Param::Zeta0,
+            "phi" | "Φ" | "learning_gain" | "learning-gain" => Param::Phi,
+            "T" | "duration" => Param::Duration,
+            "dt" => Param::Dt,
+            other => {
+                return Err(format!(
+                    "unknown parameter `{other}`: expected one of kappa, zeta1, zeta0, phi, T, dt"
+                ));
+            }
+        };
+        Ok(p)
+    }
+}
+
+/// How the values of an axis are spaced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    Linear,
+    Log,
+}
+
+impl Scale {
+    pub fn name(self) -> &'static str {
+        match self {
+            Scale::Linear => "lin",
+            Scale::Log => "log",
+        }
+    }
+}
+
+/// One axis of a gain map: `count` values of `param` from `min` to `max`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    pub param: Param,
+    pub min: f64,
+    pub max: f64,
+    pub scale: Scale,
+    pub count: usize,
+}
+
+impl Axis {
+    pub fn new(param: Param, min: f64, max: f64, scale: Scale, count: usize) -> Self {
+        Axis {
+            param,
+            min,
+            max,
+            scale,
+            count,
+        }
+    }
+
+    /// Refuses an unusable axis: the reason and the bad value.
+    pub fn check(&self) -> Result<(), (&'static str, f64)> {
+        if !self.min.is_finite() {
+            return Err(("the range must be finite numbers", self.min));
+        }
+        if !self.max.is_finite() {
+            return Err(("the range must be finite numbers", self.max));
+        }
+        if self.min >= self.max {
+            return Err(("min must be less than max", self.min));
+        }
+        if self.scale == Scale::Log && self.min <= 0.0 {
+            return Err(("a log axis needs a positive range (min > 0)", self.min));
+        }
+        if self.count == 0 || self.count > MAX_COUNT {
+            return Err(("the count must be between 1 and 256", self.count as f64));
+        }
+        Ok(())
+    }
+
+    /// Refuses an unusable axis; the message starts with `option` (`--x`, `--y`).
+    pub fn validate(&self, option: &str) -> Result<(), String> {
+        self.check().map_err(|(reason, value)| {
+            format!("{option}: {reason} (min {}, max {}, count {}; bad value {value})", self.min, self.max, self.count)
+        })
+    }
+
+    /// The value at index `i` (0 ..= count − 1): the ends exactly `min` and `max`.
+    pub fn value(&self, i: usize) -> f64 {
+        if self.count <= 1 || i == 0 {
+            return self.min;
+        }
+        if i + 1 == self.count {
+            return self.max;
+        }
+        let f = i as f64 / (self.count - 1) as f64;
+        match self.scale {
+            Scale::Linear => self.min + f * (self.max - self.min),
+            Scale::Log => (self.min.ln() + f * (self.max.ln() - self.min.ln())).exp(),
+        }
+    }
+
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.count).map(|i| self.value(i)).collect()
+    }
+
+    /// Where `v` lies along the axis, 0 at `min`, 1 at `max` (log axes in log v).
+    pub fn fraction(&self, v: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => (v - self.min) / (self.max - self.min),
+            Scale::Log => (v.ln() - self.min.ln()) / (self.max.ln() - self.min.ln()),
+        }
+    }
+
+    /// The value at fraction `f` of the axis (the inverse of [`Axis::fraction`]).
+    pub fn at_fraction(&self, f: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => self.min + f * (self.max - self.min),
+            Scale::Log => (self.min.ln() + f * (self.max.ln() - self.min.ln())).exp(),
+        }
+    }
+
+    /// The spec of the command line: `kappa=1:100:log:32`.
+    pub fn spec(&self) -> String {
+        format!(
+            "{}={}:{}:{}:{}",
+            self.param,
+            self.min,
+            self.max,
+            self.scale.name(),
+            self.count
+        )
+    }
+}
+
+/// Parses `NAME=MIN:MAX:lin|log:COUNT` (the message does not name the option: clap adds it).
+pub fn parse_axis(s: &str) -> Result<Axis, String> {
+    let (name, rest) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}`: expected NAME=MIN:MAX:lin|log:COUNT, e.g. kappa=1:100:log:32"))?;
+    let param: Param = name.parse()?;
+    let parts: Vec<&str> = rest.split(':').map(str::trim).collect();
+    let [min, max, scale, count] = parts.as_slice() else {
+        return Err(format!(
+            "`{rest}`: expected MIN:MAX:lin|log:COUNT, e.g. 1:100:log:32"
+        ));
+    };
+    let num = |what: &str, v: &str| {
+        v.parse::<f64>()
+            .map_err(|e| format!("{what} `{v}` is not a number: {e}"))
+    };
+    let scale = match *scale {
+        "lin" | "linear" => Scale::Linear,
+        "log" => Scale::Log,
+        other => return Err(format!("scale `{other}`: expected lin or log")),
+    };
+    let count = count
+        .parse::<usize>()
+        .map_err(|e| format!("count `{count}` is not a whole number: {e}"))?;
+    let axis = Axis::new(param, num("min", min)?, num("max", max)?, scale, count);
+    // clap names the option in front of this message.
+    axis.check()
+        .map_err(|(reason, value)| format!("{reason}, got {value}"))?;
+    Ok(axis)
+}
+
+/// Every N-th cell, from the K-th (`--shard K/N`, K from 1): cell i belongs to shard
+/// K/N when i mod N = K − 1 (cells numbered row by row, i = iy·nx + ix).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl Shard {
+    pub const ALL: Shard = Shard { k: 1, n: 1 };
+
+    pub fn contains(&self, i: usize) -> bool {
+        i % self.n == self.k - 1
+    }
+
+    pub fn is_all(&self) -> bool {
+        self.n == 1
+    }
+}
+
+impl Default for Shard {
+    fn default() -> Self {
+        Shard::ALL
+    }
+}
+
+/// Parses `K/N` (1 ≤ K ≤ N).
+pub fn parse_shard(s: &str) -> Result<Shard, String> {
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("`{s}`: expected K/N, e.g. 1/4"))?;
+    let k: usize = k.trim().parse().map_err(|e| format!("K `{k}`: {e}"))?;
+    let n: usize = n.trim().parse().map_err(|e| format!("N `{n}`: {e}"))?;
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("`{s}`: K/N needs 1 ≤ K ≤ N"));
+    }
+    Ok(Shard { k, n })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_parse_and_span_their_range() {
+        let a = parse_axis("kappa=1:100:log:3").unwrap();
+        assert_eq!(a, Axis::new(Param::Kappa, 1.0, 100.0, Scale::Log, 3));
+        let v = a.values();
+        assert_eq!(v[0], 1.0);
+        assert!((v[1] - 10.0).abs() < 1e-12);
+        assert_eq!(v[2], 100.0);
+        assert!((a.fraction(10.0) - 0.5).abs() < 1e-12);
+        let b = parse_axis("T=1:3:lin:5").unwrap();
+        assert_eq!(b.values(), [1.0, 1.5, 2.0, 2.5, 3.0]);
+        assert_eq!(parse_axis(&b.spec()), Ok(b));
+        assert_eq!(parse_axis("zeta1 = 0.5:4:lin:1").unwrap().values(), [0.5]);
+    }
+
+    #[test]
+    fn bad_axes_are_refused_with_the_reason() {
+        for (spec, needle) in [
+            ("nope=1:2:lin:4", "unknown parameter `nope`"),
+            ("kappa=2:1:lin:4", "less than max, got 2"),
+            ("kappa=1:1:lin:4", "less than max"),
+            ("kappa=0:10:log:4", "positive range"),
+            ("kappa=-1:10:log:4", "positive range"),
+            ("kappa=1:10:log:0", "between 1 and 256"),
+            ("kappa=1:10:log:257", "between 1 and 256"),
+            ("kappa=1:10:cubic:4", "scale `cubic`"),
+            ("kappa=1:10:log", "expected MIN:MAX"),
+            ("kappa", "expected NAME="),
+        ] {
+            let e = parse_axis(spec).unwrap_err();
+            assert!(e.contains(needle), "{spec}: {e}");
+        }
+        let a = Axis::new(Param::Phi, 0.0, 1.0, Scale::Log, 4);
+        assert!(a.validate("--y").unwrap_err().starts_with("--y:"));
+    }
+
+    #[test]
+    fn parameters_set_the_fields_they_name() {
+        let mut s = crate::sim::presets::paper();
+        for (i, p) in Param::ALL.into_iter().enumerate() {
+            let v = 0.001 * (i + 1) as f64;
+            p.set(&mut s, v);
+            assert_eq!(p.get(&s), v, "{p}");
+            assert_eq!(p.name().parse::<Param>(), Ok(p));
+        }
+    }
+
+    #[test]
+    fn shards_split_the_cells() {
+        let s = parse_shard("2/3").unwrap();
+        assert_eq!(
+            (0..7).filter(|&i| s.contains(i)).collect::<Vec<_>>(),
+            [1, 4]
+        );
+        for bad in ["0/3", "4/3", "1/0", "3", "a/2"] {
+            assert!(parse_shard(bad).is_err(), "{bad}");
+        }
+    }
+}

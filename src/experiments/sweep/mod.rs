@@ -1,0 +1,225 @@
+//! The gain map: for which gains does the learning of eq. (41), v_{k+1} = v_k − Φ Δẋ_k,
+//! converge, how fast, and where does it fail? A grid over two of κ, ζ1, ζ0, Φ, T and dt
+//! (the rest from the learning settings); every cell is a whole learning experiment (the
+//! ideal signal and N trials, as `bernstein run --trials N` with those gains), reduced to
+//! its metrics: the RMS error of every trial, trials to a threshold, whether the error
+//! fell every trial, ‖v_N − v_d‖, or why it failed. A failed cell never stops the map.
+//!
+//! Natively a slice is a batch of cells run in parallel on all cores (rayon); in the
+//! browser, one cell. The map does not depend on the thread count or order: each cell is
+//! computed on its own from its settings. JSON and CSV: see [`doc`].
+
+pub mod cell;
+pub mod colour;
+pub mod doc;
+pub mod grid;
+pub mod png;
+pub mod run;
+#[cfg(feature = "app")]
+pub mod view;
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{JobMode, OutputFile, Report, Steps};
+use crate::sim::{Settings, SimError};
+use cell::Verdict;
+use grid::{Axis, Param, Scale, Shard, parse_axis, parse_shard};
+pub use run::{DEFAULT_THRESHOLD, Metric, SweepOutcome, SweepParams, SweepRun, sweep};
+
+/// The gain map.
+pub struct GainMap;
+
+/// The command line's default x axis: κ from 1 to 100 N/m, log, 16 values.
+pub const DEFAULT_X: &str = "kappa=1:100:log:16";
+/// The command line's default y axis: Φ from 0.5 to 50 N·s/m, log, 16 values.
+pub const DEFAULT_Y: &str = "phi=0.5:50:log:16";
+
+/// Options of `bernstein sweep`.
+#[derive(Debug, Args, Clone)]
+pub struct SweepCli {
+    /// The x axis: NAME=MIN:MAX:lin|log:COUNT, NAME one of kappa (κ, N/m), zeta1 (ζ1),
+    /// zeta0 (ζ0), phi (Φ, N·s/m), T (s), dt (s); COUNT 1 ..= 256.
+    #[arg(long, value_parser = parse_axis, default_value = DEFAULT_X)]
+    pub x: Axis,
+    /// The y axis, as --x.
+    #[arg(long, value_parser = parse_axis, default_value = DEFAULT_Y)]
+    pub y: Axis,
+    /// Learning trials of every cell (1 ..= 10 000).
+    #[arg(long, default_value_t = 10)]
+    pub trials: usize,
+    /// What the map is coloured by: final (RMS error of the last trial), trials-to
+    /// (trials to the threshold), monotone (error growth max e_k/e_1) or v-err (‖v_N − v_d‖).
+    #[arg(long, default_value = "final")]
+    pub metric: Metric,
+    /// The RMS error counted as learnt [m].
+    #[arg(long, default_value_t = DEFAULT_THRESHOLD)]
+    pub threshold: f64,
+    /// Run every N-th cell, from the K-th (K = 1 ..= N); join the shards' JSON with
+    /// `bernstein sweep-merge`.
+    #[arg(long, value_parser = parse_shard, value_name = "K/N")]
+    pub shard: Option<Shard>,
+    /// Write one row per cell as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Draw the map as a PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+}
+
+/// The map's defaults: `DEFAULT_X` × `DEFAULT_Y`, 10 trials, 0.1 mm.
+pub fn default_params() -> SweepParams {
+    SweepParams {
+        x: Axis::new(Param::Kappa, 1.0, 100.0, Scale::Log, 16),
+        y: Axis::new(Param::Phi, 0.5, 50.0, Scale::Log, 16),
+        trials: 10,
+        threshold: DEFAULT_THRESHOLD,
+        metric: Metric::Final,
+        shard: Shard::ALL,
+    }
+}
+
+/// Counts of the cells by verdict: reached, learning, transient growth, diverging, failed.
+pub fn verdicts(o: &SweepOutcome) -> [usize; 5] {
+    let mut n = [0; 5];
+    for c in o.cells.iter().flatten() {
+        n[match c.verdict() {
+            Verdict::Reached => 0,
+            Verdict::Learning => 1,
+            Verdict::TransientGrowth => 2,
+            Verdict::Diverging => 3,
+            Verdict::Failed => 4,
+        }] += 1;
+    }
+    n
+}
+
+/// The summary of a map.
+pub fn summary(o: &SweepOutcome) -> String {
+    let p = &o.params;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "gain map: {} × {} ({} {}) — {} / {} cells of {} trials{}",
+        p.x.count,
+        p.y.count,
+        p.x.param.symbol(),
+        p.y.param.symbol(),
+        o.done,
+        o.total,
+        p.trials,
+        if p.shard.is_all() {
+            String::new()
+        } else {
+            format!(", shard {}/{}", p.shard.k, p.shard.n)
+        }
+    );
+    let [reached, learning, growth, diverging, failed] = verdicts(o);
+    let _ = writeln!(
+        out,
+        "  reached {:.3} mm: {reached}; still learning: {learning}; transient growth: {growth}; \
+         diverging: {diverging}; failed: {failed}",
+        p.threshold * 1e3
+    );
+    let best = o
+        .cells
+        .iter()
+        .flatten()
+        .filter(|c| c.error.is_none())
+        .filter_map(|c| c.final_rms.map(|e| (e, c)))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((e, c)) = best {
+        let _ = writeln!(
+            out,
+            "  smallest final error {:.4} mm at {} = {:.4}, {} = {:.4}",
+            e * 1e3,
+            p.x.param.symbol(),
+            c.x,
+            p.y.param.symbol(),
+            c.y
+        );
+    }
+    if o.seconds > 0.0 && o.done > 0 {
+        let _ = writeln!(
+            out,
+            "  {:.2} s, {:.1} experiments/s",
+            o.seconds,
+            o.done as f64 / o.seconds
+        );
+    }
+    out
+}
+
+impl JobMode for GainMap {
+    type Params = SweepParams;
+    type Outcome = SweepOutcome;
+    type Cli = SweepCli;
+
+    const KEY: &'static str = "sweep";
+    const LABEL: &'static str = "Gain map";
+    const BLURB: &'static str = "Where does learning by eq. (41), v_{k+1} = v_k − Φ Δẋ_k, converge, how \
+         fast, and where does it fail? Every cell is a whole learning experiment with its gains.";
+    const ABOUT: &'static str =
+        "The gain map: a grid of learning experiments over two of κ, ζ1, ζ0, Φ, T, dt.";
+    /// Every cell learns with the learning settings, gravity included.
+    const LEAVES_GRAVITY_OUT: bool = false;
+
+    fn default_params(&self, _base: &Settings) -> SweepParams {
+        default_params()
+    }
+
+    fn cli_params(&self, _base: &Settings, cli: &SweepCli) -> SweepParams {
+        SweepParams {
+            x: cli.x,
+            y: cli.y,
+            trials: cli.trials,
+            threshold: cli.threshold,
+            metric: cli.metric,
+            shard: cli.shard.unwrap_or_default(),
+        }
+    }
+
+    fn start(&'static self, base: Settings, params: SweepParams) -> Box<dyn Steps<SweepOutcome>> {
+        Box::new(SweepRun::new(base, params, run::default_batch()))
+    }
+
+    fn compute(&self, base: &Settings, params: &SweepParams) -> Result<SweepOutcome, SimError> {
+        sweep(base, params)
+    }
+
+    fn report(&self, _params: &SweepParams, o: &SweepOutcome) -> Report {
+        Report {
+            notes: Vec::new(),
+            summary: summary(o),
+            json: serde_json::to_value(doc::SweepDoc::new(o)).unwrap_or(serde_json::Value::Null),
+        }
+    }
+
+    fn cli_files(
+        &self,
+        cli: &SweepCli,
+        _params: &SweepParams,
+        o: &SweepOutcome,
+    ) -> Result<Vec<OutputFile>, String> {
+        let mut files = Vec::new();
+        if let Some(path) = &cli.csv {
+            files.push(OutputFile {
+                path: path.clone(),
+                bytes: doc::csv(&doc::SweepDoc::new(o)).into_bytes(),
+            });
+        }
+        if let Some(path) = &cli.png {
+            let bytes = png::render(o).map_err(|e| format!("cannot draw the map: {e}"))?;
+            files.push(OutputFile {
+                path: path.clone(),
+                bytes,
+            });
+        }
+        Ok(files)
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,128 @@
+//! The `--png` figure of a gain map, in plain pixels (no GPU, no window): the cells in the
+//! colours of [`super::colour`], failed cells hatched, the threshold contour, the paper's
+//! setting as a ring, tick marks at the axes' decades (log) or tenths (linear), and the
+//! colour bar with a tick per decade on the right. The numbers are in the JSON and CSV.
+
+use image::{Rgb, RgbImage};
+
+use super::colour::{self, FAILED, INK, Range, cell_colour, contour};
+use super::grid::{Axis, Scale};
+use super::run::SweepOutcome;
+use crate::sim::presets;
+
+const MARGIN: u32 = 24;
+const BAR_GAP: u32 = 24;
+const BAR_WIDTH: u32 = 24;
+
+fn rgb(c: [f32; 3]) -> Rgb<u8> {
+    Rgb(c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+}
+
+fn fill(img: &mut RgbImage, x0: u32, y0: u32, w: u32, h: u32, c: Rgb<u8>) {
+    for y in y0..(y0 + h).min(img.height()) {
+        for x in x0..(x0 + w).min(img.width()) {
+            img.put_pixel(x, y, c);
+        }
+    }
+}
+
+/// The axis fractions of its ticks: decades on a log axis, tenths on a linear one.
+pub fn tick_fractions(a: &Axis) -> Vec<f64> {
+    match a.scale {
+        Scale::Log => {
+            let (lo, hi) = (a.min.log10().ceil() as i32, a.max.log10().floor() as i32);
+            (lo..=hi).map(|e| a.fraction(10f64.powi(e))).collect()
+        }
+        Scale::Linear => (0..=10).map(|i| f64::from(i) / 10.0).collect(),
+    }
+}
+
+/// The figure of `o` (PNG bytes).
+pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
+    let p = &o.params;
+    let (nx, ny) = (p.x.count as u32, p.y.count as u32);
+    let cell = (512 / nx.max(ny)).clamp(4, 64);
+    let (w, h) = (nx * cell, ny * cell);
+    let width = MARGIN + w + BAR_GAP + BAR_WIDTH + MARGIN;
+    let height = MARGIN + h + MARGIN;
+    let mut img = RgbImage::from_pixel(width, height, Rgb([255, 255, 255]));
+    let range = Range::of(o);
+    // Pixel of grid point (gx, gy) (grid units, y up).
+    let px = |gx: f64, gy: f64| {
+        (
+            MARGIN as f64 + gx * f64::from(cell),
+            (MARGIN + h) as f64 - gy * f64::from(cell),
+        )
+    };
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let c = o.cell(ix as usize, iy as usize);
+            let colour = cell_colour(p.metric, &range, c);
+            let (x0, y1) = px(f64::from(ix), f64::from(iy));
+            let (x0, y0) = (x0 as u32, y1 as u32 - cell);
+            fill(&mut img, x0, y0, cell, cell, rgb(colour));
+            if colour == FAILED {
+                // Hatched: failed, not merely bad.
+                for d in 0..cell {
+                    if d % 4 < 2 {
+                        img.put_pixel(x0 + d, y0 + cell - 1 - d, Rgb([40, 0, 0]));
+                    }
+                }
+            }
+        }
+    }
+    for [a, b] in contour(o) {
+        let (x0, y0) = px(a[0], a[1]);
+        let (x1, y1) = px(b[0], b[1]);
+        let (x0, y0, x1, y1) = (x0 as u32, y0 as u32, x1 as u32, y1 as u32);
+        let ink = rgb(INK);
+        if x0 == x1 {
+            fill(&mut img, x0.saturating_sub(1), y0.min(y1), 2, y0.abs_diff(y1), ink);
+        } else {
+            fill(&mut img, x0.min(x1), y0.saturating_sub(1), x0.abs_diff(x1), 2, ink);
+        }
+    }
+    // Ticks below and left of the map.
+    let ink = rgb(INK);
+    for f in tick_fractions(&p.x) {
+        let x = MARGIN + (f * f64::from(w)).round() as u32;
+        fill(&mut img, x.min(MARGIN + w - 1), MARGIN + h, 1, 6, ink);
+    }
+    for f in tick_fractions(&p.y) {
+        let y = MARGIN + h - (f * f64::from(h)).round() as u32;
+        fill(&mut img, MARGIN - 6, y.min(MARGIN + h - 1), 6, 1, ink);
+    }
+    // The paper's setting, if it is on the map.
+    let paper = presets::paper();
+    let (fx, fy) = (p.x.fraction(p.x.param.get(&paper)), p.y.fraction(p.y.param.get(&paper)));
+    if (0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy) {
+        let (cx, cy) = (MARGIN as f64 + fx * f64::from(w), (MARGIN + h) as f64 - fy * f64::from(h));
+        let r = (f64::from(cell) * 0.6).max(5.0);
+        for yy in 0..height {
+            for xx in 0..width {
+                let d = ((f64::from(xx) - cx).powi(2) + (f64::from(yy) - cy).powi(2)).sqrt();
+                if (d - r).abs() < 1.0 {
+                    img.put_pixel(xx, yy, Rgb([255, 255, 255]));
+                } else if (d - r - 1.5).abs() < 0.8 || (d - r + 1.5).abs() < 0.8 {
+                    img.put_pixel(xx, yy, ink);
+                }
+            }
+        }
+    }
+    // The colour bar, low at the bottom.
+    let bx = MARGIN + w + BAR_GAP;
+    for y in 0..h {
+        let f = 1.0 - (f64::from(y) + 0.5) / f64::from(h);
+        fill(&mut img, bx, MARGIN + y, BAR_WIDTH, 1, rgb(colour::scale(f)));
+    }
+    for t in range.ticks() {
+        let y = MARGIN + h - (range.fraction(t) * f64::from(h)).round() as u32;
+        fill(&mut img, bx + BAR_WIDTH, y.min(MARGIN + h - 1), 6, 1, ink);
+    }
+    let mut bytes = Vec::new();
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )?;
+    Ok(bytes)
+}

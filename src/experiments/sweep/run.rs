@@ -1,0 +1,322 @@
+//! The sweep itself: every cell of the grid learnt on its own, a batch of cells per slice
+//! (natively in parallel on all cores with rayon, one cell a slice in the browser). Each
+//! cell is computed by one thread from its own settings only, so the map does not depend
+//! on the thread count or the order in which cells finish.
+
+use super::cell::{Cell, cell_settings, learn};
+use super::grid::{Axis, Shard};
+use crate::experiments::Steps;
+use crate::sim::ilc::check_trial_count;
+use crate::sim::{Settings, SimError};
+
+/// The default threshold of "learnt": 0.1 mm RMS error [m].
+pub const DEFAULT_THRESHOLD: f64 = 1e-4;
+
+/// What a gain map colours its cells by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Metric {
+    /// RMS error of the last trial [m] (log scale).
+    #[default]
+    Final,
+    /// Trials until the error is below the threshold.
+    TrialsTo,
+    /// Growth of the error over the trials, max_k e_k / e_1 (1: monotone).
+    Monotone,
+    /// RMS of v_N − v_d [N] (log scale).
+    VErr,
+}
+
+impl Metric {
+    pub const ALL: [Metric; 4] = [Metric::Final, Metric::TrialsTo, Metric::Monotone, Metric::VErr];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::Final => "final",
+            Metric::TrialsTo => "trials-to",
+            Metric::Monotone => "monotone",
+            Metric::VErr => "v-err",
+        }
+    }
+
+    /// The colour bar's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Metric::Final => "final RMS error [m]",
+            Metric::TrialsTo => "trials to the threshold",
+            Metric::Monotone => "error growth max e_k/e_1",
+            Metric::VErr => "RMS ‖v_N − v_d‖ [N]",
+        }
+    }
+
+    /// The number a cell is coloured by (`None`: no colour, e.g. threshold not reached).
+    pub fn value(self, c: &Cell) -> Option<f64> {
+        match self {
+            Metric::Final => c.final_rms,
+            Metric::TrialsTo => c.trials_to.map(|k| k as f64),
+            Metric::Monotone => (!c.rms_per_trial.is_empty()).then(|| c.peak_growth()),
+            Metric::VErr => c.v_err,
+        }
+    }
+
+    /// Whether the colour scale is logarithmic.
+    pub fn is_log(self) -> bool {
+        !matches!(self, Metric::TrialsTo)
+    }
+}
+
+impl std::str::FromStr for Metric {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Metric::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("`{s}`: expected final, trials-to, monotone or v-err"))
+    }
+}
+
+/// The parameters of a gain map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepParams {
+    pub x: Axis,
+    pub y: Axis,
+    /// Trials N of every cell.
+    pub trials: usize,
+    /// RMS error counted as learnt [m].
+    pub threshold: f64,
+    pub metric: Metric,
+    pub shard: Shard,
+}
+
+impl SweepParams {
+    /// Refuses unusable parameters, naming the option.
+    pub fn validate(&self) -> Result<(), SimError> {
+        for (name, a) in [("--x", &self.x), ("--y", &self.y)] {
+            a.check()
+                .map_err(|(reason, value)| SimError::invalid(name, value, reason))?;
+        }
+        if self.x.param == self.y.param {
+            return Err(SimError::invalid(
+                "--y",
+                self.y.min,
+                "sweeps the parameter of --x; choose another one",
+            ));
+        }
+        check_trial_count(self.trials)?;
+        if !(self.threshold.is_finite() && self.threshold > 0.0) {
+            return Err(SimError::invalid(
+                "--threshold",
+                self.threshold,
+                "must be a positive number of metres",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The number of cells of the whole grid.
+    pub fn cell_count(&self) -> usize {
+        self.x.count * self.y.count
+    }
+
+    /// The cells of this shard: (ix, iy), row by row.
+    pub fn shard_cells(&self) -> Vec<(usize, usize)> {
+        let nx = self.x.count;
+        (0..self.cell_count())
+            .filter(|&i| self.shard.contains(i))
+            .map(|i| (i % nx, i / nx))
+            .collect()
+    }
+}
+
+/// A gain map, complete or as far as it has come.
+#[derive(Debug, Clone)]
+pub struct SweepOutcome {
+    pub params: SweepParams,
+    /// The learning settings every cell starts from.
+    pub base: Settings,
+    /// Cell (ix, iy) at `iy * nx + ix`; `None`: not computed (yet, or by another shard).
+    pub cells: Vec<Option<Cell>>,
+    /// Cells computed, and to compute (this shard's).
+    pub done: usize,
+    pub total: usize,
+    /// Wall-clock time of the sweep [s] (0 where no clock is at hand).
+    pub seconds: f64,
+}
+
+impl SweepOutcome {
+    pub fn cell(&self, ix: usize, iy: usize) -> Option<&Cell> {
+        if ix >= self.params.x.count {
+            return None;
+        }
+        self.cells
+            .get(iy * self.params.x.count + ix)
+            .and_then(Option::as_ref)
+    }
+
+    pub fn is_complete(&self) -> bool {
+        self.done == self.total
+    }
+
+    /// The settings of cell (ix, iy): what `bernstein run` would learn with.
+    pub fn settings_of(&self, ix: usize, iy: usize) -> Settings {
+        let p = &self.params;
+        cell_settings(
+            &self.base,
+            (p.x.param, p.x.value(ix)),
+            (p.y.param, p.y.value(iy)),
+        )
+    }
+}
+
+/// Computes cell (ix, iy) of `params` on `base`.
+pub fn compute_cell(base: &Settings, params: &SweepParams, (ix, iy): (usize, usize)) -> Cell {
+    let (x, y) = (params.x.value(ix), params.y.value(iy));
+    let s = cell_settings(base, (params.x.param, x), (params.y.param, y));
+    learn(&s, params.trials, params.threshold, (ix, iy), (x, y))
+}
+
+/// A clock where one is at hand (not in the browser's std).
+struct Clock {
+    #[cfg(not(target_arch = "wasm32"))]
+    start: std::time::Instant,
+}
+
+impl Clock {
+    fn start() -> Self {
+        Clock {
+            #[cfg(not(target_arch = "wasm32"))]
+            start: std::time::Instant::now(),
+        }
+    }
+
+    fn seconds(&self) -> f64 {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.start.elapsed().as_secs_f64()
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            0.0
+        }
+    }
+}
+
+/// A sweep in progress, `batch` cells a slice.
+pub struct SweepRun {
+    outcome: SweepOutcome,
+    todo: Vec<(usize, usize)>,
+    next: usize,
+    batch: usize,
+    clock: Clock,
+    /// The settings were refused: the first slice says so.
+    refused: Option<SimError>,
+}
+
+/// Cells per slice: natively four per thread of the pool the sweep runs in (one slice
+/// keeps every core busy for a few tens of milliseconds), one in the browser.
+pub fn default_batch() -> usize {
+    if cfg!(target_arch = "wasm32") {
+        1
+    } else {
+        4 * threads()
+    }
+}
+
+fn threads() -> usize {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        rayon::current_num_threads()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        1
+    }
+}
+
+impl SweepRun {
+    pub fn new(base: Settings, params: SweepParams, batch: usize) -> Self {
+        let refused = params.validate().err();
+        let todo = if refused.is_some() {
+            Vec::new()
+        } else {
+            params.shard_cells()
+        };
+        let n = if refused.is_some() { 0 } else { params.cell_count() };
+        SweepRun {
+            outcome: SweepOutcome {
+                params,
+                base,
+                cells: vec![None; n],
+                done: 0,
+                total: todo.len(),
+                seconds: 0.0,
+            },
+            todo,
+            next: 0,
+            batch: batch.max(1),
+            clock: Clock::start(),
+            refused,
+        }
+    }
+
+    /// The next batch of cells, in parallel natively.
+    fn run_batch(&mut self) {
+        let end = (self.next + self.batch).min(self.todo.len());
+        let batch = &self.todo[self.next..end];
+        let (base, params) = (&self.outcome.base, &self.outcome.params);
+        #[cfg(not(target_arch = "wasm32"))]
+        let cells: Vec<Cell> = {
+            use rayon::prelude::*;
+            batch
+                .par_iter()
+                .map(|&ij| compute_cell(base, params, ij))
+                .collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let cells: Vec<Cell> = batch
+            .iter()
+            .map(|&ij| compute_cell(base, params, ij))
+            .collect();
+        let nx = params.x.count;
+        for c in cells {
+            let i = c.iy * nx + c.ix;
+            self.outcome.cells[i] = Some(c);
+        }
+        self.outcome.done += end - self.next;
+        self.next = end;
+        self.outcome.seconds = self.clock.seconds();
+    }
+}
+
+impl Steps<SweepOutcome> for SweepRun {
+    fn step(&mut self) -> Option<Result<SweepOutcome, SimError>> {
+        if let Some(e) = self.refused.take() {
+            return Some(Err(e));
+        }
+        if self.next < self.todo.len() {
+            self.run_batch();
+            return None;
+        }
+        self.outcome.seconds = self.clock.seconds();
+        Some(Ok(self.outcome.clone()))
+    }
+
+    fn progress(&self) -> f64 {
+        self.outcome.done as f64 / self.outcome.total.max(1) as f64
+    }
+
+    fn partial(&self) -> Option<SweepOutcome> {
+        Some(self.outcome.clone())
+    }
+}
+
+/// The whole sweep at once.
+pub fn sweep(base: &Settings, params: &SweepParams) -> Result<SweepOutcome, SimError> {
+    let mut run = SweepRun::new(base.clone(), params.clone(), default_batch());
+    loop {
+        if let Some(r) = run.step() {
+            return r;
+        }
+    }
+}

@@ -1,0 +1,214 @@
+use super::cell::{Verdict, cell_settings};
+use super::doc::{SweepDoc, merge};
+use super::grid::{Axis, Param, Scale, Shard};
+use super::*;
+use crate::experiments::{Cancel, RunError, drive};
+use crate::sim::{Session4, presets};
+
+/// A small, quick map: 3 × 2 cells of 3 trials around the paper's gains.
+fn small() -> SweepParams {
+    SweepParams {
+        x: Axis::new(Param::Kappa, 5.0, 20.0, Scale::Log, 3),
+        y: Axis::new(Param::Phi, 5.0, 20.0, Scale::Log, 2),
+        trials: 3,
+        ..default_params()
+    }
+}
+
+#[test]
+fn a_cell_equals_a_learning_session_with_its_gains_bit_for_bit() {
+    let base = presets::paper();
+    let p = small();
+    let map = sweep(&base, &p).unwrap();
+    assert!(map.is_complete());
+    let (ix, iy) = (2, 1);
+    let c = map.cell(ix, iy).unwrap();
+    let s = cell_settings(&base, (Param::Kappa, p.x.value(ix)), (Param::Phi, p.y.value(iy)));
+    assert_eq!(s, map.settings_of(ix, iy));
+    assert_eq!(s.gains.stiffness, 20.0);
+    // What `bernstein run --trials 3` computes with these settings.
+    let mut session = Session4::new(&s).unwrap();
+    session.run(p.trials).unwrap();
+    let m = session.metrics();
+    let rms: Vec<f64> = m.iter().map(|m| m.rms_pos_err).collect();
+    assert_eq!(c.rms_per_trial, rms);
+    assert_eq!(c.final_rms, rms.last().copied());
+    assert_eq!(c.v_err, m.last().unwrap().rms_v_err);
+    assert!(c.error.is_none());
+    // The JSON keeps every bit (serde_json writes the shortest exact decimal).
+    let json = serde_json::to_string(&SweepDoc::new(&map)).unwrap();
+    let back: SweepDoc = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, SweepDoc::new(&map));
+}
+
+#[test]
+fn the_map_does_not_depend_on_the_thread_count_or_the_batch() {
+    let base = presets::paper();
+    let p = small();
+    let run_on = |threads: usize, batch: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut run = SweepRun::new(base.clone(), p.clone(), batch);
+            loop {
+                if let Some(r) = run.step() {
+                    break r.unwrap();
+                }
+            }
+        })
+    };
+    let one = run_on(1, 1);
+    let two = run_on(2, 4);
+    assert_eq!(one.cells, two.cells);
+    assert!(one.cells.iter().all(Option::is_some));
+}
+
+#[test]
+fn a_failing_cell_is_recorded_and_the_map_completes() {
+    let base = presets::paper();
+    // dt from the paper's to 0.2 s: the coarse steps cannot follow the curve.
+    let p = SweepParams {
+        x: Axis::new(Param::Dt, base.task.dt, 0.2, Scale::Log, 2),
+        y: Axis::new(Param::Phi, 10.0, 1e6, Scale::Log, 2),
+        trials: 3,
+        ..default_params()
+    };
+    let map = sweep(&base, &p).unwrap();
+    assert!(map.is_complete());
+    let failed: Vec<_> = map
+        .cells
+        .iter()
+        .flatten()
+        .filter(|c| c.verdict() == Verdict::Failed || c.verdict() == Verdict::Diverging)
+        .collect();
+    assert!(!failed.is_empty(), "{:#?}", map.cells);
+    let paper_like = map.cell(0, 0).unwrap();
+    assert!(paper_like.error.is_none() && paper_like.monotone);
+    for c in map.cells.iter().flatten() {
+        if let Some(e) = &c.error {
+            assert!(!e.kind.is_empty() && !e.message.is_empty());
+            assert!(e.trial <= p.trials);
+            assert_eq!(c.rms_per_trial.len(), e.trial.saturating_sub(1));
+        }
+    }
+}
+
+#[test]
+fn a_cancelled_map_stops_within_one_batch_and_keeps_what_finished() {
+    let base = presets::paper();
+    let p = small();
+    let cancel = Cancel::new();
+    let run = Box::new(SweepRun::new(base.clone(), p.clone(), 2));
+    let mut slices = 0;
+    let (o, partial) = drive(
+        run,
+        &mut |_| {
+            slices += 1;
+            cancel.cancel();
+        },
+        &cancel,
+        true,
+    )
+    .unwrap();
+    assert!(partial);
+    assert_eq!(slices, 1);
+    assert_eq!(o.done, 2, "one batch of two cells");
+    assert!(!o.is_complete());
+    assert_eq!(o.cells.iter().flatten().count(), 2);
+    // Without keeping partial results, cancelled is cancelled.
+    let cancel = Cancel::new();
+    cancel.cancel();
+    let r = GainMap.run(&base, &p, &mut |_| {}, &cancel);
+    assert_eq!(r.err(), Some(RunError::Cancelled));
+}
+
+#[test]
+fn shards_merge_to_the_whole_map() {
+    let base = presets::paper();
+    let p = small();
+    let whole = SweepDoc::new(&sweep(&base, &p).unwrap());
+    let shards: Vec<SweepDoc> = (1..=3)
+        .map(|k| {
+            let q = SweepParams {
+                shard: Shard { k, n: 3 },
+                ..p.clone()
+            };
+            let o = sweep(&base, &q).unwrap();
+            assert!(o.is_complete());
+            assert_eq!(o.done, 2);
+            SweepDoc::new(&o)
+        })
+        .collect();
+    // In any order.
+    let merged = merge(&[shards[2].clone(), shards[0].clone(), shards[1].clone()]).unwrap();
+    assert!(merged.complete);
+    assert_eq!(merged.cells, whole.cells);
+    assert_eq!(merged.shard, Shard::ALL);
+    // Two shards leave a map with holes.
+    let part = merge(&shards[..2]).unwrap();
+    assert!(!part.complete);
+    assert_eq!(part.cells.len(), 4);
+    // Shards of another sweep are refused.
+    let mut other = shards[1].clone();
+    other.trials += 1;
+    assert!(merge(&[shards[0].clone(), other]).unwrap_err().contains("map 2"));
+    // A shard's document gives the map back.
+    let back = shards[0].outcome().unwrap();
+    assert_eq!(back.done, 2);
+    assert!(back.is_complete());
+}
+
+#[test]
+fn bad_maps_are_refused_naming_the_option() {
+    let base = presets::paper();
+    let mut p = small();
+    p.y.param = Param::Kappa;
+    let e = sweep(&base, &p).unwrap_err().to_string();
+    assert!(e.contains("--y"), "{e}");
+    let mut p = small();
+    p.x.min = 30.0;
+    let e = sweep(&base, &p).unwrap_err().to_string();
+    assert!(e.contains("--x") && e.contains("less than max"), "{e}");
+    let mut p = small();
+    p.y.count = 0;
+    assert!(sweep(&base, &p).unwrap_err().to_string().contains("--y"));
+    let mut p = small();
+    p.threshold = 0.0;
+    assert!(sweep(&base, &p).unwrap_err().to_string().contains("--threshold"));
+}
+
+#[test]
+fn the_report_and_files_say_what_the_map_shows() {
+    let base = presets::paper();
+    let p = small();
+    let o = sweep(&base, &p).unwrap();
+    let r = GainMap.report(&p, &o);
+    assert!(r.summary.contains("6 / 6 cells"), "{}", r.summary);
+    let axes = &r.json["axes"];
+    assert_eq!(axes["x"]["name"], "kappa");
+    assert_eq!(axes["y"]["name"], "phi");
+    assert_eq!(axes["x"]["values"].as_array().unwrap().len(), 3);
+    let cell = &r.json["cells"][0];
+    for k in [
+        "ix",
+        "iy",
+        "x",
+        "y",
+        "rms_per_trial",
+        "final_rms",
+        "trials_to",
+        "monotone",
+        "v_err",
+        "error",
+    ] {
+        assert!(cell.get(k).is_some(), "{k}");
+    }
+    let csv = doc::csv(&SweepDoc::new(&o));
+    assert_eq!(csv.lines().count(), 7);
+    assert!(csv.starts_with("ix,iy,kappa,phi,final_rms_m"));
+    let png = png::render(&o).unwrap();
+    let img = image::load_from_memory(&png).unwrap();
+    assert!(img.width() > 100 && img.height() > 100);
+}
