@@ -13,6 +13,7 @@ mod app;
 mod bench;
 mod modes;
 mod run;
+mod sweep_merge;
 #[cfg(feature = "app")]
 mod screenshot;
 
@@ -38,6 +39,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// List the built-in presets.
     Presets,
+    /// Join the JSON of the shards of a gain map (`sweep --shard K/N`) into one map.
+    SweepMerge(sweep_merge::SweepMergeArgs),
     /// Render the canvas after N learned trials to a PNG, without a window.
     #[cfg(feature = "app")]
     Screenshot(screenshot::ScreenshotArgs),
@@ -128,6 +131,7 @@ pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
         None => app::app(&app::AppArgs::default_args()),
         Some(Command::Run(a)) => run::run(&a),
         Some(Command::Bench(a)) => bench::bench(&a),
+        Some(Command::SweepMerge(a)) => sweep_merge::sweep_merge(&a),
         #[cfg(feature = "app")]
         Some(Command::Screenshot(a)) => screenshot::screenshot(&a),
         Some(Command::Presets) => {

@@ -63,9 +63,11 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
             fill(&mut img, x0, y0, cell, cell, rgb(colour));
             if colour == FAILED {
                 // Hatched: failed, not merely bad.
-                for d in 0..cell {
-                    if d % 4 < 2 {
-                        img.put_pixel(x0 + d, y0 + cell - 1 - d, Rgb([40, 0, 0]));
+                for y in y0..y0 + cell {
+                    for x in x0..x0 + cell {
+                        if (x + y) % 8 < 2 {
+                            img.put_pixel(x, y, Rgb([60, 0, 0]));
+                        }
                     }
                 }
             }

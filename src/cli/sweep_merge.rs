@@ -1,0 +1,74 @@
+//! `bernstein sweep-merge`: joins the JSON of the shards of one gain map
+//! (`bernstein sweep --shard K/N --json …`) into the whole map.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+
+use bernstein::experiments::sweep::{doc, png, summary};
+
+use super::modes::write_file;
+
+#[derive(Debug, Args)]
+pub struct SweepMergeArgs {
+    /// The shards' JSON files.
+    #[arg(required = true, value_name = "SHARD.json")]
+    pub shards: Vec<PathBuf>,
+    /// Write the merged map as JSON to a file, or `-` for standard output.
+    #[arg(long, value_name = "PATH")]
+    pub json: Option<String>,
+    /// Write one row per cell as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Draw the merged map as a PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+}
+
+pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
+    let docs = a
+        .shards
+        .iter()
+        .map(|p| {
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+            serde_json::from_str::<doc::SweepDoc>(&text)
+                .with_context(|| format!("{} is not the JSON of a gain map", p.display()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let merged = match doc::merge(&docs) {
+        Ok(m) => m,
+        Err(e) => bail!("cannot merge: {e}"),
+    };
+    let outcome = merged.outcome().map_err(|e| anyhow::anyhow!(e))?;
+    let to_stdout = a.json.as_deref() == Some("-");
+    let text = summary(&outcome);
+    if to_stdout {
+        eprint!("{text}");
+    } else {
+        print!("{text}");
+    }
+    if !merged.complete {
+        eprintln!(
+            "note: {} of {} cells are missing (a shard not given?)",
+            merged.cells_total - merged.cells.len(),
+            merged.cells_total
+        );
+    }
+    if let Some(dest) = &a.json {
+        let json = serde_json::to_string_pretty(&merged)? + "\n";
+        if to_stdout {
+            print!("{json}");
+        } else {
+            write_file(dest.as_ref(), json.as_bytes())?;
+        }
+    }
+    if let Some(p) = &a.csv {
+        write_file(p, doc::csv(&merged).as_bytes())?;
+    }
+    if let Some(p) = &a.png {
+        write_file(p, &png::render(&outcome)?)?;
+    }
+    Ok(())
+}
