@@ -33,7 +33,7 @@ use crate::ui;
 use crate::ui::trials::TrialsUi;
 
 use history::TrialHistory;
-use mode_view::ModeView;
+use mode_view::{ModeRequest, ModeView};
 
 /// Most endpoint paths drawn on the canvas (log-spaced over the trials).
 pub const MAX_CANVAS_PATHS: usize = 40;
@@ -253,6 +253,20 @@ impl BernsteinApp {
         self.learning_mut().trials_ui_mut()
     }
 
+    /// Does what a mode asked (see [`ModeRequest`]).
+    pub fn handle(&mut self, request: ModeRequest, now: f64) {
+        match request {
+            ModeRequest::Learn { settings, trials } => {
+                self.settings = *settings;
+                let settings = self.settings.clone();
+                let learning = self.learning_mut();
+                learning.send_load(&settings, now);
+                learning.learn(trials);
+                self.set_mode(registry::default_key());
+            }
+        }
+    }
+
     /// One frame, everything but the automation.
     pub fn frame(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
@@ -302,6 +316,9 @@ impl BernsteinApp {
             .show(ui, |ui| view.plots(ui));
         egui::CentralPanel::no_frame().show(ui, |ui| view.canvas(ui));
         view.update(&self.settings, now, pointer_down);
+        if let Some(request) = view.take_request() {
+            self.handle(request, now);
+        }
         if self.views.iter().any(|v| v.wants_repaint()) {
             ctx.request_repaint_after(FRAME);
         }

@@ -28,9 +28,10 @@ fn each_registered_mode_canvas_from_its_defaults() {
         let scene = view
             .default_scene(&settings, viewport)
             .unwrap_or_else(|e| panic!("{key}: {e}"));
+        // An arm experiment draws arms and paths; a map (the gain map) cells and marks.
         assert!(
-            scene.arms.len() >= 2 && scene.polylines.len() >= 2,
-            "{key}: arms and paths"
+            scene.polylines.len() >= 2 && (scene.arms.len() >= 2 || !scene.markers.is_empty()),
+            "{key}: arms and paths, or a map"
         );
         let image = renderer.render(&scene).unwrap();
         let reference = format!(

@@ -72,8 +72,25 @@ pub trait ModeView: Any {
     /// to `viewport` (the per-mode snapshot test).
     fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String>;
 
+    /// What the mode asks of the frame since the last call (e.g. a click on a gain
+    /// map's cell: learn with its gains); `None` by default.
+    fn take_request(&mut self) -> Option<ModeRequest> {
+        None
+    }
+
     fn as_any(&self) -> &dyn Any;
     fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+/// What a mode asks the frame to do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModeRequest {
+    /// Put `settings` into the learning panels, show Learning (α) and learn `trials`
+    /// trials with them.
+    Learn {
+        settings: Box<Settings>,
+        trials: usize,
+    },
 }
 
 /// How a mode's view is made (see [`crate::registry::Entry`]).
@@ -141,6 +158,38 @@ pub trait JobModeView: JobMode + Sized {
         false
     }
 
+    /// A click on the canvas at world point `p` [m] that means "learn with these
+    /// settings": the settings and the trials to learn (the default: none). Asked after
+    /// [`JobModeView::on_click`].
+    fn learn_at(
+        &self,
+        _outcome: &Self::Outcome,
+        _params: &Self::Params,
+        _p: [f64; 2],
+    ) -> Option<(Settings, usize)> {
+        None
+    }
+
+    /// Whether the pointer over world point `p` [m] has something to show
+    /// ([`JobModeView::hover_ui`], in a tooltip); the default: nothing.
+    fn hovers(&self, _outcome: &Self::Outcome, _p: [f64; 2]) -> bool {
+        false
+    }
+
+    /// The tooltip of the pointer over world point `p` [m].
+    fn hover_ui(&self, _ui: &mut egui::Ui, _outcome: &Self::Outcome, _p: [f64; 2]) {}
+
+    /// Text and marks over the canvas (axis labels, a colour bar's numbers), with
+    /// `to_screen` from world points [m] to the painter's coordinates; nothing by default.
+    fn overlay(
+        &self,
+        _painter: &egui::Painter,
+        _to_screen: &dyn Fn([f64; 2]) -> Pos2,
+        _outcome: &Self::Outcome,
+        _params: &Self::Params,
+    ) {
+    }
+
     /// The hint at the bottom of the canvas.
     fn canvas_hint(&self) -> &'static str {
         "drag: pan · wheel: zoom · double-click: fit"
@@ -189,6 +238,8 @@ pub struct JobView<M: JobModeView> {
     /// `None`: fitted to the scene every frame (until the user pans, zooms or clicks).
     pub camera: Option<Camera2d>,
     note: Option<String>,
+    /// What a click asked of the frame, until it takes it.
+    request: Option<ModeRequest>,
 }
 
 impl<M: JobModeView> JobView<M> {
@@ -211,6 +262,7 @@ impl<M: JobModeView> JobView<M> {
             throttle: Throttle::new(super::LOAD_THROTTLE),
             camera: None,
             note: None,
+            request: None,
         }
     }
 
@@ -224,6 +276,24 @@ impl<M: JobModeView> JobView<M> {
         self.submitted
             .as_ref()
             .is_some_and(|(id, _, _)| self.answered < *id)
+    }
+
+    /// A click on the canvas at world point `p` [m]: the mode's parameters, or a
+    /// request to learn (see [`JobModeView::learn_at`]).
+    pub fn click(&mut self, p: [f64; 2]) -> bool {
+        let changed = self.mode.on_click(&mut self.params, p);
+        if changed {
+            self.note = None;
+        }
+        if let Some(o) = &self.outcome
+            && let Some((settings, trials)) = self.mode.learn_at(o, &self.params, p)
+        {
+            self.request = Some(ModeRequest::Learn {
+                settings: Box::new(settings),
+                trials,
+            });
+        }
+        changed
     }
 
     /// Jobs submitted so far.
@@ -298,6 +368,12 @@ impl<M: JobModeView> ModeView for JobView<M> {
         for ev in self.runner.poll() {
             match ev {
                 JobEvent::Progress { fraction, .. } => self.progress = fraction,
+                // The newest job's outcome so far (a map filling in).
+                JobEvent::Partial { id, outcome } => {
+                    if id == self.submitted() {
+                        self.outcome = Some(outcome);
+                    }
+                }
                 JobEvent::Finished { id, result } => {
                     self.answered = self.answered.max(id);
                     self.progress = 0.0;
@@ -407,18 +483,29 @@ impl<M: JobModeView> ModeView for JobView<M> {
             && let Some(pos) = resp.interact_pointer_pos()
         {
             let p = world_at(&camera, rect, ppp, pos);
-            if self
-                .mode
-                .on_click(&mut self.params, [f64::from(p.x), f64::from(p.y)])
-            {
-                self.note = None;
+            if self.click([f64::from(p.x), f64::from(p.y)]) {
                 // Keep the view where it is while the new result comes in.
                 self.camera = Some(camera);
+            }
+        }
+        if let Some(pos) = resp.hover_pos() {
+            let p = world_at(&camera, rect, ppp, pos);
+            let p = [f64::from(p.x), f64::from(p.y)];
+            if self.mode.hovers(&outcome, p) {
+                resp.clone()
+                    .on_hover_ui_at_pointer(|ui| self.mode.hover_ui(ui, &outcome, p));
             }
         }
         scene.camera = camera.with_viewport(viewport_for_rect(rect, ppp));
         ui.painter()
             .add(CanvasCallback::paint_callback(rect, ppp, Arc::new(scene)));
+        let shown = camera.with_viewport(viewport_for_rect(rect, ppp));
+        let to_screen = |p: [f64; 2]| {
+            let px = shown.world_to_screen(glam::Vec2::new(p[0] as f32, p[1] as f32));
+            rect.min + Vec2::new(px.x, px.y) / ppp
+        };
+        self.mode
+            .overlay(&ui.painter_at(rect), &to_screen, &outcome, &self.params);
         self.legend(ui, rect, &outcome);
         ui.painter_at(rect).text(
             Pos2::new(rect.min.x + 10.0, rect.max.y - 8.0),
@@ -487,6 +574,10 @@ impl<M: JobModeView> ModeView for JobView<M> {
             None,
             viewport,
         ))
+    }
+
+    fn take_request(&mut self) -> Option<ModeRequest> {
+        self.request.take()
     }
 
     fn as_any(&self) -> &dyn Any {

@@ -402,6 +402,43 @@ mod tests {
     }
 
     #[test]
+    fn a_run_with_partial_results_sends_them_after_each_slice() {
+        use crate::experiments::sweep::{GainMap, default_params, run::default_batch};
+        let s = presets::paper();
+        let mut params = default_params();
+        params.x.count = default_batch() + 1;
+        params.y.count = 1;
+        params.trials = 1;
+        let mut r = Runner::inline(JobEngine::new(&GainMap), 1);
+        r.send(JobCommand::Submit {
+            id: 1,
+            base: Box::new(s.clone()),
+            params: params.clone(),
+        });
+        let first = r.poll();
+        let partial: Vec<usize> = first
+            .iter()
+            .filter_map(|e| match e {
+                JobEvent::Partial { id: 1, outcome } => Some(outcome.done),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(partial, [default_batch()]);
+        let rest = wait(&mut r);
+        assert_eq!(finished(&rest), [(1, true)]);
+        // Modes without partial results send none (reach: a single slice).
+        let mut r = Runner::inline(JobEngine::new(&Reach), 1);
+        use crate::experiments::JobMode;
+        r.send(JobCommand::Submit {
+            id: 1,
+            base: Box::new(s.clone()),
+            params: Reach.default_params(&s),
+        });
+        let events = wait(&mut r);
+        assert!(!events.iter().any(|e| matches!(e, JobEvent::Partial { .. })));
+    }
+
+    #[test]
     fn inline_work_happens_in_poll_and_cancel_answers_without_a_result() {
         use crate::experiments::JobMode;
         let s = presets::paper();

@@ -63,7 +63,9 @@ pub(crate) fn tessellate(
     vertices: &mut Vec<LineVertex>,
     indices: &mut Vec<u32>,
 ) -> bool {
-    let mut width = line.width_px;
+    let mut width = line
+        .width_m
+        .map_or(line.width_px, |w| w * camera.pixels_per_metre);
     let mut colour = line.colour;
     if !(width.is_finite() && width > 0.0) {
         return false;
@@ -255,8 +257,12 @@ mod tests {
     }
 
     fn run(line: &Polyline) -> (Vec<LineVertex>, Vec<u32>) {
+        run_with(line, &camera())
+    }
+
+    fn run_with(line: &Polyline, camera: &Camera2d) -> (Vec<LineVertex>, Vec<u32>) {
         let (mut s, mut v, mut i) = (LineScratch::default(), Vec::new(), Vec::new());
-        tessellate(line, &camera(), &mut s, &mut v, &mut i);
+        tessellate(line, camera, &mut s, &mut v, &mut i);
         (v, i)
     }
 
@@ -284,6 +290,18 @@ mod tests {
                 (p - a - (b - a) * h).length()
             })
             .fold(f32::INFINITY, f32::min)
+    }
+
+    #[test]
+    fn a_band_is_as_wide_as_its_width_in_metres_at_any_zoom() {
+        for ppm in [100.0, 400.0] {
+            let mut cam = camera();
+            cam.pixels_per_metre = ppm;
+            let band = Polyline::band(Vec2::ZERO, Vec2::new(0.1, 0.0), [1.0; 4], 0.05);
+            let (v, _) = run_with(&band, &cam);
+            let half = v[0].edge[2];
+            assert!((half - 0.5 * 0.05 * ppm).abs() < 1e-3, "{half} at {ppm}");
+        }
     }
 
     #[test]

@@ -121,6 +121,9 @@ pub struct Polyline {
     /// Line width in pixels (unchanged by zoom). Widths below 1 px draw as 1 px with
     /// proportionally lower opacity.
     pub width_px: f32,
+    /// A width in metres instead (scaled by the zoom, like the world): a straight
+    /// segment of width `w` is a filled rectangle, e.g. a cell of a map.
+    pub width_m: Option<f32>,
     pub dash: Option<Dash>,
 }
 
@@ -130,7 +133,17 @@ impl Polyline {
             points,
             colour,
             width_px,
+            width_m: None,
             dash: None,
+        }
+    }
+
+    /// A segment from `a` to `b` of width `width_m` metres: a filled rectangle that
+    /// zooms with the world (the cells of a map).
+    pub fn band(a: Vec2, b: Vec2, colour: Rgba, width_m: f32) -> Self {
+        Self {
+            width_m: Some(width_m),
+            ..Self::new(vec![a, b], colour, 1.0)
         }
     }
 

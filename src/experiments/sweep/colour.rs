@@ -46,8 +46,8 @@ pub struct Range {
 }
 
 impl Range {
-    pub fn of(o: &SweepOutcome) -> Range {
-        let m = o.params.metric;
+    /// The range of `metric` over the cells of `o`.
+    pub fn of(o: &SweepOutcome, m: Metric) -> Range {
         if m == Metric::TrialsTo {
             return Range {
                 lo: 1.0,

@@ -46,7 +46,7 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
     let width = MARGIN + w + BAR_GAP + BAR_WIDTH + MARGIN;
     let height = MARGIN + h + MARGIN;
     let mut img = RgbImage::from_pixel(width, height, Rgb([255, 255, 255]));
-    let range = Range::of(o);
+    let range = Range::of(o, p.metric);
     // Pixel of grid point (gx, gy) (grid units, y up).
     let px = |gx: f64, gy: f64| {
         (

@@ -76,8 +76,10 @@ impl std::str::FromStr for Metric {
     }
 }
 
-/// The parameters of a gain map.
-#[derive(Debug, Clone, PartialEq)]
+/// The parameters of a gain map. Two are equal when they run the same sweep: the metric
+/// only colours the map, so changing it in the app recolours the map without running it
+/// again.
+#[derive(Debug, Clone)]
 pub struct SweepParams {
     pub x: Axis,
     pub y: Axis,
@@ -87,6 +89,16 @@ pub struct SweepParams {
     pub threshold: f64,
     pub metric: Metric,
     pub shard: Shard,
+}
+
+impl PartialEq for SweepParams {
+    fn eq(&self, o: &Self) -> bool {
+        self.x == o.x
+            && self.y == o.y
+            && self.trials == o.trials
+            && self.threshold == o.threshold
+            && self.shard == o.shard
+    }
 }
 
 impl SweepParams {
