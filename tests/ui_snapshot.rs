@@ -11,6 +11,8 @@ use bernstein::app::mode_view::JobView;
 use bernstein::app::mode_view::{JobModeView, ModeView};
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::experiments::reach::Reach;
+use bernstein::experiments::sweep::GainMap;
+use bernstein::experiments::sweep::grid::{Axis, Param, Scale};
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::viewport_for_rect;
 use bernstein::sim::gravity::{Compensation, InitialFeedforward};
@@ -441,4 +443,61 @@ fn gravity_on_the_arm_panel_puts_the_arm_in_a_vertical_plane() {
         InitialFeedforward::Zero
     );
     h.render().expect("renders");
+}
+
+#[test]
+fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
+    let mut h = harness(presets::paper(), 0);
+    settle(&mut h, 20);
+    // A small map: 3 × 2 cells of 2 trials.
+    {
+        let v = h
+            .state_mut()
+            .view_as_mut::<JobView<GainMap>>()
+            .expect("the gain map mode");
+        v.params.x = Axis::new(Param::Kappa, 5.0, 20.0, Scale::Log, 3);
+        v.params.y = Axis::new(Param::Phi, 5.0, 20.0, Scale::Log, 2);
+        v.params.trials = 2;
+    }
+    h.get_by_label("Gain map").click();
+    settle_mode(&mut h, 60);
+    assert_eq!(h.state().mode(), "sweep");
+    let v = h.state().view_as::<JobView<GainMap>>().unwrap();
+    let outcome = v.outcome().cloned().expect("a map");
+    assert!(outcome.is_complete());
+    let params = v.params.clone();
+    // Where the centre of cell (2, 0) (κ = 20, Φ = 5) is drawn.
+    let rect = probe::get(&h.ctx, probe::MODE_CANVAS).expect("the canvas probe");
+    let ppp = h.ctx.pixels_per_point();
+    let scene = with_camera(
+        GainMap.scene(&outcome, &params, false),
+        None,
+        viewport_for_rect(rect, ppp),
+    );
+    let c = bernstein::experiments::sweep::view::cell_centre(&outcome.params, 2, 0);
+    let px = scene
+        .camera
+        .world_to_screen(glam::Vec2::new(c[0] as f32, c[1] as f32));
+    let pos = rect.min + egui::vec2(px.x / ppp, px.y / ppp);
+    h.hover_at(pos);
+    h.step();
+    h.drag_at(pos);
+    h.step();
+    h.drop_at(pos);
+    h.step();
+    assert_eq!(h.state().mode(), "learning", "the click opens Learning (α)");
+    let s = h.state().settings();
+    assert_eq!(s.gains.stiffness, 20.0);
+    assert_eq!(s.gains.learning_gain, LearningGain::Scalar(5.0));
+    assert_eq!(*s, outcome.settings_of(2, 0));
+    settle(&mut h, 100);
+    assert_eq!(h.state().trial_count(), 2, "and learns the map's trials");
+    let rms: Vec<f64> = h
+        .state()
+        .history()
+        .metrics()
+        .iter()
+        .map(|m| m.rms_pos_err)
+        .collect();
+    assert_eq!(rms, outcome.cell(2, 0).unwrap().rms_per_trial);
 }

@@ -45,7 +45,7 @@ impl Metric {
             Metric::Final => "final RMS error [m]",
             Metric::TrialsTo => "trials to the threshold",
             Metric::Monotone => "error growth max e_k/e_1",
-            Metric::VErr => "RMS ‖v_N − v_d‖ [N]",
+            Metric::VErr => "RMS |v_N − v_d| [N]",
         }
     }
 

@@ -309,7 +309,7 @@ fn cell_ui(ui: &mut egui::Ui, o: &SweepOutcome, c: &Cell) {
         None => format!("never below {}", mm(p.threshold)),
     });
     if let Some(v) = c.v_err {
-        ui.label(format!("RMS ‖v_N − v_d‖ {v:.4} N"));
+        ui.label(format!("RMS |v_N − v_d| {v:.4} N"));
     }
     if !c.rms_per_trial.is_empty() {
         let pts: PlotPoints = c
