@@ -480,7 +480,10 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
         .world_to_screen(glam::Vec2::new(c[0] as f32, c[1] as f32));
     let pos = rect.min + egui::vec2(px.x / ppp, px.y / ppp);
     h.hover_at(pos);
-    h.step();
+    // Held still, the pointer shows the cell's numbers and its error curve.
+    h.run_steps(60);
+    h.get_by_label_contains("κ = 20.0000 N/m, Φ = 5.0000 N·s/m");
+    h.get_by_label_contains("final RMS error");
     h.drag_at(pos);
     h.step();
     h.drop_at(pos);

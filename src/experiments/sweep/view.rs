@@ -378,7 +378,14 @@ impl JobModeView for GainMap {
 
     fn plots_ui(&self, ui: &mut egui::Ui, o: &SweepOutcome) {
         // Every finished cell's learning curve, coloured by how it learnt.
-        crate::ui::mode_plots::plot("sweep_curves", "trial k", "log10 RMS error [mm]").show(ui, |plot| {
+        // Green: reached the threshold; blue: still learning; orange: transient growth;
+        // red: diverging or failed.
+        Plot::new("sweep_curves")
+            .x_axis_label("trial k")
+            .y_axis_label("RMS error [mm]")
+            .y_axis_formatter(|m, _| tick_label(10f64.powf(m.value)))
+            .y_axis_min_width(48.0)
+            .show(ui, |plot| {
             for c in o.cells.iter().flatten() {
                 if c.rms_per_trial.is_empty() {
                     continue;
@@ -471,12 +478,16 @@ impl JobModeView for GainMap {
             FontId::proportional(14.0),
             ink,
         );
-        painter.text(
-            to_screen([-0.05, H + 0.012]),
-            Align2::LEFT_BOTTOM,
+        // The y axis's title, upright along the axis.
+        let galley = painter.layout_no_wrap(
             format!("{} ({})", p.y.param.label(), p.y.scale.name()),
             FontId::proportional(14.0),
             ink,
+        );
+        let corner = to_screen([-0.06, 0.5 * H]) - 0.5 * galley.size();
+        painter.add(
+            egui::epaint::TextShape::new(corner, galley, ink)
+                .with_angle_and_anchor(-std::f32::consts::FRAC_PI_2, Align2::CENTER_CENTER),
         );
         // The colour bar's numbers and title.
         let metric = params.metric;
