@@ -13,9 +13,9 @@ mod app;
 mod bench;
 mod modes;
 mod run;
-mod sweep_merge;
 #[cfg(feature = "app")]
 mod screenshot;
+mod sweep_merge;
 
 #[derive(Debug, Parser)]
 #[command(

@@ -31,8 +31,8 @@ pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
         .shards
         .iter()
         .map(|p| {
-            let text =
-                std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read {}", p.display()))?;
             serde_json::from_str::<doc::SweepDoc>(&text)
                 .with_context(|| format!("{} is not the JSON of a gain map", p.display()))
         })
