@@ -1,18 +1,78 @@
 //! The `--png` figure of a gain map, in plain pixels (no GPU, no window): the cells in the
-//! colours of [`super::colour`], failed cells hatched, the threshold contour, the paper's
-//! setting as a ring, tick marks at the axes' decades (log) or tenths (linear), and the
-//! colour bar with a tick per decade on the right. The numbers are in the JSON and CSV.
+//! colours of [`super::colour`], failed cells hatched, a white dot where the error grew
+//! before it fell (transient growth), the threshold contour, the paper's
+//! setting as a ring, ticks with their values at the axes' decades (log) or tenths
+//! (linear), and the colour bar with a tick per decade on the right (digits in a small
+//! pixel font; the axes' names are in the JSON and CSV).
 
 use image::{Rgb, RgbImage};
 
+use super::cell::Verdict;
 use super::colour::{self, FAILED, INK, Range, cell_colour, contour};
 use super::grid::{Axis, Scale};
 use super::run::SweepOutcome;
 use crate::sim::presets;
 
 const MARGIN: u32 = 24;
+/// Room for the y ticks' values on the left.
+const LEFT: u32 = 56;
 const BAR_GAP: u32 = 24;
 const BAR_WIDTH: u32 = 24;
+/// Room for the colour bar's values on the right.
+const RIGHT: u32 = 56;
+/// The pixel font: 3 × 5 cells, scaled by this.
+const FONT_SCALE: u32 = 2;
+
+/// A 3 × 5 glyph per character of numbers (rows top down, 3 bits each, high bit left).
+fn glyph(c: char) -> Option<[u8; 5]> {
+    Some(match c {
+        '0' => [7, 5, 5, 5, 7],
+        '1' => [2, 6, 2, 2, 7],
+        '2' => [7, 1, 7, 4, 7],
+        '3' => [7, 1, 7, 1, 7],
+        '4' => [5, 5, 7, 1, 1],
+        '5' => [7, 4, 7, 1, 7],
+        '6' => [7, 4, 7, 5, 7],
+        '7' => [7, 1, 1, 1, 1],
+        '8' => [7, 5, 7, 5, 7],
+        '9' => [7, 5, 7, 1, 7],
+        '.' => [0, 0, 0, 0, 2],
+        '-' => [0, 0, 7, 0, 0],
+        'e' => [0, 7, 7, 4, 7],
+        _ => return None,
+    })
+}
+
+/// The width of `text` in pixels.
+fn text_width(text: &str) -> u32 {
+    text.chars().count() as u32 * 4 * FONT_SCALE
+}
+
+/// Draws `text` with its top left corner at (x, y).
+fn text(img: &mut RgbImage, x: u32, y: u32, s: &str, c: Rgb<u8>) {
+    for (i, ch) in s.chars().enumerate() {
+        let Some(g) = glyph(ch) else { continue };
+        let x0 = x + i as u32 * 4 * FONT_SCALE;
+        for (row, bits) in g.iter().enumerate() {
+            for col in 0..3 {
+                if bits & (4 >> col) != 0 {
+                    fill(img, x0 + col * FONT_SCALE, y + row as u32 * FONT_SCALE, FONT_SCALE, FONT_SCALE, c);
+                }
+            }
+        }
+    }
+}
+
+/// A tick's value in few characters: 0.5, 10, 1e-4.
+pub fn number(v: f64) -> String {
+    let e = v.abs().log10();
+    if v != 0.0 && !(-2.0..4.0).contains(&e) {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
 
 fn rgb(c: [f32; 3]) -> Rgb<u8> {
     Rgb(c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
@@ -43,14 +103,14 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
     let (nx, ny) = (p.x.count as u32, p.y.count as u32);
     let cell = (512 / nx.max(ny)).clamp(4, 64);
     let (w, h) = (nx * cell, ny * cell);
-    let width = MARGIN + w + BAR_GAP + BAR_WIDTH + MARGIN;
+    let width = LEFT + w + BAR_GAP + BAR_WIDTH + RIGHT;
     let height = MARGIN + h + MARGIN;
     let mut img = RgbImage::from_pixel(width, height, Rgb([255, 255, 255]));
     let range = Range::of(o, p.metric);
     // Pixel of grid point (gx, gy) (grid units, y up).
     let px = |gx: f64, gy: f64| {
         (
-            MARGIN as f64 + gx * f64::from(cell),
+            LEFT as f64 + gx * f64::from(cell),
             (MARGIN + h) as f64 - gy * f64::from(cell),
         )
     };
@@ -61,6 +121,11 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
             let (x0, y1) = px(f64::from(ix), f64::from(iy));
             let (x0, y0) = (x0 as u32, y1 as u32 - cell);
             fill(&mut img, x0, y0, cell, cell, rgb(colour));
+            if c.is_some_and(|c| c.verdict() == Verdict::TransientGrowth) {
+                // A dot: the error grew before it fell.
+                let d = (cell / 3).max(2);
+                fill(&mut img, x0 + (cell - d) / 2, y0 + (cell - d) / 2, d, d, Rgb([255, 255, 255]));
+            }
             if colour == FAILED {
                 // Hatched: failed, not merely bad.
                 for y in y0..y0 + cell {
@@ -84,21 +149,27 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
             fill(&mut img, x0.min(x1), y0.saturating_sub(1), x0.abs_diff(x1), 2, ink);
         }
     }
-    // Ticks below and left of the map.
+    // Ticks and their values below and left of the map.
     let ink = rgb(INK);
     for f in tick_fractions(&p.x) {
-        let x = MARGIN + (f * f64::from(w)).round() as u32;
-        fill(&mut img, x.min(MARGIN + w - 1), MARGIN + h, 1, 6, ink);
+        let x = (LEFT + (f * f64::from(w)).round() as u32).min(LEFT + w - 1);
+        fill(&mut img, x, MARGIN + h, 1, 6, ink);
+        let label = number(p.x.at_fraction(f));
+        let x = x.saturating_sub(text_width(&label) / 2);
+        text(&mut img, x, MARGIN + h + 8, &label, ink);
     }
     for f in tick_fractions(&p.y) {
-        let y = MARGIN + h - (f * f64::from(h)).round() as u32;
-        fill(&mut img, MARGIN - 6, y.min(MARGIN + h - 1), 6, 1, ink);
+        let y = (MARGIN + h - (f * f64::from(h)).round() as u32).min(MARGIN + h - 1);
+        fill(&mut img, LEFT - 6, y, 6, 1, ink);
+        let label = number(p.y.at_fraction(f));
+        let x = (LEFT - 8).saturating_sub(text_width(&label));
+        text(&mut img, x, y.saturating_sub(5 * FONT_SCALE / 2), &label, ink);
     }
     // The paper's setting, if it is on the map.
     let paper = presets::paper();
     let (fx, fy) = (p.x.fraction(p.x.param.get(&paper)), p.y.fraction(p.y.param.get(&paper)));
     if (0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy) {
-        let (cx, cy) = (MARGIN as f64 + fx * f64::from(w), (MARGIN + h) as f64 - fy * f64::from(h));
+        let (cx, cy) = (LEFT as f64 + fx * f64::from(w), (MARGIN + h) as f64 - fy * f64::from(h));
         let r = (f64::from(cell) * 0.6).max(5.0);
         for yy in 0..height {
             for xx in 0..width {
@@ -112,14 +183,15 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
         }
     }
     // The colour bar, low at the bottom.
-    let bx = MARGIN + w + BAR_GAP;
+    let bx = LEFT + w + BAR_GAP;
     for y in 0..h {
         let f = 1.0 - (f64::from(y) + 0.5) / f64::from(h);
         fill(&mut img, bx, MARGIN + y, BAR_WIDTH, 1, rgb(colour::scale(f)));
     }
     for t in range.ticks() {
-        let y = MARGIN + h - (range.fraction(t) * f64::from(h)).round() as u32;
-        fill(&mut img, bx + BAR_WIDTH, y.min(MARGIN + h - 1), 6, 1, ink);
+        let y = (MARGIN + h - (range.fraction(t) * f64::from(h)).round() as u32).min(MARGIN + h - 1);
+        fill(&mut img, bx + BAR_WIDTH, y, 6, 1, ink);
+        text(&mut img, bx + BAR_WIDTH + 9, y.saturating_sub(5 * FONT_SCALE / 2), &number(t), ink);
     }
     let mut bytes = Vec::new();
     img.write_to(

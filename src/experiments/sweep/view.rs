@@ -1,6 +1,6 @@
 //! The app side of the gain map: the axes, counts, trials, threshold and metric; the map
-//! on the canvas (drawn by our renderer: a band per cell, failed cells hatched, the
-//! threshold contour, the paper's setting as a ring, a colour bar), its numbers over it;
+//! on the canvas (drawn by our renderer: a band per cell, failed cells hatched, a dot
+//! where the error grew before it fell, the threshold contour, the paper's setting as a ring, a colour bar), its numbers over it;
 //! hovering a cell shows its numbers and its error per trial, a click learns with its
 //! gains in Learning (α).
 
@@ -11,7 +11,7 @@ use glam::Vec2;
 use super::cell::{Cell, Verdict};
 use super::colour::{self, FAILED, INK, Range, cell_colour, contour};
 use super::grid::{Axis, MAX_COUNT, Param, Scale};
-use super::png::tick_fractions;
+use super::png::{number as tick_label, tick_fractions};
 use super::{GainMap, Metric, SweepOutcome, SweepParams, default_params, verdicts};
 use crate::app::mode_view::{JobModeView, LegendRow};
 use crate::render::{Marker, Polyline, Rgba, Scene};
@@ -115,6 +115,13 @@ pub fn map_scene(o: &SweepOutcome, metric: Metric) -> Scene {
             }
         }
     }
+    // A white dot where the error grew before it fell (transient growth).
+    for c in o.cells.iter().flatten() {
+        if c.verdict() == Verdict::TransientGrowth {
+            let at = world(p, c.ix as f64 + 0.5, c.iy as f64 + 0.5);
+            scene.markers.push(Marker::disc(at, 2.5, [1.0; 4]));
+        }
+    }
     for [a, b] in contour(o) {
         scene.polylines.push(Polyline::new(
             vec![world(p, a[0], a[1]), world(p, b[0], b[1])],
@@ -183,20 +190,6 @@ pub fn map_scene(o: &SweepOutcome, metric: Metric) -> Scene {
         scene.markers.push(Marker::ring(corner, 1.0, [0.0; 4], 0.0));
     }
     scene
-}
-
-/// A number for a tick label: 0.5, 10, 1e-4 ….
-fn tick_label(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let e = v.abs().log10();
-    if !(-2.0..4.0).contains(&e) {
-        format!("{v:.0e}")
-    } else {
-        let s = format!("{v:.3}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    }
 }
 
 /// The values at the ticks of an axis.
@@ -423,6 +416,7 @@ impl JobModeView for GainMap {
                 false,
             ),
             ("failed (hatched): diverged, singular J".into(), rgba(FAILED), false),
+            ("white dot: transient growth".into(), [0.85, 0.85, 0.85, 1.0], false),
             ("ring: the paper's setting".into(), [0.5, 0.5, 0.5, 1.0], false),
         ]
     }
@@ -529,15 +523,21 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_click_on_a_cell_asks_to_learn_with_its_gains() {
-        let s = presets::paper();
-        let mut v = JobView::new(&GainMap, &s, false);
+    /// The app's view of the small map, run to the end (inline).
+    fn finished_view(s: &Settings) -> JobView<GainMap> {
+        let mut v = JobView::new(&GainMap, s, false);
         v.params = small();
-        v.update(&s, 0.0, false);
+        v.update(s, 0.0, false);
         for _ in 0..20 {
             v.poll();
         }
+        v
+    }
+
+    #[test]
+    fn a_click_on_a_cell_asks_to_learn_with_its_gains() {
+        let s = presets::paper();
+        let mut v = finished_view(&s);
         let o = v.outcome().cloned().unwrap();
         assert!(o.is_complete());
         // Outside the map: nothing.
@@ -559,12 +559,7 @@ mod tests {
     #[test]
     fn changing_the_metric_recolours_without_running_again() {
         let s = presets::paper();
-        let mut v = JobView::new(&GainMap, &s, false);
-        v.params = small();
-        v.update(&s, 0.0, false);
-        for _ in 0..20 {
-            v.poll();
-        }
+        let mut v = finished_view(&s);
         let jobs = v.submitted();
         v.params.metric = Metric::VErr;
         v.update(&s, 1.0, false);
