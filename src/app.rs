@@ -69,11 +69,11 @@ impl AppInit {
     }
 }
 
-/// A link that reproduces `settings` and the mode `key`: the page URL with the settings
-/// in its fragment on the web, the fragment alone natively (append it to the web app's
-/// address).
-pub fn share_link(settings: &Settings, key: &str) -> String {
-    let frag = fragment(settings, key);
+/// A link that reproduces `settings`, the mode `key` and its own `params` (see
+/// [`ModeView::link_params`]): the page URL with them in its fragment on the web, the
+/// fragment alone natively (append it to the web app's address).
+pub fn share_link(settings: &Settings, key: &str, params: Option<&str>) -> String {
+    let frag = fragment(settings, key, params);
     #[cfg(target_arch = "wasm32")]
     {
         web_state::share_link(&frag)
@@ -85,11 +85,14 @@ pub fn share_link(settings: &Settings, key: &str) -> String {
 }
 
 /// The URL fragment (without `#`) of the settings and the mode (left out for the default
-/// mode, learning).
-pub fn fragment(settings: &Settings, key: &str) -> String {
-    crate::urlstate::with_mode(
-        crate::urlstate::to_fragment(settings),
-        (key != registry::default_key()).then_some(key),
+/// mode, learning), with the mode's own parameters if it shares them.
+pub fn fragment(settings: &Settings, key: &str, params: Option<&str>) -> String {
+    crate::urlstate::with_params(
+        crate::urlstate::with_mode(
+            crate::urlstate::to_fragment(settings),
+            (key != registry::default_key()).then_some(key),
+        ),
+        params,
     )
 }
 
@@ -253,6 +256,21 @@ impl BernsteinApp {
         self.learning_mut().trials_ui_mut()
     }
 
+    /// The link fragment of what is shown: the settings, the mode and its parameters.
+    pub fn link_fragment(&self) -> String {
+        let view = self.current_view();
+        fragment(
+            &self.settings,
+            view.mode().key(),
+            view.link_params().as_deref(),
+        )
+    }
+
+    /// Gives the shown mode the parameters of a link; returns whether it took them.
+    pub fn set_link_params(&mut self, link: &str) -> bool {
+        self.views[self.current].set_link_params(link)
+    }
+
     /// Does what a mode asked (see [`ModeRequest`]).
     pub fn handle(&mut self, request: ModeRequest, now: f64) {
         match request {
@@ -303,7 +321,12 @@ impl BernsteinApp {
                              (web: the page URL; native: its # part)",
                         );
                         if copy.clicked() {
-                            ui.ctx().copy_text(share_link(settings, view.mode().key()));
+                            let params = view.link_params();
+                            ui.ctx().copy_text(share_link(
+                                settings,
+                                view.mode().key(),
+                                params.as_deref(),
+                            ));
                         }
                         ui.separator();
                         view.panel(ui, settings);
@@ -381,7 +404,7 @@ mod tests {
         let v = h.state().current_view();
         assert!(v.has_result() && v.error().is_none(), "{:?}", v.error());
         assert_eq!(
-            fragment(h.state().settings(), Dummy::KEY_STR),
+            fragment(h.state().settings(), Dummy::KEY_STR, None),
             crate::urlstate::with_mode(
                 crate::urlstate::to_fragment(&presets::paper()),
                 Some("dummy")

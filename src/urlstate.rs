@@ -67,11 +67,33 @@ pub fn with_mode(fragment: String, mode: Option<&str>) -> String {
 
 /// The `mode` of a fragment or query string, if it names one.
 pub fn mode_key(fragment: &str) -> Option<String> {
+    value_of(fragment, "mode")
+}
+
+/// The key of the shown mode's own parameters in the link (`&p=…`, e.g. a gain map's grid).
+pub const PARAMS_KEY: &str = "p";
+
+/// `fragment` with the mode's parameters appended (`&p=…`); unchanged for `None`. The
+/// mode writes them without `&`, `=`, `#`, `%` or spaces.
+pub fn with_params(fragment: String, params: Option<&str>) -> String {
+    match params {
+        Some(p) => format!("{fragment}&{PARAMS_KEY}={p}"),
+        None => fragment,
+    }
+}
+
+/// The mode's parameters of a fragment or query string (`&p=…`), if any.
+pub fn mode_params(fragment: &str) -> Option<String> {
+    value_of(fragment, PARAMS_KEY)
+}
+
+/// The value of `key` in a fragment or query string.
+fn value_of(fragment: &str, key: &str) -> Option<String> {
     fragment
         .trim_start_matches(['#', '?'])
         .split('&')
         .filter_map(|p| p.split_once('='))
-        .find(|(k, _)| percent_decode(k) == "mode")
+        .find(|(k, _)| percent_decode(k) == key)
         .map(|(_, v)| percent_decode(v))
 }
 
@@ -145,7 +167,7 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
         let applied = {
             let s = &mut candidate;
             match key.as_str() {
-                "preset" | "backend" | "bench" | "mode" => continue,
+                "preset" | "backend" | "bench" | "mode" | PARAMS_KEY => continue,
                 "kappa" => parse_num(value).map(|v| s.gains.stiffness = v),
                 "zeta1" => parse_num(value).map(|v| s.gains.damping_ratio = v),
                 "zeta0" => parse_num(value).map(|v| s.gains.joint_damping_scale = v),

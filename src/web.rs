@@ -94,6 +94,7 @@ pub fn start() {
         }),
         None => None,
     };
+    let params = urlstate::mode_params(&hash);
     let still = query.contains("still");
 
     if query.contains("bench") {
@@ -130,6 +131,11 @@ pub fn start() {
                     let mut app = BernsteinApp::new(cc, init);
                     if let Some(m) = mode {
                         app.set_mode(m);
+                    }
+                    if let Some(p) = &params
+                        && !app.set_link_params(p)
+                    {
+                        log::warn!("the mode's parameters `{p}` in the link were not understood");
                     }
                     if still {
                         // Reproducible pictures: no animation, the arm at t = 1 s.

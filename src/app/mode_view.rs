@@ -78,6 +78,16 @@ pub trait ModeView: Any {
         None
     }
 
+    /// The mode's own parameters for the link (`&p=…`), if it shares them.
+    fn link_params(&self) -> Option<String> {
+        None
+    }
+
+    /// Takes the parameters of a link; returns whether they were understood.
+    fn set_link_params(&mut self, _link: &str) -> bool {
+        false
+    }
+
     fn as_any(&self) -> &dyn Any;
     fn as_any_mut(&mut self) -> &mut dyn Any;
 }
@@ -188,6 +198,17 @@ pub trait JobModeView: JobMode + Sized {
         _outcome: &Self::Outcome,
         _params: &Self::Params,
     ) {
+    }
+
+    /// The parameters in the link (`&p=…`, without `&`, `=`, `#`, `%` or spaces), for a
+    /// mode whose parameters are worth sharing (the default: none).
+    fn params_link(&self, _params: &Self::Params) -> Option<String> {
+        None
+    }
+
+    /// The parameters of a link written by [`JobModeView::params_link`].
+    fn params_from_link(&self, _link: &str) -> Option<Self::Params> {
+        None
     }
 
     /// The hint at the bottom of the canvas.
@@ -578,6 +599,20 @@ impl<M: JobModeView> ModeView for JobView<M> {
 
     fn take_request(&mut self) -> Option<ModeRequest> {
         self.request.take()
+    }
+
+    fn link_params(&self) -> Option<String> {
+        self.mode.params_link(&self.params)
+    }
+
+    fn set_link_params(&mut self, link: &str) -> bool {
+        match self.mode.params_from_link(link) {
+            Some(p) => {
+                self.params = p;
+                true
+            }
+            None => false,
+        }
     }
 
     fn as_any(&self) -> &dyn Any {

@@ -75,7 +75,7 @@ impl BernsteinApp {
         let continuous = learning.has_queued() || learning.is_playing();
         let dt_ms = f64::from(ctx.input(|i| i.unstable_dt)) * 1e3;
         let mode = self.mode();
-        let frag = super::fragment(self.settings(), mode);
+        let frag = self.link_fragment();
         let view = self.current_view();
         let mode_done = !view.is_busy() && view.has_result();
         let mode_error = view.error();

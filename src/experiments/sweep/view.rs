@@ -504,6 +504,37 @@ impl JobModeView for GainMap {
         );
     }
 
+    /// `kappa:1:100:log:12,phi:0.5:50:log:12,10,0.0001,final`: the axes, trials,
+    /// threshold [m] and metric (the shard is the command line's business).
+    fn params_link(&self, p: &SweepParams) -> Option<String> {
+        let axis = |a: &Axis| a.spec().replacen('=', ":", 1);
+        Some(format!(
+            "{},{},{},{},{}",
+            axis(&p.x),
+            axis(&p.y),
+            p.trials,
+            p.threshold,
+            p.metric.name()
+        ))
+    }
+
+    fn params_from_link(&self, link: &str) -> Option<SweepParams> {
+        let parts: Vec<&str> = link.split(',').collect();
+        let [x, y, trials, threshold, metric] = parts.as_slice() else {
+            return None;
+        };
+        let axis = |s: &str| super::grid::parse_axis(&s.replacen(':', "=", 1)).ok();
+        let p = SweepParams {
+            x: axis(x)?,
+            y: axis(y)?,
+            trials: trials.parse().ok()?,
+            threshold: threshold.parse().ok()?,
+            metric: metric.parse().ok()?,
+            ..default_params()
+        };
+        p.validate().is_ok().then_some(p)
+    }
+
     fn canvas_hint(&self) -> &'static str {
         "hover: a cell's numbers · click: learn with its gains · drag: pan · wheel: zoom · double-click: fit"
     }
@@ -568,6 +599,32 @@ mod tests {
         let a = GainMap.scene(&o, &small(), false);
         let b = GainMap.scene(&o, &v.params, false);
         assert_ne!(a.polylines, b.polylines);
+    }
+
+    #[test]
+    fn the_grid_goes_into_the_link_and_back() {
+        let mut p = small();
+        p.metric = Metric::TrialsTo;
+        p.threshold = 2.5e-5;
+        let link = GainMap.params_link(&p).unwrap();
+        assert!(!link.contains(['&', '=', '#', '%', ' ']), "{link}");
+        let back = GainMap.params_from_link(&link).unwrap();
+        assert_eq!(back, p);
+        assert_eq!(back.metric, Metric::TrialsTo);
+        for bad in ["", "kappa:1:2:log:3", "kappa:2:1:log:3,phi:1:2:log:3,10,0.0001,final"] {
+            assert!(GainMap.params_from_link(bad).is_none(), "{bad}");
+        }
+        // Through the app's link: the fragment carries it, a view takes it.
+        let s = presets::paper();
+        let frag = crate::app::fragment(&s, "sweep", Some(&link));
+        assert_eq!(crate::urlstate::mode_params(&frag).as_deref(), Some(link.as_str()));
+        let (settings, notes) = crate::urlstate::from_fragment(&frag);
+        assert_eq!(settings, s);
+        assert!(notes.is_empty(), "{notes:?}");
+        let mut v = JobView::new(&GainMap, &s, false);
+        assert!(v.set_link_params(&link));
+        assert_eq!(v.params, p);
+        assert_eq!(v.link_params(), Some(link));
     }
 
     #[test]
