@@ -276,6 +276,23 @@ fn verdict_text(c: &Cell) -> &'static str {
     }
 }
 
+/// A plot of RMS error [mm] (log) against trial k.
+fn error_plot(id: &str) -> Plot<'static> {
+    Plot::new(id.to_string())
+        .x_axis_label("trial k")
+        .y_axis_label("RMS error [mm]")
+        .y_axis_formatter(|m, _| tick_label(10f64.powf(m.value)))
+}
+
+/// A cell's error per trial: (k, log10 of the RMS error in mm).
+fn log_curve(c: &Cell) -> PlotPoints<'static> {
+    c.rms_per_trial
+        .iter()
+        .enumerate()
+        .map(|(k, e)| [(k + 1) as f64, (e * 1e3).log10()])
+        .collect()
+}
+
 fn cell_ui(ui: &mut egui::Ui, o: &SweepOutcome, c: &Cell) {
     let p = &o.params;
     ui.strong(format!(
@@ -305,23 +322,14 @@ fn cell_ui(ui: &mut egui::Ui, o: &SweepOutcome, c: &Cell) {
         ui.label(format!("RMS |v_N − v_d| {v:.4} N"));
     }
     if !c.rms_per_trial.is_empty() {
-        let pts: PlotPoints = c
-            .rms_per_trial
-            .iter()
-            .enumerate()
-            .map(|(k, e)| [(k + 1) as f64, (e * 1e3).log10()])
-            .collect();
-        Plot::new("sweep_cell_curve")
+        error_plot("sweep_cell_curve")
             .width(260.0)
             .height(120.0)
-            .x_axis_label("trial k")
-            .y_axis_label("RMS error [mm]")
-            .y_axis_formatter(|m, _| tick_label(10f64.powf(m.value)))
             .allow_drag(false)
             .allow_zoom(false)
             .allow_scroll(false)
             .show(ui, |plot| {
-                plot.line(Line::new("RMS error", pts).width(2.0));
+                plot.line(Line::new("RMS error", log_curve(c)).width(2.0));
                 let t = (p.threshold * 1e3).log10();
                 plot.line(
                     Line::new("threshold", vec![[1.0, t], [p.trials.max(2) as f64, t]])
@@ -373,10 +381,7 @@ impl JobModeView for GainMap {
         // Every finished cell's learning curve, coloured by how it learnt.
         // Green: reached the threshold; blue: still learning; orange: transient growth;
         // red: diverging or failed.
-        Plot::new("sweep_curves")
-            .x_axis_label("trial k")
-            .y_axis_label("RMS error [mm]")
-            .y_axis_formatter(|m, _| tick_label(10f64.powf(m.value)))
+        error_plot("sweep_curves")
             .y_axis_min_width(48.0)
             .show(ui, |plot| {
             for c in o.cells.iter().flatten() {
@@ -389,14 +394,8 @@ impl JobModeView for GainMap {
                     Verdict::TransientGrowth => Color32::from_rgb(220, 140, 20),
                     Verdict::Diverging | Verdict::Failed => Color32::from_rgb(170, 30, 30),
                 };
-                let pts: PlotPoints = c
-                    .rms_per_trial
-                    .iter()
-                    .enumerate()
-                    .map(|(k, e)| [(k + 1) as f64, (e * 1e3).log10()])
-                    .collect();
                 plot.line(
-                    Line::new(format!("{:.3}, {:.3}", c.x, c.y), pts)
+                    Line::new(format!("{:.3}, {:.3}", c.x, c.y), log_curve(c))
                         .color(colour.gamma_multiply(0.6))
                         .width(1.0),
                 );
