@@ -28,7 +28,11 @@ pub const INK: [f32; 3] = [0.05, 0.05, 0.05];
 
 /// The colour at `f` ∈ [0, 1] of the scale (low: dark purple, high: yellow).
 pub fn scale(f: f64) -> [f32; 3] {
-    let f = if f.is_finite() { f.clamp(0.0, 1.0) } else { 0.0 } as f32;
+    let f = if f.is_finite() {
+        f.clamp(0.0, 1.0)
+    } else {
+        0.0
+    } as f32;
     let x = f * (VIRIDIS.len() - 1) as f32;
     let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
     let t = x - i as f32;
@@ -105,7 +109,10 @@ impl Range {
     /// The labelled values of the colour bar: each decade (log), else ~5 whole numbers.
     pub fn ticks(&self) -> Vec<f64> {
         if self.log {
-            let (a, b) = (self.lo.log10().round() as i32, self.hi.log10().round() as i32);
+            let (a, b) = (
+                self.lo.log10().round() as i32,
+                self.hi.log10().round() as i32,
+            );
             (a..=b).map(|e| 10f64.powi(e)).collect()
         } else {
             let step = ((self.hi - self.lo) / 4.0).ceil().max(1.0);

@@ -135,16 +135,17 @@ pub fn merge(docs: &[SweepDoc]) -> Result<SweepDoc, String> {
             && d.cells_total == first.cells_total;
         if !same {
             return Err(format!(
-                "map {} is of another sweep than map 1 (axes, trials, threshold or settings differ)",
+                "map {} is of another sweep than map 1 \
+                 (axes, trials, threshold or settings differ)",
                 i + 1
             ));
         }
         let nx = d.axes.x.count;
         for c in &d.cells {
             let at = c.iy * nx + c.ix;
-            let slot = cells
-                .get_mut(at)
-                .ok_or_else(|| format!("map {}: cell ({}, {}) outside the grid", i + 1, c.ix, c.iy))?;
+            let slot = cells.get_mut(at).ok_or_else(|| {
+                format!("map {}: cell ({}, {}) outside the grid", i + 1, c.ix, c.iy)
+            })?;
             if slot.as_ref().is_some_and(|old| old != c) {
                 return Err(format!(
                     "cell ({}, {}) is in two maps with different results",
@@ -175,7 +176,8 @@ pub fn csv(doc: &SweepDoc) -> String {
     let mut s = String::new();
     let _ = write!(
         s,
-        "ix,iy,{xn},{yn},final_rms_m,trials_to,monotone,peak_growth,v_err_n,error,error_trial,error_t_s"
+        "ix,iy,{xn},{yn},final_rms_m,trials_to,monotone,peak_growth,v_err_n,\
+         error,error_trial,error_t_s"
     );
     for k in 1..=doc.trials {
         let _ = write!(s, ",rms_trial_{k}_m");

@@ -210,7 +210,10 @@ impl Axis {
     /// Refuses an unusable axis; the message starts with `option` (`--x`, `--y`).
     pub fn validate(&self, option: &str) -> Result<(), String> {
         self.check().map_err(|(reason, value)| {
-            format!("{option}: {reason} (min {}, max {}, count {}; bad value {value})", self.min, self.max, self.count)
+            format!(
+                "{option}: {reason} (min {}, max {}, count {}; bad value {value})",
+                self.min, self.max, self.count
+            )
         })
     }
 
@@ -264,9 +267,12 @@ impl Axis {
 
 /// Parses `NAME=MIN:MAX:lin|log:COUNT` (the message does not name the option: clap adds it).
 pub fn parse_axis(s: &str) -> Result<Axis, String> {
-    let (name, rest) = s
-        .split_once('=')
-        .ok_or_else(|| format!("`{s}`: expected NAME=MIN:MAX:lin|log:COUNT, e.g. kappa=1:100:log:32"))?;
+    let (name, rest) = s.split_once('=').ok_or_else(|| {
+        format!(
+            "`{s}`: expected NAME=MIN:MAX:lin|log:COUNT, \
+             e.g. kappa=1:100:log:32"
+        )
+    })?;
     let param: Param = name.parse()?;
     let parts: Vec<&str> = rest.split(':').map(str::trim).collect();
     let [min, max, scale, count] = parts.as_slice() else {

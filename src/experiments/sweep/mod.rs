@@ -159,8 +159,9 @@ impl JobMode for GainMap {
 
     const KEY: &'static str = "sweep";
     const LABEL: &'static str = "Gain map";
-    const BLURB: &'static str = "Where does the learning of eq. (41) converge, how fast, and where does it \
-         fail? Every cell is a whole learning experiment (ideal signal and N trials) with its gains.";
+    const BLURB: &'static str = "Where does the learning of eq. (41) converge, how fast, and \
+         where does it fail? Every cell is a whole learning experiment (ideal signal and N \
+         trials) with its gains.";
     const ABOUT: &'static str =
         "The gain map: a grid of learning experiments over two of κ, ζ1, ζ0, Φ, T, dt.";
     /// Every cell learns with the learning settings, gravity included.

@@ -56,7 +56,14 @@ fn text(img: &mut RgbImage, x: u32, y: u32, s: &str, c: Rgb<u8>) {
         for (row, bits) in g.iter().enumerate() {
             for col in 0..3 {
                 if bits & (4 >> col) != 0 {
-                    fill(img, x0 + col * FONT_SCALE, y + row as u32 * FONT_SCALE, FONT_SCALE, FONT_SCALE, c);
+                    fill(
+                        img,
+                        x0 + col * FONT_SCALE,
+                        y + row as u32 * FONT_SCALE,
+                        FONT_SCALE,
+                        FONT_SCALE,
+                        c,
+                    );
                 }
             }
         }
@@ -124,7 +131,14 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
             if c.is_some_and(|c| c.verdict() == Verdict::TransientGrowth) {
                 // A dot: the error grew before it fell.
                 let d = (cell / 3).max(2);
-                fill(&mut img, x0 + (cell - d) / 2, y0 + (cell - d) / 2, d, d, Rgb([255, 255, 255]));
+                fill(
+                    &mut img,
+                    x0 + (cell - d) / 2,
+                    y0 + (cell - d) / 2,
+                    d,
+                    d,
+                    Rgb([255, 255, 255]),
+                );
             }
             if colour == FAILED {
                 // Hatched: failed, not merely bad.
@@ -144,9 +158,23 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
         let (x0, y0, x1, y1) = (x0 as u32, y0 as u32, x1 as u32, y1 as u32);
         let ink = rgb(INK);
         if x0 == x1 {
-            fill(&mut img, x0.saturating_sub(1), y0.min(y1), 2, y0.abs_diff(y1), ink);
+            fill(
+                &mut img,
+                x0.saturating_sub(1),
+                y0.min(y1),
+                2,
+                y0.abs_diff(y1),
+                ink,
+            );
         } else {
-            fill(&mut img, x0.min(x1), y0.saturating_sub(1), x0.abs_diff(x1), 2, ink);
+            fill(
+                &mut img,
+                x0.min(x1),
+                y0.saturating_sub(1),
+                x0.abs_diff(x1),
+                2,
+                ink,
+            );
         }
     }
     // Ticks and their values below and left of the map.
@@ -163,13 +191,25 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
         fill(&mut img, LEFT - 6, y, 6, 1, ink);
         let label = number(p.y.at_fraction(f));
         let x = (LEFT - 8).saturating_sub(text_width(&label));
-        text(&mut img, x, y.saturating_sub(5 * FONT_SCALE / 2), &label, ink);
+        text(
+            &mut img,
+            x,
+            y.saturating_sub(5 * FONT_SCALE / 2),
+            &label,
+            ink,
+        );
     }
     // The paper's setting, if it is on the map.
     let paper = presets::paper();
-    let (fx, fy) = (p.x.fraction(p.x.param.get(&paper)), p.y.fraction(p.y.param.get(&paper)));
+    let (fx, fy) = (
+        p.x.fraction(p.x.param.get(&paper)),
+        p.y.fraction(p.y.param.get(&paper)),
+    );
     if (0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy) {
-        let (cx, cy) = (LEFT as f64 + fx * f64::from(w), (MARGIN + h) as f64 - fy * f64::from(h));
+        let (cx, cy) = (
+            LEFT as f64 + fx * f64::from(w),
+            (MARGIN + h) as f64 - fy * f64::from(h),
+        );
         let r = (f64::from(cell) * 0.6).max(5.0);
         for yy in 0..height {
             for xx in 0..width {
@@ -186,12 +226,26 @@ pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
     let bx = LEFT + w + BAR_GAP;
     for y in 0..h {
         let f = 1.0 - (f64::from(y) + 0.5) / f64::from(h);
-        fill(&mut img, bx, MARGIN + y, BAR_WIDTH, 1, rgb(colour::scale(f)));
+        fill(
+            &mut img,
+            bx,
+            MARGIN + y,
+            BAR_WIDTH,
+            1,
+            rgb(colour::scale(f)),
+        );
     }
     for t in range.ticks() {
-        let y = (MARGIN + h - (range.fraction(t) * f64::from(h)).round() as u32).min(MARGIN + h - 1);
+        let y =
+            (MARGIN + h - (range.fraction(t) * f64::from(h)).round() as u32).min(MARGIN + h - 1);
         fill(&mut img, bx + BAR_WIDTH, y, 6, 1, ink);
-        text(&mut img, bx + BAR_WIDTH + 9, y.saturating_sub(5 * FONT_SCALE / 2), &number(t), ink);
+        text(
+            &mut img,
+            bx + BAR_WIDTH + 9,
+            y.saturating_sub(5 * FONT_SCALE / 2),
+            &number(t),
+            ink,
+        );
     }
     let mut bytes = Vec::new();
     img.write_to(

@@ -28,7 +28,12 @@ pub enum Metric {
 }
 
 impl Metric {
-    pub const ALL: [Metric; 4] = [Metric::Final, Metric::TrialsTo, Metric::Monotone, Metric::VErr];
+    pub const ALL: [Metric; 4] = [
+        Metric::Final,
+        Metric::TrialsTo,
+        Metric::Monotone,
+        Metric::VErr,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -254,7 +259,11 @@ impl SweepRun {
         } else {
             params.shard_cells()
         };
-        let n = if refused.is_some() { 0 } else { params.cell_count() };
+        let n = if refused.is_some() {
+            0
+        } else {
+            params.cell_count()
+        };
         SweepRun {
             outcome: SweepOutcome {
                 params,

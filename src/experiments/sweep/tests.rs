@@ -23,7 +23,11 @@ fn a_cell_equals_a_learning_session_with_its_gains_bit_for_bit() {
     assert!(map.is_complete());
     let (ix, iy) = (2, 1);
     let c = map.cell(ix, iy).unwrap();
-    let s = cell_settings(&base, (Param::Kappa, p.x.value(ix)), (Param::Phi, p.y.value(iy)));
+    let s = cell_settings(
+        &base,
+        (Param::Kappa, p.x.value(ix)),
+        (Param::Phi, p.y.value(iy)),
+    );
     assert_eq!(s, map.settings_of(ix, iy));
     assert_eq!(s.gains.stiffness, 20.0);
     // What `bernstein run --trials 3` computes with these settings.
@@ -153,7 +157,11 @@ fn shards_merge_to_the_whole_map() {
     // Shards of another sweep are refused.
     let mut other = shards[1].clone();
     other.trials += 1;
-    assert!(merge(&[shards[0].clone(), other]).unwrap_err().contains("map 2"));
+    assert!(
+        merge(&[shards[0].clone(), other])
+            .unwrap_err()
+            .contains("map 2")
+    );
     // A shard's document gives the map back.
     let back = shards[0].outcome().unwrap();
     assert_eq!(back.done, 2);
@@ -176,7 +184,12 @@ fn bad_maps_are_refused_naming_the_option() {
     assert!(sweep(&base, &p).unwrap_err().to_string().contains("--y"));
     let mut p = small();
     p.threshold = 0.0;
-    assert!(sweep(&base, &p).unwrap_err().to_string().contains("--threshold"));
+    assert!(
+        sweep(&base, &p)
+            .unwrap_err()
+            .to_string()
+            .contains("--threshold")
+    );
 }
 
 #[test]

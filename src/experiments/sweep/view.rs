@@ -1,8 +1,8 @@
 //! The app side of the gain map: the axes, counts, trials, threshold and metric; the map
-//! on the canvas (drawn by our renderer: a band per cell, failed cells hatched, a dot
-//! where the error grew before it fell, the threshold contour, the paper's setting as a ring, a colour bar), its numbers over it;
-//! hovering a cell shows its numbers and its error per trial, a click learns with its
-//! gains in Learning (α).
+//! on the canvas, drawn by our renderer (a band per cell, failed cells hatched, a dot
+//! where the error grew before it fell, the threshold contour, the paper's setting as a
+//! ring, a colour bar), its numbers over it; hovering a cell shows its numbers and its
+//! error per trial, a click learns with its gains in Learning (α).
 
 use egui::{Align2, Color32, FontId, Pos2};
 use egui_plot::{Line, Plot, PlotPoints};
@@ -108,7 +108,10 @@ pub fn map_scene(o: &SweepOutcome, metric: Metric) -> Scene {
                 cell_h,
             ));
             if colour == FAILED {
-                let (a, b) = (world(p, ix as f64, iy as f64), world(p, (ix + 1) as f64, (iy + 1) as f64));
+                let (a, b) = (
+                    world(p, ix as f64, iy as f64),
+                    world(p, (ix + 1) as f64, (iy + 1) as f64),
+                );
                 scene
                     .polylines
                     .push(Polyline::new(vec![a, b], [0.25, 0.0, 0.0, 0.8], 1.2));
@@ -132,7 +135,10 @@ pub fn map_scene(o: &SweepOutcome, metric: Metric) -> Scene {
     // A frame and the ticks.
     let frame = [(0.0, 0.0), (W, 0.0), (W, H), (0.0, H), (0.0, 0.0)];
     scene.polylines.push(Polyline::new(
-        frame.iter().map(|&(x, y)| Vec2::new(x as f32, y as f32)).collect(),
+        frame
+            .iter()
+            .map(|&(x, y)| Vec2::new(x as f32, y as f32))
+            .collect(),
         [0.3, 0.3, 0.3, 1.0],
         1.0,
     ));
@@ -186,7 +192,10 @@ pub fn map_scene(o: &SweepOutcome, metric: Metric) -> Scene {
         scene.markers.push(Marker::ring(at, 11.5, rgba(INK), 1.2));
     }
     // Room for the numbers of the overlay.
-    for corner in [Vec2::new(-0.07, -0.06), Vec2::new((BAR_X + 0.09) as f32, (H + 0.03) as f32)] {
+    for corner in [
+        Vec2::new(-0.07, -0.06),
+        Vec2::new((BAR_X + 0.09) as f32, (H + 0.03) as f32),
+    ] {
         scene.markers.push(Marker::ring(corner, 1.0, [0.0; 4], 0.0));
     }
     scene
@@ -231,11 +240,19 @@ fn axis_ui(ui: &mut egui::Ui, name: &str, a: &mut Axis, note: &mut Option<String
         ui.label("from");
         let speed = (a.max - a.min).abs() * 0.005;
         changed |= ui
-            .add(egui::DragValue::new(&mut a.min).speed(speed).update_while_editing(false))
+            .add(
+                egui::DragValue::new(&mut a.min)
+                    .speed(speed)
+                    .update_while_editing(false),
+            )
             .changed();
         ui.label("to");
         changed |= ui
-            .add(egui::DragValue::new(&mut a.max).speed(speed).update_while_editing(false))
+            .add(
+                egui::DragValue::new(&mut a.max)
+                    .speed(speed)
+                    .update_while_editing(false),
+            )
             .changed();
         ui.label(a.param.unit());
     });
@@ -251,7 +268,11 @@ fn summary_ui(ui: &mut egui::Ui, o: &SweepOutcome) {
     let [reached, learning, growth, diverging, failed] = verdicts(o);
     grid(ui, "sweep_summary", |ui| {
         row(ui, "cells", format!("{} / {}", o.done, o.total));
-        row(ui, &format!("reached {} in {} trials", mm(p.threshold), p.trials), reached.to_string());
+        row(
+            ui,
+            &format!("reached {} in {} trials", mm(p.threshold), p.trials),
+            reached.to_string(),
+        );
         row(ui, "still learning", learning.to_string());
         row(ui, "transient growth", growth.to_string());
         row(ui, "diverging (error grew)", diverging.to_string());
@@ -260,7 +281,11 @@ fn summary_ui(ui: &mut egui::Ui, o: &SweepOutcome) {
             row(
                 ui,
                 "time",
-                format!("{:.2} s, {:.0} experiments/s", o.seconds, o.done as f64 / o.seconds),
+                format!(
+                    "{:.2} s, {:.0} experiments/s",
+                    o.seconds,
+                    o.done as f64 / o.seconds
+                ),
             );
         }
     });
@@ -384,23 +409,23 @@ impl JobModeView for GainMap {
         error_plot("sweep_curves")
             .y_axis_min_width(48.0)
             .show(ui, |plot| {
-            for c in o.cells.iter().flatten() {
-                if c.rms_per_trial.is_empty() {
-                    continue;
+                for c in o.cells.iter().flatten() {
+                    if c.rms_per_trial.is_empty() {
+                        continue;
+                    }
+                    let colour = match c.verdict() {
+                        Verdict::Reached => Color32::from_rgb(30, 140, 80),
+                        Verdict::Learning => Color32::from_rgb(60, 90, 160),
+                        Verdict::TransientGrowth => Color32::from_rgb(220, 140, 20),
+                        Verdict::Diverging | Verdict::Failed => Color32::from_rgb(170, 30, 30),
+                    };
+                    plot.line(
+                        Line::new(format!("{:.3}, {:.3}", c.x, c.y), log_curve(c))
+                            .color(colour.gamma_multiply(0.6))
+                            .width(1.0),
+                    );
                 }
-                let colour = match c.verdict() {
-                    Verdict::Reached => Color32::from_rgb(30, 140, 80),
-                    Verdict::Learning => Color32::from_rgb(60, 90, 160),
-                    Verdict::TransientGrowth => Color32::from_rgb(220, 140, 20),
-                    Verdict::Diverging | Verdict::Failed => Color32::from_rgb(170, 30, 30),
-                };
-                plot.line(
-                    Line::new(format!("{:.3}, {:.3}", c.x, c.y), log_curve(c))
-                        .color(colour.gamma_multiply(0.6))
-                        .width(1.0),
-                );
-            }
-        });
+            });
     }
 
     fn scene(&self, o: &SweepOutcome, p: &SweepParams, _refused: bool) -> Scene {
@@ -410,17 +435,38 @@ impl JobModeView for GainMap {
     fn legend(&self, o: &SweepOutcome) -> Vec<LegendRow> {
         vec![
             (
-                format!("contour: reached {} in {} trials", mm(o.params.threshold), o.params.trials),
+                format!(
+                    "contour: reached {} in {} trials",
+                    mm(o.params.threshold),
+                    o.params.trials
+                ),
                 rgba(INK),
                 false,
             ),
-            ("failed (hatched): diverged, singular J".into(), rgba(FAILED), false),
-            ("white dot: transient growth".into(), [0.85, 0.85, 0.85, 1.0], false),
-            ("ring: the paper's setting".into(), [0.5, 0.5, 0.5, 1.0], false),
+            (
+                "failed (hatched): diverged, singular J".into(),
+                rgba(FAILED),
+                false,
+            ),
+            (
+                "white dot: transient growth".into(),
+                [0.85, 0.85, 0.85, 1.0],
+                false,
+            ),
+            (
+                "ring: the paper's setting".into(),
+                [0.5, 0.5, 0.5, 1.0],
+                false,
+            ),
         ]
     }
 
-    fn learn_at(&self, o: &SweepOutcome, p: &SweepParams, at: [f64; 2]) -> Option<(Settings, usize)> {
+    fn learn_at(
+        &self,
+        o: &SweepOutcome,
+        p: &SweepParams,
+        at: [f64; 2],
+    ) -> Option<(Settings, usize)> {
         let (ix, iy) = cell_at(&o.params, at)?;
         o.cell(ix, iy)?;
         Some((o.settings_of(ix, iy), p.trials))
@@ -535,7 +581,8 @@ impl JobModeView for GainMap {
     }
 
     fn canvas_hint(&self) -> &'static str {
-        "hover: a cell's numbers · click: learn with its gains · drag: pan · wheel: zoom · double-click: fit"
+        "hover: a cell's numbers · click: learn with its gains · drag: pan · wheel: zoom · \
+         double-click: fit"
     }
 }
 
@@ -610,13 +657,20 @@ mod tests {
         let back = GainMap.params_from_link(&link).unwrap();
         assert_eq!(back, p);
         assert_eq!(back.metric, Metric::TrialsTo);
-        for bad in ["", "kappa:1:2:log:3", "kappa:2:1:log:3,phi:1:2:log:3,10,0.0001,final"] {
+        for bad in [
+            "",
+            "kappa:1:2:log:3",
+            "kappa:2:1:log:3,phi:1:2:log:3,10,0.0001,final",
+        ] {
             assert!(GainMap.params_from_link(bad).is_none(), "{bad}");
         }
         // Through the app's link: the fragment carries it, a view takes it.
         let s = presets::paper();
         let frag = crate::app::fragment(&s, "sweep", Some(&link));
-        assert_eq!(crate::urlstate::mode_params(&frag).as_deref(), Some(link.as_str()));
+        assert_eq!(
+            crate::urlstate::mode_params(&frag).as_deref(),
+            Some(link.as_str())
+        );
         let (settings, notes) = crate::urlstate::from_fragment(&frag);
         assert_eq!(settings, s);
         assert!(notes.is_empty(), "{notes:?}");
@@ -631,11 +685,18 @@ mod tests {
         let s = presets::paper();
         let o = super::super::sweep(&s, &small()).unwrap();
         let scene = map_scene(&o, Metric::Final);
-        let bands = scene.polylines.iter().filter(|l| l.width_m.is_some()).count();
+        let bands = scene
+            .polylines
+            .iter()
+            .filter(|l| l.width_m.is_some())
+            .count();
         assert_eq!(bands, 6 + 64);
         // κ = 10 and Φ = 10 lie on this map.
         assert!(scene.markers.iter().any(|m| m.outline_width_px > 2.0));
-        assert_eq!(cell_at(&o.params, cell_centre(&o.params, 1, 1)), Some((1, 1)));
+        assert_eq!(
+            cell_at(&o.params, cell_centre(&o.params, 1, 1)),
+            Some((1, 1))
+        );
         assert_eq!(tick_label(0.5), "0.5");
         assert_eq!(tick_label(100.0), "100");
         assert_eq!(tick_label(1e-5), "1e-5");
