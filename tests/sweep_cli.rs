@@ -125,6 +125,20 @@ fn shards_merge_to_the_whole_map() {
 }
 
 #[test]
+fn the_mode_commands_keep_their_own_help_line() {
+    let out = ok(&["help"]);
+    let help = String::from_utf8_lossy(&out.stdout);
+    let line = |cmd: &str| {
+        help.lines()
+            .find(|l| l.trim_start().starts_with(&format!("{cmd} ")))
+            .unwrap_or_default()
+            .to_string()
+    };
+    assert!(line("sweep").contains("gain map"), "{help}");
+    assert!(line("reach").contains("virtual spring"), "{help}");
+}
+
+#[test]
 fn bad_axes_are_refused_with_the_option_named() {
     for (opt, spec, needle) in [
         ("--x", "nope=1:2:lin:4", "unknown parameter"),

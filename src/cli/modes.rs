@@ -20,7 +20,15 @@ use super::SettingsArgs;
 /// One subcommand per registered mode that has one.
 pub fn subcommands() -> Vec<clap::Command> {
     experiments::cli::subcommands(|c| {
-        SettingsArgs::augment_args(c).arg(
+        // The settings' options, keeping the mode's own `about` (clap would take the
+        // doc comment of `SettingsArgs` for it).
+        let about = c.get_about().cloned();
+        let c = SettingsArgs::augment_args(c);
+        let c = match about {
+            Some(a) => c.about(a),
+            None => c,
+        };
+        c.arg(
             Arg::new("json")
                 .long("json")
                 .value_name("PATH")

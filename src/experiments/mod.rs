@@ -255,9 +255,9 @@ impl<M: JobMode> DynMode for M {
     }
 
     fn cli_command(&self) -> Option<clap::Command> {
-        Some(<M::Cli as clap::Args>::augment_args(
-            clap::Command::new(M::KEY).about(M::ABOUT),
-        ))
+        // `about` after the options: clap's derive would put the doc comment of the
+        // options' struct there.
+        Some(<M::Cli as clap::Args>::augment_args(clap::Command::new(M::KEY)).about(M::ABOUT))
     }
 
     fn run_cli(
