@@ -1,6 +1,6 @@
 //! The layers import in one direction only (ARCHITECTURE.md): the simulation (`src/sim`)
-//! and the experiment layer (`src/experiments`, but for each experiment's `view.rs`,
-//! which is its app side) use no graphics, window or web crate and nothing of `app`,
+//! and the experiment layer (`src/experiments`, but for each experiment's `view.rs` and
+//! `view/` folder, which are its app side) use no graphics, window or web crate and nothing of `app`,
 //! `ui`, `view`, `render`, `web`; the simulation knows nothing of the experiments or
 //! the registry; `render` knows nothing of `app`, `ui` or the experiments.
 //!
@@ -66,8 +66,13 @@ fn src(sub: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src").join(sub)
 }
 
+/// An experiment's app side: its `view.rs`, and the files of its `view/` folder when the
+/// view is split.
 fn is_view(p: &Path) -> bool {
     p.file_name().is_some_and(|n| n == "view.rs")
+        || p.parent()
+            .and_then(Path::file_name)
+            .is_some_and(|n| n == "view")
 }
 
 #[test]
@@ -110,6 +115,8 @@ fn the_checker_catches_a_violation() {
     )
     .unwrap();
     std::fs::write(exp.join("view.rs"), "use egui::Ui;\n").unwrap();
+    std::fs::create_dir_all(exp.join("view")).unwrap();
+    std::fs::write(exp.join("view").join("map.rs"), "use egui::Ui;\n").unwrap();
     let v = violations(dir.path(), NO_GRAPHICS, is_view);
     assert_eq!(v.len(), 1, "{v:?}");
     assert!(
@@ -117,5 +124,5 @@ fn the_checker_catches_a_violation() {
         "{v:?}"
     );
     // Without the view exemption, the view's egui is caught too.
-    assert_eq!(violations(dir.path(), NO_GRAPHICS, |_| false).len(), 2);
+    assert_eq!(violations(dir.path(), NO_GRAPHICS, |_| false).len(), 3);
 }
