@@ -228,6 +228,9 @@ pub struct SweepRun {
     clock: Clock,
     /// The settings were refused: the first slice says so.
     refused: Option<SimError>,
+    /// Cells done when the last partial outcome was given (a partial outcome copies the
+    /// map: at most about a hundred per run, however large the map).
+    partial_at: std::cell::Cell<usize>,
 }
 
 /// Cells per slice: natively four per thread of the pool the sweep runs in (one slice
@@ -278,6 +281,7 @@ impl SweepRun {
             batch: batch.max(1),
             clock: Clock::start(),
             refused,
+            partial_at: std::cell::Cell::new(0),
         }
     }
 
@@ -328,6 +332,12 @@ impl Steps<SweepOutcome> for SweepRun {
     }
 
     fn partial(&self) -> Option<SweepOutcome> {
+        let done = self.outcome.done;
+        let every = (self.outcome.total / 100).max(1);
+        if done < self.partial_at.get() + every && done < self.outcome.total {
+            return None;
+        }
+        self.partial_at.set(done);
         Some(self.outcome.clone())
     }
 }

@@ -129,6 +129,25 @@ fn a_cancelled_map_stops_within_one_batch_and_keeps_what_finished() {
 }
 
 #[test]
+fn a_large_map_gives_about_a_hundred_partial_outcomes() {
+    let base = presets::paper();
+    let mut p = small();
+    p.x.count = 256;
+    p.y.count = 2;
+    p.trials = 1;
+    let mut run = SweepRun::new(base, p, 1);
+    // The first cells, one a slice: a partial outcome every 5 cells (512 / 100).
+    let mut given = Vec::new();
+    for _ in 0..12 {
+        assert!(run.step().is_none());
+        if let Some(o) = run.partial() {
+            given.push(o.done);
+        }
+    }
+    assert_eq!(given, [5, 10]);
+}
+
+#[test]
 fn shards_merge_to_the_whole_map() {
     let base = presets::paper();
     let p = small();
