@@ -20,6 +20,7 @@ mod record;
 mod run;
 #[cfg(feature = "app")]
 mod screenshot;
+mod sweep_merge;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -43,6 +44,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// List the built-in presets.
     Presets,
+    /// Join the JSON of the shards of a gain map (`sweep --shard K/N`) into one map.
+    SweepMerge(sweep_merge::SweepMergeArgs),
     /// Render the canvas after N learned trials to a PNG, without a window.
     #[cfg(feature = "app")]
     Screenshot(screenshot::ScreenshotArgs),
@@ -139,6 +142,7 @@ pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
         None => app::app(&app::AppArgs::default_args()),
         Some(Command::Run(a)) => run::run(&a),
         Some(Command::Bench(a)) => bench::bench(&a),
+        Some(Command::SweepMerge(a)) => sweep_merge::sweep_merge(&a),
         #[cfg(feature = "app")]
         Some(Command::Screenshot(a)) => screenshot::screenshot(&a),
         #[cfg(feature = "app")]

@@ -1,9 +1,12 @@
 //! The registry's experiments as commands (`bernstein reach | geodesic | variability |
-//! contrast | …`): each mode's own options (see its folder under
+//! contrast | sweep | …`): each mode's own options (see its folder under
 //! `bernstein::experiments`), plus where the settings come from and `--json PATH|-`. The
 //! summary goes to standard output (standard error when the JSON takes it); the JSON is in
-//! SI units, its fields documented in each experiment's module.
+//! SI units, its fields documented in each experiment's module. On a terminal a progress
+//! bar runs on standard error; Ctrl-C stops the run between slices, and a mode with
+//! partial results (the gain map) still writes what had finished.
 
+use std::io::IsTerminal as _;
 use std::path::Path;
 
 use anyhow::Result;
@@ -18,13 +21,38 @@ use super::SettingsArgs;
 /// One subcommand per registered mode that has one.
 pub fn subcommands() -> Vec<clap::Command> {
     experiments::cli::subcommands(|c| {
-        SettingsArgs::augment_args(c).arg(
+        // The settings' options, keeping the mode's own `about` (clap would take the
+        // doc comment of `SettingsArgs` for it).
+        let about = c.get_about().cloned();
+        let c = SettingsArgs::augment_args(c);
+        let c = match about {
+            Some(a) => c.about(a),
+            None => c,
+        };
+        c.arg(
             Arg::new("json")
                 .long("json")
                 .value_name("PATH")
                 .help("Write the numbers as JSON to a file, or `-` for standard output."),
         )
     })
+}
+
+/// A progress bar on standard error when it is a terminal (nothing otherwise).
+fn labelled_bar(label: &str) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    let style = indicatif::ProgressStyle::with_template(
+        "{prefix} [{bar:40}] {percent:>3} % {elapsed_precise} (eta {eta})",
+    )
+    .map(|s| s.progress_chars("=> "));
+    if let Ok(style) = style {
+        bar.set_style(style);
+    }
+    bar.set_prefix(label.to_string());
+    Some(bar)
 }
 
 /// Runs the mode of `entry` on the command line `m`.
@@ -40,22 +68,30 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
     } else {
         SettingsArgs::from_arg_matches(m)?.load()?
     };
-    // Ctrl-C or SIGTERM stops the run between slices (a variability case, …).
+    // Ctrl-C or SIGTERM stops the run between slices; a mode with partial results (the
+    // gain map) still writes what had finished.
     let cancel = Cancel::from_flag(super::run::interrupt_flag());
-    let bar = progress_bar(100);
-    let report = entry.mode.run_cli(
+    let bar = labelled_bar(entry.mode.key());
+    let run = entry.mode.run_cli(
         &base,
         m,
-        &mut |f| bar.set_position((100.0 * f).round() as u64),
+        &mut |f| {
+            if let Some(b) = &bar {
+                b.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64);
+            }
+        },
         &cancel,
     );
-    bar.finish_and_clear();
-    let report = match report {
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let run = match run {
         Err(experiments::CliError::Run(experiments::RunError::Cancelled)) => {
             anyhow::bail!("{}: interrupted; nothing was written", entry.mode.key())
         }
         r => r?,
     };
+    let report = &run.report;
     for n in &report.notes {
         eprintln!("note: {n}");
     }
@@ -73,10 +109,23 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
             output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
         }
     }
+    for f in &run.files {
+        let option = match f.path.extension().and_then(|e| e.to_str()) {
+            Some("png") => "--png",
+            Some("csv") => "--csv",
+            _ => "--out",
+        };
+        output::write_file(option, &f.path, |w| w.write_all(&f.bytes))?;
+    }
+    if run.interrupted {
+        // Ctrl-C: what finished is written, and the exit status says it was cut short.
+        std::process::exit(130);
+    }
     Ok(())
 }
 
-/// A bar of `len` steps on stderr when it is a terminal, hidden otherwise.
+/// A bar of `len` steps on stderr when it is a terminal, hidden otherwise (recordings).
+#[cfg(feature = "app")]
 pub fn progress_bar(len: u64) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if !std::io::stderr().is_terminal() {

@@ -262,6 +262,9 @@ pub enum JobCommand<P> {
 pub enum JobEvent<O> {
     /// How far job `id` is, in [0, 1].
     Progress { id: u64, fraction: f64 },
+    /// Job `id`'s outcome as far as it has come (after each slice of a run that has
+    /// partial results, [`Steps::partial`]).
+    Partial { id: u64, outcome: Arc<O> },
     /// Job `id` is over; `None`: replaced or cancelled before it finished.
     Finished {
         id: u64,
@@ -315,6 +318,12 @@ impl<M: JobMode> Engine for JobEngine<M> {
                     id,
                     fraction: steps.progress(),
                 });
+                if let Some(o) = steps.partial() {
+                    out(JobEvent::Partial {
+                        id,
+                        outcome: Arc::new(o),
+                    });
+                }
                 true
             }
             Some(result) => {
@@ -355,7 +364,7 @@ mod tests {
             .iter()
             .filter_map(|e| match e {
                 JobEvent::Finished { id, result } => Some((*id, result.is_some())),
-                JobEvent::Progress { .. } => None,
+                JobEvent::Progress { .. } | JobEvent::Partial { .. } => None,
             })
             .collect()
     }
@@ -390,6 +399,43 @@ mod tests {
             };
             assert_eq!(o.settings.target, [-0.02, 0.25]);
         }
+    }
+
+    #[test]
+    fn a_run_with_partial_results_sends_them_after_each_slice() {
+        use crate::experiments::sweep::{GainMap, default_params, run::default_batch};
+        let s = presets::paper();
+        let mut params = default_params();
+        params.x.count = default_batch() + 1;
+        params.y.count = 1;
+        params.trials = 1;
+        let mut r = Runner::inline(JobEngine::new(&GainMap), 1);
+        r.send(JobCommand::Submit {
+            id: 1,
+            base: Box::new(s.clone()),
+            params: params.clone(),
+        });
+        let first = r.poll();
+        let partial: Vec<usize> = first
+            .iter()
+            .filter_map(|e| match e {
+                JobEvent::Partial { id: 1, outcome } => Some(outcome.done),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(partial, [default_batch()]);
+        let rest = wait(&mut r);
+        assert_eq!(finished(&rest), [(1, true)]);
+        // Modes without partial results send none (reach: a single slice).
+        let mut r = Runner::inline(JobEngine::new(&Reach), 1);
+        use crate::experiments::JobMode;
+        r.send(JobCommand::Submit {
+            id: 1,
+            base: Box::new(s.clone()),
+            params: Reach.default_params(&s),
+        });
+        let events = wait(&mut r);
+        assert!(!events.iter().any(|e| matches!(e, JobEvent::Partial { .. })));
     }
 
     #[test]

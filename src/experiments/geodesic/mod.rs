@@ -26,9 +26,9 @@ use super::{JobMode, Report};
 use crate::sim::arm::Arm;
 use crate::sim::experiment::arm_and_start;
 use crate::sim::geodesic::{self, Geodesic, GeodesicSettings, GeodesicStart};
+use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
 use crate::sim::tools::manifold::{project_to_fibre, straight_line_length};
 use crate::sim::tools::paths::{PathComparison, compare_paths, straightness};
-use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
 use crate::sim::{PAPER_DOF, Settings, SimError};
 
 type Q = SVector<f64, PAPER_DOF>;
@@ -105,8 +105,8 @@ pub fn geodesics(settings: &Settings, p: &GeodesicParams) -> Result<GeodesicOutc
     let q_geo = Q::from(g.q[g.q.len() - 1]);
     let q_ik = project_to_fibre(&arm, &q0, target, 1e-12, 50)?;
     let line = |q: &Q| straight_line_length(&arm, &q0, q, 400);
-    let reach_closed = reach_summary.riemannian_length
-        + straight_line_length(&arm, &q_reach, &q_reach_on, 40);
+    let reach_closed =
+        reach_summary.riemannian_length + straight_line_length(&arm, &q_reach, &q_reach_on, 40);
     let other_paths = vec![
         ("reach_closed", reach_closed),
         ("line_to_reach_posture", line(&q_reach_on)),

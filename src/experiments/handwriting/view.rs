@@ -193,10 +193,13 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
             plot("hw_sigma", "t [s]", "σ [N]").show(ui, |p| {
                 if let Some(tr) = run.trials.last() {
                     p.line(
-                        Line::new("σ_k − nᵀv_k", series(&t, n, |i| {
-                            let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
-                            tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
-                        }))
+                        Line::new(
+                            "σ_k − nᵀv_k",
+                            series(&t, n, |i| {
+                                let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
+                                tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
+                            }),
+                        )
                         .color(colour32(case_colour(k.saturating_sub(1), k)))
                         .width(1.8),
                     );
@@ -212,11 +215,12 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
         2 => {
             plot("hw_errors", "trial k", "log10 error").show(ui, |p| {
                 let m = run.metrics();
-                let pts = |f: &dyn Fn(&crate::sim::paper::handwriting::HandwritingMetrics) -> f64| {
-                    m.iter()
-                        .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
-                        .collect::<Vec<_>>()
-                };
+                let pts =
+                    |f: &dyn Fn(&crate::sim::paper::handwriting::HandwritingMetrics) -> f64| {
+                        m.iter()
+                            .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
+                            .collect::<Vec<_>>()
+                    };
                 p.line(Line::new("RMS Δx_t [mm]", pts(&|m| m.rms_tangential_err * 1e3)).width(2.0));
                 p.line(Line::new("max |f − f_d| [N]", pts(&|m| m.max_force_err)).width(2.0));
                 if let Some(f) = m.first() {
@@ -243,9 +247,12 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
             plot("hw_q", "t [s]", "q [rad]").show(ui, |p| {
                 for j in 0..4 {
                     p.line(
-                        Line::new(format!("q_d{}", j + 1), series(&t, n, |i| run.ideal.q[i][j]))
-                            .color(INK)
-                            .style(LineStyle::dashed_loose()),
+                        Line::new(
+                            format!("q_d{}", j + 1),
+                            series(&t, n, |i| run.ideal.q[i][j]),
+                        )
+                        .color(INK)
+                        .style(LineStyle::dashed_loose()),
                     );
                     if let Some(tr) = run.trials.last() {
                         p.line(
@@ -273,7 +280,13 @@ fn above(x: &[f64; 3]) -> Vec2 {
 
 /// Ink as polylines of chunks of 40 samples, each as wide as its mean force; none where
 /// f < 0.
-fn ink(scene: &mut Scene, pts: &[Vec2], force: &[f64], f_ref: f64, colour: crate::render::scene::Rgba) {
+fn ink(
+    scene: &mut Scene,
+    pts: &[Vec2],
+    force: &[f64],
+    f_ref: f64,
+    colour: crate::render::scene::Rgba,
+) {
     let chunk = 40;
     let mut i = 0;
     while i + 1 < pts.len() {
@@ -295,7 +308,12 @@ pub fn paper_scene(o: &HandwritingOutcome) -> Scene {
     let run = &o.run;
     let task = &run.task;
     let surf = &task.surface;
-    let f_ref = task.pressing_force.iter().cloned().fold(0.0, f64::max).max(1e-9);
+    let f_ref = task
+        .pressing_force
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max)
+        .max(1e-9);
     let k = run.trials.len();
     // From above.
     let target: Vec<Vec2> = (0..=task.steps)
@@ -325,16 +343,17 @@ pub fn paper_scene(o: &HandwritingOutcome) -> Scene {
     }
     // Unrolled.
     let unrolled = |x: &nalgebra::Vector3<f64>| v2(surf.unchart(x)) + PAPER_OFFSET;
-    let target: Vec<Vec2> = (0..=task.steps).map(|i| unrolled(&task.target[2 * i].x)).collect();
+    let target: Vec<Vec2> = (0..=task.steps)
+        .map(|i| unrolled(&task.target[2 * i].x))
+        .collect();
     scene
         .polylines
         .push(Polyline::new(target.clone(), TARGET, 1.2).dashed(5.0, 4.0));
     for (j, tr) in run.trials.iter().enumerate() {
-        let pts: Vec<Vec2> = tr
-            .x
-            .iter()
-            .map(|x| unrolled(&nalgebra::Vector3::from(*x)))
-            .collect();
+        let pts: Vec<Vec2> =
+            tr.x.iter()
+                .map(|x| unrolled(&nalgebra::Vector3::from(*x)))
+                .collect();
         ink(&mut scene, &pts, &tr.force, f_ref, case_colour(j, k));
     }
     if let Some(p) = target.first() {
@@ -372,11 +391,19 @@ impl JobModeView for Handwriting {
     fn legend(&self, o: &HandwritingOutcome) -> Vec<LegendRow> {
         let k = o.run.trials.len();
         let mut rows = vec![
-            ("left: from above, postures at 0 and T · right: the unrolled paper".into(), [0.35, 0.35, 0.38, 0.8], false),
+            (
+                "left: from above, postures at 0 and T · right: the unrolled paper".into(),
+                [0.35, 0.35, 0.38, 0.8],
+                false,
+            ),
             ("target x_d (dashed)".into(), TARGET, true),
         ];
         if k > 0 {
-            rows.push(("ink of trial 1 (width ∝ f, gaps: f < 0)".into(), case_colour(0, k), false));
+            rows.push((
+                "ink of trial 1 (width ∝ f, gaps: f < 0)".into(),
+                case_colour(0, k),
+                false,
+            ));
             rows.push((format!("ink of trial {k}"), case_colour(k - 1, k), false));
         }
         rows

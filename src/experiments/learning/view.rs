@@ -14,8 +14,8 @@ use egui::{Key, Modifiers};
 use glam::UVec2;
 
 use super::Learning;
-use super::tour::{Tour, TourStep};
 use super::engine::{Command, Event, LearningEngine, LearningRunner};
+use super::tour::{Tour, TourStep};
 use crate::app::canvas::{self, CanvasContent, CanvasState};
 use crate::app::history::TrialHistory;
 use crate::app::mode_view::{ModeView, NewView, Throttle};
@@ -167,7 +167,11 @@ impl LearningView {
     /// One step of the greeting, after the animation advanced.
     fn tour_step(&mut self) {
         let Some(tour) = &mut self.tour else { return };
-        match tour.step(self.history.len(), self.trials_ui.time, self.trials_ui.selected) {
+        match tour.step(
+            self.history.len(),
+            self.trials_ui.time,
+            self.trials_ui.selected,
+        ) {
             TourStep::Wait => {}
             TourStep::Show(k) => {
                 if self.trials_ui.selected != k {
@@ -401,7 +405,11 @@ impl LearningView {
         if self.tour.is_some() {
             let mut stop = false;
             ui.horizontal_wrapped(|ui| {
-                ui.label(egui::RichText::new("Playing the paper's trials in turn").small().strong());
+                ui.label(
+                    egui::RichText::new("Playing the paper's trials in turn")
+                        .small()
+                        .strong(),
+                );
                 stop = ui.small_button("stop").clicked();
                 #[cfg(target_arch = "wasm32")]
                 if ui
@@ -656,7 +664,10 @@ mod tests {
         }
         assert_eq!(v.trial_count(), 3);
         assert!(v.is_touring() && v.notes.iter().any(|n| n == TOUR_HINT));
-        assert_eq!(v.trials_ui.selected, 1, "trial 1 first, though 3 have arrived");
+        assert_eq!(
+            v.trials_ui.selected, 1,
+            "trial 1 first, though 3 have arrived"
+        );
         // T = 2 s at 0.05 s a frame (clamped to 0.1 s by the animation): trial 2 next.
         for _ in 0..40 {
             frame(&mut v);

@@ -48,10 +48,7 @@ pub fn cases(
 }
 
 /// The outcome of a finished run: each case's endpoint path.
-fn outcome(
-    settings: &Settings,
-    result: VariabilityResult,
-) -> Result<VariabilityOutcome, SimError> {
+fn outcome(settings: &Settings, result: VariabilityResult) -> Result<VariabilityOutcome, SimError> {
     let arm = Arm::<PAPER_DOF>::new(&settings.arm)?;
     let endpoint_paths = result
         .trial_q
@@ -105,9 +102,9 @@ impl Steps<VariabilityOutcome> for CaseSteps {
     }
 
     fn progress(&self) -> f64 {
-        self.run.as_ref().map_or(0.0, |r| {
-            r.cases_done() as f64 / r.cases().max(1) as f64
-        })
+        self.run
+            .as_ref()
+            .map_or(0.0, |r| r.cases_done() as f64 / r.cases().max(1) as f64)
     }
 }
 
