@@ -7,9 +7,11 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 TOOLS="$ROOT/target/web-tools"
 
+# Installed, not merely known to dpkg (a removed package keeps its configuration).
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 need=()
 for p in rustc-web cargo-web rust-web-src rust-web-llvm lld-22 chromium fonts-dejavu-core; do
-    dpkg -s "$p" >/dev/null 2>&1 || need+=("$p")
+    installed "$p" || need+=("$p")
 done
 if ((${#need[@]})); then
     echo "installing ${need[*]}" >&2
