@@ -3,6 +3,7 @@
 //! [`super::experiment::Settings`], so they have a list of their own.
 
 use super::handwriting::HandwritingSettings;
+use super::presets;
 use crate::sim::error::SimError;
 
 /// (name, TOML source) of every built-in handwriting preset.
@@ -38,12 +39,9 @@ pub fn is_builtin(name: &str) -> bool {
     BUILTIN.iter().any(|(n, _)| *n == name)
 }
 
-/// Parses handwriting preset TOML; the error names the offending key and line.
+/// Parses handwriting preset TOML; the error is one line with the line, column and key.
 pub fn parse(name: &str, source: &str) -> Result<HandwritingSettings, SimError> {
-    let mut s: HandwritingSettings = toml::from_str(source).map_err(|e| SimError::Preset {
-        name: name.to_string(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
+    let mut s: HandwritingSettings = presets::parse_as(name, source)?;
     if s.name.is_empty() {
         s.name = name.to_string();
     }
@@ -78,20 +76,13 @@ pub fn default_settings() -> HandwritingSettings {
 
 /// Reads a handwriting preset file.
 pub fn from_file(path: &std::path::Path) -> Result<HandwritingSettings, SimError> {
-    let name = path.display().to_string();
-    let src = std::fs::read_to_string(path).map_err(|e| SimError::Preset {
-        name: name.clone(),
-        message: format!("cannot read the file: {e}"),
-    })?;
+    let (name, src) = presets::read_file(path)?;
     parse(&name, &src)
 }
 
 /// Writes settings as preset TOML.
 pub fn to_toml(s: &HandwritingSettings) -> Result<String, SimError> {
-    toml::to_string_pretty(s).map_err(|e| SimError::Preset {
-        name: s.name.clone(),
-        message: format!("cannot serialise: {e}"),
-    })
+    presets::toml_of(&s.name, s)
 }
 
 #[cfg(test)]

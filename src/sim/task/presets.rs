@@ -54,14 +54,37 @@ pub fn names() -> Vec<&'static str> {
 
 /// Parses preset TOML; the error is one line with the line and column of the problem.
 pub fn parse(name: &str, source: &str) -> Result<Settings, SimError> {
-    let mut s: Settings = toml::from_str(source).map_err(|e| SimError::Preset {
-        name: name.to_string(),
-        message: parse_message(source, &e),
-    })?;
+    let mut s: Settings = parse_as(name, source)?;
     if s.name.is_empty() {
         s.name = name.to_string();
     }
     Ok(s)
+}
+
+/// Preset TOML of any settings type (planar, handwriting), with one-line errors.
+pub fn parse_as<T: serde::de::DeserializeOwned>(name: &str, source: &str) -> Result<T, SimError> {
+    toml::from_str(source).map_err(|e| SimError::Preset {
+        name: name.to_string(),
+        message: parse_message(source, &e),
+    })
+}
+
+/// The text of a preset file, and the name it goes by (its path).
+pub fn read_file(path: &std::path::Path) -> Result<(String, String), SimError> {
+    let name = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| SimError::Preset {
+        name: name.clone(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    Ok((name, src))
+}
+
+/// Any settings type as preset TOML.
+pub fn toml_of<T: serde::Serialize>(name: &str, s: &T) -> Result<String, SimError> {
+    toml::to_string_pretty(s).map_err(|e| SimError::Preset {
+        name: name.to_string(),
+        message: format!("cannot serialise: {e}"),
+    })
 }
 
 /// Longest message kept of a parse error [characters].
@@ -158,18 +181,11 @@ pub fn paper() -> Settings {
 
 /// Reads a preset file.
 pub fn from_file(path: &std::path::Path) -> Result<Settings, SimError> {
-    let name = path.display().to_string();
-    let src = std::fs::read_to_string(path).map_err(|e| SimError::Preset {
-        name: name.clone(),
-        message: format!("cannot read the file: {e}"),
-    })?;
+    let (name, src) = read_file(path)?;
     parse(&name, &src)
 }
 
 /// Writes settings as preset TOML.
 pub fn to_toml(s: &Settings) -> Result<String, SimError> {
-    toml::to_string_pretty(s).map_err(|e| SimError::Preset {
-        name: s.name.clone(),
-        message: format!("cannot serialise: {e}"),
-    })
+    toml_of(&s.name, s)
 }
