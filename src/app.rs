@@ -19,18 +19,19 @@ pub mod automation;
 pub mod canvas;
 pub mod history;
 pub mod mode_view;
+pub mod modes;
 #[cfg(target_arch = "wasm32")]
 pub mod web_state;
 
 use std::time::Duration;
 
 use crate::experiments::DynMode;
-use crate::experiments::learning::view::LearningView;
 use crate::registry;
 use crate::render;
 use crate::sim::{Settings, presets};
 use crate::ui;
 use crate::ui::trials::TrialsUi;
+use modes::learning::LearningView;
 
 use history::TrialHistory;
 use mode_view::{ModeRequest, ModeView};

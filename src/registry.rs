@@ -1,15 +1,13 @@
 //! The one registry of experiments: the mode picker, the link (`mode=`), `bernstein app
 //! --mode`, the CLI subcommands, the per-mode snapshot test and the browser test all read
-//! this list. **Adding an experiment is one folder under `src/experiments/` and one line
-//! in the `registry!` of `src/experiments/mod.rs`**, which declares the folder and lists
-//! it in [`MODES`] (see ARCHITECTURE.md).
+//! this list. **Adding an experiment is its folder under `src/experiments/`, its app side
+//! in `src/app/modes/`, and one line in [`every_mode`]**, which declares both and lists
+//! the experiment in [`MODES`] (see ARCHITECTURE.md).
 //!
 //! This file joins the experiment layer (which knows nothing of the app) to the app side
 //! of each mode: with feature `app`, an entry also says how to make the mode's view.
 
 use crate::experiments::DynMode;
-
-pub use crate::experiments::MODES;
 
 /// A registered experiment.
 pub struct Entry {
@@ -31,21 +29,39 @@ macro_rules! entry {
         }
     };
 }
+#[cfg(test)]
 pub(crate) use entry;
 
-/// The registry itself: `folder => Type` per experiment declares the experiment's folder
-/// (`pub mod folder;`) and lists `folder::Type` in `MODES`, in picker order (the first
-/// is the default). Used once, in `src/experiments/mod.rs`.
-macro_rules! registry {
-    ($($folder:ident => $t:ident),+ $(,)?) => {
-        $(pub mod $folder;)+
-
-        /// Every experiment, in the order of the mode picker; the first is the default.
-        pub static MODES: &[$crate::registry::Entry] =
-            &[$($crate::registry::entry!($folder::$t, $folder::$t)),+];
+/// The registry itself, the one list of experiments: `folder => Type`, in picker order
+/// (the first is the default). Every reader expands it through a callback macro:
+/// `src/experiments/mod.rs` declares the experiment folders (`crate::experiments::folder`),
+/// `src/app/modes/mod.rs` the app side of each (`crate::app::modes::folder`), and this file
+/// lists `folder::Type` in [`MODES`].
+macro_rules! every_mode {
+    ($then:ident) => {
+        $then! {
+            learning => Learning,
+            reach => Reach,
+            geodesic => GeodesicMode,
+            variability => Variability,
+            contrast => Contrast,
+            handwriting => Handwriting,
+            sweep => GainMap,
+        }
     };
 }
-pub(crate) use registry;
+pub(crate) use every_mode;
+
+macro_rules! list_modes {
+    ($($folder:ident => $t:ident),+ $(,)?) => {
+        /// Every experiment, in the order of the mode picker; the first is the default.
+        pub static MODES: &[Entry] = &[$(entry!(
+            crate::experiments::$folder::$t,
+            crate::experiments::$folder::$t
+        )),+];
+    };
+}
+every_mode!(list_modes);
 
 /// The registered modes (with, in the crate's own unit tests, a test-only one).
 pub fn modes() -> impl Iterator<Item = &'static Entry> {

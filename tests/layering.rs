@@ -1,6 +1,6 @@
 //! The layers import in one direction only (ARCHITECTURE.md): the simulation (`src/sim`)
-//! and the experiment layer (`src/experiments`, but for each experiment's `view.rs` and
-//! `view/` folder, which are its app side) use no graphics, window or web crate and nothing of `app`,
+//! and the experiment layer (`src/experiments`; each experiment's app side is in
+//! `src/app/modes`) use no graphics, window or web crate and nothing of `app`,
 //! `ui`, `view`, `render`, `web`; the simulation knows nothing of the experiments or
 //! the registry; `render` knows nothing of `app`, `ui` or the experiments.
 //!
@@ -66,15 +66,6 @@ fn src(sub: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("src").join(sub)
 }
 
-/// An experiment's app side: its `view.rs`, and the files of its `view/` folder when the
-/// view is split.
-fn is_view(p: &Path) -> bool {
-    p.file_name().is_some_and(|n| n == "view.rs")
-        || p.parent()
-            .and_then(Path::file_name)
-            .is_some_and(|n| n == "view")
-}
-
 #[test]
 fn the_simulation_imports_no_graphics_and_no_experiment_layer() {
     let mut forbidden = NO_GRAPHICS.to_vec();
@@ -84,8 +75,8 @@ fn the_simulation_imports_no_graphics_and_no_experiment_layer() {
 }
 
 #[test]
-fn the_experiment_layer_imports_no_graphics_outside_its_views() {
-    let v = violations(&src("experiments"), NO_GRAPHICS, is_view);
+fn the_experiment_layer_imports_no_graphics() {
+    let v = violations(&src("experiments"), NO_GRAPHICS, |_| false);
     assert!(v.is_empty(), "{}", v.join("\n"));
 }
 
@@ -115,14 +106,21 @@ fn the_checker_catches_a_violation() {
     )
     .unwrap();
     std::fs::write(exp.join("view.rs"), "use egui::Ui;\n").unwrap();
-    std::fs::create_dir_all(exp.join("view")).unwrap();
-    std::fs::write(exp.join("view").join("map.rs"), "use egui::Ui;\n").unwrap();
-    let v = violations(dir.path(), NO_GRAPHICS, is_view);
-    assert_eq!(v.len(), 1, "{v:?}");
+    let v = violations(dir.path(), NO_GRAPHICS, |_| false);
+    assert_eq!(v.len(), 2, "{v:?}");
     assert!(
-        v[0].contains("mod.rs:2") && v[0].contains("crate::app"),
+        v.iter()
+            .any(|l| l.contains("mod.rs:2") && l.contains("crate::app")),
         "{v:?}"
     );
-    // Without the view exemption, the view's egui is caught too.
-    assert_eq!(violations(dir.path(), NO_GRAPHICS, |_| false).len(), 3);
+    assert!(
+        v.iter()
+            .any(|l| l.contains("view.rs:1") && l.contains("egui")),
+        "{v:?}"
+    );
+    // A file that is skipped is not read.
+    assert_eq!(
+        violations(dir.path(), NO_GRAPHICS, |p| p.ends_with("view.rs")).len(),
+        1
+    );
 }

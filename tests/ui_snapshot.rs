@@ -549,7 +549,7 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
         None,
         viewport_for_rect(rect, ppp),
     );
-    let c = bernstein::experiments::sweep::view::cell_centre(&outcome.params, 2, 0);
+    let c = bernstein::app::modes::sweep::cell_centre(&outcome.params, 2, 0);
     let px = scene
         .camera
         .world_to_screen(glam::Vec2::new(c[0] as f32, c[1] as f32));

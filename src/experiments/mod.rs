@@ -22,23 +22,20 @@
 //! | [`runner`] | the one runner: a thread natively, time-sliced inline on the web |
 //! | [`cli`] | the registry's CLI subcommands (clap) |
 //!
-//! Each folder's `view.rs` (feature `app`) is the experiment's app side: panel, summary,
-//! plots, scene, legend and what a canvas click means.
+//! Each experiment's app side (panel, summary, plots, scene, legend, what a canvas click
+//! means) is in `crate::app::modes`, the layer above.
 
 pub mod cli;
 pub mod runner;
 mod steps;
 
-// The registry: one line per experiment, its folder and its type (see `crate::registry`).
-crate::registry::registry! {
-    learning => Learning,
-    reach => Reach,
-    geodesic => GeodesicMode,
-    variability => Variability,
-    contrast => Contrast,
-    handwriting => Handwriting,
-    sweep => GainMap,
+// The experiment folders, one per line of the registry (`crate::registry::every_mode`).
+macro_rules! declare_folders {
+    ($($folder:ident => $t:ident),+ $(,)?) => {
+        $(pub mod $folder;)+
+    };
 }
+crate::registry::every_mode!(declare_folders);
 
 #[cfg(test)]
 pub(crate) mod dummy;

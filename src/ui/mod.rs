@@ -13,8 +13,8 @@
 //! | [`modes`] | the mode picker; the rows of the modes' summaries |
 //! | [`mode_plots`] | what the modes' plots share |
 //!
-//! Each experiment's own panel, summary and plots are in its folder
-//! (`crate::experiments::*::view`).
+//! Each experiment's own panel, summary and plots are in its app side
+//! (`crate::app::modes`).
 
 pub mod arm;
 pub mod gains;

@@ -1,6 +1,6 @@
 //! What the modes' canvases share: their colours, postures and paths as scene parts,
 //! the target marker, and the camera fitted to a scene's contents unless the user has
-//! moved it. Each mode's scene is in its own folder (`crate::experiments::*::view`).
+//! moved it. Each mode's scene is in its app side (`crate::app::modes`).
 
 use glam::{UVec2, Vec2};
 use nalgebra::SVector;

@@ -11,9 +11,6 @@
 //! `ideal_joint_diff_final` [rad], `ideal_null_speed_rms` [rad/s], `ideal_torque_rms`
 //! [N·m].
 
-#[cfg(feature = "app")]
-pub mod view;
-
 use std::fmt::Write as _;
 use std::sync::Arc;
 

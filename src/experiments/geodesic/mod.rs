@@ -12,9 +12,6 @@
 //! N_P', and `line_to_*` = straight joint-space lines to the reaching posture, the
 //! geodesic's end, the minimum-norm IK posture), `"shortest_other"`}.
 
-#[cfg(feature = "app")]
-pub mod view;
-
 use std::fmt::Write as _;
 
 use clap::Args;

@@ -15,9 +15,6 @@
 //! `rms_v_err`, `rms_sigma_err` [N], `rms_q_err` [rad]), `error` (a run stopped by the
 //! simulation keeps its trials so far; null otherwise).
 
-#[cfg(feature = "app")]
-pub mod view;
-
 use std::fmt::Write as _;
 use std::path::PathBuf;
 

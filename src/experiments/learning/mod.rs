@@ -5,9 +5,6 @@
 
 pub mod engine;
 pub mod tour;
-#[cfg(feature = "app")]
-pub mod view;
-
 pub use engine::{Command, Event, LearningEngine, LearningRunner};
 
 use super::{Cancel, CliError, CliRun, DynMode};

@@ -9,9 +9,6 @@
 //! `straightness` [–], `path_length` [m], `settling_time` [s], `riemannian_length`
 //! [√kg·m], `energy_initial`, `energy_final`, `spring_work`, `energy_residual` [J].
 
-#[cfg(feature = "app")]
-pub mod view;
-
 use std::fmt::Write as _;
 
 use clap::Args;

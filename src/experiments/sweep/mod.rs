@@ -15,9 +15,6 @@ pub mod doc;
 pub mod grid;
 pub mod png;
 pub mod run;
-#[cfg(feature = "app")]
-pub mod view;
-
 use std::fmt::Write as _;
 use std::path::PathBuf;
 

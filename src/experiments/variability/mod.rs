@@ -7,9 +7,6 @@
 //! `path_ratio` [–], `ucm_parallel`, `ucm_orthogonal`, `joint_start`, `joint_end` [rad]),
 //! `tracking_error` [m].
 
-#[cfg(feature = "app")]
-pub mod view;
-
 use std::fmt::Write as _;
 
 use clap::Args;

@@ -4,8 +4,8 @@
 
 use egui_plot::{Line, LineStyle};
 
-use super::{Reach, ReachOutcome};
 use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::experiments::reach::{Reach, ReachOutcome};
 use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::Settings;

@@ -94,7 +94,7 @@ fn the_grid_goes_into_the_link_and_back() {
 #[test]
 fn the_map_has_a_band_per_cell_the_bar_and_the_paper_ring() {
     let s = presets::paper();
-    let o = super::super::sweep(&s, &small()).unwrap();
+    let o = crate::experiments::sweep::sweep(&s, &small()).unwrap();
     let scene = map_scene(&o, Metric::Final);
     let bands = scene
         .polylines

@@ -5,12 +5,10 @@
 
 use egui_plot::Line;
 
-use super::{GeodesicMode, GeodesicOutcome, GeodesicParams};
 use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::app::modes::reach::{APP_REACH_RISE, APP_REACH_STIFFNESS, reach_params, target_row};
 use crate::experiments::JobMode;
-use crate::experiments::reach::view::{
-    APP_REACH_RISE, APP_REACH_STIFFNESS, reach_params, target_row,
-};
+use crate::experiments::geodesic::{GeodesicMode, GeodesicOutcome, GeodesicParams};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::PAPER_DOF;
 use crate::sim::Settings;

@@ -13,8 +13,10 @@
 use egui_plot::{Line, LineStyle};
 use glam::Vec2;
 
-use super::{Handwriting, HandwritingOutcome, HandwritingParams, with_surface};
 use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::experiments::handwriting::{
+    Handwriting, HandwritingOutcome, HandwritingParams, with_surface,
+};
 use crate::render::colour::TARGET;
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::gravity::Compensation;

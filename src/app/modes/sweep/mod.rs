@@ -9,12 +9,14 @@ mod map;
 use egui::{Color32, Pos2};
 use egui_plot::{Line, Plot, PlotPoints};
 
-use super::cell::{Cell, Verdict};
-use super::colour::{FAILED, INK};
-use super::grid::{Axis, MAX_COUNT, Param, Scale};
-use super::png::number as tick_label;
-use super::{GainMap, Metric, SweepOutcome, SweepParams, default_params, verdicts};
 use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::experiments::sweep::cell::{Cell, Verdict};
+use crate::experiments::sweep::colour::{FAILED, INK};
+use crate::experiments::sweep::grid::{Axis, MAX_COUNT, Param, Scale};
+use crate::experiments::sweep::png::number as tick_label;
+use crate::experiments::sweep::{
+    GainMap, Metric, SweepOutcome, SweepParams, default_params, verdicts,
+};
 use crate::render::Scene;
 use crate::sim::{Settings, presets};
 use crate::ui::modes::{grid, row};
@@ -354,7 +356,8 @@ impl JobModeView for GainMap {
         let [x, y, trials, threshold, metric] = parts.as_slice() else {
             return None;
         };
-        let axis = |s: &str| super::grid::parse_axis(&s.replacen(':', "=", 1)).ok();
+        let axis =
+            |s: &str| crate::experiments::sweep::grid::parse_axis(&s.replacen(':', "=", 1)).ok();
         let p = SweepParams {
             x: axis(x)?,
             y: axis(y)?,

@@ -5,11 +5,11 @@
 use egui::{Align2, Color32, FontId, Pos2};
 use glam::Vec2;
 
-use super::super::cell::Verdict;
-use super::super::colour::{self, FAILED, INK, Range, cell_colour, contour};
-use super::super::grid::Axis;
-use super::super::png::{number as tick_label, tick_fractions};
-use super::super::{Metric, SweepOutcome, SweepParams};
+use crate::experiments::sweep::cell::Verdict;
+use crate::experiments::sweep::colour::{self, FAILED, INK, Range, cell_colour, contour};
+use crate::experiments::sweep::grid::Axis;
+use crate::experiments::sweep::png::{number as tick_label, tick_fractions};
+use crate::experiments::sweep::{Metric, SweepOutcome, SweepParams};
 use crate::render::{Marker, Polyline, Rgba, Scene};
 use crate::sim::presets;
 use crate::view::modes::empty_scene;

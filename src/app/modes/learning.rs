@@ -13,14 +13,14 @@ use std::sync::Arc;
 use egui::{Key, Modifiers};
 use glam::UVec2;
 
-use super::Learning;
-use super::engine::{Command, Event, LearningEngine, LearningRunner};
-use super::tour::{Tour, TourStep};
 use crate::app::canvas::{self, CanvasContent, CanvasState};
 use crate::app::history::TrialHistory;
 use crate::app::mode_view::{ModeView, NewView, Throttle};
 use crate::app::{LOAD_THROTTLE, MAX_CANVAS_PATHS, MAX_PLOT_TRIALS};
 use crate::experiments::DynMode;
+use crate::experiments::learning::Learning;
+use crate::experiments::learning::engine::{Command, Event, LearningEngine, LearningRunner};
+use crate::experiments::learning::tour::{Tour, TourStep};
 use crate::render::Scene;
 use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError};
 use crate::ui::status::WorkerState;

@@ -4,8 +4,8 @@
 
 use egui_plot::{Line, LineStyle};
 
-use super::{Contrast, ContrastOutcome, ContrastParams, NullSpace};
 use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::experiments::contrast::{Contrast, ContrastOutcome, ContrastParams, NullSpace};
 use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::PAPER_DOF;

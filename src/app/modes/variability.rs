@@ -4,8 +4,8 @@
 
 use egui_plot::{Line, LineStyle};
 
-use super::{Variability, VariabilityOutcome};
 use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::experiments::variability::{Variability, VariabilityOutcome};
 use crate::render::{Marker, Polyline, Scene};
 use crate::sim::Settings;
 use crate::sim::variability::{MAX_CASES, MAX_SPREAD_DEG, PerturbMode, VariabilitySettings};
