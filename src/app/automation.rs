@@ -242,8 +242,18 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<String, 
     }
     let img = image::RgbaImage::from_raw(w as u32, h as u32, rgba)
         .ok_or_else(|| format!("screenshot of {w}×{h} has the wrong number of pixels"))?;
-    img.save(path)
-        .map_err(|e| format!("cannot write the screenshot {}: {e}", path.display()))?;
+    crate::output::write_file("--screenshot", path, |w| {
+        use image::ImageEncoder as _;
+        image::codecs::png::PngEncoder::new(w)
+            .write_image(
+                img.as_raw(),
+                img.width(),
+                img.height(),
+                image::ExtendedColorType::Rgba8,
+            )
+            .map_err(std::io::Error::other)
+    })
+    .map_err(|e| e.to_string())?;
     Ok(format!("wrote {} ({w}×{h})", path.display()))
 }
 

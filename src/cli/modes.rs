@@ -6,7 +6,6 @@
 //! bar runs on standard error; Ctrl-C stops the run between slices, and a mode with
 //! partial results (the gain map) still writes what had finished.
 
-use std::io::IsTerminal as _;
 use std::path::Path;
 
 use anyhow::Result;
@@ -38,23 +37,6 @@ pub fn subcommands() -> Vec<clap::Command> {
     })
 }
 
-/// A progress bar on standard error when it is a terminal (nothing otherwise).
-fn labelled_bar(label: &str) -> Option<indicatif::ProgressBar> {
-    if !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(1000);
-    let style = indicatif::ProgressStyle::with_template(
-        "{prefix} [{bar:40}] {percent:>3} % {elapsed_precise} (eta {eta})",
-    )
-    .map(|s| s.progress_chars("=> "));
-    if let Ok(style) = style {
-        bar.set_style(style);
-    }
-    bar.set_prefix(label.to_string());
-    Some(bar)
-}
-
 /// Runs the mode of `entry` on the command line `m`.
 pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
     let json = m.get_one::<String>("json").cloned();
@@ -71,20 +53,15 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
     // Ctrl-C or SIGTERM stops the run between slices; a mode with partial results (the
     // gain map) still writes what had finished.
     let cancel = Cancel::from_flag(super::run::interrupt_flag());
-    let bar = labelled_bar(entry.mode.key());
+    let bar = super::run::progress_bar(1000, "{prefix} {bar:30} {percent:>3} %  eta {eta}");
+    bar.set_prefix(entry.mode.key());
     let run = entry.mode.run_cli(
         &base,
         m,
-        &mut |f| {
-            if let Some(b) = &bar {
-                b.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64);
-            }
-        },
+        &mut |f| bar.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64),
         &cancel,
     );
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    bar.finish_and_clear();
     let run = match run {
         Err(experiments::CliError::Run(experiments::RunError::Cancelled)) => {
             anyhow::bail!("{}: interrupted; nothing was written", entry.mode.key())
@@ -122,18 +99,4 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
         std::process::exit(130);
     }
     Ok(())
-}
-
-/// A bar of `len` steps on stderr when it is a terminal, hidden otherwise (recordings).
-#[cfg(feature = "app")]
-pub fn progress_bar(len: u64) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(len);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:20} {pos}/{len}  eta {eta}") {
-        bar.set_style(style);
-    }
-    bar
 }

@@ -81,7 +81,7 @@ pub fn record(a: &RecordArgs) -> Result<()> {
     let opts = ViewOptions::default();
     let mut renderer =
         OffscreenRenderer::new().context("cannot render without a graphics adapter")?;
-    let bar = super::modes::progress_bar(frames);
+    let bar = super::run::progress_bar(frames, "{bar:20} {pos}/{len} frames  eta {eta}");
     let mut gif_bytes = Vec::new();
     {
         let (w, h) = (

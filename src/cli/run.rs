@@ -109,15 +109,23 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
     flag
 }
 
-/// A progress bar on stderr when it is a terminal, hidden otherwise.
+/// The trials' progress bar on stderr when it is a terminal, hidden otherwise.
 pub fn progress(trials: usize) -> ProgressBar {
+    // Short enough for an 80-column terminal: a wrapped bar redraws on two lines.
+    progress_bar(
+        trials as u64,
+        "{bar:20} {pos}/{len} trials  eta {eta}  {msg}",
+    )
+}
+
+/// A progress bar of `len` steps drawn with `template` on stderr when it is a terminal,
+/// hidden otherwise (every long command's).
+pub fn progress_bar(len: u64, template: &str) -> ProgressBar {
     if !io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
-    let bar = ProgressBar::new(trials as u64);
-    // Short enough for an 80-column terminal: a wrapped bar redraws on two lines.
-    if let Ok(style) = ProgressStyle::with_template("{bar:20} {pos}/{len} trials  eta {eta}  {msg}")
-    {
+    let bar = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template(template) {
         bar.set_style(style);
     }
     bar

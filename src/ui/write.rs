@@ -303,12 +303,19 @@ impl WriteUi {
     }
 }
 
-/// Writes settings as preset TOML, atomically (a temporary file beside it, renamed).
+/// Writes settings as preset TOML, atomically (`crate::output`: a temporary file beside
+/// it, renamed).
 pub fn save_preset(settings: &Settings, path: &std::path::Path) -> Result<(), String> {
     let text = crate::sim::presets::to_toml(settings).map_err(|e| e.to_string())?;
-    let tmp = path.with_extension("toml.tmp");
-    std::fs::write(&tmp, text).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        crate::output::write_text("Save as preset", path, &text).map_err(|e| e.to_string())
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = (path, text);
+        Err("the browser cannot write files: copy the link instead".into())
+    }
 }
 
 /// The panel; returns whether the settings changed (the caller reloads and learns).
