@@ -212,6 +212,19 @@ pub trait JobModeView: JobMode + Sized {
     }
 
     /// The hint at the bottom of the canvas.
+    /// A canvas of the mode's own beside the 2-D scene (e.g. a 3-D view): draw into
+    /// (part of) `rect`, handle its input, and return the part left for the 2-D scene
+    /// (default: all of it, no canvas of its own).
+    fn own_canvas(
+        &self,
+        _ui: &mut egui::Ui,
+        rect: Rect,
+        _outcome: &Self::Outcome,
+        _params: &Self::Params,
+    ) -> Rect {
+        rect
+    }
+
     fn canvas_hint(&self) -> &'static str {
         "drag: pan · wheel: zoom · double-click: fit"
     }
@@ -475,10 +488,11 @@ impl<M: JobModeView> ModeView for JobView<M> {
     }
 
     fn canvas(&mut self, ui: &mut egui::Ui) {
-        let (rect, resp) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+        let (full, _) = ui.allocate_exact_size(ui.available_size(), Sense::hover());
         let ppp = ui.ctx().pixels_per_point();
-        ui::probe::record(ui.ctx(), ui::probe::MODE_CANVAS, rect);
+        ui::probe::record(ui.ctx(), ui::probe::MODE_CANVAS, full);
         let Some(outcome) = self.outcome.clone() else {
+            let rect = full;
             ui.painter().rect_filled(rect, 0.0, colour32(PAPER));
             let text = match self.error {
                 Some(_) => "no result (see the note on the left)",
@@ -493,6 +507,12 @@ impl<M: JobModeView> ModeView for JobView<M> {
             );
             return;
         };
+        let rect = self.mode.own_canvas(ui, full, &outcome, &self.params);
+        let resp = ui.interact(
+            rect,
+            egui::Id::unique(("mode_canvas", M::KEY)),
+            Sense::click_and_drag(),
+        );
         let mut scene = self
             .mode
             .scene(&outcome, &self.params, self.error.is_some());
@@ -527,9 +547,9 @@ impl<M: JobModeView> ModeView for JobView<M> {
         };
         self.mode
             .overlay(&ui.painter_at(rect), &to_screen, &outcome, &self.params);
-        self.legend(ui, rect, &outcome);
-        ui.painter_at(rect).text(
-            Pos2::new(rect.min.x + 10.0, rect.max.y - 8.0),
+        self.legend(ui, full, &outcome);
+        ui.painter_at(full).text(
+            Pos2::new(full.min.x + 10.0, full.max.y - 8.0),
             Align2::LEFT_BOTTOM,
             self.mode.canvas_hint(),
             FontId::proportional(11.0),

@@ -15,6 +15,7 @@
 //! | `canvas` | [`CanvasCallback`], [`register`]: the egui-wgpu paint callback |
 //! | [`offscreen`] | [`OffscreenRenderer`]: headless device → [`image::RgbaImage`] |
 //! | [`snapshot`] | reference-image comparison for screenshot tests |
+//! | [`space`] | the 3-D canvas: [`space::SpaceScene`], orbit camera, the depth pass |
 //!
 //! Frame of the data: world x right, y up, metres; screen origin top-left, y down,
 //! physical pixels. Colours are sRGB-encoded with straight alpha (see [`scene::Rgba`]).
@@ -31,6 +32,7 @@ mod renderer;
 pub mod scene;
 mod shapes;
 pub mod snapshot;
+pub mod space;
 
 pub use bounds::Bounds;
 pub use camera::Camera2d;

@@ -14,6 +14,9 @@ use image::RgbaImage;
 use super::gpu::RendererConfig;
 use super::renderer::Renderer;
 use super::scene::Scene;
+use super::space::{
+    SPACE_COLOUR_FORMAT, SPACE_DEPTH_FORMAT, SPACE_SAMPLES, SpaceRenderer, SpaceScene,
+};
 
 /// Colour format of the offscreen target (and of the PNGs it produces).
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -87,6 +90,8 @@ pub struct OffscreenRenderer {
     renderer: Renderer,
     options: OffscreenOptions,
     target: Option<Target>,
+    space: Option<SpaceRenderer>,
+    space_readback: Option<(UVec2, wgpu::Buffer, u32)>,
 }
 
 impl OffscreenRenderer {
@@ -154,6 +159,8 @@ impl OffscreenRenderer {
             renderer,
             options: OffscreenOptions { sample_count },
             target: None,
+            space: None,
+            space_readback: None,
         })
     }
 
@@ -180,14 +187,7 @@ impl OffscreenRenderer {
     /// Render `scene` at `scene.camera.viewport` and read the pixels back.
     pub fn render(&mut self, scene: &Scene) -> Result<RgbaImage, RenderError> {
         let size = scene.camera.viewport;
-        let max = self.device.limits().max_texture_dimension_2d;
-        if size.x == 0 || size.y == 0 || size.x > max || size.y > max {
-            return Err(RenderError::InvalidSize {
-                width: size.x,
-                height: size.y,
-                max,
-            });
-        }
+        self.check_size(size)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let result = self.render_unscoped(scene, size);
         if let Some(e) = pollster::block_on(scope.pop()) {
@@ -233,52 +233,98 @@ impl OffscreenRenderer {
             });
             self.renderer.paint(&mut pass);
         }
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &target.texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &target.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(target.padded_row),
-                    rows_per_image: Some(size.y),
-                },
-            },
-            extent(size),
-        );
-        let submission = self.queue.submit([encoder.finish()]);
+        read_back(
+            &self.device,
+            &self.queue,
+            encoder,
+            &target.texture,
+            &target.readback,
+            target.padded_row,
+            size,
+        )
+    }
 
-        let slice = target.readback.slice(..);
-        let (tx, rx) = mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.device.poll(wgpu::PollType::Wait {
-            submission_index: Some(submission),
-            timeout: None,
-        })?;
-        rx.recv()
-            .map_err(|_| RenderError::Readback("the map callback never ran".into()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-
-        let row = size.x as usize * 4;
-        let mut pixels = Vec::with_capacity(row * size.y as usize);
-        {
-            let mapped = slice
-                .get_mapped_range()
-                .map_err(|e| RenderError::Readback(e.to_string()))?;
-            for y in 0..size.y as usize {
-                let start = y * target.padded_row as usize;
-                pixels.extend_from_slice(&mapped[start..start + row]);
-            }
+    /// Render the 3-D `scene` at `scene.camera.viewport` (with its depth pass, as the
+    /// window does) and read the pixels back.
+    pub fn render_space(&mut self, scene: &SpaceScene) -> Result<RgbaImage, RenderError> {
+        let size = scene.camera.viewport;
+        self.check_size(size)?;
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let result = self.render_space_unscoped(scene, size);
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(RenderError::Gpu(e.to_string()));
         }
-        target.readback.unmap();
-        RgbaImage::from_raw(size.x, size.y, pixels)
-            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong length".into()))
+        result
+    }
+
+    fn render_space_unscoped(
+        &mut self,
+        scene: &SpaceScene,
+        size: UVec2,
+    ) -> Result<RgbaImage, RenderError> {
+        if self.space.is_none() {
+            let flags = self
+                .adapter
+                .get_texture_format_features(SPACE_COLOUR_FORMAT)
+                .flags;
+            let depth = self
+                .adapter
+                .get_texture_format_features(SPACE_DEPTH_FORMAT)
+                .flags;
+            let samples = if flags.sample_count_supported(SPACE_SAMPLES)
+                && depth.sample_count_supported(SPACE_SAMPLES)
+            {
+                SPACE_SAMPLES
+            } else {
+                1
+            };
+            let config = RendererConfig::new(OFFSCREEN_FORMAT);
+            self.space = Some(SpaceRenderer::new(&self.device, config, samples));
+        }
+        if self.space_readback.as_ref().is_none_or(|r| r.0 != size) {
+            let (buffer, padded) = readback_buffer(&self.device, size);
+            self.space_readback = Some((size, buffer, padded));
+        }
+        let (Some(space), Some((_, readback, padded_row))) =
+            (self.space.as_mut(), self.space_readback.as_ref())
+        else {
+            unreachable!("made above");
+        };
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("bernstein offscreen 3-D"),
+            });
+        space.draw(&self.device, &self.queue, &mut encoder, 0, scene);
+        let Some(picture) = space.picture(0) else {
+            return Err(RenderError::Readback("the 3-D picture was not made".into()));
+        };
+        read_back(
+            &self.device,
+            &self.queue,
+            encoder,
+            picture,
+            readback,
+            *padded_row,
+            size,
+        )
+    }
+
+    /// The 3-D renderer (after a first [`Self::render_space`]).
+    pub fn space_renderer(&self) -> Option<&SpaceRenderer> {
+        self.space.as_ref()
+    }
+
+    fn check_size(&self, size: UVec2) -> Result<(), RenderError> {
+        let max = self.device.limits().max_texture_dimension_2d;
+        if size.x == 0 || size.y == 0 || size.x > max || size.y > max {
+            return Err(RenderError::InvalidSize {
+                width: size.x,
+                height: size.y,
+                max,
+            });
+        }
+        Ok(())
     }
 
     fn create_target(&self, size: UVec2) -> Target {
@@ -308,14 +354,7 @@ impl OffscreenRenderer {
                 })
                 .create_view(&wgpu::TextureViewDescriptor::default())
         });
-        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let padded_row = (size.x * 4).div_ceil(align) * align;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bernstein offscreen readback"),
-            size: u64::from(padded_row) * u64::from(size.y),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let (readback, padded_row) = readback_buffer(&self.device, size);
         Target {
             size,
             texture,
@@ -325,6 +364,78 @@ impl OffscreenRenderer {
             padded_row,
         }
     }
+}
+
+/// A buffer for reading back an image of `size`, and its row pitch.
+fn readback_buffer(device: &wgpu::Device, size: UVec2) -> (wgpu::Buffer, u32) {
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded_row = (size.x * 4).div_ceil(align) * align;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("bernstein offscreen readback"),
+        size: u64::from(padded_row) * u64::from(size.y),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    (buffer, padded_row)
+}
+
+/// Finish `encoder` with a copy of `texture` into `readback`, submit, wait, and return
+/// the pixels.
+fn read_back(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    mut encoder: wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+    readback: &wgpu::Buffer,
+    padded_row: u32,
+    size: UVec2,
+) -> Result<RgbaImage, RenderError> {
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row),
+                rows_per_image: Some(size.y),
+            },
+        },
+        extent(size),
+    );
+    let submission = queue.submit([encoder.finish()]);
+
+    let slice = readback.slice(..);
+    let (tx, rx) = mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    device.poll(wgpu::PollType::Wait {
+        submission_index: Some(submission),
+        timeout: None,
+    })?;
+    rx.recv()
+        .map_err(|_| RenderError::Readback("the map callback never ran".into()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+
+    let row = size.x as usize * 4;
+    let mut pixels = Vec::with_capacity(row * size.y as usize);
+    {
+        let mapped = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        for y in 0..size.y as usize {
+            let start = y * padded_row as usize;
+            pixels.extend_from_slice(&mapped[start..start + row]);
+        }
+    }
+    readback.unmap();
+    RgbaImage::from_raw(size.x, size.y, pixels)
+        .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong length".into()))
 }
 
 fn extent(size: UVec2) -> wgpu::Extent3d {

@@ -2,13 +2,14 @@
 //! last trial, the plots (f_k against f_d, σ_k against σ_d, the per-trial errors on a log
 //! scale with the (1 − ψ)^k line, P_t v_k against v_d, q_k against q_d) and the canvas.
 //!
-//! The canvas (2-D renderer) shows two views side by side: on the left the **view from
-//! above** (world (−y, x): the writer's right to the right, forward up) with the arm's
-//! postures at 0 and T, the target and the ink; on the right the **unrolled paper**: the
-//! target and the ink mapped back through the surface's chart (u to the writer's right, v
-//! away from the writer). The ink is coloured per trial, its width follows the pressing
-//! force and it has gaps where f < 0 (the pen would lift). The 3-D canvas with a depth
-//! buffer of HANDWRITING.md §8 is not built yet.
+//! The canvas shows two views side by side: on the left the **3-D canvas** ([`space`]:
+//! our depth pass, an orbit camera, the arm at 0 and T, the surface, the ink, the
+//! pressing force), on the right the **unrolled paper** (2-D renderer): the target and
+//! the ink mapped back through the surface's chart (u to the writer's right, v away from
+//! the writer). The ink is coloured per trial, its width follows the pressing force and
+//! it has gaps where f < 0 (the pen would lift).
+
+pub mod space;
 
 use egui_plot::{Line, LineStyle};
 use glam::Vec2;
@@ -18,7 +19,7 @@ use crate::experiments::handwriting::{
     Handwriting, HandwritingOutcome, HandwritingParams, with_surface,
 };
 use crate::render::colour::TARGET;
-use crate::render::{ArmPose, Marker, Polyline, Scene};
+use crate::render::{Marker, Polyline, Scene};
 use crate::sim::gravity::Compensation;
 use crate::sim::task::handwriting::{LearningGain3, PressingForce};
 use crate::sim::tools::surface::SURFACE_NAMES;
@@ -272,14 +273,6 @@ fn v2(p: [f64; 2]) -> Vec2 {
     Vec2::new(p[0] as f32, p[1] as f32)
 }
 
-/// Where the unrolled paper sits beside the view from above [m].
-const PAPER_OFFSET: Vec2 = Vec2::new(0.22, 0.42);
-
-/// A point of E³ seen from above: (−y, x).
-fn above(x: &[f64; 3]) -> Vec2 {
-    Vec2::new(-x[1] as f32, x[0] as f32)
-}
-
 /// Ink as polylines of chunks of 40 samples, each as wide as its mean force; none where
 /// f < 0.
 fn ink(
@@ -304,8 +297,10 @@ fn ink(
     }
 }
 
-/// The view from above with the postures at 0 and T, and the unrolled paper beside it.
-pub fn paper_scene(o: &HandwritingOutcome) -> Scene {
+/// The unrolled paper: the target and the ink of every trial mapped back through the
+/// surface's chart (u to the writer's right, v away from the writer), in metres.
+/// Only the first `shown` trials are drawn (all when larger).
+pub fn paper_scene(o: &HandwritingOutcome, shown: usize) -> Scene {
     let mut scene = empty_scene();
     let run = &o.run;
     let task = &run.task;
@@ -317,41 +312,14 @@ pub fn paper_scene(o: &HandwritingOutcome) -> Scene {
         .fold(0.0, f64::max)
         .max(1e-9);
     let k = run.trials.len();
-    // From above.
-    let target: Vec<Vec2> = (0..=task.steps)
-        .map(|i| above(&task.target[2 * i].x.into()))
-        .collect();
-    scene
-        .polylines
-        .push(Polyline::new(target, TARGET, 1.2).dashed(5.0, 4.0));
-    let posture = |q: &[f64; 4]| -> Vec<Vec2> {
-        task.arm
-            .joint_positions(&nalgebra::Vector4::from(*q))
-            .iter()
-            .map(|p| above(&(*p).into()))
-            .collect()
-    };
-    if let Some(last) = run.trials.last() {
-        if let Some(q) = last.q.first() {
-            scene.arms.push(ArmPose::new(posture(q)).ghost(0.3));
-        }
-        if let Some(q) = last.q.last() {
-            scene.arms.push(ArmPose::new(posture(q)).ghost(0.85));
-        }
-    }
-    for (j, tr) in run.trials.iter().enumerate() {
-        let pts: Vec<Vec2> = tr.x.iter().map(above).collect();
-        ink(&mut scene, &pts, &tr.force, f_ref, case_colour(j, k));
-    }
-    // Unrolled.
-    let unrolled = |x: &nalgebra::Vector3<f64>| v2(surf.unchart(x)) + PAPER_OFFSET;
+    let unrolled = |x: &nalgebra::Vector3<f64>| v2(surf.unchart(x));
     let target: Vec<Vec2> = (0..=task.steps)
         .map(|i| unrolled(&task.target[2 * i].x))
         .collect();
     scene
         .polylines
         .push(Polyline::new(target.clone(), TARGET, 1.2).dashed(5.0, 4.0));
-    for (j, tr) in run.trials.iter().enumerate() {
+    for (j, tr) in run.trials.iter().take(shown).enumerate() {
         let pts: Vec<Vec2> =
             tr.x.iter()
                 .map(|x| unrolled(&nalgebra::Vector3::from(*x)))
@@ -387,14 +355,32 @@ impl JobModeView for Handwriting {
     }
 
     fn scene(&self, o: &HandwritingOutcome, _p: &HandwritingParams, _refused: bool) -> Scene {
-        paper_scene(o)
+        paper_scene(o, usize::MAX)
+    }
+
+    fn own_canvas(
+        &self,
+        ui: &mut egui::Ui,
+        rect: egui::Rect,
+        o: &HandwritingOutcome,
+        _p: &HandwritingParams,
+    ) -> egui::Rect {
+        let split = rect.min.x + (0.62 * rect.width()).round();
+        let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.max.y));
+        space::canvas(ui, left, o, usize::MAX);
+        ui.painter().vline(
+            split,
+            rect.y_range(),
+            egui::Stroke::new(1.0, egui::Color32::from_gray(200)),
+        );
+        egui::Rect::from_min_max(egui::pos2(split + 1.0, rect.min.y), rect.max)
     }
 
     fn legend(&self, o: &HandwritingOutcome) -> Vec<LegendRow> {
         let k = o.run.trials.len();
         let mut rows = vec![
             (
-                "left: from above, postures at 0 and T · right: the unrolled paper".into(),
+                "left: in 3-D, the arm at 0 (pale) and T · right: the unrolled paper".into(),
                 [0.35, 0.35, 0.38, 0.8],
                 false,
             ),
@@ -412,6 +398,6 @@ impl JobModeView for Handwriting {
     }
 
     fn canvas_hint(&self) -> &'static str {
-        "left: from above · right: the unrolled paper · drag: pan · wheel: zoom · double-click: fit"
+        "3-D: drag orbits, right- or shift-drag pans, wheel zooms, double-click resets · paper: drag pans, wheel zooms"
     }
 }

@@ -1,0 +1,258 @@
+//! The 3-D canvas of handwriting: the surface as a sheet of squared paper around the
+//! target, the arm as shaded capsules at t = 0 (pale) and t = T, the target as a dashed
+//! band on the surface, the ink of each trial (coloured per trial, as wide as the
+//! pressing force, with gaps where f < 0) and an arrow of the pressing force at the pen
+//! at t = T; and the widget that orbits it (drag orbits, right-drag or shift-drag pans,
+//! the wheel zooms, a double-click resets, a button looks from above).
+
+use egui::{Rect, Sense};
+use glam::{UVec2, Vec2, Vec3};
+use nalgebra::Vector3;
+
+use crate::experiments::handwriting::HandwritingOutcome;
+use crate::render::colour::{ARM_LINK, ENDPOINT, TARGET};
+use crate::render::space::{
+    Arrow, Ball, Capsule, OrbitCamera, Ribbon, Sheet, SpaceCallback, SpaceScene,
+};
+use crate::view::modes::case_colour;
+
+/// Ink [m] at the largest desired pressing force; it scales with f.
+pub const INK_WIDTH: f32 = 1.6e-3;
+/// The pressing-force arrow's length at the largest desired force [m].
+pub const ARROW_LENGTH: f32 = 0.04;
+/// Radii of the upper arm, forearm and hand + pen [m].
+const LINK_RADII: [f32; 3] = [0.016, 0.012, 0.006];
+/// Grid points of the sheet along each chart direction.
+const SHEET_POINTS: usize = 48;
+/// Squares of the paper [m].
+const SQUARE: f32 = 0.01;
+
+fn v3(x: &Vector3<f64>) -> Vec3 {
+    Vec3::new(x.x as f32, x.y as f32, x.z as f32)
+}
+
+fn a3(x: &[f64; 3]) -> Vec3 {
+    Vec3::new(x[0] as f32, x[1] as f32, x[2] as f32)
+}
+
+/// The scene after the first `shown` trials of `o` (all when larger), seen by `camera`.
+pub fn space_scene(o: &HandwritingOutcome, shown: usize, camera: OrbitCamera) -> SpaceScene {
+    let run = &o.run;
+    let task = &run.task;
+    let surf = &task.surface;
+    let mut scene = SpaceScene::new(camera);
+    scene.background = [0.93, 0.94, 0.96, 1.0];
+    let normal = |x: &Vector3<f64>| v3(&surf.gradient(x));
+
+    // The sheet: the chart box of the target with a margin.
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &task.target {
+        let uv = surf.unchart(&p.x);
+        for k in 0..2 {
+            lo[k] = lo[k].min(uv[k]);
+            hi[k] = hi[k].max(uv[k]);
+        }
+    }
+    if lo[0].is_finite() && hi[0].is_finite() {
+        let margin = 0.35 * (hi[0] - lo[0]).max(hi[1] - lo[1]) + 0.015;
+        let n = SHEET_POINTS;
+        let mut sheet = Sheet {
+            rows: n,
+            cols: n,
+            positions: Vec::with_capacity(n * n),
+            normals: Vec::with_capacity(n * n),
+            chart: Vec::with_capacity(n * n),
+            colour: [0.99, 0.985, 0.97, 1.0],
+            spacing: SQUARE,
+        };
+        for r in 0..n {
+            let v = lo[1] - margin + (hi[1] - lo[1] + 2.0 * margin) * r as f64 / (n - 1) as f64;
+            for c in 0..n {
+                let u = lo[0] - margin + (hi[0] - lo[0] + 2.0 * margin) * c as f64 / (n - 1) as f64;
+                let x = surf.chart(u, v).x;
+                sheet.positions.push(v3(&x));
+                sheet.normals.push(normal(&x));
+                sheet.chart.push(Vec2::new(u as f32, v as f32));
+            }
+        }
+        scene.sheets.push(sheet);
+    }
+
+    // The target, a dashed band just above the paper.
+    let target: Vec<Vec3> = task.target.iter().step_by(2).map(|p| v3(&p.x)).collect();
+    let target_n: Vec<Vec3> = task
+        .target
+        .iter()
+        .step_by(2)
+        .map(|p| normal(&p.x))
+        .collect();
+    scene.ribbons.push(Ribbon {
+        points: target
+            .iter()
+            .zip(&target_n)
+            .map(|(p, n)| *p + 1e-4 * *n)
+            .collect(),
+        normals: target_n,
+        widths: vec![0.7e-3; target.len()],
+        colour: TARGET,
+        dash: Some((3e-3, 2e-3)),
+    });
+
+    // The ink of each trial shown, later trials on top.
+    let f_ref = task
+        .pressing_force
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    let k = run.trials.len();
+    for (j, tr) in run.trials.iter().take(shown).enumerate() {
+        let lift = 1.5e-4 + 4e-5 * j as f32;
+        let mut ribbon = Ribbon {
+            points: Vec::with_capacity(tr.x.len()),
+            normals: Vec::with_capacity(tr.x.len()),
+            widths: Vec::with_capacity(tr.x.len()),
+            colour: case_colour(j, k),
+            dash: None,
+        };
+        for (x, f) in tr.x.iter().zip(&tr.force) {
+            let n = normal(&Vector3::from(*x));
+            ribbon.points.push(a3(x) + lift * n);
+            ribbon.normals.push(n);
+            ribbon.widths.push(if *f >= 0.0 {
+                (INK_WIDTH * (*f / f_ref) as f32).clamp(0.25e-3, 4e-3)
+            } else {
+                -1.0
+            });
+        }
+        scene.ribbons.push(ribbon);
+    }
+
+    // The arm of the last trial shown, at 0 (pale) and at T, on a post standing on the
+    // level of the lowest point of the sheet; and the pressing force.
+    let floor = scene
+        .sheets
+        .iter()
+        .flat_map(|s| s.positions.iter().map(|p| p.z))
+        .fold(f32::INFINITY, f32::min);
+    if let Some(tr) = run.trials.get(shown.min(k).wrapping_sub(1)) {
+        for (q, colour) in [
+            (tr.q.first(), [0.80, 0.83, 0.88, 1.0]),
+            (tr.q.last(), ARM_LINK),
+        ] {
+            let Some(q) = q else { continue };
+            let joints = task.arm.joint_positions(&nalgebra::Vector4::from(*q));
+            let joints: Vec<Vec3> = joints.iter().map(v3).collect();
+            scene.capsules.push(Capsule {
+                a: Vec3::new(joints[0].x, joints[0].y, floor.min(joints[0].z - 0.05)),
+                b: joints[0],
+                radius: 0.012,
+                colour: [0.62, 0.64, 0.68, 1.0],
+            });
+            for (i, r) in LINK_RADII.iter().enumerate() {
+                scene.capsules.push(Capsule {
+                    a: joints[i],
+                    b: joints[i + 1],
+                    radius: *r,
+                    colour,
+                });
+            }
+            for (i, j) in joints.iter().enumerate().take(3) {
+                scene.balls.push(Ball {
+                    centre: *j,
+                    radius: LINK_RADII[i] * 1.15,
+                    colour: [0.25, 0.27, 0.32, 1.0],
+                });
+            }
+        }
+        if let (Some(x), Some(f)) = (tr.x.last(), tr.force.last()) {
+            let tip = a3(x);
+            let n = normal(&Vector3::from(*x));
+            let length = ARROW_LENGTH * (*f / f_ref).abs() as f32;
+            if length > 1e-4 {
+                // The force the pen presses into the paper with (along −n for f > 0).
+                let dir = if *f >= 0.0 { -n } else { n };
+                scene.arrows.push(Arrow {
+                    from: tip - length * dir,
+                    to: tip,
+                    radius: 1.5e-3,
+                    colour: ENDPOINT,
+                });
+            }
+        }
+    }
+    scene
+}
+
+/// A camera from the default direction fitted to what `scene` shows at `viewport`.
+pub fn fitted_camera(scene: &SpaceScene, viewport: UVec2) -> OrbitCamera {
+    OrbitCamera::new(Vec3::ZERO, 1.0, viewport).fit(&scene.outline())
+}
+
+/// What the 3-D canvas keeps between frames (in egui's memory): the camera once the user
+/// moved it (`None`: fitted every frame) and the surface it was fitted to.
+#[derive(Clone, Debug, Default)]
+struct Orbit {
+    camera: Option<OrbitCamera>,
+    surface: String,
+}
+
+/// The 3-D canvas in `rect`, with its camera controls.
+pub fn canvas(ui: &mut egui::Ui, rect: Rect, o: &HandwritingOutcome, shown: usize) {
+    let id = egui::Id::unique("handwriting_orbit");
+    let ppp = ui.ctx().pixels_per_point();
+    let viewport = crate::render::viewport_for_rect(rect, ppp);
+    let surface = o.run.task.settings.surface.kind().to_string();
+    let mut orbit: Orbit = ui.data(|d| d.get_temp(id)).unwrap_or_default();
+    if orbit.surface != surface {
+        orbit = Orbit {
+            camera: None,
+            surface,
+        };
+    }
+    let mut scene = space_scene(o, shown, OrbitCamera::new(Vec3::ZERO, 1.0, viewport));
+    let outline = scene.outline();
+    let fitted = OrbitCamera::new(Vec3::ZERO, 1.0, viewport).fit(&outline);
+    let mut camera = orbit.camera.unwrap_or(fitted).with_viewport(viewport);
+
+    let resp = ui.interact(rect, id, Sense::click_and_drag());
+    if resp.double_clicked() {
+        orbit.camera = None;
+        camera = fitted;
+    } else if resp.dragged() {
+        let delta = resp.drag_delta() * ppp;
+        let delta = Vec2::new(delta.x, delta.y);
+        let pan = resp.dragged_by(egui::PointerButton::Secondary)
+            || resp.dragged_by(egui::PointerButton::Middle)
+            || ui.input(|i| i.modifiers.shift);
+        if pan {
+            camera.pan(delta);
+        } else {
+            camera.orbit(delta);
+        }
+        orbit.camera = Some(camera);
+    }
+    if resp.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            camera.zoom((scroll / 200.0).exp());
+            orbit.camera = Some(camera);
+        }
+    }
+    scene.camera = camera;
+    ui.painter()
+        .add(SpaceCallback::paint_callback(rect, ppp, scene));
+    let button = Rect::from_min_size(
+        egui::pos2(rect.max.x - 122.0, rect.min.y + 8.0),
+        egui::vec2(114.0, 22.0),
+    );
+    if ui
+        .put(button, egui::Button::new("view from above"))
+        .on_hover_text("Look straight down on the target (double-click: the first view).")
+        .clicked()
+    {
+        orbit.camera = Some(fitted.from_above().fit(&outline));
+        ui.ctx().request_repaint();
+    }
+    ui.data_mut(|d| d.insert_temp(id, orbit));
+}
