@@ -168,14 +168,14 @@ fn handwriting_in_3d_and_on_the_unrolled_paper_for_each_surface() {
             assert_eq!(scene.capsules.len(), 8);
             assert_eq!(scene.arrows.len(), 1, "{name}: the pressing force at T");
             let image = r.render_space(&scene).unwrap();
-            if let Err(e) = compare_or_update(&format!("{dir}/space_{name}_{shown}.png"), &image) {
+            if let Err(e) = compare_or_update(format!("{dir}/space_{name}_{shown}.png"), &image) {
                 failures.push(e.to_string());
             }
         }
         let mut paper = paper_scene(&o, 10);
         paper.camera = fit_camera(&paper, viewport);
         let image = r.render(&paper).unwrap();
-        if let Err(e) = compare_or_update(&format!("{dir}/space_{name}_paper.png"), &image) {
+        if let Err(e) = compare_or_update(format!("{dir}/space_{name}_paper.png"), &image) {
             failures.push(e.to_string());
         }
     }
@@ -200,4 +200,57 @@ fn the_ink_follows_the_pen_on_the_picture() {
     let c = image.get_pixel(s.x as u32, s.y as u32).0;
     let paper = image.get_pixel(2, 2).0;
     assert_ne!(c, paper, "ink at {s}");
+}
+/// Not a check: prints the median time of render + readback of the 3-D canvas of the
+/// table after 10 trials at 1280×720, and of its parts. Run with
+/// `cargo test --release --test render_space -- --ignored --nocapture timing`.
+#[test]
+#[ignore]
+fn timing_render_and_readback() {
+    let viewport = UVec2::new(1280, 720);
+    let o = learned("table", 10);
+    let mut full = space_scene(&o, 10, OrbitCamera::new(Vec3::ZERO, 1.0, viewport));
+    full.camera = fitted_camera(&full, viewport);
+    let mut r = renderer();
+    let median = |r: &mut OffscreenRenderer, s: &SpaceScene| {
+        r.render_space(s).unwrap();
+        let mut t: Vec<f64> = (0..30)
+            .map(|_| {
+                let t0 = std::time::Instant::now();
+                r.render_space(s).unwrap();
+                t0.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    };
+    let mut s = full.clone();
+    s.sheets.clear();
+    s.capsules.clear();
+    s.balls.clear();
+    s.ribbons.clear();
+    s.arrows.clear();
+    println!("background only: {:.2} ms", median(&mut r, &s));
+    s.sheets = full.sheets.clone();
+    println!("+ paper: {:.2} ms", median(&mut r, &s));
+    s.capsules = full.capsules.clone();
+    s.balls = full.balls.clone();
+    s.arrows = full.arrows.clone();
+    println!("+ arm and force: {:.2} ms", median(&mut r, &s));
+    s.ribbons = full.ribbons.clone();
+    let t = median(&mut r, &s);
+    let (v, i) = r.space_renderer().unwrap().mesh_size();
+    println!(
+        "+ target and 10 inks (all, {v} vertices, {} triangles): {t:.2} ms",
+        i / 3
+    );
+    let t0 = std::time::Instant::now();
+    let mut mesh = bernstein::render::space::Mesh::default();
+    for _ in 0..30 {
+        bernstein::render::space::tessellate(&full, &mut mesh);
+    }
+    println!(
+        "of which tessellation: {:.2} ms",
+        t0.elapsed().as_secs_f64() * 1e3 / 30.0
+    );
 }

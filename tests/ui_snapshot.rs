@@ -579,3 +579,93 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
         .collect();
     assert_eq!(rms, outcome.cell(2, 0).unwrap().rms_per_trial);
 }
+
+fn handwriting_view<'a>(
+    h: &'a Harness<'_, BernsteinApp>,
+) -> &'a JobView<bernstein::experiments::handwriting::Handwriting> {
+    h.state()
+        .view_as::<JobView<bernstein::experiments::handwriting::Handwriting>>()
+        .expect("the handwriting mode")
+}
+
+/// Pixels of `a` and `b` inside `rect` (points) that differ by more than 8 in a channel.
+fn differing_pixels(a: &image::RgbaImage, b: &image::RgbaImage, rect: egui::Rect) -> usize {
+    let mut n = 0;
+    for y in rect.min.y as u32..(rect.max.y as u32).min(a.height()) {
+        for x in rect.min.x as u32..(rect.max.x as u32).min(a.width()) {
+            let (p, q) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
+            if p.iter().zip(q).any(|(u, v)| u.abs_diff(v) > 8) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn handwriting_opens_in_3d_orbits_and_relearns_when_a_slider_moves() {
+    let mut h = harness(presets::paper(), 0);
+    settle(&mut h, 20);
+    h.get_by_label("Handwriting (3-D)").click();
+    settle_mode(&mut h, 60);
+    assert_eq!(h.state().mode(), "handwriting");
+    let v = handwriting_view(&h);
+    assert!(v.error().is_none(), "{:?}", v.error());
+    assert_eq!(v.outcome().unwrap().run.trials.len(), 10);
+    h.get_by_label("view from above");
+    let canvas = probe::get(&h.ctx, probe::MODE_CANVAS).expect("the canvas probe");
+    // The 3-D view is the left part of the canvas; the unrolled paper the right.
+    let left = egui::Rect::from_min_size(
+        canvas.min,
+        egui::vec2(0.6 * canvas.width(), canvas.height()),
+    );
+    let before = h.render().expect("renders");
+
+    // A drag on the 3-D view orbits it.
+    let from = left.center();
+    h.hover_at(from);
+    h.drag_at(from);
+    h.step();
+    for i in 1..=4 {
+        h.hover_at(from + egui::vec2(20.0 * i as f32, -8.0 * i as f32));
+        h.step();
+    }
+    h.drop_at(from + egui::vec2(80.0, -32.0));
+    h.run_steps(2);
+    let orbited = h.render().expect("renders");
+    let changed = differing_pixels(&before, &orbited, left);
+    assert!(
+        changed > 2000,
+        "orbiting changed {changed} pixels of the 3-D view"
+    );
+    let right = egui::Rect::from_min_max(
+        egui::pos2(canvas.min.x + 0.66 * canvas.width(), canvas.min.y + 40.0),
+        canvas.max - egui::vec2(0.0, 30.0),
+    );
+    assert_eq!(
+        differing_pixels(&before, &orbited, right),
+        0,
+        "the paper stays"
+    );
+
+    // "view from above" changes the view again.
+    h.get_by_label("view from above").click();
+    h.run_steps(3);
+    let above = h.render().expect("renders");
+    assert!(differing_pixels(&orbited, &above, left) > 2000);
+
+    // A slider re-learns.
+    let submitted = handwriting_view(&h).submitted();
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "κ stiffness")
+        .set_value_accesskit(30.0);
+    h.step();
+    settle_mode(&mut h, 60);
+    let v = handwriting_view(&h);
+    assert_eq!(v.params.settings.gains.stiffness, 30.0);
+    assert_eq!(v.submitted(), submitted + 1);
+    assert_eq!(
+        v.outcome().unwrap().run.task.settings.gains.stiffness,
+        30.0,
+        "the result shown is the new one"
+    );
+}

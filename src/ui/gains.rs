@@ -12,7 +12,7 @@ pub const STIFFNESS: Param = Param {
     slider: 0.5..=500.0,
     accepted: 1e-3..=1e5,
     logarithmic: true,
-    hover: "Task-space spring κ of the PD loop J^T(κΔx + ζ1√κ Δẋ). Paper: 10 N/m.",
+    hover: "Task-space spring κ of the PD loop J^T(κΔx + ζ1√κ dΔx/dt). Paper: 10 N/m.",
 };
 
 /// ζ1, task-space damping ratio.
@@ -42,7 +42,7 @@ pub const LEARNING_GAIN: Param = Param {
     slider: 0.1..=100.0,
     accepted: 1e-4..=1e4,
     logarithmic: true,
-    hover: "Learning update v_k = v_{k−1} − Φ Δẋ_k (eq. 41), Φ = φ I. Paper: 10.",
+    hover: "Learning update v_k = v_{k−1} − Φ (dΔx/dt)_k (eq. 41), Φ = φ I. Paper: 10.",
 };
 
 /// One entry of the advanced Φ matrix.

@@ -293,8 +293,8 @@ impl JobMode for Handwriting {
     const KEY: &'static str = "handwriting";
     const LABEL: &'static str = "Handwriting (3-D)";
     const BLURB: &'static str = "Sections 7–8: a 4-DOF arm (proposed geometry) writes on a surface φ(x) = 0, \
-         learning v_{k+1} = v_k − Φ Δẋ_k and σ_{k+1} = σ_k + ψ (f_d − f_k) with \
-         u = g_c + Jᵀ[−κΔx − ζ√κΔẋ + v_k − σ_k n] (eqs. 76–77, signs made consistent).";
+         learning v_{k+1} = v_k − Φ (dΔx/dt)_k and σ_{k+1} = σ_k + ψ (f_d − f_k) with \
+         u = g_c + J^T[−κΔx − ζ√κ dΔx/dt + v_k − σ_k n] (eqs. 76–77, signs made consistent).";
     const ABOUT: &'static str =
         "Sections 7–8: handwriting on a 3-D surface with pressing-force learning (proposed arm).";
     /// The experiment has its own gravity (the handwriting settings'), so the planar

@@ -51,7 +51,7 @@ const PHI: Param = Param {
     slider: 0.0..=30.0,
     accepted: 0.0..=1e4,
     logarithmic: false,
-    hover: "Φ of eq. (77), a multiple of the 3 × 3 identity: v_{k+1} = v_k − Φ Δẋ_k.",
+    hover: "Φ of eq. (77), a multiple of the 3 × 3 identity: v_{k+1} = v_k − Φ (dΔx/dt)_k.",
 };
 const PSI: Param = Param {
     label: "ψ force gain",
@@ -160,7 +160,7 @@ fn summary(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                 format!("{:.3} N ({:.1} %)", m.min_force, m.lift_fraction * 100.0),
             );
             row(ui, "max |φ|", format!("{:.2e} m", m.max_phi));
-            row(ui, "‖P_t v − v_d‖ RMS", format!("{:.4} N", m.rms_v_err));
+            row(ui, "|P_t v − v_d| RMS", format!("{:.4} N", m.rms_v_err));
         }
         if let Some(e) = &o.error {
             row(ui, "stopped", e.clone());
@@ -197,7 +197,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                 if let Some(tr) = run.trials.last() {
                     p.line(
                         Line::new(
-                            "σ_k − nᵀv_k",
+                            "σ_k − n^Tv_k",
                             series(&t, n, |i| {
                                 let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
                                 tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
@@ -388,7 +388,7 @@ impl JobModeView for Handwriting {
         ];
         if k > 0 {
             rows.push((
-                "ink of trial 1 (width ∝ f, gaps: f < 0)".into(),
+                "ink of trial 1 (width ~ f, gaps: f < 0)".into(),
                 case_colour(0, k),
                 false,
             ));
