@@ -138,3 +138,43 @@ fn the_command_writes_the_table_and_the_json() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("gains.force_gain"));
 }
+
+#[test]
+fn csv_writes_the_ideal_and_each_trial_and_never_mixes_two_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("hw");
+    let run = |extra: &[&str]| {
+        bin()
+            .args(["handwriting", "--trials", "2", "--csv"])
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["ideal.csv", "trial-001.csv", "trial-002.csv"]);
+    let trial = std::fs::read_to_string(out.join("trial-002.csv")).unwrap();
+    assert!(trial.starts_with("t,q1,q2,q3,q4,x,y,z,"));
+    // 2 s at 1 ms: 2001 samples and the header.
+    assert_eq!(trial.lines().count(), 2002);
+    // A second run into the same directory is refused before the work…
+    let o = run(&[]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--csv") && err.contains("--force"), "{err}");
+    // …and with --force replaces the earlier run's files.
+    let o = bin()
+        .args(["handwriting", "--trials", "1", "--force", "--csv"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.join("trial-002.csv").exists());
+    assert!(out.join("trial-001.csv").exists());
+}

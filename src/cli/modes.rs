@@ -44,6 +44,24 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
         output::check_file("--json", Path::new(dest), &["json"])?;
     }
+    // A mode's files (`--csv FILE`, `--png FILE`) and directory (`--csv DIR`), too.
+    for (id, ext) in [("csv", "csv"), ("png", "png")] {
+        if let Some(p) = m.try_get_one::<std::path::PathBuf>(id).ok().flatten() {
+            output::check_file(&format!("--{id}"), p, &[ext])?;
+        }
+    }
+    let mut csv_dir = match m.try_get_one::<std::path::PathBuf>("csv_dir").ok().flatten() {
+        Some(dir) => {
+            let force = m.try_get_one::<bool>("force").ok().flatten() == Some(&true);
+            Some(output::CsvDir::check(
+                "--csv",
+                dir,
+                force,
+                super::run::is_run_file,
+            )?)
+        }
+        None => None,
+    };
     // A mode with settings of its own (handwriting) reads `--preset` / `--config` itself.
     let base = if entry.mode.own_settings() {
         bernstein::sim::presets::paper()
@@ -86,13 +104,26 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
             output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
         }
     }
+    if let Some(c) = &csv_dir {
+        c.create()?;
+    }
     for f in &run.files {
+        if let Some(c) = csv_dir.as_mut()
+            && f.path.parent() == Some(c.path())
+            && let Some(name) = f.path.file_name().and_then(|n| n.to_str())
+        {
+            c.write(name, |w| w.write_all(&f.bytes))?;
+            continue;
+        }
         let option = match f.path.extension().and_then(|e| e.to_str()) {
             Some("png") => "--png",
             Some("csv") => "--csv",
             _ => "--out",
         };
         output::write_file(option, &f.path, |w| w.write_all(&f.bytes))?;
+    }
+    if let Some(c) = csv_dir.take() {
+        c.finish()?;
     }
     if run.interrupted {
         // Ctrl-C: what finished is written, and the exit status says it was cut short.

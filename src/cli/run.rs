@@ -190,7 +190,7 @@ fn trial_file(trial: usize) -> String {
 }
 
 /// Whether `name` is a file `run --csv` writes: `trial-<k>.csv` or `ideal.csv`.
-fn is_run_file(name: &str) -> bool {
+pub(crate) fn is_run_file(name: &str) -> bool {
     name == "ideal.csv"
         || name
             .strip_prefix("trial-")

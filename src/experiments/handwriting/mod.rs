@@ -21,6 +21,8 @@ use std::path::PathBuf;
 use clap::{ArgMatches, Args, FromArgMatches};
 
 use super::{JobMode, Report, Steps};
+
+pub mod csv;
 use crate::sim::error::SimError;
 use crate::sim::paper::handwriting::{HandwritingRun, MAX_HANDWRITING_TRIALS};
 use crate::sim::task::handwriting::HandwritingSettings;
@@ -82,6 +84,13 @@ pub struct HandwritingOptions {
     /// ψ of eq. (77), in (0, 1).
     #[arg(long, allow_negative_numbers = true)]
     pub force_gain: Option<f64>,
+    /// Write `ideal.csv` and one `trial-<k>.csv` per trial (SI units) into this
+    /// directory, as `run --csv` does.
+    #[arg(long = "csv", id = "csv_dir", value_name = "DIR")]
+    pub csv: Option<PathBuf>,
+    /// Replace the files of an earlier run found in the --csv directory.
+    #[arg(long, requires = "csv_dir")]
+    pub force: bool,
 }
 
 /// The command line of the mode: its options and the handwriting settings named by the
@@ -91,6 +100,8 @@ pub struct HandwritingOptions {
 pub struct HandwritingCli {
     pub settings: HandwritingSettings,
     pub trials: usize,
+    /// `--csv DIR`.
+    pub csv: Option<PathBuf>,
 }
 
 fn usage(e: impl std::fmt::Display) -> clap::Error {
@@ -130,6 +141,7 @@ impl FromArgMatches for HandwritingCli {
         Ok(HandwritingCli {
             settings: s,
             trials: opts.trials,
+            csv: opts.csv,
         })
     }
 
@@ -332,6 +344,28 @@ impl JobMode for Handwriting {
         p: &HandwritingParams,
     ) -> Result<HandwritingOutcome, SimError> {
         compute(p)
+    }
+
+    fn cli_files(
+        &self,
+        cli: &HandwritingCli,
+        _params: &HandwritingParams,
+        o: &HandwritingOutcome,
+    ) -> Result<Vec<super::OutputFile>, String> {
+        let Some(dir) = &cli.csv else {
+            return Ok(Vec::new());
+        };
+        let mut files = vec![super::OutputFile {
+            path: dir.join("ideal.csv"),
+            bytes: csv::ideal(&o.run).into_bytes(),
+        }];
+        for (k, tr) in o.run.trials.iter().enumerate() {
+            files.push(super::OutputFile {
+                path: dir.join(format!("trial-{:03}.csv", k + 1)),
+                bytes: csv::trial(&o.run, tr).into_bytes(),
+            });
+        }
+        Ok(files)
     }
 
     fn report(&self, p: &HandwritingParams, o: &HandwritingOutcome) -> Report {
