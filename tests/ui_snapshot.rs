@@ -668,4 +668,14 @@ fn handwriting_opens_in_3d_orbits_and_relearns_when_a_slider_moves() {
         30.0,
         "the result shown is the new one"
     );
+
+    // Step and reset, as in Learning.
+    h.get_by_label("Step one trial").click();
+    h.step();
+    settle_mode(&mut h, 60);
+    assert_eq!(handwriting_view(&h).outcome().unwrap().run.trials.len(), 11);
+    h.get_by_label("Reset").click();
+    h.step();
+    settle_mode(&mut h, 60);
+    assert_eq!(handwriting_view(&h).outcome().unwrap().run.trials.len(), 1);
 }

@@ -50,7 +50,11 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
             output::check_file(&format!("--{id}"), p, &[ext])?;
         }
     }
-    let mut csv_dir = match m.try_get_one::<std::path::PathBuf>("csv_dir").ok().flatten() {
+    let mut csv_dir = match m
+        .try_get_one::<std::path::PathBuf>("csv_dir")
+        .ok()
+        .flatten()
+    {
         Some(dir) => {
             let force = m.try_get_one::<bool>("force").ok().flatten() == Some(&true);
             Some(output::CsvDir::check(

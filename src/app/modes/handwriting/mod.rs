@@ -125,6 +125,40 @@ fn params_panel(ui: &mut egui::Ui, p: &mut HandwritingParams, note: &mut Option<
         p.trials = trials.round().clamp(1.0, 500.0) as usize;
         changed = true;
     }
+    // Step, run and reset as in Learning: the run is deterministic, so learning one
+    // more trial re-runs the same trials and adds the next (a few ms each).
+    ui.horizontal(|ui| {
+        let max = *TRIALS.accepted.end() as usize;
+        let now = p.trials;
+        let mut set = |n: usize| {
+            let n = n.clamp(1, max);
+            if n != p.trials {
+                p.trials = n;
+                changed = true;
+            }
+        };
+        if ui
+            .button("Step one trial")
+            .on_hover_text("Learn one more trial.")
+            .clicked()
+        {
+            set(now + 1);
+        }
+        if ui
+            .button("Run 10 more")
+            .on_hover_text("Learn ten more trials.")
+            .clicked()
+        {
+            set(now + 10);
+        }
+        if ui
+            .button("Reset")
+            .on_hover_text("Back to the first trial (the signals it starts from).")
+            .clicked()
+        {
+            set(1);
+        }
+    });
     ui.horizontal(|ui| {
         ui.label("gravity compensation");
         for c in Compensation::ALL {
