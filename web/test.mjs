@@ -4,8 +4,9 @@
 // state probe (#app-state, written by the app every frame) that 3 trials ran and the
 // gain changed, compares a canvas screenshot with web/snapshots/canvas.png, opens each of
 // the registry's other experiments (their keys come from the page's state probe) by its
-// link (#mode=reach, …) and waits for its run, draws a stroke with the mouse (Draw) and
-// checks the arm learns it and its link reopens it, checks the greeting of a plain first
+// link (#mode=reach, …) and waits for its run (handwriting: that its 3-D view is drawn),
+// draws a stroke with the mouse (Draw) and checks the arm learns it and its link reopens
+// it, opens an SVG through the page's file chooser, checks the greeting of a plain first
 // open, and fails on
 // any console error or page error. Prints the numbers it measured.
 //
@@ -149,6 +150,27 @@ try {
     s = await waitFor(`the ${mode} run`, (s) => s.mode === mode && (s.mode_done || s.mode_error), 60000);
     if (s.mode_error) fail(`${mode}: ${s.mode_error}`);
     results.modes[mode] = Date.now() - m0;
+    if (mode === "handwriting") {
+      // The 3-D view (its own depth pass, copied into egui's) is drawn: on its left part
+      // the arm's links are far darker than the pale background.
+      await page.waitForTimeout(300);
+      const shot = PNG.sync.read(await page.locator("#the_canvas_id").screenshot());
+      const r = s.mode_canvas;
+      if (!r) fail("handwriting: no canvas probe");
+      let dark = 0, all = 0;
+      for (let y = Math.ceil(r[1]); y < r[1] + r[3] && y < shot.height; y += 2) {
+        for (let x = Math.ceil(r[0]); x < r[0] + 0.6 * r[2] && x < shot.width; x += 2) {
+          const i = 4 * (y * shot.width + x);
+          all++;
+          if (shot.data[i] < 200 && shot.data[i + 1] < 210) dark++;
+        }
+      }
+      results.handwriting_3d_dark_fraction = dark / Math.max(all, 1);
+      if (dark / Math.max(all, 1) < 0.03) {
+        await writeFile(join(snapshots, "handwriting.actual.png"), PNG.sync.write(shot));
+        fail(`handwriting: the 3-D view looks empty (${dark} of ${all} samples dark); wrote handwriting.actual.png`);
+      }
+    }
   }
 
   // Write your own: Draw on the canvas, one stroke with the mouse; the arm learns it at
@@ -176,6 +198,20 @@ try {
   if (!s.hash.includes("curve=")) fail("the link does not carry the drawn curve: " + s.hash);
   s = await waitFor("the drawn curve's trials", (s) => s.trials >= 10 && !s.busy, 90000);
   const drawnHash = s.hash;
+
+  // Or open a file: the page's file chooser reads an SVG path in the page.
+  if (!s.open_file_button) fail("no 'Open a curve file…' button on the page");
+  {
+    const [x, y] = centre(s.open_file_button);
+    const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), page.mouse.click(x, y)]);
+    await chooser.setFiles({
+      name: "wave.svg",
+      mimeType: "image/svg+xml",
+      buffer: Buffer.from('<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 C 10 -20 30 -20 40 0 S 70 20 80 0"/></svg>'),
+    });
+  }
+  s = await waitFor("the opened SVG, learnt", (s) => s.hash !== drawnHash && s.hash.includes("curve=") && !s.busy && s.trials >= 1, 60000);
+
   await page.goto(`${base}?backend=webgl&notour&reopen${drawnHash}`, { waitUntil: "load" });
   s = await waitFor("the drawn curve from its link", (s) => s.frames >= 2 && s.curve === "strokes", 60000);
   if (s.hash !== drawnHash) fail(`the link did not reopen the same curve:\n${drawnHash}\n${s.hash}`);

@@ -98,7 +98,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\"}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -119,7 +119,9 @@ impl BernsteinApp {
                 learning.selected(),
                 rect_json(probe::get(ctx, probe::DRAW_BUTTON)),
                 rect_json(probe::get(ctx, probe::LEARNING_CANVAS)),
-                self.settings().task.curve.kind_name()
+                self.settings().task.curve.kind_name(),
+                rect_json(probe::get(ctx, probe::OPEN_FILE_BUTTON)),
+                rect_json(probe::get(ctx, probe::MODE_CANVAS))
             )
         });
         if let Some(el) = web_sys::window()

@@ -26,5 +26,8 @@ pub const MODE_CANVAS: &str = "mode_canvas";
 /// Probe name of the learning canvas.
 pub const LEARNING_CANVAS: &str = "learning_canvas";
 
+/// Probe name of the web page's "Open a curve file…" button.
+pub const OPEN_FILE_BUTTON: &str = "open_file_button";
+
 /// Probe name of the learning canvas's Draw toggle.
 pub const DRAW_BUTTON: &str = "draw_button";

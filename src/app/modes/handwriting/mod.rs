@@ -208,7 +208,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
     let n = t.len();
     let k = run.trials.len();
     let psi = run.task.force_gain;
-    side_by_side(ui, 4, |ui, i| match i {
+    side_by_side(ui, 5, |ui, i| match i {
         0 => {
             plot("hw_force", "t [s]", "f [N]").show(ui, |p| {
                 for (j, tr) in run.trials.iter().enumerate() {
@@ -277,6 +277,35 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                             .color(INK)
                             .style(LineStyle::dashed_loose()),
                     );
+                }
+            });
+        }
+        3 => {
+            // Fig. 6 in 3-D: the tangential part of the learned signal against v_d.
+            plot("hw_v", "t [s]", "P_t v [N]").show(ui, |p| {
+                let axes = ["x", "y", "z"];
+                for (j, axis) in axes.iter().enumerate() {
+                    p.line(
+                        Line::new(
+                            format!("v_d{axis}"),
+                            series(&t, n, |i| run.ideal.v[i][j]),
+                        )
+                        .color(INK)
+                        .style(LineStyle::dashed_loose()),
+                    );
+                    if let Some(tr) = run.trials.last() {
+                        p.line(
+                            Line::new(
+                                format!("(P_t v_k){axis}"),
+                                series(&t, n, |i| {
+                                    let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
+                                    let v = nalgebra::Vector3::from(tr.v_next[i]);
+                                    (v - nn * nn.dot(&v))[j]
+                                }),
+                            )
+                            .width(1.6),
+                        );
+                    }
                 }
             });
         }
