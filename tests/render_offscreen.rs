@@ -298,8 +298,11 @@ fn empty_scene_is_the_background_and_bad_sizes_are_errors() {
 
 #[test]
 fn msaa_target_renders_the_same_picture() {
-    let mut msaa = OffscreenRenderer::with_options(OffscreenOptions { sample_count: 4 })
-        .expect("4x MSAA offscreen renderer");
+    let mut msaa = OffscreenRenderer::with_options(OffscreenOptions {
+        sample_count: 4,
+        ..OffscreenOptions::default()
+    })
+    .expect("4x MSAA offscreen renderer");
     let scene = synthetic_scene(UVec2::new(320, 180), 3, 500);
     let a = msaa.render(&scene).expect("render");
     let b = render(&scene);

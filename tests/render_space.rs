@@ -7,9 +7,9 @@
 use bernstein::app::modes::handwriting::paper_scene;
 use bernstein::app::modes::handwriting::space::{fitted_camera, space_scene};
 use bernstein::experiments::handwriting::HandwritingOutcome;
-use bernstein::render::OffscreenRenderer;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::space::{Ball, Capsule, OrbitCamera, Sheet, SpaceScene};
+use bernstein::render::{OffscreenOptions, OffscreenRenderer};
 use bernstein::sim::paper::handwriting::HandwritingRun;
 use bernstein::sim::task::handwriting_presets as hw;
 use bernstein::view::modes::fit_camera;
@@ -211,7 +211,6 @@ fn timing_render_and_readback() {
     let o = learned("table", 10);
     let mut full = space_scene(&o, 10, OrbitCamera::new(Vec3::ZERO, 1.0, viewport));
     full.camera = fitted_camera(&full, viewport);
-    let mut r = renderer();
     let median = |r: &mut OffscreenRenderer, s: &SpaceScene| {
         r.render_space(s).unwrap();
         let mut t: Vec<f64> = (0..30)
@@ -224,6 +223,14 @@ fn timing_render_and_readback() {
         t.sort_by(f64::total_cmp);
         t[t.len() / 2]
     };
+    let mut one = OffscreenRenderer::with_options(OffscreenOptions {
+        space_sample_count: 1,
+        ..OffscreenOptions::default()
+    })
+    .unwrap();
+    println!("without MSAA, all: {:.2} ms", median(&mut one, &full));
+    let mut r = renderer();
+    println!("with 4× MSAA (the default):");
     let mut s = full.clone();
     s.sheets.clear();
     s.capsules.clear();

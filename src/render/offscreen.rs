@@ -64,11 +64,17 @@ pub struct OffscreenOptions {
     /// MSAA samples (1 = off; the shaders anti-alias edges on their own). 4 is
     /// supported by lavapipe and practically every GPU.
     pub sample_count: u32,
+    /// MSAA samples of the 3-D canvas ([`OffscreenRenderer::render_space`]): 4 (as in
+    /// the window) where the device has it, else 1; 1 to trade its smooth edges for speed.
+    pub space_sample_count: u32,
 }
 
 impl Default for OffscreenOptions {
     fn default() -> Self {
-        Self { sample_count: 1 }
+        Self {
+            sample_count: 1,
+            space_sample_count: SPACE_SAMPLES,
+        }
     }
 }
 
@@ -157,7 +163,10 @@ impl OffscreenRenderer {
             device,
             queue,
             renderer,
-            options: OffscreenOptions { sample_count },
+            options: OffscreenOptions {
+                sample_count,
+                ..options
+            },
             target: None,
             space: None,
             space_readback: None,
@@ -271,13 +280,13 @@ impl OffscreenRenderer {
                 .adapter
                 .get_texture_format_features(SPACE_DEPTH_FORMAT)
                 .flags;
-            let samples = if flags.sample_count_supported(SPACE_SAMPLES)
-                && depth.sample_count_supported(SPACE_SAMPLES)
-            {
-                SPACE_SAMPLES
-            } else {
-                1
-            };
+            let wanted = self.options.space_sample_count.max(1);
+            let samples =
+                if flags.sample_count_supported(wanted) && depth.sample_count_supported(wanted) {
+                    wanted
+                } else {
+                    1
+                };
             let config = RendererConfig::new(OFFSCREEN_FORMAT);
             self.space = Some(SpaceRenderer::new(&self.device, config, samples));
         }

@@ -68,7 +68,8 @@ fn choose_file(slot: DroppedText, ctx: egui::Context) -> Result<(), String> {
     input.set_accept(".svg,.json,.toml");
     input.set_id("curve-file");
     let _ = input.set_attribute("style", "display:none");
-    body.append_child(&input).map_err(|_| fail("the page refused it"))?;
+    body.append_child(&input)
+        .map_err(|_| fail("the page refused it"))?;
     let chosen = input.clone();
     let on_change = Closure::once(move || {
         let file = chosen.files().and_then(|f| f.get(0));

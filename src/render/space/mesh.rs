@@ -31,12 +31,19 @@ pub struct SpaceVertex {
     pub kind: f32,
 }
 
-/// Triangles (counter-clockwise or not: nothing is culled).
+/// Triangles: first those seen from both sides (sheets, ribbons), then the closed solids
+/// (capsules, balls, arrows), counter-clockwise seen from outside, whose back faces the
+/// renderer culls.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     pub vertices: Vec<SpaceVertex>,
     pub indices: Vec<u32>,
+    /// `indices[..two_sided]` are the two-sided triangles.
+    pub two_sided: usize,
 }
+
+/// Ribbon points closer than this on screen to the last one kept are left out [px].
+pub const RIBBON_TOLERANCE_PX: f32 = 1.5;
 
 /// Around a link or a ball.
 const SEGMENTS: usize = 20;
@@ -47,6 +54,7 @@ impl Mesh {
     pub fn clear(&mut self) {
         self.vertices.clear();
         self.indices.clear();
+        self.two_sided = 0;
     }
 
     fn base(&self) -> u32 {
@@ -102,7 +110,7 @@ impl Mesh {
     fn capsule(&mut self, c: &Capsule) {
         let axis = c.b - c.a;
         let d = axis.try_normalize().unwrap_or(Vec3::Z);
-        let (e1, e2) = d.any_orthonormal_pair();
+        let (e1, e2) = right_handed(d);
         let base = self.base();
         let mut rings = 0;
         for (centre, from) in [(c.a, -FRAC_PI_2), (c.b, 0.0)] {
@@ -152,7 +160,7 @@ impl Mesh {
             radius: a.radius,
             colour: a.colour,
         });
-        let (e1, e2) = d.any_orthonormal_pair();
+        let (e1, e2) = right_handed(d);
         let r = 2.4 * a.radius;
         // The slanted side: normals tilted towards the tip by the cone's half angle.
         let slope = (r / head).atan();
@@ -177,30 +185,37 @@ impl Mesh {
             self.push(neck + r * radial, -d, a.colour, Vec2::ZERO, KIND_SOLID);
         }
         for k in 0..SEGMENTS as u32 {
+            // Facing −d, away from the tip.
             self.indices
-                .extend_from_slice(&[centre, centre + 1 + k, centre + 2 + k]);
+                .extend_from_slice(&[centre, centre + 2 + k, centre + 1 + k]);
         }
     }
 
     /// The band of a ribbon: a pair of vertices per usable point, joined where both ends
     /// of a segment are usable and its middle is in the "on" part of the dash.
-    fn ribbon(&mut self, r: &Ribbon) {
-        let n = r.points.len().min(r.normals.len()).min(r.widths.len());
+    ///
+    /// Only the points `keep` says are drawn (the others are too close on screen to
+    /// matter).
+    fn ribbon(&mut self, r: &Ribbon, keep: &[usize]) {
+        let all = r.points.len().min(r.normals.len()).min(r.widths.len());
+        let keep: Vec<usize> = keep.iter().copied().filter(|i| *i < all).collect();
+        let n = keep.len();
         if n < 2 {
             return;
         }
+        let point = |k: usize| r.points[keep[k]];
         let mut pair: Vec<Option<u32>> = Vec::with_capacity(n);
         for i in 0..n {
-            let p = r.points[i];
-            let w = r.widths[i];
-            let tangent = r.points[(i + 1).min(n - 1)] - r.points[i.saturating_sub(1)];
-            let side = r.normals[i].cross(tangent).try_normalize();
+            let p = point(i);
+            let (w, normal) = (r.widths[keep[i]], r.normals[keep[i]]);
+            let tangent = point((i + 1).min(n - 1)) - point(i.saturating_sub(1));
+            let side = normal.cross(tangent).try_normalize();
             match side {
                 Some(side) if w > 0.0 && w.is_finite() && p.is_finite() => {
                     let at = self.base();
                     let h = 0.5 * w * side;
-                    self.push(p - h, r.normals[i], r.colour, Vec2::ZERO, KIND_FLAT);
-                    self.push(p + h, r.normals[i], r.colour, Vec2::ZERO, KIND_FLAT);
+                    self.push(p - h, normal, r.colour, Vec2::ZERO, KIND_FLAT);
+                    self.push(p + h, normal, r.colour, Vec2::ZERO, KIND_FLAT);
                     pair.push(Some(at));
                 }
                 _ => pair.push(None),
@@ -208,7 +223,7 @@ impl Mesh {
         }
         let mut s = 0.0;
         for i in 0..n - 1 {
-            let step = (r.points[i + 1] - r.points[i]).length();
+            let step = (point(i + 1) - point(i)).length();
             let on = match r.dash {
                 Some((on, off)) if on > 0.0 && off > 0.0 => (s + 0.5 * step) % (on + off) < on,
                 _ => true,
@@ -228,6 +243,14 @@ pub fn tessellate(scene: &SpaceScene, mesh: &mut Mesh) {
     for s in &scene.sheets {
         mesh.sheet(s);
     }
+    let view_projection = scene.camera.view_projection();
+    let half = 0.5 * scene.camera.viewport.as_vec2();
+    let mut keep = Vec::new();
+    for r in &scene.ribbons {
+        visible_points(r, view_projection, half, &mut keep);
+        mesh.ribbon(r, &keep);
+    }
+    mesh.two_sided = mesh.indices.len();
     for c in &scene.capsules {
         mesh.capsule(c);
     }
@@ -237,8 +260,41 @@ pub fn tessellate(scene: &SpaceScene, mesh: &mut Mesh) {
     for a in &scene.arrows {
         mesh.arrow(a);
     }
-    for r in &scene.ribbons {
-        mesh.ribbon(r);
+}
+
+/// Two unit vectors e1, e2 with (e1, e2, d) a right-handed orthonormal basis.
+fn right_handed(d: Vec3) -> (Vec3, Vec3) {
+    let (e1, e2) = d.any_orthonormal_pair();
+    if e1.cross(e2).dot(d) >= 0.0 {
+        (e1, e2)
+    } else {
+        (e2, e1)
+    }
+}
+
+/// The points of `r` worth drawing, into `keep`: the ends, both ends of every gap, and
+/// otherwise a point when it is [`RIBBON_TOLERANCE_PX`] or more from the last one kept
+/// on screen (`half`: half the viewport in pixels). Points behind the camera are kept.
+fn visible_points(r: &Ribbon, view_projection: glam::Mat4, half: Vec2, keep: &mut Vec<usize>) {
+    keep.clear();
+    let n = r.points.len().min(r.widths.len());
+    let screen = |p: Vec3| {
+        let c = view_projection * p.extend(1.0);
+        (c.w > 0.0).then(|| Vec2::new(c.x, c.y) / c.w * half)
+    };
+    let inked = |i: usize| r.widths[i] > 0.0 && r.widths[i].is_finite();
+    let mut last: Option<Vec2> = None;
+    for i in 0..n {
+        let s = screen(r.points[i]);
+        let edge = i == 0 || i + 1 == n || inked(i) != inked(i - 1) || inked(i) != inked(i + 1);
+        let far = match (s, last) {
+            (Some(s), Some(l)) => s.distance(l) >= RIBBON_TOLERANCE_PX,
+            _ => true,
+        };
+        if edge || far {
+            keep.push(i);
+            last = s;
+        }
     }
 }
 
@@ -280,7 +336,9 @@ mod tests {
 
     #[test]
     fn a_ribbon_has_gaps_where_the_width_is_not_positive_and_dashes_halve_it() {
+        // Close enough that every point is kept (1 mm ≈ 30 px).
         let mut s = scene();
+        s.camera.viewport = UVec2::new(20_000, 20_000);
         let points: Vec<Vec3> = (0..101)
             .map(|i| Vec3::new(i as f32 * 1e-3, 0.0, 0.0))
             .collect();
@@ -303,10 +361,69 @@ mod tests {
             assert!((v.position[1].abs() - 0.5e-3).abs() < 1e-7);
             assert_eq!(v.kind, KIND_FLAT);
         }
+        assert_eq!(m.two_sided, m.indices.len());
         s.ribbons[0].widths = vec![1e-3; 101];
         s.ribbons[0].dash = Some((5e-3, 5e-3));
         tessellate(&s, &mut m);
         assert_eq!(m.indices.len() / 6, 50);
+
+        // Far away the points crowd on screen: fewer are drawn, but the ends and both
+        // ends of a gap stay.
+        s.camera.viewport = UVec2::new(100, 100);
+        s.ribbons[0].dash = None;
+        for w in &mut s.ribbons[0].widths[40..60] {
+            *w = -1.0;
+        }
+        let mut keep = Vec::new();
+        let vp = s.camera.view_projection();
+        visible_points(&s.ribbons[0], vp, Vec2::new(50.0, 50.0), &mut keep);
+        assert!(keep.len() < 20, "{keep:?}");
+        for i in [0, 39, 40, 59, 60, 100] {
+            assert!(keep.contains(&i), "{i} in {keep:?}");
+        }
+    }
+
+    #[test]
+    fn solids_wind_counter_clockwise_seen_from_outside() {
+        let mut s = scene();
+        s.capsules.push(Capsule {
+            a: Vec3::new(0.1, 0.0, 0.2),
+            b: Vec3::new(0.3, 0.1, 0.1),
+            radius: 0.02,
+            colour: [1.0; 4],
+        });
+        s.balls.push(Ball {
+            centre: Vec3::new(-0.1, 0.2, 0.0),
+            radius: 0.03,
+            colour: [1.0; 4],
+        });
+        s.arrows.push(Arrow {
+            from: Vec3::new(0.0, 0.0, 0.2),
+            to: Vec3::new(0.05, -0.02, -0.1),
+            radius: 0.004,
+            colour: [1.0; 4],
+        });
+        let mut m = Mesh::default();
+        tessellate(&s, &mut m);
+        assert_eq!(m.two_sided, 0);
+        let mut checked = 0;
+        for t in m.indices.chunks(3) {
+            let p = |k: usize| Vec3::from(m.vertices[t[k] as usize].position);
+            let face = (p(1) - p(0)).cross(p(2) - p(0));
+            let shortest = (p(1) - p(0))
+                .length()
+                .min((p(2) - p(1)).length())
+                .min((p(0) - p(2)).length());
+            if shortest < 1e-7 {
+                continue; // at a pole: two corners coincide
+            }
+            let n: Vec3 = (0..3)
+                .map(|k| Vec3::from(m.vertices[t[k] as usize].normal))
+                .sum();
+            assert!(face.dot(n) > 0.0, "triangle {t:?} faces inwards");
+            checked += 1;
+        }
+        assert!(checked > 500);
     }
 
     #[test]

@@ -47,6 +47,8 @@ struct Slot {
     vertices: GrowBuffer,
     indices: GrowBuffer,
     index_count: u32,
+    /// The first `two_sided` indices are drawn without culling.
+    two_sided: u32,
     targets: Option<Targets>,
 }
 
@@ -58,6 +60,8 @@ pub struct SpaceRenderer {
     samples: u32,
     group_layout: wgpu::BindGroupLayout,
     copy_layout: wgpu::BindGroupLayout,
+    /// Sheets and ribbons (both sides) and closed solids (back faces culled).
+    two_sided: wgpu::RenderPipeline,
     solid: wgpu::RenderPipeline,
     copy: wgpu::RenderPipeline,
     slots: Vec<Slot>,
@@ -100,7 +104,8 @@ impl SpaceRenderer {
                 count: None,
             }],
         });
-        let solid = solid_pipeline(device, &group_layout, samples);
+        let two_sided = solid_pipeline(device, &group_layout, samples, None);
+        let solid = solid_pipeline(device, &group_layout, samples, Some(wgpu::Face::Back));
         let copy_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("bernstein space copy"),
             bind_group_layouts: &[None, Some(&copy_layout)],
@@ -125,6 +130,7 @@ impl SpaceRenderer {
             samples,
             group_layout,
             copy_layout,
+            two_sided,
             solid,
             copy,
             slots: Vec::new(),
@@ -190,6 +196,7 @@ impl SpaceRenderer {
         s.indices
             .write(device, queue, bytemuck::cast_slice(&self.mesh.indices));
         s.index_count = u32::try_from(self.mesh.indices.len()).unwrap_or(u32::MAX);
+        s.two_sided = u32::try_from(self.mesh.two_sided).unwrap_or(u32::MAX);
 
         let Some(t) = s.targets.as_ref() else {
             return;
@@ -228,11 +235,17 @@ impl SpaceRenderer {
             multiview_mask: None,
         });
         if let (Some(vb), Some(ib)) = (s.vertices.slice(), s.indices.slice()) {
-            pass.set_pipeline(&self.solid);
             pass.set_bind_group(0, &s.group, &[]);
             pass.set_vertex_buffer(0, vb);
             pass.set_index_buffer(ib, wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..s.index_count, 0, 0..1);
+            if s.two_sided > 0 {
+                pass.set_pipeline(&self.two_sided);
+                pass.draw_indexed(0..s.two_sided, 0, 0..1);
+            }
+            if s.index_count > s.two_sided {
+                pass.set_pipeline(&self.solid);
+                pass.draw_indexed(s.two_sided..s.index_count, 0, 0..1);
+            }
         }
     }
 
@@ -273,6 +286,7 @@ impl SpaceRenderer {
             vertices: GrowBuffer::new("bernstein space vertices", wgpu::BufferUsages::VERTEX),
             indices: GrowBuffer::new("bernstein space indices", wgpu::BufferUsages::INDEX),
             index_count: 0,
+            two_sided: 0,
             targets: None,
         }
     }
@@ -282,6 +296,7 @@ fn solid_pipeline(
     device: &wgpu::Device,
     group_layout: &wgpu::BindGroupLayout,
     samples: u32,
+    cull_mode: Option<wgpu::Face>,
 ) -> wgpu::RenderPipeline {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("bernstein space"),
@@ -310,7 +325,8 @@ fn solid_pipeline(
         },
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
-            cull_mode: None,
+            front_face: wgpu::FrontFace::Ccw,
+            cull_mode,
             ..Default::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {
@@ -329,9 +345,11 @@ fn solid_pipeline(
             module: &module,
             entry_point: Some("fs_space"),
             compilation_options: wgpu::PipelineCompilationOptions::default(),
+            // Everything in the 3-D canvas is opaque (the depth test decides what shows):
+            // no blending, which on a software rasteriser costs per sample.
             targets: &[Some(wgpu::ColorTargetState {
                 format: SPACE_COLOUR_FORMAT,
-                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                blend: None,
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),

@@ -286,12 +286,9 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                 let axes = ["x", "y", "z"];
                 for (j, axis) in axes.iter().enumerate() {
                     p.line(
-                        Line::new(
-                            format!("v_d{axis}"),
-                            series(&t, n, |i| run.ideal.v[i][j]),
-                        )
-                        .color(INK)
-                        .style(LineStyle::dashed_loose()),
+                        Line::new(format!("v_d{axis}"), series(&t, n, |i| run.ideal.v[i][j]))
+                            .color(INK)
+                            .style(LineStyle::dashed_loose()),
                     );
                     if let Some(tr) = run.trials.last() {
                         p.line(
