@@ -205,18 +205,18 @@ impl Mesh {
         }
         let point = |k: usize| r.points[keep[k]];
         let mut pair: Vec<Option<u32>> = Vec::with_capacity(n);
-        for i in 0..n {
-            let p = point(i);
-            let (w, normal) = (r.widths[keep[i]], r.normals[keep[i]]);
+        for (i, &at) in keep.iter().enumerate() {
+            let p = r.points[at];
+            let (w, normal) = (r.widths[at], r.normals[at]);
             let tangent = point((i + 1).min(n - 1)) - point(i.saturating_sub(1));
             let side = normal.cross(tangent).try_normalize();
             match side {
                 Some(side) if w > 0.0 && w.is_finite() && p.is_finite() => {
-                    let at = self.base();
+                    let first = self.base();
                     let h = 0.5 * w * side;
                     self.push(p - h, normal, r.colour, Vec2::ZERO, KIND_FLAT);
                     self.push(p + h, normal, r.colour, Vec2::ZERO, KIND_FLAT);
-                    pair.push(Some(at));
+                    pair.push(Some(first));
                 }
                 _ => pair.push(None),
             }
