@@ -101,9 +101,19 @@ pub struct SpatialEval {
     pub g_pitch: Matrix3<f64>,
     /// (½Ġ + S) q̇ [N·m].
     pub velocity: Vector4<f64>,
+    /// cos θ_i of the absolute pitch angles (what the gravity torque needs).
+    pub pitch_cos: [f64; 3],
 }
 
 impl SpatialEval {
+    /// The gravity torque g(q) at this posture for the coefficients γ of
+    /// [`SpatialArm::gravity_coefficients`] (as [`SpatialArm::gravity_torque`], without
+    /// evaluating the trigonometry again).
+    pub fn gravity_torque(&self, gamma: &[f64; 3]) -> Vector4<f64> {
+        let g = lt_times::<3>(&std::array::from_fn(|j| gamma[j] * self.pitch_cos[j]));
+        Vector4::new(0.0, g[0], g[1], g[2])
+    }
+
     /// The full inertia matrix G = blockdiag(G11, G_p).
     pub fn mass_matrix(&self) -> Matrix4<f64> {
         let mut g = Matrix4::zeros();
@@ -255,6 +265,7 @@ impl SpatialArm {
             jdp[0] * s1 + 2.0 * r_dot * c1 * w1 - r * s1 * w1 * w1,
             jdp[1],
         );
+        let pitch_cos = t.cos;
         let abs = AbsState::from_trig(t, &pd);
         let g_pitch = congruence_l(&arm.inertia_abs(&abs));
         let hp = lt_times(&arm.velocity_abs(&abs));
@@ -273,6 +284,7 @@ impl SpatialArm {
             g11,
             g_pitch,
             velocity,
+            pitch_cos,
         }
     }
 
@@ -356,6 +368,17 @@ mod tests {
             qm[m] -= h;
             (arm.tip(&qp)[r] - arm.tip(&qm)[r]) / (2.0 * h)
         })
+    }
+
+    #[test]
+    fn the_evaluations_gravity_torque_is_the_arms() {
+        let arm = arm();
+        let gamma = arm.gravity_coefficients(9.81);
+        for q in random_vectors(20, 5, 3.0) {
+            let ev = arm.eval(&q, &Vector4::zeros());
+            let d = ev.gravity_torque(&gamma) - arm.gravity_torque(&gamma, &q);
+            assert!(d.norm() < 1e-12, "{d}");
+        }
     }
 
     #[test]

@@ -143,7 +143,7 @@ pub fn constrained_motion(
     t: f64,
 ) -> Result<Contact, SimError> {
     let ev = task.arm.eval(q, qd);
-    let g = task.arm.gravity_torque(&task.gravity, q);
+    let g = ev.gravity_torque(&task.gravity);
     let local = task.surface.local(&ev.x);
     contact_with(task, &ev, qd, u, &g, local, t)
 }
@@ -160,7 +160,7 @@ pub fn closed_loop(
     t: f64,
 ) -> Result<Contact, SimError> {
     let ev = task.arm.eval(q, qd);
-    let g = task.arm.gravity_torque(&task.gravity, q);
+    let g = ev.gravity_torque(&task.gravity);
     let x_dot = ev.jac * qd;
     let local = task.surface.local(&ev.x);
     let n = local.normal;

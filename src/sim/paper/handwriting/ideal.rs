@@ -55,7 +55,7 @@ fn ideal_stage(
     t: f64,
 ) -> Result<(Vector4<f64>, Vector3<f64>), SimError> {
     let ev = task.arm.eval(q, qd);
-    let g = task.arm.gravity_torque(&task.gravity, q);
+    let g = ev.gravity_torque(&task.gravity);
     let r = ev.velocity + task.arm.damping_torque(task.zeta0, qd) + g
         - compensation_torque(task, &ev, &g);
     let inv = InertiaSolve::new(&ev, t)?;

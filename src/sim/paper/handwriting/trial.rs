@@ -105,6 +105,13 @@ pub fn run_trial(
     for i in 0..=n {
         let t = i as f64 * dt;
         let c0 = closed_loop(task, &s.q, &s.qd, &task.target[2 * i], &v[i], sigma[i], t)?;
+        // φ at the state the step reached (evaluated with it, not again).
+        if c0.local.phi.abs() > 0.01 {
+            return Err(SimError::Diverged {
+                t,
+                what: format!("the pen left the surface by φ = {:.3e} m", c0.local.phi),
+            });
+        }
         record(&c0, &s, &mut rec);
         if i == n {
             break;
@@ -130,11 +137,10 @@ pub fn run_trial(
             )
             .map(|c| c.qdd)
         })?;
-        let phi = task.surface.phi(&task.arm.tip(&s.q));
-        if !s.is_finite() || phi.abs() > 0.01 {
+        if !s.is_finite() {
             return Err(SimError::Diverged {
                 t: t + dt,
-                what: format!("the pen left the surface by φ = {phi:.3e} m"),
+                what: "the state is not finite".into(),
             });
         }
     }
