@@ -231,7 +231,7 @@ impl OffscreenRenderer {
                     depth_slice: None,
                     resolve_target,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        load: wgpu::LoadOp::Clear(self.renderer.clear_colour(scene)),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -240,7 +240,7 @@ impl OffscreenRenderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            self.renderer.paint(&mut pass);
+            self.renderer.paint_cleared(&mut pass);
         }
         read_back(
             &self.device,

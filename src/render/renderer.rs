@@ -182,13 +182,46 @@ impl Renderer {
     /// Record the draws of `slot` (background, grid, lines, shapes). A slot that was
     /// never prepared draws nothing.
     pub fn paint_slot(&self, pass: &mut wgpu::RenderPass<'_>, slot: usize) {
+        self.paint_slot_over(pass, slot, true);
+    }
+
+    /// Record the draws of slot 0 into a pass whose target was cleared to the scene's
+    /// background already ([`Self::clear_colour`]): all but the background fill, which
+    /// on a software rasteriser costs as much as the clear.
+    pub fn paint_cleared(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.paint_slot_over(pass, 0, false);
+    }
+
+    /// The clear colour that stands for the background fill of `scene` on this target.
+    pub fn clear_colour(&self, scene: &Scene) -> wgpu::Color {
+        let c = clamp_colour(scene.background);
+        let a = c[3];
+        let linear = |v: f32| {
+            if self.config.target_format.is_srgb() {
+                crate::render::colour::srgb_to_linear(v)
+            } else {
+                v
+            }
+        };
+        let ch = |v: f32| f64::from(linear(v) * a);
+        wgpu::Color {
+            r: ch(c[0]),
+            g: ch(c[1]),
+            b: ch(c[2]),
+            a: f64::from(a),
+        }
+    }
+
+    fn paint_slot_over(&self, pass: &mut wgpu::RenderPass<'_>, slot: usize, fill: bool) {
         let Some(s) = self.slots.get(slot) else {
             log::warn!("render: paint of slot {slot}, which was never prepared");
             return;
         };
         pass.set_bind_group(0, &s.bind_group, &[]);
-        pass.set_pipeline(&self.fill);
-        pass.draw(0..3, 0..1);
+        if fill {
+            pass.set_pipeline(&self.fill);
+            pass.draw(0..3, 0..1);
+        }
         if let Some(grid) = s.grid_lines.slice() {
             pass.set_pipeline(&self.grid);
             pass.set_vertex_buffer(0, grid);
