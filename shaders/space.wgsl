@@ -35,7 +35,8 @@ fn vs_space(v: VertexIn) -> VertexOut {
     out.clip = space.view_projection * vec4<f32>(v.position, 1.0);
     out.world = v.position;
     out.normal = v.normal;
-    out.colour = v.colour;
+    // Lit in linear light: the colour decoded once per vertex, not per pixel.
+    out.colour = vec4<f32>(to_linear(v.colour.rgb), v.colour.a);
     out.chart = v.chart;
     out.kind = v.kind;
     return out;
@@ -47,11 +48,16 @@ fn to_linear(c: vec3<f32>) -> vec3<f32> {
     return select(hi, lo, c <= vec3<f32>(0.04045));
 }
 
+// sRGB encoding without pow (a software rasteriser pays for every pow): the
+// three-square-root fit of the transfer curve, within 0.4/255 of it over [0, 1] (linear
+// below 0.0031308).
 fn to_srgb(c: vec3<f32>) -> vec3<f32> {
     let x = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
-    let lo = x * 12.92;
-    let hi = 1.055 * pow(x, vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(hi, lo, x <= vec3<f32>(0.0031308));
+    let s1 = sqrt(x);
+    let s2 = sqrt(s1);
+    let s3 = sqrt(s2);
+    let curve = 0.585122381 * s1 + 0.783140355 * s2 - 0.368262736 * s3;
+    return select(curve, x * 12.92, x <= vec3<f32>(0.0031308));
 }
 
 // Ambient plus Lambert from the light, plus a soft highlight; both sides lit alike.
@@ -64,13 +70,19 @@ fn lit(base: vec3<f32>, world: vec3<f32>, normal: vec3<f32>, shine: f32) -> vec3
     let l = normalize(space.light.xyz);
     let diffuse = max(dot(n, l), 0.0);
     let h = normalize(l + v);
-    let highlight = shine * pow(max(dot(n, h), 0.0), 48.0);
+    // max(n·h, 0)^48 by squaring.
+    let c1 = max(dot(n, h), 0.0);
+    let c3 = c1 * c1 * c1;
+    let c6 = c3 * c3;
+    let c12 = c6 * c6;
+    let c24 = c12 * c12;
+    let highlight = shine * c24 * c24;
     return base * (0.38 + 0.62 * diffuse) + vec3<f32>(highlight);
 }
 
 @fragment
 fn fs_space(in: VertexOut) -> @location(0) vec4<f32> {
-    let base = to_linear(in.colour.rgb);
+    let base = in.colour.rgb;
     var c: vec3<f32>;
     if in.kind < 0.5 {
         c = lit(base, in.world, in.normal, 0.25);
@@ -83,7 +95,8 @@ fn fs_space(in: VertexOut) -> @location(0) vec4<f32> {
         let g = abs(fract(in.chart - 0.5) - 0.5) / max(w, vec2<f32>(1e-6));
         let line = 1.0 - min(min(g.x, g.y), 1.0);
         let crowd = clamp(2.5 - 8.0 * max(w.x, w.y), 0.0, 1.0);
-        let ink = to_linear(vec3<f32>(0.62, 0.70, 0.82));
+        // The grid lines' colour, sRGB (0.62, 0.70, 0.82) in linear light.
+        let ink = vec3<f32>(0.3424, 0.4480, 0.6383);
         c = lit(mix(base, ink, 0.55 * line * crowd), in.world, in.normal, 0.04);
     }
     return vec4<f32>(to_srgb(c) * in.colour.a, in.colour.a);

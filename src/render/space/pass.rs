@@ -219,7 +219,12 @@ impl SpaceRenderer {
                         b: f64::from(bg[2] * bg[3]),
                         a: f64::from(bg[3]),
                     }),
-                    store: wgpu::StoreOp::Store,
+                    // With MSAA only the resolved picture is kept.
+                    store: if resolve_target.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
