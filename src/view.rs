@@ -5,6 +5,7 @@
 //! each other.
 
 pub mod modes;
+pub mod record;
 
 use std::sync::Arc;
 

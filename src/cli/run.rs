@@ -6,7 +6,7 @@
 //! or SIGTERM stops after the trial in progress and writes what finished.
 
 use std::fmt::Write as _;
-use std::io::{self, IsTerminal as _, Write};
+use std::io::{self, IsTerminal as _};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -16,11 +16,12 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
+use bernstein::experiments::learning::csv::{write_ideal_csv, write_trial_csv};
 use bernstein::output::{self, CsvDir, short_numbers};
 use bernstein::sim::gravity::{self, GravityReport};
 use bernstein::sim::ilc::check_trial_count;
 use bernstein::sim::{
-    Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError, TrialMetrics, TrialRecord,
+    Experiment, PAPER_DOF, Session4, Settings, SimError, TrialMetrics,
 };
 
 use super::SettingsArgs;
@@ -316,62 +317,6 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         Some(Stop::Output(e)) => Err(e).context(format!("stopped after {done} trials")),
         None => Ok(()),
     }
-}
-
-fn header(w: &mut dyn Write, prefix: &str, n: usize) -> io::Result<()> {
-    for i in 1..=n {
-        write!(w, ",{prefix}{i}")?;
-    }
-    Ok(())
-}
-
-fn write_trial_csv(
-    w: &mut dyn Write,
-    exp: &Experiment<PAPER_DOF>,
-    rec: &TrialRecord<PAPER_DOF>,
-) -> io::Result<()> {
-    w.write_all(b"t")?;
-    header(w, "q", PAPER_DOF)?;
-    header(w, "qdot", PAPER_DOF)?;
-    w.write_all(b",x,y,xdot,ydot,xd,yd,xd_dot,yd_dot,vx,vy,vx_next,vy_next\n")?;
-    for i in 0..rec.t.len() {
-        let tg = exp.target_at(i);
-        write!(w, "{}", rec.t[i])?;
-        for v in rec.q[i].iter().chain(&rec.q_dot[i]) {
-            write!(w, ",{v}")?;
-        }
-        let (x, xd, v, vn) = (rec.x[i], rec.x_dot[i], rec.v[i], rec.v_next[i]);
-        writeln!(
-            w,
-            ",{},{},{},{},{},{},{},{},{},{},{},{}",
-            x[0], x[1], xd[0], xd[1], tg.x.x, tg.x.y, tg.xd.x, tg.xd.y, v[0], v[1], vn[0], vn[1]
-        )?;
-    }
-    Ok(())
-}
-
-fn write_ideal_csv(
-    w: &mut dyn Write,
-    exp: &Experiment<PAPER_DOF>,
-    id: &IdealSolution<PAPER_DOF>,
-) -> io::Result<()> {
-    w.write_all(b"t")?;
-    header(w, "q", PAPER_DOF)?;
-    header(w, "qdot", PAPER_DOF)?;
-    w.write_all(b",x,y,xd,yd,vdx,vdy\n")?;
-    for i in 0..id.t.len() {
-        let tg = exp.target_at(i);
-        write!(w, "{}", id.t[i])?;
-        for v in id.q[i].iter().chain(&id.q_dot[i]) {
-            write!(w, ",{v}")?;
-        }
-        writeln!(
-            w,
-            ",{},{},{},{},{},{}",
-            id.x[i][0], id.x[i][1], tg.x.x, tg.x.y, id.v[i][0], id.v[i][1]
-        )?;
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -6,9 +6,12 @@
 //!   postures at t = 0 and t = T of the last of them;
 //! * Fig. 6 — v_k(t) against the ideal v_d(t) for the last chosen trial;
 //! * Fig. 7 — v_x(t) over the chosen trials, converging to v_dx(t);
-//! * error — the RMS and maximum endpoint error per trial (log scale).
+//! * error — the RMS and maximum endpoint error per trial (log scale);
+//!
+//! and any canvas [`crate::render::Scene`] as SVG ([`scene_svg`]).
 
 mod plot;
+mod scene_svg;
 
 use std::sync::Arc;
 
@@ -20,6 +23,7 @@ use crate::render::colour::{ARM_LINK, ARM_OUTLINE, ENDPOINT, TARGET};
 use crate::render::{Rgba, trial_colour};
 use crate::sim::{Experiment, IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
 use plot::{Axis, Plot, hex, text};
+pub use scene_svg::scene_svg;
 
 /// Which figure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

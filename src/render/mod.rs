@@ -14,6 +14,7 @@
 //! | `renderer` | [`Renderer`]: pipelines plus per-canvas buffers |
 //! | `canvas` | [`CanvasCallback`], [`register`]: the egui-wgpu paint callback |
 //! | [`offscreen`] | [`OffscreenRenderer`]: headless device → [`image::RgbaImage`] |
+//! | [`readback`] | [`PendingImage`]: a scene read back on any device, across frames |
 //! | [`snapshot`] | reference-image comparison for screenshot tests |
 //! | [`space`] | the 3-D canvas: [`space::SpaceScene`], orbit camera, the depth pass |
 //!
@@ -28,6 +29,7 @@ mod gpu;
 mod grid;
 mod lines;
 pub mod offscreen;
+pub mod readback;
 mod renderer;
 pub mod scene;
 mod shapes;
@@ -41,6 +43,7 @@ pub use colour::{trial_colour, viridis};
 pub use gpu::RendererConfig;
 pub use lines::{MITER_LIMIT, SIMPLIFY_TOLERANCE_PX};
 pub use offscreen::{OFFSCREEN_FORMAT, OffscreenOptions, OffscreenRenderer, RenderError};
+pub use readback::PendingImage;
 pub use renderer::{PrepareStats, Renderer};
 pub use scene::{ArmPose, BaseMarker, Dash, Grid, Marker, MarkerShape, Polyline, Rgba, Scene};
 pub use shapes::MAX_CHAIN_POINTS;

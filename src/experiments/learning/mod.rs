@@ -3,6 +3,7 @@
 //! it is a session: the app steps it trial by trial through its [`engine`] on the one
 //! runner, and its command line is `bernstein run` (streamed trial by trial, with CSV).
 
+pub mod csv;
 pub mod engine;
 pub mod tour;
 pub use engine::{Command, Event, LearningEngine, LearningRunner};

@@ -1,0 +1,184 @@
+//! [`PendingImage`]: a [`Scene`] rendered on *any* device (the app's own, from eframe's
+//! render state, or an [`super::OffscreenRenderer`]'s) into a texture of
+//! [`OFFSCREEN_FORMAT`] and read back without blocking: [`PendingImage::poll`] answers
+//! `None` until the GPU is done. In a browser the readback can only finish between
+//! frames, so the caller polls once a frame; natively `poll` also drives the device.
+//! The pixels are those of [`super::OffscreenRenderer::render`] (the same pipelines,
+//! format and sample count).
+
+use std::sync::{Arc, Mutex};
+
+use glam::UVec2;
+use image::RgbaImage;
+
+use super::gpu::RendererConfig;
+use super::offscreen::{OFFSCREEN_FORMAT, RenderError};
+use super::renderer::Renderer;
+use super::scene::Scene;
+
+/// The renderer configuration of a readback (single-sampled [`OFFSCREEN_FORMAT`]).
+pub fn readback_config() -> RendererConfig {
+    RendererConfig::new(OFFSCREEN_FORMAT)
+}
+
+type MapResult = Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>;
+
+/// A render whose pixels are on their way back from the GPU.
+pub struct PendingImage {
+    device: wgpu::Device,
+    buffer: wgpu::Buffer,
+    size: UVec2,
+    padded_row: u32,
+    mapped: MapResult,
+}
+
+impl PendingImage {
+    /// Renders `scene` at `scene.camera.viewport` with `renderer` (made for
+    /// [`readback_config`] on `device`) and starts reading it back.
+    pub fn start(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        renderer: &mut Renderer,
+        scene: &Scene,
+    ) -> Result<Self, RenderError> {
+        let size = scene.camera.viewport;
+        let max = device.limits().max_texture_dimension_2d;
+        if size.x == 0 || size.y == 0 || size.x > max || size.y > max {
+            return Err(RenderError::InvalidSize {
+                width: size.x,
+                height: size.y,
+                max,
+            });
+        }
+        let extent = wgpu::Extent3d {
+            width: size.x,
+            height: size.y,
+            depth_or_array_layers: 1,
+        };
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("bernstein readback target"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OFFSCREEN_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = (size.x * 4).div_ceil(align) * align;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bernstein readback"),
+            size: u64::from(padded_row) * u64::from(size.y),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        renderer.prepare(device, queue, scene);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("bernstein readback"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("bernstein readback"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            renderer.paint(&mut pass);
+        }
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(size.y),
+                },
+            },
+            extent,
+        );
+        queue.submit([encoder.finish()]);
+        let mapped: MapResult = Arc::new(Mutex::new(None));
+        let done = Arc::clone(&mapped);
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            if let Ok(mut m) = done.lock() {
+                *m = Some(r);
+            }
+        });
+        Ok(Self {
+            device: device.clone(),
+            buffer,
+            size,
+            padded_row,
+            mapped,
+        })
+    }
+
+    /// The size being read back [px].
+    pub fn size(&self) -> UVec2 {
+        self.size
+    }
+
+    /// The image once the GPU has finished (`None` until then; call again next frame).
+    pub fn poll(&mut self) -> Option<Result<RgbaImage, RenderError>> {
+        // Natively the map callback runs inside a poll of the device; a browser runs it
+        // by itself between frames (polling there does nothing).
+        if let Err(e) = self.device.poll(wgpu::PollType::Poll) {
+            return Some(Err(RenderError::Poll(e)));
+        }
+        let result = self.mapped.lock().ok()?.take()?;
+        Some(
+            result
+                .map_err(|e| RenderError::Readback(e.to_string()))
+                .and_then(|()| self.pixels()),
+        )
+    }
+
+    /// Waits for the image (native only: a browser cannot block on the GPU).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn wait(mut self) -> Result<RgbaImage, RenderError> {
+        self.device.poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })?;
+        match self.poll() {
+            Some(r) => r,
+            None => Err(RenderError::Readback("the map callback never ran".into())),
+        }
+    }
+
+    fn pixels(&self) -> Result<RgbaImage, RenderError> {
+        let row = self.size.x as usize * 4;
+        let mut pixels = Vec::with_capacity(row * self.size.y as usize);
+        {
+            let slice = self.buffer.slice(..);
+            let mapped = slice
+                .get_mapped_range()
+                .map_err(|e| RenderError::Readback(e.to_string()))?;
+            for y in 0..self.size.y as usize {
+                let start = y * self.padded_row as usize;
+                pixels.extend_from_slice(&mapped[start..start + row]);
+            }
+        }
+        self.buffer.unmap();
+        RgbaImage::from_raw(self.size.x, self.size.y, pixels)
+            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong length".into()))
+    }
+}
