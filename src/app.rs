@@ -12,11 +12,13 @@
 //! | [`mode_view`] | what every mode's view does; the generic view of a job mode |
 //! | [`history`] | the learning trials kept, with bounded memory |
 //! | [`canvas`] | the learning canvas (paint callback, pan/zoom, legend) |
+//! | [`export`] | the Export menu: canvas PNG/SVG, figures, CSV, settings, GIF |
 //! | [`automation`] | native only: `--exit-after-frames`, `--screenshot`, fps/RSS report |
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod automation;
 pub mod canvas;
+pub mod export;
 pub mod history;
 pub mod mode_view;
 pub mod modes;
@@ -112,6 +114,8 @@ pub struct BernsteinApp {
     views: Vec<Box<dyn ModeView>>,
     current: usize,
     frames: u64,
+    /// The Export menu.
+    export: export::ExportUi,
     #[cfg(not(target_arch = "wasm32"))]
     automation: Option<automation::Automation>,
 }
@@ -124,7 +128,27 @@ impl BernsteinApp {
             None => log::error!("no wgpu render state: the canvas cannot be drawn"),
         }
         cc.egui_ctx.set_theme(egui::Theme::Light);
-        Self::from_init(init)
+        let mut app = Self::from_init(init);
+        if let Some(rs) = &cc.wgpu_render_state {
+            app = app.with_gpu(rs.device.clone(), rs.queue.clone());
+        }
+        app
+    }
+
+    /// Exports render on this device (eframe's, or a test's).
+    pub fn with_gpu(mut self, device: wgpu::Device, queue: wgpu::Queue) -> Self {
+        self.export.set_gpu(export::Gpu::new(device, queue));
+        self
+    }
+
+    /// The Export menu's state (where files go, the last note).
+    pub fn export_ui(&self) -> &export::ExportUi {
+        &self.export
+    }
+
+    /// The Export menu's state, to change it.
+    pub fn export_ui_mut(&mut self) -> &mut export::ExportUi {
+        &mut self.export
     }
 
     /// The app without any graphics context (the caller registers the renderer).
@@ -137,6 +161,7 @@ impl BernsteinApp {
             views,
             current: 0,
             frames: 0,
+            export: export::ExportUi::default(),
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,
         };
@@ -303,12 +328,23 @@ impl BernsteinApp {
         let (dt, now, pointer_down) =
             ctx.input(|i| (f64::from(i.stable_dt), i.time, i.pointer.any_down()));
 
+        self.export.poll();
         let modes: Vec<&'static dyn DynMode> = self.views.iter().map(|v| v.mode()).collect();
+        let mut asked = None;
         egui::Panel::top("mode_bar")
             .resizable(false)
             .show(ui, |ui| {
-                ui::modes::picker(ui, &modes, &mut self.current);
+                ui.horizontal(|ui| {
+                    ui::modes::picker(ui, &modes, &mut self.current);
+                    ui.separator();
+                    asked = self.export.bar(ui, self.views[self.current].as_ref());
+                });
             });
+        if let Some(what) = asked {
+            let trials = self.learning().trial_count();
+            self.export
+                .apply(what, self.views[self.current].as_ref(), &self.settings, trials);
+        }
         let view = &mut self.views[self.current];
         view.begin_frame(&ctx, dt);
         egui::Panel::bottom("status_bar")
@@ -351,7 +387,7 @@ impl BernsteinApp {
         if let Some(request) = view.take_request() {
             self.handle(request, now);
         }
-        if self.views.iter().any(|v| v.wants_repaint()) {
+        if self.export.is_busy() || self.views.iter().any(|v| v.wants_repaint()) {
             ctx.request_repaint_after(FRAME);
         }
         self.frames += 1;

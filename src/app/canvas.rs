@@ -27,6 +27,8 @@ pub struct Shown {
     pub rect: Rect,
     pub response: egui::Response,
     pub camera: Camera2d,
+    /// The scene drawn (for the Export menu).
+    pub scene: Arc<crate::render::Scene>,
 }
 
 /// What the canvas shows this frame: the scene's inputs (paths oldest first, the last
@@ -70,7 +72,7 @@ pub fn show(
     };
     let scene = Arc::new(canvas_scene(&c.input, camera, &st.view));
     ui.painter()
-        .add(CanvasCallback::paint_callback(rect, ppp, scene));
+        .add(CanvasCallback::paint_callback(rect, ppp, Arc::clone(&scene)));
 
     legend(ui, rect, c.input.paths, c.trials, st.view.show_ideal);
     crate::ui::probe::record(ui.ctx(), crate::ui::probe::LEARNING_CANVAS, rect);
@@ -79,6 +81,7 @@ pub fn show(
         rect,
         response: resp,
         camera,
+        scene,
     })
 }
 

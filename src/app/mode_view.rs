@@ -88,6 +88,37 @@ pub trait ModeView: Any {
         false
     }
 
+    /// The canvas as last drawn (its camera and viewport as shown), for the Export menu;
+    /// `None` before the first frame.
+    fn export_scene(&self) -> Option<Arc<Scene>> {
+        None
+    }
+
+    /// The current result's per-trial table as CSV: its file name and text; `None` for a
+    /// mode without one (the default).
+    fn export_csv(&self) -> Option<(String, String)> {
+        None
+    }
+
+    /// The plots the mode can write as SVG figures ([`crate::figures`]): one
+    /// [`FigureExport`] each; none by default.
+    fn export_figures(&self) -> Vec<FigureExport> {
+        Vec::new()
+    }
+
+    /// The SVG of the figure `file` named by [`ModeView::export_figures`].
+    fn export_figure(&self, _file: &str) -> Option<String> {
+        None
+    }
+
+    /// The settings the mode runs with as preset TOML (what "Save as preset" writes): its
+    /// file name and text. The default: the learning settings `base`.
+    fn export_settings(&self, base: &Settings) -> Result<(String, String), String> {
+        crate::sim::presets::to_toml(base)
+            .map(|t| (format!("bernstein-{}.toml", self.mode().key()), t))
+            .map_err(|e| e.to_string())
+    }
+
     fn as_any(&self) -> &dyn Any;
     fn as_any_mut(&mut self) -> &mut dyn Any;
 }
@@ -101,6 +132,15 @@ pub enum ModeRequest {
         settings: Box<Settings>,
         trials: usize,
     },
+}
+
+/// A figure of a mode in the Export menu.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FigureExport {
+    /// The menu's label (e.g. "Fig. 6: v_k vs v_d").
+    pub label: &'static str,
+    /// The file name (e.g. `fig6.svg`).
+    pub file: String,
 }
 
 /// How a mode's view is made (see [`crate::registry::Entry`]).
@@ -211,6 +251,12 @@ pub trait JobModeView: JobMode + Sized {
         None
     }
 
+    /// The outcome's per-trial (or per-cell) table as CSV, for the Export menu; none by
+    /// default.
+    fn table_csv(&self, _params: &Self::Params, _outcome: &Self::Outcome) -> Option<String> {
+        None
+    }
+
     /// The hint at the bottom of the canvas.
     /// A canvas of the mode's own beside the 2-D scene (e.g. a 3-D view): draw into
     /// (part of) `rect`, handle its input, and return the part left for the 2-D scene
@@ -274,6 +320,8 @@ pub struct JobView<M: JobModeView> {
     note: Option<String>,
     /// What a click asked of the frame, until it takes it.
     request: Option<ModeRequest>,
+    /// The scene drawn last (for the Export menu).
+    shown: Option<Arc<Scene>>,
 }
 
 impl<M: JobModeView> JobView<M> {
@@ -297,6 +345,7 @@ impl<M: JobModeView> JobView<M> {
             camera: None,
             note: None,
             request: None,
+            shown: None,
         }
     }
 
@@ -538,8 +587,10 @@ impl<M: JobModeView> ModeView for JobView<M> {
             }
         }
         scene.camera = camera.with_viewport(viewport_for_rect(rect, ppp));
+        let scene = Arc::new(scene);
+        self.shown = Some(Arc::clone(&scene));
         ui.painter()
-            .add(CanvasCallback::paint_callback(rect, ppp, Arc::new(scene)));
+            .add(CanvasCallback::paint_callback(rect, ppp, scene));
         let shown = camera.with_viewport(viewport_for_rect(rect, ppp));
         let to_screen = |p: [f64; 2]| {
             let px = shown.world_to_screen(glam::Vec2::new(p[0] as f32, p[1] as f32));
@@ -619,6 +670,16 @@ impl<M: JobModeView> ModeView for JobView<M> {
 
     fn take_request(&mut self) -> Option<ModeRequest> {
         self.request.take()
+    }
+
+    fn export_scene(&self) -> Option<Arc<Scene>> {
+        self.shown.clone()
+    }
+
+    fn export_csv(&self) -> Option<(String, String)> {
+        let o = self.outcome.as_ref()?;
+        let text = self.mode.table_csv(&self.params, o)?;
+        Some((format!("bernstein-{}.csv", M::KEY), text))
     }
 
     fn link_params(&self) -> Option<String> {

@@ -31,3 +31,6 @@ pub const OPEN_FILE_BUTTON: &str = "open_file_button";
 
 /// Probe name of the learning canvas's Draw toggle.
 pub const DRAW_BUTTON: &str = "draw_button";
+
+/// The Export menu's button in the top bar.
+pub const EXPORT_BUTTON: &str = "export_button";

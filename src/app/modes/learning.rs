@@ -15,12 +15,13 @@ use glam::UVec2;
 
 use crate::app::canvas::{self, CanvasContent, CanvasState};
 use crate::app::history::TrialHistory;
-use crate::app::mode_view::{ModeView, NewView, Throttle};
+use crate::app::mode_view::{FigureExport, ModeView, NewView, Throttle};
 use crate::app::{LOAD_THROTTLE, MAX_CANVAS_PATHS, MAX_PLOT_TRIALS};
 use crate::experiments::DynMode;
 use crate::experiments::learning::Learning;
 use crate::experiments::learning::engine::{Command, Event, LearningEngine, LearningRunner};
 use crate::experiments::learning::tour::{Tour, TourStep};
+use crate::figures::{self, Figure, FigureData};
 use crate::render::Scene;
 use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError};
 use crate::ui::status::WorkerState;
@@ -69,6 +70,8 @@ pub struct LearningView {
     pub write: ui::write::WriteUi,
     /// A written curve was applied: learn at once when it is loaded.
     learn_written: bool,
+    /// The canvas scene drawn last (for the Export menu).
+    shown: Option<Arc<Scene>>,
 }
 
 /// The hint shown while the greeting plays.
@@ -123,6 +126,7 @@ impl LearningView {
             tour: None,
             write: ui::write::WriteUi::default(),
             learn_written: false,
+            shown: None,
         };
         v.send_load(settings, 0.0);
         v
@@ -495,6 +499,7 @@ impl LearningView {
         let sel = self.trials_ui.selected;
         let Some(loaded) = &self.loaded else {
             canvas::show(ui, &mut self.canvas, None);
+            self.shown = None;
             return;
         };
         let paths = self.history.paths_up_to(sel, MAX_CANVAS_PATHS);
@@ -513,6 +518,7 @@ impl LearningView {
         let shown = canvas::show(ui, &mut self.canvas, Some(content));
         // The canvas has a Draw toggle of its own.
         self.write.drawing = self.canvas.drawing;
+        self.shown = shown.as_ref().map(|s| Arc::clone(&s.scene));
         if let Some(shown) = shown {
             self.write.canvas_input(ui, &shown);
             self.write.overlay(ui, &shown);
@@ -616,6 +622,56 @@ impl ModeView for LearningView {
         Ok(canvas_scene(&input, camera, &ViewOptions::default()))
     }
 
+    fn export_scene(&self) -> Option<Arc<Scene>> {
+        self.shown.clone()
+    }
+
+    /// The per-trial metrics of the session (one row per trial).
+    fn export_csv(&self) -> Option<(String, String)> {
+        (!self.history.is_empty()).then(|| {
+            (
+                "bernstein-trials.csv".to_string(),
+                crate::experiments::learning::csv::metrics_csv(self.history.metrics()),
+            )
+        })
+    }
+
+    fn export_figures(&self) -> Vec<FigureExport> {
+        if self.history.is_empty() || self.loaded.is_none() {
+            return Vec::new();
+        }
+        FIGURES
+            .iter()
+            .map(|(label, file, _)| FigureExport {
+                label,
+                file: (*file).to_string(),
+            })
+            .collect()
+    }
+
+    /// The paper's figures of the session: the trials the plots show (up to the trial
+    /// selected, at most [`MAX_PLOT_TRIALS`]), the error of every trial.
+    fn export_figure(&self, file: &str) -> Option<String> {
+        let (_, _, fig) = FIGURES.iter().find(|(_, f, _)| *f == file)?;
+        let loaded = self.loaded.as_ref()?;
+        let sel = match self.trials_ui.selected {
+            0 => self.history.len(),
+            k => k,
+        };
+        let records = self.history.records_up_to(sel, MAX_PLOT_TRIALS);
+        if records.is_empty() {
+            return None;
+        }
+        let metrics = &self.history.metrics()[..sel.min(self.history.len())];
+        let data = FigureData {
+            experiment: &loaded.experiment,
+            ideal: loaded.ideal.as_ref().ok().map(|a| a.as_ref()),
+            records: &records,
+            metrics,
+        };
+        Some(figures::svg(*fig, &data))
+    }
+
     fn as_any(&self) -> &dyn Any {
         self
     }
@@ -624,6 +680,18 @@ impl ModeView for LearningView {
         self
     }
 }
+
+/// The figures of the Export menu: label, file, which.
+const FIGURES: [(&str, &str, Figure); 4] = [
+    ("Fig. 5: endpoint paths", "bernstein-fig5.svg", Figure::Paths),
+    ("Fig. 6: v_k vs v_d", "bernstein-fig6.svg", Figure::Signal),
+    (
+        "Fig. 7: v_x over the trials",
+        "bernstein-fig7.svg",
+        Figure::SignalOverTrials,
+    ),
+    ("Endpoint error per trial", "bernstein-error.svg", Figure::Error),
+];
 
 impl LearningView {
     fn animating(&self) -> bool {

@@ -216,6 +216,13 @@ impl JobModeView for GainMap {
         &GainMap
     }
 
+    /// One row per cell (the CLI's `--csv`).
+    fn table_csv(&self, _params: &SweepParams, outcome: &Self::Outcome) -> Option<String> {
+        Some(crate::experiments::sweep::doc::csv(
+            &crate::experiments::sweep::doc::SweepDoc::new(outcome),
+        ))
+    }
+
     fn initial_params(&self, _base: &Settings) -> SweepParams {
         let mut p = default_params();
         p.x.count = APP_COUNT;

@@ -1,0 +1,383 @@
+//! The app's Export menu, for the mode shown: its canvas as PNG (1×, 2×, 4× the canvas
+//! size, rendered by our renderer on the app's own GPU device and read back across
+//! frames) or as SVG ([`crate::figures::scene_svg`]), its plots as the paper's figures
+//! (where [`crate::figures`] draws them), its per-trial table as CSV, the settings as
+//! preset TOML, and for Learning a GIF recording (progress and Cancel in the top bar).
+//!
+//! Natively the files go into the directory shown in the menu (default: the current
+//! one), each path checked before the work and the file written atomically; in the
+//! browser they are downloaded. The outcome is one line beside the menu.
+
+mod gif;
+mod save;
+
+use std::sync::Arc;
+
+use image::RgbaImage;
+
+pub use gif::{GifJob, GifPoll};
+pub use save::{Destination, mime};
+
+use super::mode_view::ModeView;
+use crate::render::{PendingImage, Renderer, Scene};
+use crate::sim::Settings;
+use crate::ui;
+use crate::view::record::RecordSpec;
+
+/// The canvas scales offered.
+pub const PNG_SCALES: [u32; 3] = [1, 2, 4];
+
+/// The file of the GIF recording.
+pub const GIF_FILE: &str = "bernstein-learning.gif";
+
+/// The app's GPU device, shared with eframe (or a test's), and the renderer of exports.
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    renderer: Option<Renderer>,
+}
+
+impl Gpu {
+    pub fn new(device: wgpu::Device, queue: wgpu::Queue) -> Self {
+        Self {
+            device,
+            queue,
+            renderer: None,
+        }
+    }
+
+    fn renderer(&mut self) -> &mut Renderer {
+        self.renderer.get_or_insert_with(|| {
+            Renderer::new(&self.device, crate::render::readback::readback_config())
+        })
+    }
+
+    /// Starts rendering `scene` and reading it back.
+    pub fn start(&mut self, scene: &Scene) -> Result<PendingImage, String> {
+        let (device, queue) = (self.device.clone(), self.queue.clone());
+        PendingImage::start(&device, &queue, self.renderer(), scene).map_err(|e| e.to_string())
+    }
+}
+
+/// A canvas PNG on its way back from the GPU.
+struct PngJob {
+    file: String,
+    pending: PendingImage,
+}
+
+/// What was asked of the menu this frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Export {
+    /// The canvas as PNG at this multiple of its size.
+    CanvasPng(u32),
+    CanvasSvg,
+    /// A figure of the mode, by file name.
+    Figure(String),
+    Csv,
+    Settings,
+    RecordGif,
+    CancelGif,
+}
+
+/// The Export menu's state: where files go, the last note, the work in flight.
+#[derive(Default)]
+pub struct ExportUi {
+    pub destination: Destination,
+    /// The last export: what was written, or why not (one line).
+    pub note: Option<Result<String, String>>,
+    gpu: Option<Gpu>,
+    png: Option<PngJob>,
+    gif: Option<GifJob>,
+}
+
+/// `scene` at `scale` × its size: the same view with `scale` × the pixels, every width,
+/// radius and dash in pixels scaled with it (a high-DPI render of the same picture).
+pub fn scaled(scene: &Scene, scale: u32) -> Scene {
+    let s = scale.max(1) as f32;
+    let mut out = scene.clone();
+    out.camera.viewport = scene.camera.viewport * scale.max(1);
+    out.camera.pixels_per_metre *= s;
+    if let Some(g) = &mut out.grid {
+        g.minor_width_px *= s;
+        g.major_width_px *= s;
+        g.axis_width_px *= s;
+    }
+    for l in &mut out.polylines {
+        l.width_px *= s;
+        if let Some(d) = &mut l.dash {
+            d.on_px *= s;
+            d.off_px *= s;
+        }
+    }
+    for a in &mut out.arms {
+        a.outline_width_px *= s;
+    }
+    for m in &mut out.markers {
+        m.radius_px *= s;
+        m.outline_width_px *= s;
+    }
+    out
+}
+
+/// An error as one line of the top bar.
+fn one_line(e: &str) -> String {
+    e.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The PNG file of an image.
+pub fn png_bytes(image: &RgbaImage) -> Result<Vec<u8>, String> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .map_err(|e| format!("cannot encode the PNG: {e}"))?;
+    Ok(bytes.into_inner())
+}
+
+impl ExportUi {
+    /// Gives the exports the app's GPU device (eframe's, or a test's).
+    pub fn set_gpu(&mut self, gpu: Gpu) {
+        self.gpu = Some(gpu);
+    }
+
+    /// Whether a PNG or a recording is in flight (keep repainting).
+    pub fn is_busy(&self) -> bool {
+        self.png.is_some() || self.gif.is_some()
+    }
+
+    /// The recording in flight, if any.
+    pub fn recording(&self) -> Option<&GifJob> {
+        self.gif.as_ref()
+    }
+
+    fn done(&mut self, r: Result<String, String>) {
+        self.note = Some(r.map_err(|e| one_line(&e)));
+    }
+
+    /// Every frame: takes what the GPU and the recording have finished.
+    pub fn poll(&mut self) {
+        if let Some(job) = &mut self.png
+            && let Some(result) = job.pending.poll()
+        {
+            let file = job.file.clone();
+            self.png = None;
+            let r = result
+                .map_err(|e| e.to_string())
+                .and_then(|image| png_bytes(&image))
+                .and_then(|bytes| self.destination.save(&file, &bytes));
+            self.done(r);
+        }
+        if let Some(job) = &mut self.gif {
+            #[cfg(not(target_arch = "wasm32"))]
+            let polled = job.poll();
+            #[cfg(target_arch = "wasm32")]
+            let polled = match &mut self.gpu {
+                Some(gpu) => {
+                    let (device, queue) = (gpu.device.clone(), gpu.queue.clone());
+                    job.poll(&device, &queue, gpu.renderer())
+                }
+                None => GifPoll::Done(Err("no GPU device: cannot record".into())),
+            };
+            if let GifPoll::Done(r) = polled {
+                let file = job.file.clone();
+                self.gif = None;
+                let r = r.and_then(|bytes| self.destination.save(&file, &bytes));
+                self.done(r);
+            }
+        }
+    }
+
+    /// Does what the menu asked, for the mode `view` on the learning settings `base`;
+    /// `trials`: the trials learnt in Learning (what a recording shows).
+    pub fn apply(&mut self, what: Export, view: &dyn ModeView, base: &Settings, trials: usize) {
+        let r = match what {
+            Export::CanvasPng(scale) => self.start_png(view, scale).map(|()| None),
+            Export::CanvasSvg => match view.export_scene() {
+                Some(scene) => {
+                    let file = format!("bernstein-{}-canvas.svg", view.mode().key());
+                    let svg = crate::figures::scene_svg(&scene);
+                    self.destination.save(&file, svg.as_bytes()).map(Some)
+                }
+                None => Err("the canvas has not been drawn yet".into()),
+            },
+            Export::Figure(file) => match view.export_figure(&file) {
+                Some(svg) => self.destination.save(&file, svg.as_bytes()).map(Some),
+                None => Err(format!("{file}: nothing to draw yet")),
+            },
+            Export::Csv => match view.export_csv() {
+                Some((file, text)) => self.destination.save(&file, text.as_bytes()).map(Some),
+                None => Err("no table to export yet".into()),
+            },
+            Export::Settings => view
+                .export_settings(base)
+                .and_then(|(file, text)| self.destination.save(&file, text.as_bytes()))
+                .map(Some),
+            Export::RecordGif => self.start_gif(base, trials).map(|()| None),
+            Export::CancelGif => {
+                if let Some(g) = &mut self.gif {
+                    g.cancel();
+                }
+                Ok(None)
+            }
+        };
+        match r {
+            Ok(Some(note)) => self.done(Ok(note)),
+            Ok(None) => {}
+            Err(e) => self.done(Err(e)),
+        }
+    }
+
+    fn start_png(&mut self, view: &dyn ModeView, scale: u32) -> Result<(), String> {
+        if self.png.is_some() {
+            return Err("a PNG is being rendered; wait for it".into());
+        }
+        let scene = view
+            .export_scene()
+            .ok_or("the canvas has not been drawn yet")?;
+        let file = format!("bernstein-{}-canvas-{scale}x.png", view.mode().key());
+        self.destination.check(&file)?;
+        let scene = Arc::new(scaled(&scene, scale));
+        match &mut self.gpu {
+            Some(gpu) => {
+                let pending = gpu.start(&scene)?;
+                self.png = Some(PngJob { file, pending });
+                Ok(())
+            }
+            None => {
+                // Natively without the app's device (e.g. a test without a renderer): a
+                // device of its own, waited for.
+                #[cfg(not(target_arch = "wasm32"))]
+                {
+                    let mut r =
+                        crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
+                    let image = r.render(&scene).map_err(|e| e.to_string())?;
+                    let note = self.destination.save(&file, &png_bytes(&image)?)?;
+                    self.done(Ok(note));
+                    Ok(())
+                }
+                #[cfg(target_arch = "wasm32")]
+                Err("no GPU device: the canvas cannot be rendered".into())
+            }
+        }
+    }
+
+    fn start_gif(&mut self, base: &Settings, trials: usize) -> Result<(), String> {
+        if self.gif.is_some() {
+            return Err("a recording is running".into());
+        }
+        self.destination.check(GIF_FILE)?;
+        let spec = RecordSpec {
+            trials: if trials == 0 { 10 } else { trials.min(200) },
+            ..RecordSpec::default()
+        };
+        self.gif = Some(GifJob::start(base, spec, GIF_FILE.into())?);
+        self.note = None;
+        Ok(())
+    }
+
+    /// The menu button, the recording's progress and the last note, in a row of the top
+    /// bar; returns what was asked.
+    pub fn bar(&mut self, ui: &mut egui::Ui, view: &dyn ModeView) -> Option<Export> {
+        let mut asked = None;
+        let resp = ui.menu_button("Export", |ui| {
+            asked = self.menu(ui, view);
+            if asked.is_some() {
+                ui.close();
+            }
+        });
+        ui::probe::record(ui.ctx(), ui::probe::EXPORT_BUTTON, resp.response.rect);
+        if let Some(job) = &self.gif {
+            let p = job.progress() as f32;
+            ui.add(
+                egui::ProgressBar::new(p)
+                    .desired_width(120.0)
+                    .text(format!("GIF {:.0} %", 100.0 * p)),
+            );
+            if ui.small_button("Cancel").clicked() {
+                asked = Some(Export::CancelGif);
+            }
+        }
+        if self.png.is_some() {
+            ui.spinner();
+        }
+        match &self.note {
+            Some(Ok(n)) => {
+                ui.label(egui::RichText::new(n).small());
+            }
+            Some(Err(e)) => {
+                ui.colored_label(ui::ERROR, egui::RichText::new(e).small());
+            }
+            None => {}
+        }
+        asked
+    }
+
+    fn menu(&mut self, ui: &mut egui::Ui, view: &dyn ModeView) -> Option<Export> {
+        let mut asked = None;
+        #[cfg(not(target_arch = "wasm32"))]
+        ui.horizontal(|ui| {
+            ui.label("Folder:");
+            ui.add(
+                egui::TextEdit::singleline(&mut self.destination.dir)
+                    .desired_width(200.0)
+                    .hint_text("."),
+            )
+            .on_hover_text("Exported files are written into this directory");
+        });
+        #[cfg(target_arch = "wasm32")]
+        ui.weak("Files are downloaded by the browser");
+        ui.separator();
+        let scene = view.export_scene();
+        let size = scene.as_ref().map(|s| s.camera.viewport);
+        ui.add_enabled_ui(scene.is_some(), |ui| {
+            for scale in PNG_SCALES {
+                let label = match size {
+                    Some(v) => format!("Canvas PNG {scale}× ({}×{})", v.x * scale, v.y * scale),
+                    None => format!("Canvas PNG {scale}×"),
+                };
+                let r = ui.add_enabled(self.png.is_none(), egui::Button::new(label));
+                if r.clicked() {
+                    asked = Some(Export::CanvasPng(scale));
+                }
+            }
+            if ui.button("Canvas SVG").clicked() {
+                asked = Some(Export::CanvasSvg);
+            }
+        });
+        let figures = view.export_figures();
+        if !figures.is_empty() {
+            ui.separator();
+            for f in figures {
+                if ui
+                    .button(format!("{} (SVG)", f.label))
+                    .on_hover_text(&f.file)
+                    .clicked()
+                {
+                    asked = Some(Export::Figure(f.file));
+                }
+            }
+        }
+        ui.separator();
+        if view.export_csv().is_some() && ui.button("Trial CSV").clicked() {
+            asked = Some(Export::Csv);
+        }
+        if ui
+            .button("Settings TOML")
+            .on_hover_text("A preset file that `bernstein run --config FILE` reads back")
+            .clicked()
+        {
+            asked = Some(Export::Settings);
+        }
+        if view.mode().key() == crate::registry::default_key() {
+            ui.separator();
+            let recording = self.gif.is_some();
+            if ui
+                .add_enabled(!recording, egui::Button::new("Record GIF"))
+                .on_hover_text("The arm writing the trials learnt so far (10 if none), 640×400")
+                .clicked()
+            {
+                asked = Some(Export::RecordGif);
+            }
+        }
+        asked
+    }
+}
