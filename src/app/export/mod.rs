@@ -292,7 +292,7 @@ impl ExportUi {
                     .desired_width(120.0)
                     .text(format!("GIF {:.0} %", 100.0 * p)),
             );
-            if ui.small_button("Cancel").clicked() {
+            if ui.small_button("Cancel recording").clicked() {
                 asked = Some(Export::CancelGif);
             }
         }
