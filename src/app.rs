@@ -342,8 +342,12 @@ impl BernsteinApp {
             });
         if let Some(what) = asked {
             let trials = self.learning().trial_count();
-            self.export
-                .apply(what, self.views[self.current].as_ref(), &self.settings, trials);
+            self.export.apply(
+                what,
+                self.views[self.current].as_ref(),
+                &self.settings,
+                trials,
+            );
         }
         let view = &mut self.views[self.current];
         view.begin_frame(&ctx, dt);

@@ -71,8 +71,11 @@ pub fn show(
         navigate(ui, &resp, rect, &mut st.camera, |vp| fit_camera(exp, vp))
     };
     let scene = Arc::new(canvas_scene(&c.input, camera, &st.view));
-    ui.painter()
-        .add(CanvasCallback::paint_callback(rect, ppp, Arc::clone(&scene)));
+    ui.painter().add(CanvasCallback::paint_callback(
+        rect,
+        ppp,
+        Arc::clone(&scene),
+    ));
 
     legend(ui, rect, c.input.paths, c.trials, st.view.show_ideal);
     crate::ui::probe::record(ui.ctx(), crate::ui::probe::LEARNING_CANVAS, rect);

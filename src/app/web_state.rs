@@ -1,8 +1,8 @@
 //! In the browser only: keep the URL fragment in step with the settings (the shareable
 //! state) and publish the app's state as JSON in `#app-state` every frame, for the page
 //! and the browser test (frames, trials, κ, busy, where "Step one trial" and the κ slider
-//! are, frame time, the mode, whether its run is done, and the keys of the registry's
-//! modes).
+//! are, frame time, the mode, whether its run is done, the keys of the registry's
+//! modes, where the Export menu is and its last note).
 
 use std::cell::RefCell;
 
@@ -98,7 +98,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{}}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_note\":{}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -121,7 +121,14 @@ impl BernsteinApp {
                 rect_json(probe::get(ctx, probe::LEARNING_CANVAS)),
                 self.settings().task.curve.kind_name(),
                 rect_json(probe::get(ctx, probe::OPEN_FILE_BUTTON)),
-                rect_json(probe::get(ctx, probe::MODE_CANVAS))
+                rect_json(probe::get(ctx, probe::MODE_CANVAS)),
+                rect_json(probe::get(ctx, probe::EXPORT_BUTTON)),
+                rect_json(probe::get(ctx, probe::EXPORT_SETTINGS)),
+                match &self.export_ui().note {
+                    Some(Ok(n)) => format!("{n:?}"),
+                    Some(Err(e)) => format!("{:?}", format!("error: {e}")),
+                    None => "null".into(),
+                }
             )
         });
         if let Some(el) = web_sys::window()

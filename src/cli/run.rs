@@ -20,9 +20,7 @@ use bernstein::experiments::learning::csv::{write_ideal_csv, write_trial_csv};
 use bernstein::output::{self, CsvDir, short_numbers};
 use bernstein::sim::gravity::{self, GravityReport};
 use bernstein::sim::ilc::check_trial_count;
-use bernstein::sim::{
-    Experiment, PAPER_DOF, Session4, Settings, SimError, TrialMetrics,
-};
+use bernstein::sim::{Experiment, PAPER_DOF, Session4, Settings, SimError, TrialMetrics};
 
 use super::SettingsArgs;
 use super::curve_args::CurveArgs;

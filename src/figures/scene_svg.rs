@@ -8,8 +8,8 @@
 //! `class="marker"`. Widths in pixels stay pixels; a band's width in metres is scaled.
 
 use glam::Vec2;
-use svg::{Document, Node};
 use svg::node::element::{Circle, Group, Line, Path, Rectangle};
+use svg::{Document, Node};
 
 use crate::render::{ArmPose, BaseMarker, Dash, Marker, MarkerShape, Polyline, Rgba, Scene};
 
@@ -312,9 +312,13 @@ mod tests {
         ));
         s.polylines
             .push(Polyline::new(vec![Vec2::ZERO], [0.0; 4], 1.0).dashed(2.0, 2.0));
-        s.arms.push(ArmPose::new(vec![Vec2::ZERO, Vec2::new(0.03, 0.03)]));
-        s.markers
-            .push(Marker::disc(Vec2::new(0.05, 0.0), 4.0, [0.0, 0.0, 1.0, 1.0]));
+        s.arms
+            .push(ArmPose::new(vec![Vec2::ZERO, Vec2::new(0.03, 0.03)]));
+        s.markers.push(Marker::disc(
+            Vec2::new(0.05, 0.0),
+            4.0,
+            [0.0, 0.0, 1.0, 1.0],
+        ));
         let text = scene_svg(&s);
         let doc = roxmltree::Document::parse(&text).unwrap();
         let class = |c: &str| {

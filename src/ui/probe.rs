@@ -34,3 +34,6 @@ pub const DRAW_BUTTON: &str = "draw_button";
 
 /// The Export menu's button in the top bar.
 pub const EXPORT_BUTTON: &str = "export_button";
+
+/// The Export menu's "Settings TOML" item (while the menu is open).
+pub const EXPORT_SETTINGS: &str = "export_settings";

@@ -211,10 +211,7 @@ impl Recording {
 
     /// The GIF file.
     pub fn finish(self) -> Result<Vec<u8>, RecordError> {
-        self.encoder
-            .into_inner()
-            .map_err(gif::EncodingError::from)
-            .map_err(RecordError::from)
+        self.encoder.into_inner().map_err(RecordError::from)
     }
 }
 

@@ -360,11 +360,11 @@ impl ExportUi {
         if view.export_csv().is_some() && ui.button("Trial CSV").clicked() {
             asked = Some(Export::Csv);
         }
-        if ui
+        let settings = ui
             .button("Settings TOML")
-            .on_hover_text("A preset file that `bernstein run --config FILE` reads back")
-            .clicked()
-        {
+            .on_hover_text("A preset file that `bernstein run --config FILE` reads back");
+        ui::probe::record(ui.ctx(), ui::probe::EXPORT_SETTINGS, settings.rect);
+        if settings.clicked() {
             asked = Some(Export::Settings);
         }
         if view.mode().key() == crate::registry::default_key() {

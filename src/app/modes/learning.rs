@@ -683,14 +683,22 @@ impl ModeView for LearningView {
 
 /// The figures of the Export menu: label, file, which.
 const FIGURES: [(&str, &str, Figure); 4] = [
-    ("Fig. 5: endpoint paths", "bernstein-fig5.svg", Figure::Paths),
+    (
+        "Fig. 5: endpoint paths",
+        "bernstein-fig5.svg",
+        Figure::Paths,
+    ),
     ("Fig. 6: v_k vs v_d", "bernstein-fig6.svg", Figure::Signal),
     (
         "Fig. 7: v_x over the trials",
         "bernstein-fig7.svg",
         Figure::SignalOverTrials,
     ),
-    ("Endpoint error per trial", "bernstein-error.svg", Figure::Error),
+    (
+        "Endpoint error per trial",
+        "bernstein-error.svg",
+        Figure::Error,
+    ),
 ];
 
 impl LearningView {
