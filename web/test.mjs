@@ -6,8 +6,8 @@
 // the registry's other experiments (their keys come from the page's state probe) by its
 // link (#mode=reach, …) and waits for its run (handwriting: that its 3-D view is drawn),
 // draws a stroke with the mouse (Draw) and checks the arm learns it and its link reopens
-// it, opens an SVG through the page's file chooser, checks the greeting of a plain first
-// open, and fails on
+// it, opens an SVG through the page's file chooser, downloads the settings through the
+// Export menu, checks the greeting of a plain first open, and fails on
 // any console error or page error. Prints the numbers it measured.
 //
 // Usage: node web/test.mjs   (after web/build.sh; UPDATE_SNAPSHOTS=1 refreshes the reference)
@@ -134,6 +134,28 @@ try {
       fail(`canvas differs from ${refPath} in ${(frac * 100).toFixed(2)} % of pixels; ` +
            `wrote canvas.actual.png and canvas.diff.png in ${snapshots}`);
     }
+  }
+
+  // Export: the menu's "Settings TOML" downloads the settings (a Blob and an anchor; the
+  // download event of the page), the preset file of these settings.
+  {
+    const [x, y] = centre(s.export_button);
+    await page.mouse.click(x, y);
+    s = await waitFor("the Export menu", (s) => s.export_settings, 10000);
+    const [sx, sy] = centre(s.export_settings);
+    const [download] = await Promise.all([
+      page.waitForEvent("download", { timeout: 20000 }),
+      page.mouse.click(sx, sy),
+    ]);
+    const name = download.suggestedFilename();
+    if (name !== "bernstein-learning.toml") fail(`the download is named ${name}`);
+    const text = await readFile(await download.path(), "utf8");
+    if (!/^\[gains\]$/m.test(text) || !/^stiffness = /m.test(text)) {
+      fail("the downloaded settings are not a preset file:\n" + text.slice(0, 400));
+    }
+    s = await waitFor("the export's note", (s) => s.export_note, 10000);
+    if (s.export_note !== "downloaded " + name) fail(`the export says ${s.export_note}`);
+    results.export_download = `${name}, ${text.length} bytes`;
   }
 
   // Every experiment of the registry (the page lists their keys) runs in the page
