@@ -255,3 +255,34 @@ fn a_small_recording_off_the_ui_thread_has_a_frame_per_step() {
     assert_eq!(frames, 10);
     assert_eq!((d.width(), d.height()), (64, 40));
 }
+
+#[test]
+fn a_job_mode_exports_its_own_table() {
+    use bernstein::app::mode_view::JobView;
+    use bernstein::experiments::variability::Variability;
+    let tmp = tempfile::tempdir().unwrap();
+    let mut h = harness(presets::paper(), 0, tmp.path());
+    settle(&mut h);
+    assert!(h.state_mut().set_mode("variability"));
+    for _ in 0..400 {
+        h.step();
+        if h.state().current_view().has_result() && !h.state().current_view().is_busy() {
+            break;
+        }
+    }
+    let cases = h
+        .state()
+        .view_as::<JobView<Variability>>()
+        .and_then(|v| v.outcome().map(|o| o.result.initial_postures.len()))
+        .expect("a result");
+    export(&mut h, "Trial CSV").unwrap();
+    let text = std::fs::read_to_string(tmp.path().join("bernstein-variability.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("case,q0_1_rad"), "{}", lines[0]);
+    assert_eq!(lines.len() - 1, cases, "one row per case");
+    // No figures of this mode in src/figures: no figure items.
+    h.get_by_label("Export").click();
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("(SVG)").is_none());
+    h.get_by_label_contains("Canvas SVG");
+}

@@ -257,6 +257,22 @@ pub trait JobModeView: JobMode + Sized {
         None
     }
 
+    /// The figures of an outcome the Export menu offers (drawn by [`crate::figures`]);
+    /// none by default.
+    fn figures(&self, _outcome: &Self::Outcome) -> Vec<FigureExport> {
+        Vec::new()
+    }
+
+    /// The SVG of the figure `file` of [`JobModeView::figures`].
+    fn figure_svg(
+        &self,
+        _file: &str,
+        _params: &Self::Params,
+        _outcome: &Self::Outcome,
+    ) -> Option<String> {
+        None
+    }
+
     /// The hint at the bottom of the canvas.
     /// A canvas of the mode's own beside the 2-D scene (e.g. a 3-D view): draw into
     /// (part of) `rect`, handle its input, and return the part left for the 2-D scene
@@ -682,6 +698,17 @@ impl<M: JobModeView> ModeView for JobView<M> {
         Some((format!("bernstein-{}.csv", M::KEY), text))
     }
 
+    fn export_figures(&self) -> Vec<FigureExport> {
+        self.outcome
+            .as_ref()
+            .map_or_else(Vec::new, |o| self.mode.figures(o))
+    }
+
+    fn export_figure(&self, file: &str) -> Option<String> {
+        let o = self.outcome.as_ref()?;
+        self.mode.figure_svg(file, &self.params, o)
+    }
+
     fn link_params(&self) -> Option<String> {
         self.mode.params_link(&self.params)
     }
@@ -776,5 +803,10 @@ mod tests {
         v.poll();
         assert!(v.has_result() && v.error().is_none());
         assert!(v.default_scene(&s, UVec2::new(100, 100)).is_ok());
+        // Its exports: the settings, no table, no figures (nothing faked).
+        assert!(v.export_csv().is_none() && v.export_figures().is_empty());
+        let (file, text) = v.export_settings(&s).unwrap();
+        assert_eq!(file, format!("bernstein-{}.toml", Dummy::KEY_STR));
+        assert_eq!(presets::parse("x", &text).unwrap(), s);
     }
 }

@@ -182,6 +182,27 @@ impl JobModeView for Variability {
         &Variability
     }
 
+    /// One row per case: its initial posture q⁰ [rad] and how far its start point lies
+    /// from x(q(0)) [m].
+    fn table_csv(&self, _params: &VariabilitySettings, o: &VariabilityOutcome) -> Option<String> {
+        let r = &o.result;
+        let joints = r.initial_postures.first().map_or(0, Vec::len);
+        let mut s = String::from("case");
+        for i in 1..=joints {
+            s.push_str(&format!(",q0_{i}_rad"));
+        }
+        s.push_str(",start_offset_m\n");
+        for (c, q) in r.initial_postures.iter().enumerate() {
+            s.push_str(&(c + 1).to_string());
+            for v in q {
+                s.push_str(&format!(",{v}"));
+            }
+            let offset = r.start_offsets.get(c).copied().unwrap_or(f64::NAN);
+            s.push_str(&format!(",{offset}\n"));
+        }
+        Some(s)
+    }
+
     /// Moves of [`APP_SPREAD_DEG`] along N_P (every case at the same start point), where
     /// the picture is clearest.
     fn initial_params(&self, _base: &Settings) -> VariabilitySettings {
