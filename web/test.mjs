@@ -156,6 +156,29 @@ try {
     s = await waitFor("the export's note", (s) => s.export_note, 10000);
     if (s.export_note !== "downloaded " + name) fail(`the export says ${s.export_note}`);
     results.export_download = `${name}, ${text.length} bytes`;
+
+    // The canvas as PNG: rendered on the page's own GPU device and read back across
+    // frames (the browser cannot block on it), then downloaded.
+    const [bx, by] = centre(s.export_button);
+    await page.mouse.click(bx, by);
+    s = await waitFor("the Export menu again", (s) => s.export_png, 10000);
+    const [px, py] = centre(s.export_png);
+    const [pngDownload] = await Promise.all([
+      page.waitForEvent("download", { timeout: 30000 }),
+      page.mouse.click(px, py),
+    ]);
+    const pngName = pngDownload.suggestedFilename();
+    if (pngName !== "bernstein-learning-canvas-1x.png") fail(`the PNG download is named ${pngName}`);
+    const png = PNG.sync.read(await readFile(await pngDownload.path()));
+    const c = s.canvas;
+    if (Math.abs(png.width - Math.round(c[2])) > 1 || Math.abs(png.height - Math.round(c[3])) > 1) {
+      fail(`the PNG is ${png.width}×${png.height}, the canvas ${c[2]}×${c[3]}`);
+    }
+    // Not blank: the paper background and darker ink (the arm, the paths).
+    let dark = 0;
+    for (let i = 0; i < png.data.length; i += 4) if (png.data[i] < 100) dark++;
+    if (dark < 500) fail(`the PNG has only ${dark} dark pixels`);
+    results.export_png = `${pngName}, ${png.width}×${png.height}, ${dark} dark pixels`;
   }
 
   // Every experiment of the registry (the page lists their keys) runs in the page

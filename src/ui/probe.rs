@@ -37,3 +37,6 @@ pub const EXPORT_BUTTON: &str = "export_button";
 
 /// The Export menu's "Settings TOML" item (while the menu is open).
 pub const EXPORT_SETTINGS: &str = "export_settings";
+
+/// The Export menu's "Canvas PNG 1×" item (while the menu is open).
+pub const EXPORT_PNG: &str = "export_png";

@@ -335,6 +335,9 @@ impl ExportUi {
                     None => format!("Canvas PNG {scale}×"),
                 };
                 let r = ui.add_enabled(self.png.is_none(), egui::Button::new(label));
+                if scale == 1 {
+                    ui::probe::record(ui.ctx(), ui::probe::EXPORT_PNG, r.rect);
+                }
                 if r.clicked() {
                     asked = Some(Export::CanvasPng(scale));
                 }
