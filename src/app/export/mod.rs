@@ -278,13 +278,18 @@ impl ExportUi {
     /// bar; returns what was asked.
     pub fn bar(&mut self, ui: &mut egui::Ui, view: &dyn ModeView) -> Option<Export> {
         let mut asked = None;
-        let resp = ui.menu_button("Export", |ui| {
-            asked = self.menu(ui, view);
-            if asked.is_some() {
-                ui.close();
-            }
-        });
-        ui::probe::record(ui.ctx(), ui::probe::EXPORT_BUTTON, resp.response.rect);
+        // Clicks inside (the folder field) keep the menu open; an item closes it.
+        let config = egui::containers::menu::MenuConfig::new()
+            .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+        let (button, _) = egui::containers::menu::MenuButton::new("Export")
+            .config(config)
+            .ui(ui, |ui| {
+                asked = self.menu(ui, view);
+                if asked.is_some() {
+                    ui.close();
+                }
+            });
+        ui::probe::record(ui.ctx(), ui::probe::EXPORT_BUTTON, button.rect);
         if let Some(job) = &self.gif {
             let p = job.progress() as f32;
             ui.add(
