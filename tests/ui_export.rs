@@ -110,6 +110,21 @@ fn the_trial_csv_and_the_settings_toml_through_the_menu() {
         assert!(f[1].parse::<f64>().unwrap() > 0.0, "{l}");
     }
 
+    // The trial shown as `run --csv` writes it: a row per sample.
+    export(&mut h, "Trial 3 time series CSV").unwrap();
+    let series = std::fs::read_to_string(tmp.path().join("trial-003.csv")).unwrap();
+    assert!(
+        series.starts_with("t,q1,q2,q3,q4,qdot1"),
+        "{}",
+        &series[..40]
+    );
+    let steps = (h.state().settings().task.duration / h.state().settings().task.dt).round();
+    assert_eq!(
+        series.lines().count(),
+        steps as usize + 2,
+        "header and t = 0 ..= T"
+    );
+
     export(&mut h, "Settings TOML").unwrap();
     let path = tmp.path().join("bernstein-learning.toml");
     let back = presets::parse("export", &std::fs::read_to_string(&path).unwrap()).unwrap();

@@ -100,6 +100,17 @@ pub trait ModeView: Any {
         None
     }
 
+    /// More tables the mode can write as CSV besides [`ModeView::export_csv`] (e.g. a
+    /// trial's time series): one [`FigureExport`] (label, file) each; none by default.
+    fn export_tables(&self) -> Vec<FigureExport> {
+        Vec::new()
+    }
+
+    /// The CSV of the table `file` named by [`ModeView::export_tables`].
+    fn export_table(&self, _file: &str) -> Option<String> {
+        None
+    }
+
     /// The plots the mode can write as SVG figures ([`crate::figures`]): one
     /// [`FigureExport`] each; none by default.
     fn export_figures(&self) -> Vec<FigureExport> {
@@ -134,11 +145,11 @@ pub enum ModeRequest {
     },
 }
 
-/// A figure of a mode in the Export menu.
+/// A figure (or a table) of a mode in the Export menu.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FigureExport {
     /// The menu's label (e.g. "Fig. 6: v_k vs v_d").
-    pub label: &'static str,
+    pub label: String,
     /// The file name (e.g. `fig6.svg`).
     pub file: String,
 }

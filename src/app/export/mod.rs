@@ -74,6 +74,8 @@ pub enum Export {
     /// A figure of the mode, by file name.
     Figure(String),
     Csv,
+    /// Another table of the mode, by file name.
+    Table(String),
     Settings,
     RecordGif,
     CancelGif,
@@ -206,6 +208,10 @@ impl ExportUi {
             Export::Csv => match view.export_csv() {
                 Some((file, text)) => self.destination.save(&file, text.as_bytes()).map(Some),
                 None => Err("no table to export yet".into()),
+            },
+            Export::Table(file) => match view.export_table(&file) {
+                Some(text) => self.destination.save(&file, text.as_bytes()).map(Some),
+                None => Err(format!("{file}: nothing to write yet")),
             },
             Export::Settings => view
                 .export_settings(base)
@@ -367,6 +373,11 @@ impl ExportUi {
         ui.separator();
         if view.export_csv().is_some() && ui.button("Trial CSV").clicked() {
             asked = Some(Export::Csv);
+        }
+        for t in view.export_tables() {
+            if ui.button(&t.label).on_hover_text(&t.file).clicked() {
+                asked = Some(Export::Table(t.file));
+            }
         }
         let settings = ui
             .button("Settings TOML")

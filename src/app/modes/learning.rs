@@ -636,6 +636,45 @@ impl ModeView for LearningView {
         })
     }
 
+    /// The time series of the trial shown and of the ideal solution (the files of
+    /// `bernstein run --csv`).
+    fn export_tables(&self) -> Vec<FigureExport> {
+        let mut out = Vec::new();
+        let sel = self.trials_ui.selected;
+        if self.history.record(sel).is_some() {
+            out.push(FigureExport {
+                label: format!("Trial {sel} time series CSV"),
+                file: format!("trial-{sel:03}.csv"),
+            });
+        }
+        if self.loaded.as_ref().is_some_and(|l| l.ideal.is_ok()) {
+            out.push(FigureExport {
+                label: "Ideal solution CSV".into(),
+                file: "ideal.csv".into(),
+            });
+        }
+        out
+    }
+
+    fn export_table(&self, file: &str) -> Option<String> {
+        use crate::experiments::learning::csv::{write_ideal_csv, write_trial_csv};
+        let loaded = self.loaded.as_ref()?;
+        let mut out = Vec::new();
+        if file == "ideal.csv" {
+            let ideal = loaded.ideal.as_ref().ok()?;
+            write_ideal_csv(&mut out, &loaded.experiment, ideal).ok()?;
+        } else {
+            let k: usize = file
+                .strip_prefix("trial-")?
+                .strip_suffix(".csv")?
+                .parse()
+                .ok()?;
+            let record = self.history.record(k)?;
+            write_trial_csv(&mut out, &loaded.experiment, record).ok()?;
+        }
+        String::from_utf8(out).ok()
+    }
+
     fn export_figures(&self) -> Vec<FigureExport> {
         if self.history.is_empty() || self.loaded.is_none() {
             return Vec::new();
@@ -643,7 +682,7 @@ impl ModeView for LearningView {
         FIGURES
             .iter()
             .map(|(label, file, _)| FigureExport {
-                label,
+                label: (*label).to_string(),
                 file: (*file).to_string(),
             })
             .collect()
