@@ -2,13 +2,14 @@
 // driven by playwright-core. Serves web/dist, waits for the first frame, clicks
 // "Step one trial" three times, drags the stiffness slider, checks through the app's
 // state probe (#app-state, written by the app every frame) that 3 trials ran and the
-// gain changed, compares a canvas screenshot with web/snapshots/canvas.png, opens each of
-// the registry's other experiments (their keys come from the page's state probe) by its
-// link (#mode=reach, …) and waits for its run (handwriting: that its 3-D view is drawn),
-// draws a stroke with the mouse (Draw) and checks the arm learns it and its link reopens
-// it, opens an SVG through the page's file chooser, downloads the settings through the
-// Export menu, checks the greeting of a plain first open, and fails on
-// any console error or page error. Prints the numbers it measured.
+// gain changed, compares a canvas screenshot with web/snapshots/canvas.png, downloads
+// the settings, the canvas PNG and a GIF recording through the Export menu, opens each
+// of the registry's other experiments (their keys come from the page's state probe) by
+// its link (#mode=reach, …) and waits for its run (handwriting: that its 3-D view is
+// drawn), draws a stroke with the mouse (Draw) and checks the arm learns it and its link
+// reopens it, opens an SVG through the page's file chooser, checks the greeting of a
+// plain first open, and fails on any console error or page error. Prints the numbers it
+// measured.
 //
 // Usage: node web/test.mjs   (after web/build.sh; UPDATE_SNAPSHOTS=1 refreshes the reference)
 import { readFile, writeFile, mkdir } from "node:fs/promises";
@@ -142,6 +143,9 @@ try {
     const [x, y] = centre(s.export_button);
     await page.mouse.click(x, y);
     s = await waitFor("the Export menu", (s) => s.export_settings, 10000);
+    // The menu's first frame only sizes it: read where its items are once it shows.
+    await page.waitForTimeout(300);
+    s = await probe();
     const [sx, sy] = centre(s.export_settings);
     const [download] = await Promise.all([
       page.waitForEvent("download", { timeout: 20000 }),
@@ -162,9 +166,16 @@ try {
     const [bx, by] = centre(s.export_button);
     await page.mouse.click(bx, by);
     s = await waitFor("the Export menu again", (s) => s.export_png, 10000);
+    await page.waitForTimeout(300);
+    s = await probe();
     const [px, py] = centre(s.export_png);
+    await page.mouse.move(px, py);
+    await page.waitForTimeout(200);
     const [pngDownload] = await Promise.all([
-      page.waitForEvent("download", { timeout: 30000 }),
+      page.waitForEvent("download", { timeout: 30000 }).catch(async (e) => {
+        await page.screenshot({ path: "/tmp/webfail.png" });
+        fail(`no PNG download: ${e.message}; state ${JSON.stringify(await probe())}`);
+      }),
       page.mouse.click(px, py),
     ]);
     const pngName = pngDownload.suggestedFilename();
@@ -179,6 +190,28 @@ try {
     for (let i = 0; i < png.data.length; i += 4) if (png.data[i] < 100) dark++;
     if (dark < 500) fail(`the PNG has only ${dark} dark pixels`);
     results.export_png = `${pngName}, ${png.width}×${png.height}, ${dark} dark pixels`;
+
+    // Record GIF: the recording runs time-sliced in the page's frames (a frame rendered
+    // and read back per app frame), shows its progress, and is downloaded at the end.
+    {
+      const [gx, gy] = centre(s.export_button);
+      await page.mouse.click(gx, gy);
+      await waitFor("the Export menu once more", (s) => s.export_gif, 10000);
+      await page.waitForTimeout(300);
+      s = await probe();
+      const [rx, ry] = centre(s.export_gif);
+      await page.mouse.move(rx, ry);
+      await page.waitForTimeout(200);
+      const g0 = Date.now();
+      const gifEvent = page.waitForEvent("download", { timeout: 120000 });
+      await page.mouse.click(rx, ry);
+      s = await waitFor("the recording's progress", (s) => s.gif_progress !== null && s.gif_progress > 0, 60000);
+      const gif = await gifEvent;
+      if (gif.suggestedFilename() !== "bernstein-learning.gif") fail(`the GIF is named ${gif.suggestedFilename()}`);
+      const bytes = await readFile(await gif.path());
+      if (bytes.subarray(0, 6).toString("latin1") !== "GIF89a") fail("the download is not a GIF");
+      results.export_gif = `${bytes.length} bytes in ${Date.now() - g0} ms`;
+    }
   }
 
   // Every experiment of the registry (the page lists their keys) runs in the page

@@ -98,7 +98,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_note\":{}}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -125,6 +125,10 @@ impl BernsteinApp {
                 rect_json(probe::get(ctx, probe::EXPORT_BUTTON)),
                 rect_json(probe::get(ctx, probe::EXPORT_SETTINGS)),
                 rect_json(probe::get(ctx, probe::EXPORT_PNG)),
+                rect_json(probe::get(ctx, probe::EXPORT_GIF)),
+                self.export_ui()
+                    .recording()
+                    .map_or("null".into(), |g| format!("{:.3}", g.progress())),
                 match &self.export_ui().note {
                     Some(Ok(n)) => format!("{n:?}"),
                     Some(Err(e)) => format!("{:?}", format!("error: {e}")),

@@ -40,3 +40,6 @@ pub const EXPORT_SETTINGS: &str = "export_settings";
 
 /// The Export menu's "Canvas PNG 1×" item (while the menu is open).
 pub const EXPORT_PNG: &str = "export_png";
+
+/// The Export menu's "Record GIF" item (while the menu is open, in Learning).
+pub const EXPORT_GIF: &str = "export_gif";

@@ -389,11 +389,11 @@ impl ExportUi {
         if view.mode().key() == crate::registry::default_key() {
             ui.separator();
             let recording = self.gif.is_some();
-            if ui
+            let record = ui
                 .add_enabled(!recording, egui::Button::new("Record GIF"))
-                .on_hover_text("The arm writing the trials learnt so far (10 if none), 640×400")
-                .clicked()
-            {
+                .on_hover_text("The arm writing the trials learnt so far (10 if none), 640×400");
+            ui::probe::record(ui.ctx(), ui::probe::EXPORT_GIF, record.rect);
+            if record.clicked() {
                 asked = Some(Export::RecordGif);
             }
         }
