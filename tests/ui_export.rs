@@ -301,3 +301,36 @@ fn a_job_mode_exports_its_own_table() {
     assert!(h.query_by_label_contains("(SVG)").is_none());
     h.get_by_label_contains("Canvas SVG");
 }
+
+#[test]
+fn a_readback_too_large_for_the_device_is_an_error_not_a_panic() {
+    use bernstein::render::readback::readback_config;
+    use bernstein::render::{Camera2d, PendingImage, Renderer, Scene};
+    let offscreen = match OffscreenRenderer::new() {
+        Ok(r) => r,
+        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
+    };
+    let (device, queue) = (offscreen.device(), offscreen.queue());
+    let mut renderer = Renderer::new(device, readback_config());
+    let max = device.limits().max_texture_dimension_2d;
+    let scene = Scene::new(Camera2d::new(
+        glam::Vec2::ZERO,
+        1000.0,
+        glam::UVec2::new(max + 1, 10),
+    ));
+    let e = PendingImage::start(device, queue, &mut renderer, &scene)
+        .err()
+        .expect("refused");
+    assert!(e.to_string().contains("cannot be rendered"), "{e}");
+    // A small one comes back, waited for.
+    let scene = Scene::new(Camera2d::new(
+        glam::Vec2::ZERO,
+        1000.0,
+        glam::UVec2::new(32, 16),
+    ));
+    let image = PendingImage::start(device, queue, &mut renderer, &scene)
+        .unwrap()
+        .wait()
+        .unwrap();
+    assert_eq!((image.width(), image.height()), (32, 16));
+}

@@ -34,8 +34,31 @@ pub struct PendingImage {
 
 impl PendingImage {
     /// Renders `scene` at `scene.camera.viewport` with `renderer` (made for
-    /// [`readback_config`] on `device`) and starts reading it back.
+    /// [`readback_config`] on `device`) and starts reading it back. Natively a GPU
+    /// validation or memory error is this error, not the device's (a panic by default).
     pub fn start(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        renderer: &mut Renderer,
+        scene: &Scene,
+    ) -> Result<Self, RenderError> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+            let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+            let result = Self::start_unscoped(device, queue, renderer, scene);
+            for scope in [validation, memory] {
+                if let Some(e) = pollster::block_on(scope.pop()) {
+                    return Err(RenderError::Gpu(e.to_string()));
+                }
+            }
+            result
+        }
+        #[cfg(target_arch = "wasm32")]
+        Self::start_unscoped(device, queue, renderer, scene)
+    }
+
+    fn start_unscoped(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         renderer: &mut Renderer,
