@@ -279,6 +279,13 @@ try {
 
   // Or open a file: the page's file chooser reads an SVG path in the page.
   if (!s.open_file_button) fail("no 'Open a curve file…' button on the page");
+  // At 1280×720 the button is below the fold of the left panel: scroll it into view.
+  if (s.open_file_button[1] + s.open_file_button[3] > 700) {
+    await page.mouse.move(150, 400);
+    await page.mouse.wheel(0, 800);
+    await page.waitForTimeout(500);
+    s = await probe();
+  }
   {
     const [x, y] = centre(s.open_file_button);
     const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), page.mouse.click(x, y)]);
