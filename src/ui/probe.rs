@@ -31,3 +31,15 @@ pub const OPEN_FILE_BUTTON: &str = "open_file_button";
 
 /// Probe name of the learning canvas's Draw toggle.
 pub const DRAW_BUTTON: &str = "draw_button";
+
+/// The Export menu's button in the top bar.
+pub const EXPORT_BUTTON: &str = "export_button";
+
+/// The Export menu's "Settings TOML" item (while the menu is open).
+pub const EXPORT_SETTINGS: &str = "export_settings";
+
+/// The Export menu's "Canvas PNG 1×" item (while the menu is open).
+pub const EXPORT_PNG: &str = "export_png";
+
+/// The Export menu's "Record GIF" item (while the menu is open, in Learning).
+pub const EXPORT_GIF: &str = "export_gif";
