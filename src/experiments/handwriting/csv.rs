@@ -99,6 +99,46 @@ pub fn trial(run: &HandwritingRun, tr: &HandwritingTrial) -> String {
     out
 }
 
+/// One row per trial: the numbers of `bernstein handwriting --json`'s `trials` (SI units).
+pub fn metrics(run: &HandwritingRun) -> String {
+    let mut out = String::new();
+    header(
+        &mut out,
+        &[
+            "trial",
+            "rms_tangential_err",
+            "max_tangential_err",
+            "rms_force_err",
+            "max_force_err",
+            "min_force",
+            "lift_fraction",
+            "max_phi",
+            "rms_v_err",
+            "rms_sigma_err",
+            "rms_q_err",
+        ],
+    );
+    for m in run.metrics() {
+        row(
+            &mut out,
+            [
+                m.trial as f64,
+                m.rms_tangential_err,
+                m.max_tangential_err,
+                m.rms_force_err,
+                m.max_force_err,
+                m.min_force,
+                m.lift_fraction,
+                m.max_phi,
+                m.rms_v_err,
+                m.rms_sigma_err,
+                m.rms_q_err,
+            ],
+        );
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,5 +162,12 @@ mod tests {
             .map(|l| l.split(',').nth(11).unwrap().parse().unwrap())
             .collect();
         assert_eq!(f, run.trials[1].force);
+        // The table: a header and one row per trial, the trial numbers in order.
+        let table = metrics(&run);
+        let rows: Vec<&str> = table.lines().skip(1).collect();
+        assert_eq!(rows.len(), 2);
+        assert!(rows[1].starts_with("2,"));
+        let rms: f64 = rows[1].split(',').nth(1).unwrap().parse().unwrap();
+        assert_eq!(rms, run.metrics()[1].rms_tangential_err);
     }
 }

@@ -418,6 +418,10 @@ impl JobModeView for Handwriting {
         paper_scene(o, usize::MAX)
     }
 
+    fn table_csv(&self, _p: &HandwritingParams, o: &HandwritingOutcome) -> Option<String> {
+        Some(crate::experiments::handwriting::csv::metrics(&o.run))
+    }
+
     fn own_canvas(
         &self,
         ui: &mut egui::Ui,
