@@ -7,6 +7,8 @@ use clap::Args;
 
 use bernstein::sim::paper::handwriting::HandwritingRun;
 use bernstein::sim::task::handwriting_presets;
+use bernstein::sim::task::spec::CurveSpec;
+use bernstein::sim::task::written;
 use bernstein::sim::{Session4, presets};
 
 #[derive(Debug, Args)]
@@ -36,6 +38,26 @@ pub fn handwriting_experiment(trials: usize) -> Result<f64> {
         .map_or(f64::NAN, |m| m.rms_tangential_err))
 }
 
+/// What the app does between the release of a drawn stroke and its first learnt trial:
+/// the stroke (a loop of 25 points near the α, as the browser test draws it) becomes the
+/// curve with its suggested duration, is validated, and the ideal signal and trial 1 are
+/// computed. Returns trial 1's RMS error [m].
+pub fn stroke_to_first_trial() -> Result<f64> {
+    let stroke: Vec<[f64; 2]> = (0..=24)
+        .map(|k| {
+            let a = k as f64 / 24.0 * std::f64::consts::TAU;
+            [-0.02 + 0.03 * a.sin(), 0.33 - 0.02 * (1.0 - a.cos())]
+        })
+        .collect();
+    let strokes = vec![stroke];
+    let mut settings = presets::paper();
+    settings.task.duration = written::suggested_duration(&strokes)?;
+    settings.task.curve = CurveSpec::Strokes { strokes };
+    let mut s = Session4::new(&settings)?;
+    s.run(1)?;
+    Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
+}
+
 /// Median, min and max wall time [ms] of `repeat` runs of `f` after one warm-up run.
 fn time(repeat: usize, f: impl Fn() -> Result<f64>) -> Result<(f64, f64, f64)> {
     f()?;
@@ -58,6 +80,10 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
         a.trials
     );
     println!("median {hw_median:.3} ms per handwriting experiment");
+    let (st_median, lo, hi) = time(repeat, stroke_to_first_trial)?;
+    println!(
+        "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {st_median:.3} ms, min {lo:.3} ms, max {hi:.3} ms"
+    );
     paper_experiment(a.trials)?;
     let mut times = Vec::with_capacity(repeat);
     for _ in 0..repeat {
