@@ -11,7 +11,10 @@
 //! The fragment may name a mode (`&mode=reach`, see [`urlstate::mode_key`]).
 //!
 //! URL switches: `?backend=webgl` / `?backend=webgpu` force a backend; `?bench` times
-//! the paper experiment in the page and prints the median to `#bench` and the console.
+//! the paper experiment in the page and prints the median to `#bench` and the console;
+//! `?floor` runs, instead of the app, the smallest eframe app (one panel, one label)
+//! repainting every frame, whose frame time is the floor this browser's rasteriser allows
+//! (written to `#app-state` as `{"frames", "frame_ms"}`, measured as the app measures).
 
 use wasm_bindgen::prelude::*;
 
@@ -36,6 +39,25 @@ fn show_error(text: &str) {
     }
 }
 
+/// Notes `performance.now()` under `name` in the page's `window.bernsteinTimes` (what the
+/// start-up's time goes to: the wasm fetched and compiled, the graphics set up, the first
+/// frame painted), once per name.
+pub(crate) fn mark(name: &str) {
+    let Some(w) = web_sys::window() else { return };
+    let times = match js_sys::Reflect::get(&w, &"bernsteinTimes".into()) {
+        Ok(t) if t.is_object() => t,
+        _ => {
+            let t: JsValue = js_sys::Object::new().into();
+            let _ = js_sys::Reflect::set(&w, &"bernsteinTimes".into(), &t);
+            t
+        }
+    };
+    if js_sys::Reflect::has(&times, &name.into()).unwrap_or(true) {
+        return;
+    }
+    let _ = js_sys::Reflect::set(&times, &name.into(), &now_ms().into());
+}
+
 fn hide_overlay() {
     if let Some(el) = document().and_then(|d| d.get_element_by_id("overlay")) {
         let _ = el.set_attribute("class", "hidden");
@@ -46,6 +68,33 @@ fn now_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())
         .map_or(0.0, |p| p.now())
+}
+
+/// `?floor`: one panel, one label, a repaint every frame.
+#[derive(Default)]
+struct Floor {
+    frames: u64,
+    frame_ms: f64,
+}
+
+impl eframe::App for Floor {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let dt_ms = f64::from(ui.ctx().input(|i| i.unstable_dt)) * 1e3;
+        if self.frames > 2 && dt_ms > 0.0 && dt_ms < 1000.0 {
+            self.frame_ms = crate::app::web_state::ema(self.frame_ms, dt_ms);
+        }
+        self.frames += 1;
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.label("the floor: one panel, one label");
+        });
+        if let Some(el) = document().and_then(|d| d.get_element_by_id("app-state")) {
+            el.set_text_content(Some(&format!(
+                "{{\"frames\":{},\"frame_ms\":{:.2}}}",
+                self.frames, self.frame_ms
+            )));
+        }
+        ui.ctx().request_repaint();
+    }
 }
 
 /// `?bench`: the paper experiment (ideal signal + 10 trials), median of `repeat` runs.
@@ -71,6 +120,7 @@ fn bench(repeat: usize) -> String {
 
 #[wasm_bindgen(start)]
 pub fn start() {
+    mark("wasm_started");
     eframe::WebLogger::init(log::LevelFilter::Info).ok();
     std::panic::set_hook(Box::new(|info| {
         show_error(&format!(
@@ -120,6 +170,18 @@ pub fn start() {
             c.instance_descriptor.backends = wgpu::Backends::BROWSER_WEBGPU;
         }
     }
+    if query.contains("floor") {
+        wasm_bindgen_futures::spawn_local(async move {
+            let result = eframe::WebRunner::new()
+                .start(canvas, opts, Box::new(|_| Ok(Box::new(Floor::default()))))
+                .await;
+            match result {
+                Ok(()) => hide_overlay(),
+                Err(e) => show_error(&format!("the floor app could not start: {e:?}")),
+            }
+        });
+        return;
+    }
     wasm_bindgen_futures::spawn_local(async move {
         let mut init = AppInit::new(settings, false);
         init.notes = notes;
@@ -133,6 +195,7 @@ pub fn start() {
                 canvas,
                 opts,
                 Box::new(move |cc| {
+                    mark("graphics_ready");
                     let mut app = BernsteinApp::new(cc, init);
                     if let Some(m) = mode {
                         app.set_mode(m);

@@ -57,6 +57,20 @@ try {
   await page.goto(base + "?backend=webgl&notour", { waitUntil: "load" });
   let s = await waitFor("the first rendered frame", (s) => s.frames >= 1, 60000);
   results.first_frame_ms = Date.now() - t0;
+  // Where the first frame's time goes (ms since the navigation started): the wasm fetched
+  // and compiled (its resource entry, then the module's start), the graphics adapter and
+  // device set up (eframe calls the app's creator), the first frame painted.
+  results.start_up = await page.evaluate(() => {
+    const wasm = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
+    const t = window.bernsteinTimes || {};
+    const r = (v) => (v === undefined ? null : Math.round(v));
+    return {
+      wasm_fetched: r(wasm && wasm.responseEnd),
+      wasm_started: r(t.wasm_started),
+      graphics_ready: r(t.graphics_ready),
+      first_frame: r(t.first_frame),
+    };
+  });
   // Let the layout settle (the first frames size the panels).
   s = await waitFor("a settled layout", (s) => s.frames >= 2 && s.step_button && !s.busy, 60000);
   const kappa0 = s.kappa;
@@ -84,11 +98,20 @@ try {
   results.kappa_after = s.kappa;
   if (!s.hash.includes("kappa=")) fail("the URL does not carry the gain: " + s.hash);
 
-  // Frame time while idle (the app measures its own frames).
+  // Frame time while the arm plays (the app measures its own frames).
   await page.waitForTimeout(1500);
   s = await probe();
   results.frame_ms = s.frame_ms;
   results.trials = s.trials;
+
+  // The floor this rasteriser allows: the smallest eframe app (one panel, one label)
+  // repainting every frame, in the same browser, measured the same way.
+  await page.goto(base + "?backend=webgl&floor", { waitUntil: "load" });
+  await waitFor("the floor app's frames", (f) => f.frames >= 30, 60000);
+  await page.waitForTimeout(1500);
+  const floor = await probe();
+  results.floor_frame_ms = floor.frame_ms;
+  results.frame_over_floor = floor.frame_ms > 0 ? +(results.frame_ms / floor.frame_ms).toFixed(2) : null;
 
   // Canvas screenshot against the reference. Reset to a known state first: reload the
   // paper preset, 3 trials, no animation, so the image does not depend on timing.
@@ -277,18 +300,33 @@ try {
   s = await waitFor("the drawn curve's trials", (s) => s.trials >= 10 && !s.busy, 90000);
   const drawnHash = s.hash;
 
-  // Or open a file: the page's file chooser reads an SVG path in the page.
-  if (!s.open_file_button) fail("no 'Open a curve file…' button on the page");
-  // At 1280×720 the button is below the fold of the left panel: scroll it into view.
-  if (s.open_file_button[1] + s.open_file_button[3] > 700) {
-    await page.mouse.move(150, 400);
-    await page.mouse.wheel(0, 800);
+  // Or open a file: the page's file chooser reads an SVG path in the page. The button is
+  // below the fold of the left panel at 1280×720: a taller page shows it (and a wheel
+  // scrolls the panel if it is still below); click it once its place has settled.
+  await page.setViewportSize({ width: 1280, height: 1100 });
+  const settled = async () => {
+    let last = null;
+    for (let i = 0; i < 60; i++) {
+      const p = await probe();
+      const r = JSON.stringify(p && p.open_file_button);
+      if (p && p.open_file_button && r === last) return p;
+      last = r;
+      await page.waitForTimeout(250);
+    }
+    fail("the 'Open a curve file…' button did not settle: " + last);
+  };
+  s = await settled();
+  for (let k = 0; k < 4 && s.open_file_button[1] + s.open_file_button[3] > 1080; k++) {
+    await page.mouse.move(150, 600);
+    await page.mouse.wheel(0, 600);
     await page.waitForTimeout(500);
-    s = await probe();
+    s = await settled();
   }
   {
     const [x, y] = centre(s.open_file_button);
-    const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 10000 }), page.mouse.click(x, y)]);
+    await page.mouse.move(x, y);
+    await page.waitForTimeout(400);
+    const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 30000 }), page.mouse.click(x, y)]);
     await chooser.setFiles({
       name: "wave.svg",
       mimeType: "image/svg+xml",
@@ -297,6 +335,7 @@ try {
   }
   s = await waitFor("the opened SVG, learnt", (s) => s.hash !== drawnHash && s.hash.includes("curve=") && !s.busy && s.trials >= 1, 60000);
 
+  await page.setViewportSize({ width: 1280, height: 720 });
   await page.goto(`${base}?backend=webgl&notour&reopen${drawnHash}`, { waitUntil: "load" });
   s = await waitFor("the drawn curve from its link", (s) => s.frames >= 2 && s.curve === "strokes", 60000);
   if (s.hash !== drawnHash) fail(`the link did not reopen the same curve:\n${drawnHash}\n${s.hash}`);

@@ -29,7 +29,7 @@ fn now_ms() -> f64 {
         .map_or(0.0, |p| p.now())
 }
 
-fn ema(old: f64, new: f64) -> f64 {
+pub(crate) fn ema(old: f64, new: f64) -> f64 {
     if old == 0.0 {
         new
     } else {
@@ -142,6 +142,7 @@ impl BernsteinApp {
         {
             el.set_text_content(Some(&json));
         }
+        crate::web::mark("first_frame");
     }
 }
 
