@@ -326,7 +326,12 @@ try {
     const [x, y] = centre(s.open_file_button);
     await page.mouse.move(x, y);
     await page.waitForTimeout(400);
-    const [chooser] = await Promise.all([page.waitForEvent("filechooser", { timeout: 30000 }), page.mouse.click(x, y)]);
+    // Listening first lets playwright take over the chooser before the app opens it (it
+    // does so a frame after the click).
+    const chooserEvent = page.waitForEvent("filechooser", { timeout: 30000 });
+    await page.waitForTimeout(500);
+    await page.mouse.click(x, y);
+    const chooser = await chooserEvent;
     await chooser.setFiles({
       name: "wave.svg",
       mimeType: "image/svg+xml",
