@@ -73,6 +73,14 @@ try {
   });
   // Let the layout settle (the first frames size the panels).
   s = await waitFor("a settled layout", (s) => s.frames >= 2 && s.step_button && !s.busy, 60000);
+  // Nothing changes, so nothing is painted: idle frames cost nothing.
+  {
+    await page.waitForTimeout(1000);
+    const before = (await probe()).frames;
+    await page.waitForTimeout(3000);
+    results.idle_frames_in_3s = (await probe()).frames - before;
+    if (results.idle_frames_in_3s > 2) fail(`${results.idle_frames_in_3s} frames painted in 3 s with nothing changing`);
+  }
   const kappa0 = s.kappa;
   if (!s.step_button || !s.kappa_slider) fail("the app did not report its control rectangles: " + JSON.stringify(s));
 
