@@ -334,3 +334,56 @@ fn a_readback_too_large_for_the_device_is_an_error_not_a_panic() {
         .unwrap();
     assert_eq!((image.width(), image.height()), (32, 16));
 }
+
+#[test]
+fn the_3d_view_of_handwriting_as_png_is_the_offscreen_depth_pass() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut h = harness(presets::paper(), 0, tmp.path());
+    settle(&mut h);
+    h.state_mut().set_mode("handwriting");
+    for _ in 0..100 {
+        h.step();
+        let v = h.state().current_view();
+        if !v.is_busy() && v.has_result() {
+            break;
+        }
+    }
+    h.run_steps(3);
+    let space = h
+        .state()
+        .current_view()
+        .export_space_scene()
+        .expect("handwriting's 3-D view");
+    let size = space.camera.viewport;
+    let note = export(&mut h, "3-D view PNG 1×").unwrap();
+    assert!(note.ends_with("bernstein-handwriting-3d-1x.png"), "{note}");
+    let png = image::open(tmp.path().join("bernstein-handwriting-3d-1x.png"))
+        .unwrap()
+        .into_rgba8();
+    assert_eq!((png.width(), png.height()), (size.x, size.y));
+    // The same picture as the offscreen depth pass of the scene shown.
+    let mut offscreen = match OffscreenRenderer::new() {
+        Ok(r) => r,
+        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
+    };
+    let shown = h.state().current_view().export_space_scene().unwrap();
+    let reference = offscreen.render_space(&shown).unwrap();
+    let differing = png
+        .pixels()
+        .zip(reference.pixels())
+        .filter(|(a, b)| a.0.iter().zip(b.0).any(|(u, v)| u.abs_diff(v) > 2))
+        .count();
+    assert!(
+        differing * 1000 <= png.len() / 4,
+        "{differing} pixels differ"
+    );
+    // Not blank: the arm's links are darker than the background.
+    let dark = png.pixels().filter(|p| p.0[0] < 180).count();
+    assert!(dark * 50 > png.len() / 4, "{dark} dark pixels");
+    // 2×: twice the pixels of the same view.
+    export(&mut h, "3-D view PNG 2×").unwrap();
+    let png2 = image::open(tmp.path().join("bernstein-handwriting-3d-2x.png"))
+        .unwrap()
+        .into_rgba8();
+    assert_eq!((png2.width(), png2.height()), (2 * size.x, 2 * size.y));
+}

@@ -17,6 +17,7 @@ use super::canvas::{legend_box, navigate, world_at};
 use crate::experiments::runner::{JobCommand, JobEngine, JobEvent, JobRunner, Runner};
 use crate::experiments::{DynMode, JobMode, gravity_note};
 use crate::render::colour::PAPER;
+use crate::render::space::SpaceScene;
 use crate::render::{Camera2d, CanvasCallback, Rgba, Scene, viewport_for_rect};
 use crate::sim::Settings;
 use crate::ui::{self, colour32};
@@ -91,6 +92,12 @@ pub trait ModeView: Any {
     /// The canvas as last drawn (its camera and viewport as shown), for the Export menu;
     /// `None` before the first frame.
     fn export_scene(&self) -> Option<Arc<Scene>> {
+        None
+    }
+
+    /// The 3-D view as last drawn (camera and viewport as shown), for the Export menu;
+    /// `None` for a mode without one (the default).
+    fn export_space_scene(&self) -> Option<Arc<SpaceScene>> {
         None
     }
 
@@ -286,16 +293,17 @@ pub trait JobModeView: JobMode + Sized {
 
     /// The hint at the bottom of the canvas.
     /// A canvas of the mode's own beside the 2-D scene (e.g. a 3-D view): draw into
-    /// (part of) `rect`, handle its input, and return the part left for the 2-D scene
-    /// (default: all of it, no canvas of its own).
+    /// (part of) `rect`, handle its input, and return the part left for the 2-D scene and
+    /// the 3-D scene drawn, if any (for the Export menu). Default: all of `rect`, no
+    /// canvas of its own.
     fn own_canvas(
         &self,
         _ui: &mut egui::Ui,
         rect: Rect,
         _outcome: &Self::Outcome,
         _params: &Self::Params,
-    ) -> Rect {
-        rect
+    ) -> (Rect, Option<Arc<SpaceScene>>) {
+        (rect, None)
     }
 
     fn canvas_hint(&self) -> &'static str {
@@ -349,6 +357,8 @@ pub struct JobView<M: JobModeView> {
     request: Option<ModeRequest>,
     /// The scene drawn last (for the Export menu).
     shown: Option<Arc<Scene>>,
+    /// The 3-D scene of the mode's own canvas as last drawn, if it has one.
+    shown_space: Option<Arc<SpaceScene>>,
 }
 
 impl<M: JobModeView> JobView<M> {
@@ -373,6 +383,7 @@ impl<M: JobModeView> JobView<M> {
             note: None,
             request: None,
             shown: None,
+            shown_space: None,
         }
     }
 
@@ -583,7 +594,8 @@ impl<M: JobModeView> ModeView for JobView<M> {
             );
             return;
         };
-        let rect = self.mode.own_canvas(ui, full, &outcome, &self.params);
+        let (rect, space) = self.mode.own_canvas(ui, full, &outcome, &self.params);
+        self.shown_space = space;
         let resp = ui.interact(
             rect,
             egui::Id::unique(("mode_canvas", M::KEY)),
@@ -701,6 +713,10 @@ impl<M: JobModeView> ModeView for JobView<M> {
 
     fn export_scene(&self) -> Option<Arc<Scene>> {
         self.shown.clone()
+    }
+
+    fn export_space_scene(&self) -> Option<Arc<SpaceScene>> {
+        self.shown_space.clone()
     }
 
     fn export_csv(&self) -> Option<(String, String)> {

@@ -15,6 +15,7 @@ use super::gpu::RendererConfig;
 use super::offscreen::{OFFSCREEN_FORMAT, RenderError};
 use super::renderer::Renderer;
 use super::scene::Scene;
+use super::space::{SpaceRenderer, SpaceScene};
 
 /// The renderer configuration of a readback (single-sampled [`OFFSCREEN_FORMAT`]).
 pub fn readback_config() -> RendererConfig {
@@ -22,6 +23,19 @@ pub fn readback_config() -> RendererConfig {
 }
 
 type MapResult = Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>;
+
+/// A size the device can render.
+fn check_size(device: &wgpu::Device, size: UVec2) -> Result<(), RenderError> {
+    let max = device.limits().max_texture_dimension_2d;
+    if size.x == 0 || size.y == 0 || size.x > max || size.y > max {
+        return Err(RenderError::InvalidSize {
+            width: size.x,
+            height: size.y,
+            max,
+        });
+    }
+    Ok(())
+}
 
 /// A render whose pixels are on their way back from the GPU.
 pub struct PendingImage {
@@ -65,14 +79,7 @@ impl PendingImage {
         scene: &Scene,
     ) -> Result<Self, RenderError> {
         let size = scene.camera.viewport;
-        let max = device.limits().max_texture_dimension_2d;
-        if size.x == 0 || size.y == 0 || size.x > max || size.y > max {
-            return Err(RenderError::InvalidSize {
-                width: size.x,
-                height: size.y,
-                max,
-            });
-        }
+        check_size(device, size)?;
         let extent = wgpu::Extent3d {
             width: size.x,
             height: size.y,
@@ -89,14 +96,6 @@ impl PendingImage {
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let padded_row = (size.x * 4).div_ceil(align) * align;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bernstein readback"),
-            size: u64::from(padded_row) * u64::from(size.y),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
         renderer.prepare(device, queue, scene);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("bernstein readback"),
@@ -120,9 +119,70 @@ impl PendingImage {
             });
             renderer.paint(&mut pass);
         }
+        Ok(Self::copy_and_map(device, queue, encoder, &texture, size))
+    }
+
+    /// Renders the 3-D `scene` at `scene.camera.viewport` with `space` (made for
+    /// [`readback_config`] on `device`) and starts reading it back.
+    pub fn start_space(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        space: &mut SpaceRenderer,
+        scene: &SpaceScene,
+    ) -> Result<Self, RenderError> {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+            let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+            let result = Self::start_space_unscoped(device, queue, space, scene);
+            for scope in [validation, memory] {
+                if let Some(e) = pollster::block_on(scope.pop()) {
+                    return Err(RenderError::Gpu(e.to_string()));
+                }
+            }
+            result
+        }
+        #[cfg(target_arch = "wasm32")]
+        Self::start_space_unscoped(device, queue, space, scene)
+    }
+
+    fn start_space_unscoped(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        space: &mut SpaceRenderer,
+        scene: &SpaceScene,
+    ) -> Result<Self, RenderError> {
+        let size = scene.camera.viewport;
+        check_size(device, size)?;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("bernstein readback 3-D"),
+        });
+        space.draw(device, queue, &mut encoder, 0, scene);
+        let Some(texture) = space.picture(0) else {
+            return Err(RenderError::Readback("the 3-D picture was not made".into()));
+        };
+        Ok(Self::copy_and_map(device, queue, encoder, texture, size))
+    }
+
+    /// Finishes `encoder` with a copy of `texture` into a new buffer and starts mapping it.
+    fn copy_and_map(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        mut encoder: wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+        size: UVec2,
+    ) -> Self {
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = (size.x * 4).div_ceil(align) * align;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bernstein readback"),
+            size: u64::from(padded_row) * u64::from(size.y),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &texture,
+                texture,
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
@@ -135,7 +195,11 @@ impl PendingImage {
                     rows_per_image: Some(size.y),
                 },
             },
-            extent,
+            wgpu::Extent3d {
+                width: size.x,
+                height: size.y,
+                depth_or_array_layers: 1,
+            },
         );
         queue.submit([encoder.finish()]);
         let mapped: MapResult = Arc::new(Mutex::new(None));
@@ -145,13 +209,13 @@ impl PendingImage {
                 *m = Some(r);
             }
         });
-        Ok(Self {
+        Self {
             device: device.clone(),
             buffer,
             size,
             padded_row,
             mapped,
-        })
+        }
     }
 
     /// The size being read back [px].

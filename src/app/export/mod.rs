@@ -19,6 +19,7 @@ pub use gif::{GifJob, GifPoll};
 pub use save::{Destination, mime};
 
 use super::mode_view::ModeView;
+use crate::render::space::{SPACE_SAMPLES, SpaceRenderer, SpaceScene};
 use crate::render::{PendingImage, Renderer, Scene};
 use crate::sim::Settings;
 use crate::ui;
@@ -35,6 +36,7 @@ pub struct Gpu {
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     renderer: Option<Renderer>,
+    space: Option<SpaceRenderer>,
 }
 
 impl Gpu {
@@ -43,6 +45,7 @@ impl Gpu {
             device,
             queue,
             renderer: None,
+            space: None,
         }
     }
 
@@ -57,6 +60,19 @@ impl Gpu {
         let (device, queue) = (self.device.clone(), self.queue.clone());
         PendingImage::start(&device, &queue, self.renderer(), scene).map_err(|e| e.to_string())
     }
+
+    /// Starts rendering the 3-D `scene` (with the window's MSAA) and reading it back.
+    pub fn start_space(&mut self, scene: &SpaceScene) -> Result<PendingImage, String> {
+        let (device, queue) = (self.device.clone(), self.queue.clone());
+        let space = self.space.get_or_insert_with(|| {
+            SpaceRenderer::new(
+                &device,
+                crate::render::readback::readback_config(),
+                SPACE_SAMPLES,
+            )
+        });
+        PendingImage::start_space(&device, &queue, space, scene).map_err(|e| e.to_string())
+    }
 }
 
 /// A canvas PNG on its way back from the GPU.
@@ -70,6 +86,8 @@ struct PngJob {
 pub enum Export {
     /// The canvas as PNG at this multiple of its size.
     CanvasPng(u32),
+    /// The mode's 3-D view as PNG at this multiple of its size.
+    SpacePng(u32),
     CanvasSvg,
     /// A figure of the mode, by file name.
     Figure(String),
@@ -193,6 +211,7 @@ impl ExportUi {
     pub fn apply(&mut self, what: Export, view: &dyn ModeView, base: &Settings, trials: usize) {
         let r = match what {
             Export::CanvasPng(scale) => self.start_png(view, scale).map(|()| None),
+            Export::SpacePng(scale) => self.start_space_png(view, scale).map(|()| None),
             Export::CanvasSvg => match view.export_scene() {
                 Some(scene) => {
                     let file = format!("bernstein-{}-canvas.svg", view.mode().key());
@@ -262,6 +281,40 @@ impl ExportUi {
                 }
                 #[cfg(target_arch = "wasm32")]
                 Err("no GPU device: the canvas cannot be rendered".into())
+            }
+        }
+    }
+
+    fn start_space_png(&mut self, view: &dyn ModeView, scale: u32) -> Result<(), String> {
+        if self.png.is_some() {
+            return Err("a PNG is being rendered; wait for it".into());
+        }
+        let scene = view
+            .export_space_scene()
+            .ok_or("the 3-D view has not been drawn yet")?;
+        let file = format!("bernstein-{}-3d-{scale}x.png", view.mode().key());
+        self.destination.check(&file)?;
+        // The same view with `scale` × the pixels (ink widths are in metres).
+        let mut scene = (*scene).clone();
+        scene.camera.viewport *= scale.max(1);
+        match &mut self.gpu {
+            Some(gpu) => {
+                let pending = gpu.start_space(&scene)?;
+                self.png = Some(PngJob { file, pending });
+                Ok(())
+            }
+            None => {
+                #[cfg(not(target_arch = "wasm32"))]
+                {
+                    let mut r =
+                        crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
+                    let image = r.render_space(&scene).map_err(|e| e.to_string())?;
+                    let note = self.destination.save(&file, &png_bytes(&image)?)?;
+                    self.done(Ok(note));
+                    Ok(())
+                }
+                #[cfg(target_arch = "wasm32")]
+                Err("no GPU device: the 3-D view cannot be rendered".into())
             }
         }
     }
@@ -357,6 +410,18 @@ impl ExportUi {
                 asked = Some(Export::CanvasSvg);
             }
         });
+        if let Some(space) = view.export_space_scene() {
+            let v = space.camera.viewport;
+            for scale in [1, 2] {
+                let label = format!("3-D view PNG {scale}× ({}×{})", v.x * scale, v.y * scale);
+                if ui
+                    .add_enabled(self.png.is_none(), egui::Button::new(label))
+                    .clicked()
+                {
+                    asked = Some(Export::SpacePng(scale));
+                }
+            }
+        }
         let figures = view.export_figures();
         if !figures.is_empty() {
             ui.separator();

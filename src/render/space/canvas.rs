@@ -19,15 +19,22 @@ pub struct SpaceCallback {
 }
 
 impl SpaceCallback {
-    /// The egui paint callback drawing `scene` in `rect`.
+    /// The egui paint callback drawing `scene` in `rect` (its camera's viewport replaced
+    /// by the rectangle's size in physical pixels).
     pub fn paint_callback(
         rect: egui::Rect,
         pixels_per_point: f32,
         mut scene: SpaceScene,
     ) -> egui::PaintCallback {
         scene.camera.viewport = viewport_for_rect(rect, pixels_per_point);
+        Self::paint_shared(rect, Arc::new(scene))
+    }
+
+    /// The egui paint callback drawing `scene` as it is (its camera's viewport should be
+    /// `rect`'s size in physical pixels, see [`viewport_for_rect`]).
+    pub fn paint_shared(rect: egui::Rect, scene: Arc<SpaceScene>) -> egui::PaintCallback {
         let callback = Self {
-            scene: Arc::new(scene),
+            scene,
             slot: AtomicUsize::new(0),
         };
         egui_wgpu::Callback::new_paint_callback(rect, callback)

@@ -428,16 +428,22 @@ impl JobModeView for Handwriting {
         rect: egui::Rect,
         o: &HandwritingOutcome,
         _p: &HandwritingParams,
-    ) -> egui::Rect {
+    ) -> (
+        egui::Rect,
+        Option<std::sync::Arc<crate::render::space::SpaceScene>>,
+    ) {
         let split = rect.min.x + (0.62 * rect.width()).round();
         let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.max.y));
-        space::canvas(ui, left, o, usize::MAX);
+        let drawn = space::canvas(ui, left, o, usize::MAX);
         ui.painter().vline(
             split,
             rect.y_range(),
             egui::Stroke::new(1.0, egui::Color32::from_gray(200)),
         );
-        egui::Rect::from_min_max(egui::pos2(split + 1.0, rect.min.y), rect.max)
+        (
+            egui::Rect::from_min_max(egui::pos2(split + 1.0, rect.min.y), rect.max),
+            Some(drawn),
+        )
     }
 
     fn legend(&self, o: &HandwritingOutcome) -> Vec<LegendRow> {

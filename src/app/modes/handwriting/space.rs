@@ -5,6 +5,8 @@
 //! at t = T; and the widget that orbits it (drag orbits, right-drag or shift-drag pans,
 //! the wheel zooms, a double-click resets, a button looks from above).
 
+use std::sync::Arc;
+
 use egui::{Rect, Sense};
 use glam::{UVec2, Vec2, Vec3};
 use nalgebra::Vector3;
@@ -197,8 +199,14 @@ struct Orbit {
     surface: String,
 }
 
-/// The 3-D canvas in `rect`, with its camera controls.
-pub fn canvas(ui: &mut egui::Ui, rect: Rect, o: &HandwritingOutcome, shown: usize) {
+/// The 3-D canvas in `rect`, with its camera controls; returns the scene drawn (for the
+/// Export menu).
+pub fn canvas(
+    ui: &mut egui::Ui,
+    rect: Rect,
+    o: &HandwritingOutcome,
+    shown: usize,
+) -> Arc<SpaceScene> {
     let id = egui::Id::unique("handwriting_orbit");
     let ppp = ui.ctx().pixels_per_point();
     let viewport = crate::render::viewport_for_rect(rect, ppp);
@@ -239,9 +247,10 @@ pub fn canvas(ui: &mut egui::Ui, rect: Rect, o: &HandwritingOutcome, shown: usiz
             orbit.camera = Some(camera);
         }
     }
-    scene.camera = camera;
+    scene.camera = camera.with_viewport(viewport);
+    let scene = Arc::new(scene);
     ui.painter()
-        .add(SpaceCallback::paint_callback(rect, ppp, scene));
+        .add(SpaceCallback::paint_shared(rect, Arc::clone(&scene)));
     let button = Rect::from_min_size(
         egui::pos2(rect.max.x - 122.0, rect.min.y + 8.0),
         egui::vec2(114.0, 22.0),
@@ -255,4 +264,5 @@ pub fn canvas(ui: &mut egui::Ui, rect: Rect, o: &HandwritingOutcome, shown: usiz
         ui.ctx().request_repaint();
     }
     ui.data_mut(|d| d.insert_temp(id, orbit));
+    scene
 }
