@@ -111,6 +111,14 @@ try {
   s = await probe();
   results.frame_ms = s.frame_ms;
   results.trials = s.trials;
+  // And counted: frames painted over 4 s of wall time (steadier than the app's average).
+  const counted = async () => {
+    const a = (await probe()).frames, t = Date.now();
+    await page.waitForTimeout(4000);
+    const b = (await probe()).frames;
+    return b > a ? +((Date.now() - t) / (b - a)).toFixed(1) : null;
+  };
+  results.frame_ms_counted = await counted();
 
   // The floor this rasteriser allows: the smallest eframe app (one panel, one label)
   // repainting every frame, in the same browser, measured the same way.
@@ -120,6 +128,9 @@ try {
   const floor = await probe();
   results.floor_frame_ms = floor.frame_ms;
   results.frame_over_floor = floor.frame_ms > 0 ? +(results.frame_ms / floor.frame_ms).toFixed(2) : null;
+  results.floor_frame_ms_counted = await counted();
+  results.counted_over_floor = results.frame_ms_counted && results.floor_frame_ms_counted
+    ? +(results.frame_ms_counted / results.floor_frame_ms_counted).toFixed(2) : null;
 
   // Canvas screenshot against the reference. Reset to a known state first: reload the
   // paper preset, 3 trials, no animation, so the image does not depend on timing.
