@@ -23,7 +23,7 @@
 //! | [`cli`] | the registry's CLI subcommands (clap) |
 //!
 //! Each experiment's app side (panel, summary, plots, scene, legend, what a canvas click
-//! means) is in `crate::app::modes`, the layer above.
+//! means) belongs to the app layer, which builds on this one; nothing here refers to it.
 
 pub mod cli;
 pub mod runner;

@@ -18,6 +18,32 @@ use super::gpu::RendererConfig;
 use super::renderer::Renderer;
 use super::scene::Scene;
 
+/// Which slot each canvas callback of a frame draws into: the first `prepare` of a frame
+/// starts again at slot 0 (the previous frame's `finish_prepare` asked for it), each
+/// canvas of the frame takes the next one.
+#[derive(Debug, Default)]
+pub(crate) struct CanvasSlots {
+    next: usize,
+    reset_pending: bool,
+}
+
+impl CanvasSlots {
+    /// The slot of the canvas being prepared.
+    pub(crate) fn take(&mut self) -> usize {
+        if self.reset_pending {
+            self.next = 0;
+            self.reset_pending = false;
+        }
+        self.next += 1;
+        self.next - 1
+    }
+
+    /// The frame's canvases are all prepared: the next `take` starts a new frame.
+    pub(crate) fn end_frame(&mut self) {
+        self.reset_pending = true;
+    }
+}
+
 /// Insert a [`Renderer`] for eframe's window into the egui-wgpu callback resources.
 ///
 /// Assumes eframe's defaults: no multisampling and no depth buffer
@@ -102,14 +128,7 @@ impl egui_wgpu::CallbackTrait for CanvasCallback {
             log::error!("render: CanvasCallback used before render::register()");
             return Vec::new();
         };
-        // The first prepare of a frame starts again at slot 0 (finish_prepare of the
-        // previous frame asked for it); each canvas of the frame gets its own slot.
-        if renderer.canvas_reset_pending {
-            renderer.canvas_next_slot = 0;
-            renderer.canvas_reset_pending = false;
-        }
-        let slot = renderer.canvas_next_slot;
-        renderer.canvas_next_slot += 1;
+        let slot = renderer.canvas_slots.take();
         self.slot.store(slot, Ordering::Relaxed);
         let camera = match self.viewport {
             Some(v) => self.scene.camera.with_viewport(v),
@@ -127,7 +146,7 @@ impl egui_wgpu::CallbackTrait for CanvasCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(renderer) = resources.get_mut::<Renderer>() {
-            renderer.canvas_reset_pending = true;
+            renderer.canvas_slots.end_frame();
         }
         Vec::new()
     }

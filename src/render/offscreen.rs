@@ -6,12 +6,13 @@
 //! window shows. Device, pipelines, target texture and readback buffer are kept between
 //! frames (the texture is recreated only when the size changes).
 
-use std::sync::{Arc, mpsc};
+use std::sync::Arc;
 
 use glam::UVec2;
 use image::RgbaImage;
 
 use super::gpu::RendererConfig;
+use super::readback::{PendingImage, check_size, readback_buffer};
 use super::renderer::Renderer;
 use super::scene::Scene;
 use super::space::{
@@ -196,7 +197,7 @@ impl OffscreenRenderer {
     /// Render `scene` at `scene.camera.viewport` and read the pixels back.
     pub fn render(&mut self, scene: &Scene) -> Result<RgbaImage, RenderError> {
         let size = scene.camera.viewport;
-        self.check_size(size)?;
+        check_size(&self.device, size)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let result = self.render_unscoped(scene, size);
         if let Some(e) = pollster::block_on(scope.pop()) {
@@ -242,22 +243,23 @@ impl OffscreenRenderer {
             });
             self.renderer.paint_cleared(&mut pass);
         }
-        read_back(
+        PendingImage::copy_into(
             &self.device,
             &self.queue,
             encoder,
             &target.texture,
-            &target.readback,
+            target.readback.clone(),
             target.padded_row,
             size,
         )
+        .wait()
     }
 
     /// Render the 3-D `scene` at `scene.camera.viewport` (with its depth pass, as the
     /// window does) and read the pixels back.
     pub fn render_space(&mut self, scene: &SpaceScene) -> Result<RgbaImage, RenderError> {
         let size = scene.camera.viewport;
-        self.check_size(size)?;
+        check_size(&self.device, size)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let result = self.render_space_unscoped(scene, size);
         if let Some(e) = pollster::block_on(scope.pop()) {
@@ -308,32 +310,21 @@ impl OffscreenRenderer {
         let Some(picture) = space.picture(0) else {
             return Err(RenderError::Readback("the 3-D picture was not made".into()));
         };
-        read_back(
+        PendingImage::copy_into(
             &self.device,
             &self.queue,
             encoder,
             picture,
-            readback,
+            readback.clone(),
             *padded_row,
             size,
         )
+        .wait()
     }
 
     /// The 3-D renderer (after a first [`Self::render_space`]).
     pub fn space_renderer(&self) -> Option<&SpaceRenderer> {
         self.space.as_ref()
-    }
-
-    fn check_size(&self, size: UVec2) -> Result<(), RenderError> {
-        let max = self.device.limits().max_texture_dimension_2d;
-        if size.x == 0 || size.y == 0 || size.x > max || size.y > max {
-            return Err(RenderError::InvalidSize {
-                width: size.x,
-                height: size.y,
-                max,
-            });
-        }
-        Ok(())
     }
 
     fn create_target(&self, size: UVec2) -> Target {
@@ -373,78 +364,6 @@ impl OffscreenRenderer {
             padded_row,
         }
     }
-}
-
-/// A buffer for reading back an image of `size`, and its row pitch.
-fn readback_buffer(device: &wgpu::Device, size: UVec2) -> (wgpu::Buffer, u32) {
-    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let padded_row = (size.x * 4).div_ceil(align) * align;
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("bernstein offscreen readback"),
-        size: u64::from(padded_row) * u64::from(size.y),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    (buffer, padded_row)
-}
-
-/// Finish `encoder` with a copy of `texture` into `readback`, submit, wait, and return
-/// the pixels.
-fn read_back(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    mut encoder: wgpu::CommandEncoder,
-    texture: &wgpu::Texture,
-    readback: &wgpu::Buffer,
-    padded_row: u32,
-    size: UVec2,
-) -> Result<RgbaImage, RenderError> {
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded_row),
-                rows_per_image: Some(size.y),
-            },
-        },
-        extent(size),
-    );
-    let submission = queue.submit([encoder.finish()]);
-
-    let slice = readback.slice(..);
-    let (tx, rx) = mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device.poll(wgpu::PollType::Wait {
-        submission_index: Some(submission),
-        timeout: None,
-    })?;
-    rx.recv()
-        .map_err(|_| RenderError::Readback("the map callback never ran".into()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-
-    let row = size.x as usize * 4;
-    let mut pixels = Vec::with_capacity(row * size.y as usize);
-    {
-        let mapped = slice
-            .get_mapped_range()
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        for y in 0..size.y as usize {
-            let start = y * padded_row as usize;
-            pixels.extend_from_slice(&mapped[start..start + row]);
-        }
-    }
-    readback.unmap();
-    RgbaImage::from_raw(size.x, size.y, pixels)
-        .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong length".into()))
 }
 
 fn extent(size: UVec2) -> wgpu::Extent3d {

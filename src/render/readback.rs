@@ -24,8 +24,21 @@ pub fn readback_config() -> RendererConfig {
 
 type MapResult = Arc<Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>;
 
+/// A buffer an image of `size` is read back into, and its row pitch.
+pub(crate) fn readback_buffer(device: &wgpu::Device, size: UVec2) -> (wgpu::Buffer, u32) {
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded_row = (size.x * 4).div_ceil(align) * align;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("bernstein readback"),
+        size: u64::from(padded_row) * u64::from(size.y),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    (buffer, padded_row)
+}
+
 /// A size the device can render.
-fn check_size(device: &wgpu::Device, size: UVec2) -> Result<(), RenderError> {
+pub(crate) fn check_size(device: &wgpu::Device, size: UVec2) -> Result<(), RenderError> {
     let max = device.limits().max_texture_dimension_2d;
     if size.x == 0 || size.y == 0 || size.x > max || size.y > max {
         return Err(RenderError::InvalidSize {
@@ -168,18 +181,26 @@ impl PendingImage {
     fn copy_and_map(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        mut encoder: wgpu::CommandEncoder,
+        encoder: wgpu::CommandEncoder,
         texture: &wgpu::Texture,
         size: UVec2,
     ) -> Self {
-        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let padded_row = (size.x * 4).div_ceil(align) * align;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bernstein readback"),
-            size: u64::from(padded_row) * u64::from(size.y),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let (buffer, padded_row) = readback_buffer(device, size);
+        Self::copy_into(device, queue, encoder, texture, buffer, padded_row, size)
+    }
+
+    /// Finishes `encoder` with a copy of `texture` into `buffer` (from
+    /// [`readback_buffer`] for `size`, kept by a caller that reads back often) and starts
+    /// mapping it.
+    pub(crate) fn copy_into(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        mut encoder: wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+        buffer: wgpu::Buffer,
+        padded_row: u32,
+        size: UVec2,
+    ) -> Self {
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture,
@@ -238,8 +259,8 @@ impl PendingImage {
         )
     }
 
-    /// Waits for the image (native only: a browser cannot block on the GPU).
-    #[cfg(not(target_arch = "wasm32"))]
+    /// Waits for the image (natively; a browser cannot block on the GPU, so there it
+    /// fails unless the map has already finished).
     pub fn wait(mut self) -> Result<RgbaImage, RenderError> {
         self.device.poll(wgpu::PollType::Wait {
             submission_index: None,

@@ -51,8 +51,7 @@ pub struct Renderer {
     shape_instances: Vec<ShapeInstance>,
     stats: PrepareStats,
     // Slot bookkeeping of the egui canvas callbacks (see `canvas.rs`).
-    pub(crate) canvas_next_slot: usize,
-    pub(crate) canvas_reset_pending: bool,
+    pub(crate) canvas_slots: crate::render::canvas::CanvasSlots,
 }
 
 impl Renderer {
@@ -95,8 +94,7 @@ impl Renderer {
             line_indices: Vec::new(),
             shape_instances: Vec::new(),
             stats: PrepareStats::default(),
-            canvas_next_slot: 0,
-            canvas_reset_pending: false,
+            canvas_slots: Default::default(),
         }
     }
 

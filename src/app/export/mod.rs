@@ -11,8 +11,6 @@
 mod gif;
 mod save;
 
-use std::sync::Arc;
-
 use image::RgbaImage;
 
 pub use gif::{GifJob, GifPoll};
@@ -73,6 +71,12 @@ impl Gpu {
         });
         PendingImage::start_space(&device, &queue, space, scene).map_err(|e| e.to_string())
     }
+}
+
+/// What a PNG export draws: the 2-D canvas or a mode's 3-D view.
+enum Picture {
+    Flat(Scene),
+    Space(SpaceScene),
 }
 
 /// A canvas PNG on its way back from the GPU.
@@ -252,69 +256,57 @@ impl ExportUi {
     }
 
     fn start_png(&mut self, view: &dyn ModeView, scale: u32) -> Result<(), String> {
-        if self.png.is_some() {
-            return Err("a PNG is being rendered; wait for it".into());
-        }
         let scene = view
             .export_scene()
             .ok_or("the canvas has not been drawn yet")?;
         let file = format!("bernstein-{}-canvas-{scale}x.png", view.mode().key());
-        self.destination.check(&file)?;
-        let scene = Arc::new(scaled(&scene, scale));
-        match &mut self.gpu {
-            Some(gpu) => {
-                let pending = gpu.start(&scene)?;
-                self.png = Some(PngJob { file, pending });
-                Ok(())
-            }
-            None => {
-                // Natively without the app's device (e.g. a test without a renderer): a
-                // device of its own, waited for.
-                #[cfg(not(target_arch = "wasm32"))]
-                {
-                    let mut r =
-                        crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
-                    let image = r.render(&scene).map_err(|e| e.to_string())?;
-                    let note = self.destination.save(&file, &png_bytes(&image)?)?;
-                    self.done(Ok(note));
-                    Ok(())
-                }
-                #[cfg(target_arch = "wasm32")]
-                Err("no GPU device: the canvas cannot be rendered".into())
-            }
-        }
+        self.start_picture(file, Picture::Flat(scaled(&scene, scale)))
     }
 
     fn start_space_png(&mut self, view: &dyn ModeView, scale: u32) -> Result<(), String> {
-        if self.png.is_some() {
-            return Err("a PNG is being rendered; wait for it".into());
-        }
         let scene = view
             .export_space_scene()
             .ok_or("the 3-D view has not been drawn yet")?;
         let file = format!("bernstein-{}-3d-{scale}x.png", view.mode().key());
-        self.destination.check(&file)?;
         // The same view with `scale` × the pixels (ink widths are in metres).
         let mut scene = (*scene).clone();
         scene.camera.viewport *= scale.max(1);
+        self.start_picture(file, Picture::Space(scene))
+    }
+
+    /// Renders `picture` into the PNG `file`: on the app's device, read back over the
+    /// next frames, or (natively, without it) on a device of its own, waited for.
+    fn start_picture(&mut self, file: String, picture: Picture) -> Result<(), String> {
+        if self.png.is_some() {
+            return Err("a PNG is being rendered; wait for it".into());
+        }
+        self.destination.check(&file)?;
         match &mut self.gpu {
             Some(gpu) => {
-                let pending = gpu.start_space(&scene)?;
+                let pending = match &picture {
+                    Picture::Flat(scene) => gpu.start(scene)?,
+                    Picture::Space(scene) => gpu.start_space(scene)?,
+                };
                 self.png = Some(PngJob { file, pending });
                 Ok(())
             }
             None => {
+                // E.g. a test without a renderer.
                 #[cfg(not(target_arch = "wasm32"))]
                 {
                     let mut r =
                         crate::render::OffscreenRenderer::new().map_err(|e| e.to_string())?;
-                    let image = r.render_space(&scene).map_err(|e| e.to_string())?;
+                    let image = match &picture {
+                        Picture::Flat(scene) => r.render(scene),
+                        Picture::Space(scene) => r.render_space(scene),
+                    }
+                    .map_err(|e| e.to_string())?;
                     let note = self.destination.save(&file, &png_bytes(&image)?)?;
                     self.done(Ok(note));
                     Ok(())
                 }
                 #[cfg(target_arch = "wasm32")]
-                Err("no GPU device: the 3-D view cannot be rendered".into())
+                Err("no GPU device: the picture cannot be rendered".into())
             }
         }
     }

@@ -60,12 +60,7 @@ impl egui_wgpu::CallbackTrait for SpaceCallback {
         let Some(renderer) = resources.get_mut::<SpaceRenderer>() else {
             return Vec::new();
         };
-        if renderer.canvas_reset_pending {
-            renderer.canvas_next_slot = 0;
-            renderer.canvas_reset_pending = false;
-        }
-        let slot = renderer.canvas_next_slot;
-        renderer.canvas_next_slot += 1;
+        let slot = renderer.canvas_slots.take();
         self.slot.store(slot, Ordering::Relaxed);
         renderer.draw(device, queue, egui_encoder, slot, &self.scene);
         Vec::new()
@@ -79,7 +74,7 @@ impl egui_wgpu::CallbackTrait for SpaceCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(renderer) = resources.get_mut::<SpaceRenderer>() {
-            renderer.canvas_reset_pending = true;
+            renderer.canvas_slots.end_frame();
         }
         Vec::new()
     }

@@ -194,11 +194,9 @@ impl Mesh {
     /// The band of a ribbon: a pair of vertices per usable point, joined where both ends
     /// of a segment are usable and its middle is in the "on" part of the dash.
     ///
-    /// Only the points `keep` says are drawn (the others are too close on screen to
-    /// matter).
+    /// Only the points `keep` says are drawn (from [`visible_points`]: in range of every
+    /// list of the ribbon; the others are too close on screen to matter).
     fn ribbon(&mut self, r: &Ribbon, keep: &[usize]) {
-        let all = r.points.len().min(r.normals.len()).min(r.widths.len());
-        let keep: Vec<usize> = keep.iter().copied().filter(|i| *i < all).collect();
         let n = keep.len();
         if n < 2 {
             return;
@@ -277,7 +275,7 @@ fn right_handed(d: Vec3) -> (Vec3, Vec3) {
 /// on screen (`half`: half the viewport in pixels). Points behind the camera are kept.
 fn visible_points(r: &Ribbon, view_projection: glam::Mat4, half: Vec2, keep: &mut Vec<usize>) {
     keep.clear();
-    let n = r.points.len().min(r.widths.len());
+    let n = r.points.len().min(r.widths.len()).min(r.normals.len());
     let screen = |p: Vec3| {
         let c = view_projection * p.extend(1.0);
         (c.w > 0.0).then(|| Vec2::new(c.x, c.y) / c.w * half)

@@ -67,8 +67,7 @@ pub struct SpaceRenderer {
     slots: Vec<Slot>,
     mesh: Mesh,
     // Slot bookkeeping of the egui canvas callbacks (see `canvas.rs`).
-    pub(crate) canvas_next_slot: usize,
-    pub(crate) canvas_reset_pending: bool,
+    pub(crate) canvas_slots: crate::render::canvas::CanvasSlots,
 }
 
 impl SpaceRenderer {
@@ -135,8 +134,7 @@ impl SpaceRenderer {
             copy,
             slots: Vec::new(),
             mesh: Mesh::default(),
-            canvas_next_slot: 0,
-            canvas_reset_pending: false,
+            canvas_slots: Default::default(),
         }
     }
 

@@ -219,8 +219,7 @@ pub fn canvas(
         };
     }
     let mut scene = space_scene(o, shown, OrbitCamera::new(Vec3::ZERO, 1.0, viewport));
-    let outline = scene.outline();
-    let fitted = OrbitCamera::new(Vec3::ZERO, 1.0, viewport).fit(&outline);
+    let fitted = fitted_camera(&scene, viewport);
     let mut camera = orbit.camera.unwrap_or(fitted).with_viewport(viewport);
 
     let resp = ui.interact(rect, id, Sense::click_and_drag());
@@ -260,7 +259,7 @@ pub fn canvas(
         .on_hover_text("Look straight down on the target (double-click: the first view).")
         .clicked()
     {
-        orbit.camera = Some(fitted.from_above().fit(&outline));
+        orbit.camera = Some(fitted.from_above().fit(&scene.outline()));
         ui.ctx().request_repaint();
     }
     ui.data_mut(|d| d.insert_temp(id, orbit));
