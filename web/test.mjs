@@ -206,8 +206,11 @@ try {
     // The canvas as PNG: rendered on the page's own GPU device and read back across
     // frames (the browser cannot block on it), then downloaded.
     const [bx, by] = centre(s.export_button);
+    // The probe keeps the item's place from the last opening: wait for frames painted
+    // after this click, so the menu is open again when its item is clicked.
+    const f0 = (await probe()).frames;
     await page.mouse.click(bx, by);
-    s = await waitFor("the Export menu again", (s) => s.export_png, 10000);
+    s = await waitFor("the Export menu again", (s) => s.export_png && s.frames > f0, 10000);
     await page.waitForTimeout(300);
     s = await probe();
     const [px, py] = centre(s.export_png);
