@@ -289,9 +289,10 @@ impl<const N: usize> Plant<N> {
 #[cfg(test)]
 mod tests {
     use super::checks::{check_state, state_ok};
-    use super::four_link::Plant4;
+    use super::four_link::{Plant4, Trig4};
     use super::kernel::Kernel;
     use super::*;
+    use crate::sim::mechanics::trig::CarriedTrig;
     use crate::sim::mechanics::arm::paper_arm_params;
 
     fn plant() -> Plant<4> {
@@ -335,10 +336,10 @@ mod tests {
             };
             let v = Vector2::new(2.0 * r(), 2.0 * r());
             let lt = LinkTrig::from_angles(&theta);
-            let t4 = <Plant4 as Kernel<4>>::trig(&lt);
+            let t4 = <Trig4 as CarriedTrig<4>>::exact(&lt);
             // Stage trigonometry: the same operations in lanes.
-            let a = <Plant<4> as Kernel<4>>::rotated(&lt, &d);
-            let b = <Plant4 as Kernel<4>>::link_trig(&<Plant4 as Kernel<4>>::rotated(&t4, &d));
+            let a = lt.rotated(&d);
+            let b = CarriedTrig::<4>::link_trig(&CarriedTrig::<4>::rotated(&t4, &d));
             assert_eq!(a, b);
             let pg = Kernel::<4>::posture(&g, &lt);
             let p4 = Kernel::<4>::posture(&k, &t4);

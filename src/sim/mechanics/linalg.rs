@@ -4,12 +4,13 @@
 //!   applied without forming it: L q, L⁻¹ θ, Lᵀ w, L⁻ᵀ u and the congruence Lᵀ M L that
 //!   turns the inertia matrix H(θ) of absolute angles into G(q) = Lᵀ H L of eq. (1).
 //! * Solving H x = b for H symmetric positive definite: [`Cholesky`] (LDLᵀ, any N) and,
-//!   for four links in lane pairs, [`Block4`] (2 × 2 blocks and a Schur complement).
+//!   for four links in lane pairs, [`Block4`] (2 × 2 blocks and a Schur complement);
+//!   for 3 × 3, the explicit inverse [`Spd3`].
 
 // Index loops here spell out the subscripts of the formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::lanes::F2;
 
@@ -253,6 +254,46 @@ impl Block4 {
 #[inline(always)]
 pub(crate) fn solve_spd<const N: usize>(m: [[f64; N]; N], b: [f64; N]) -> Option<[f64; N]> {
     Cholesky::new(m).map(|c| c.solve(b))
+}
+
+/// The inverse of a symmetric positive definite 3 × 3 matrix, as its adjugate over its
+/// determinant: the cofactors are independent products and there is one division, where
+/// a factorisation chains three (what the contact force waits for at every RK4 stage).
+#[derive(Debug, Clone, Copy)]
+pub struct Spd3 {
+    /// A⁻¹ (symmetric).
+    inv: Matrix3<f64>,
+}
+
+impl Spd3 {
+    /// None unless the leading minors are positive (Sylvester), so also for a
+    /// non-finite matrix.
+    #[inline(always)]
+    pub fn new(a: &Matrix3<f64>) -> Option<Self> {
+        let (a00, a10, a20) = (a[(0, 0)], a[(1, 0)], a[(2, 0)]);
+        let (a11, a21, a22) = (a[(1, 1)], a[(2, 1)], a[(2, 2)]);
+        let c00 = a11 * a22 - a21 * a21;
+        let c01 = a20 * a21 - a10 * a22;
+        let c02 = a10 * a21 - a20 * a11;
+        let c11 = a00 * a22 - a20 * a20;
+        let c12 = a10 * a20 - a00 * a21;
+        let c22 = a00 * a11 - a10 * a10;
+        let det = a00 * c00 + a10 * c01 + a20 * c02;
+        if !(a00 > 0.0 && c22 > 0.0 && det > 0.0) {
+            return None;
+        }
+        let k = 1.0 / det;
+        let (i01, i02, i12) = (c01 * k, c02 * k, c12 * k);
+        Some(Spd3 {
+            inv: Matrix3::new(c00 * k, i01, i02, i01, c11 * k, i12, i02, i12, c22 * k),
+        })
+    }
+
+    /// A⁻¹ r.
+    #[inline(always)]
+    pub fn solve(&self, r: &Vector3<f64>) -> Vector3<f64> {
+        self.inv * r
+    }
 }
 
 #[cfg(test)]

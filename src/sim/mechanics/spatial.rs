@@ -84,6 +84,8 @@ pub struct SpatialArm {
     pub axial: [f64; 3],
     /// Joint damping c of all four joints [N·m·s].
     pub joint_damping: [f64; 4],
+    /// K of the yaw inertia G11 = cᵀ K c + Σ I∥_i sin²θ_i (see [`yaw_quadratic_form`]).
+    yaw_k: [[f64; 3]; 3],
 }
 
 /// Everything of one state (q, q̇) the closed loop needs.
@@ -121,6 +123,214 @@ impl SpatialEval {
         g.fixed_view_mut::<3, 3>(1, 1).copy_from(&self.g_pitch);
         g
     }
+}
+
+/// The angles whose trigonometry the arm needs: the yaw q1 and the absolute pitch
+/// angles θ = L (q2, q3, q4).
+#[inline(always)]
+pub fn spatial_angles(q: &Vector4<f64>) -> [f64; 4] {
+    [q[0], q[1], q[1] + q[2], q[1] + q[2] + q[3]]
+}
+
+/// The arm at one posture in the angles a = (q1, θ1, θ2, θ3) of [`spatial_angles`], where
+/// the dynamics take the planar form of absolute angles: G_a = blockdiag(G11, H(θ)) with
+/// H_jk = a_jk cos(θ_j − θ_k) (no congruence), each pitch column of J_a is its own link's,
+/// and gravity is γ_j cos θ_j. With A = blockdiag(1, L) (a = A q): J_a = J A⁻¹,
+/// G_a = A⁻ᵀ G A⁻¹, and a torque u acts as A⁻ᵀ u. Plain arrays, so that an RK4 stage
+/// compiles to straight-line code.
+#[derive(Debug, Clone, Copy)]
+pub struct AbsPosture {
+    /// The pen tip x [m].
+    pub x: Vector3<f64>,
+    /// The columns of J_a.
+    pub jac: [Vector3<f64>; 4],
+    /// sin q1, cos q1 and the reach r = Σ l_i cos θ_i.
+    pub yaw: (f64, f64),
+    pub reach: f64,
+    /// −l_i sin θ_i and l_i cos θ_i (the planar Jacobian of the vertical plane).
+    pub jr: [f64; 3],
+    pub jz: [f64; 3],
+    /// G11 and ∂G11/∂θ_j.
+    pub g11: f64,
+    pub dg11: [f64; 3],
+    /// H(θ) (symmetric).
+    pub h: Matrix3<f64>,
+    /// b_jk = a_jk sin(θ_j − θ_k) for j < k (the velocity terms).
+    pub b: [f64; 3],
+    /// cos θ_j.
+    pub cos: [f64; 3],
+}
+
+/// What the velocity ȧ adds to an [`AbsPosture`].
+#[derive(Debug, Clone, Copy)]
+pub struct AbsMotion {
+    /// ẋ = J_a ȧ [m/s].
+    pub x_dot: Vector3<f64>,
+    /// J̇_a ȧ [m/s²].
+    pub jdot_w: Vector3<f64>,
+    /// The velocity terms A⁻ᵀ(½Ġ + S)q̇ [N·m].
+    pub velocity: [f64; 4],
+}
+
+impl SpatialArm {
+    /// [`AbsPosture`] at the trigonometry of a.
+    #[inline(always)]
+    pub fn abs_posture(&self, t: &LinkTrig<4>) -> AbsPosture {
+        let arm = &self.pitch;
+        let (s1, c1) = (t.sin[0], t.cos[0]);
+        let sin = [t.sin[1], t.sin[2], t.sin[3]];
+        let cos = [t.cos[1], t.cos[2], t.cos[3]];
+        let jr: [f64; 3] = std::array::from_fn(|i| -arm.lengths[i] * sin[i]);
+        let jz: [f64; 3] = std::array::from_fn(|i| arm.lengths[i] * cos[i]);
+        let reach = arm.lengths[0] * cos[0] + arm.lengths[1] * cos[1] + arm.lengths[2] * cos[2];
+        let z = -(jr[0] + jr[1] + jr[2]);
+        let jac = [
+            Vector3::new(-reach * s1, reach * c1, 0.0),
+            Vector3::new(c1 * jr[0], s1 * jr[0], jz[0]),
+            Vector3::new(c1 * jr[1], s1 * jr[1], jz[1]),
+            Vector3::new(c1 * jr[2], s1 * jr[2], jz[2]),
+        ];
+        let a = &arm.a;
+        let pair = |j: usize, k: usize| {
+            (
+                cos[j] * cos[k] + sin[j] * sin[k],
+                sin[j] * cos[k] - cos[j] * sin[k],
+            )
+        };
+        let ((c01, s01), (c02, s02), (c12, s12)) = (pair(0, 1), pair(0, 2), pair(1, 2));
+        let (h01, h02, h12) = (a[0][1] * c01, a[0][2] * c02, a[1][2] * c12);
+        let h = Matrix3::new(
+            a[0][0], h01, h02, //
+            h01, a[1][1], h12, //
+            h02, h12, a[2][2],
+        );
+        let b = [a[0][1] * s01, a[0][2] * s02, a[1][2] * s12];
+        let (g11, dg11) = self.yaw_inertia_abs(&sin, &cos);
+        AbsPosture {
+            x: Vector3::new(reach * c1, reach * s1, z),
+            jac,
+            yaw: (s1, c1),
+            reach,
+            jr,
+            jz,
+            g11,
+            dg11,
+            h,
+            b,
+            cos,
+        }
+    }
+
+    /// [`AbsMotion`] at posture `p` and velocity ȧ = `w`.
+    #[inline(always)]
+    pub fn abs_motion(&self, p: &AbsPosture, w: &[f64; 4]) -> AbsMotion {
+        let (s1, c1) = p.yaw;
+        let w1 = w[0];
+        let th = [w[1], w[2], w[3]];
+        let r_dot = p.jr[0] * th[0] + p.jr[1] * th[1] + p.jr[2] * th[2];
+        let z_dot = p.jz[0] * th[0] + p.jz[1] * th[1] + p.jz[2] * th[2];
+        let r = p.reach;
+        let x_dot = Vector3::new(c1 * r_dot - r * s1 * w1, s1 * r_dot + r * c1 * w1, z_dot);
+        // J̇_p ṗ = −Σ l_i θ̇_i² (cos θ_i, sin θ_i) = Σ θ̇_i² (−jz_i, jr_i).
+        let th2 = [th[0] * th[0], th[1] * th[1], th[2] * th[2]];
+        let jdr = -(p.jz[0] * th2[0] + p.jz[1] * th2[1] + p.jz[2] * th2[2]);
+        let jdz = p.jr[0] * th2[0] + p.jr[1] * th2[1] + p.jr[2] * th2[2];
+        let jdot_w = Vector3::new(
+            jdr * c1 - 2.0 * r_dot * s1 * w1 - r * c1 * w1 * w1,
+            jdr * s1 + 2.0 * r_dot * c1 * w1 - r * s1 * w1 * w1,
+            jdz,
+        );
+        // Pitch: h_j = Σ_k a_jk sin(θ_j − θ_k) θ̇_k² − ½ ∂G11/∂θ_j q̇1²; yaw: (∇G11 · θ̇) q̇1.
+        let [b01, b02, b12] = p.b;
+        let half_w1 = 0.5 * w1 * w1;
+        let velocity = [
+            (p.dg11[0] * th[0] + p.dg11[1] * th[1] + p.dg11[2] * th[2]) * w1,
+            b01 * th2[1] + b02 * th2[2] - p.dg11[0] * half_w1,
+            b12 * th2[2] - b01 * th2[0] - p.dg11[1] * half_w1,
+            -b02 * th2[0] - b12 * th2[1] - p.dg11[2] * half_w1,
+        ];
+        AbsMotion {
+            x_dot,
+            jdot_w,
+            velocity,
+        }
+    }
+
+    /// The gravity torque A⁻ᵀ g = (0, γ_j cos θ_j).
+    #[inline(always)]
+    pub fn abs_gravity(gamma: &[f64; 3], p: &AbsPosture) -> [f64; 4] {
+        [
+            0.0,
+            gamma[0] * p.cos[0],
+            gamma[1] * p.cos[1],
+            gamma[2] * p.cos[2],
+        ]
+    }
+
+    /// The diagonal of C0 = ζ0 diag(c).
+    pub fn damping_coefficients(&self, zeta0: f64) -> [f64; 4] {
+        self.joint_damping.map(|c| zeta0 * c)
+    }
+
+    /// The joint damping A⁻ᵀ C0 q̇ at ȧ = `w`, for `c0` the diagonal of C0
+    /// ([`SpatialArm::damping_coefficients`]).
+    #[inline(always)]
+    pub fn abs_damping(c0: &[f64; 4], w: &[f64; 4]) -> [f64; 4] {
+        let qd = abs_to_relative(w);
+        relative_to_abs_torque(&std::array::from_fn(|i| c0[i] * qd[i]))
+    }
+
+    /// G11 and ∂G11/∂θ_j (absolute angles) from sin θ, cos θ: with c = cos θ,
+    /// G11 = cᵀ K c + Σ I∥_i sin²θ_i ([`SpatialArm::yaw_k`]), so
+    /// ∂G11/∂θ_j = 2 sin θ_j (I∥_j cos θ_j − (K c)_j).
+    #[inline(always)]
+    fn yaw_inertia_abs(&self, sin: &[f64; 3], cos: &[f64; 3]) -> (f64, [f64; 3]) {
+        let k = &self.yaw_k;
+        let kc: [f64; 3] =
+            std::array::from_fn(|j| k[j][0] * cos[0] + k[j][1] * cos[1] + k[j][2] * cos[2]);
+        let ia = &self.axial;
+        let g11 = cos[0] * kc[0]
+            + cos[1] * kc[1]
+            + cos[2] * kc[2]
+            + (ia[0] * sin[0] * sin[0] + ia[1] * sin[1] * sin[1] + ia[2] * sin[2] * sin[2]);
+        let d = std::array::from_fn(|j| 2.0 * sin[j] * (ia[j] * cos[j] - kc[j]));
+        (g11, d)
+    }
+}
+
+/// K of G11 = cᵀ K c + Σ I∥_i sin²θ_i (c = cos θ): the link centres' radii are
+/// r_ci = Σ_j e_ij cos θ_j with e_ij = l_j (j < i), l_ci (j = i), so
+/// K = Σ_i m_i e_i e_iᵀ + diag(I⊥).
+fn yaw_quadratic_form(arm: &Arm<3>) -> [[f64; 3]; 3] {
+    let e = |i: usize, j: usize| match j.cmp(&i) {
+        std::cmp::Ordering::Less => arm.lengths[j],
+        std::cmp::Ordering::Equal => arm.com[i],
+        std::cmp::Ordering::Greater => 0.0,
+    };
+    std::array::from_fn(|j| {
+        std::array::from_fn(|k| {
+            let links: f64 = (0..3).map(|i| arm.masses[i] * e(i, j) * e(i, k)).sum();
+            links + if j == k { arm.inertias[j] } else { 0.0 }
+        })
+    })
+}
+
+/// q̇ = A⁻¹ ȧ (also q from a).
+#[inline(always)]
+pub fn abs_to_relative(w: &[f64; 4]) -> [f64; 4] {
+    [w[0], w[1], w[2] - w[1], w[3] - w[2]]
+}
+
+/// A⁻ᵀ u: a joint torque in the angles a.
+#[inline(always)]
+pub fn relative_to_abs_torque(u: &[f64; 4]) -> [f64; 4] {
+    [u[0], u[1] - u[2], u[2] - u[3], u[3]]
+}
+
+/// Aᵀ τ: a torque in the angles a back to the joints.
+#[inline(always)]
+pub fn abs_to_relative_torque(tau: &[f64; 4]) -> [f64; 4] {
+    [tau[0], tau[1] + tau[2] + tau[3], tau[2] + tau[3], tau[3]]
 }
 
 fn pitch_of(q: &Vector4<f64>) -> SVector<f64, 3> {
@@ -181,6 +391,7 @@ impl SpatialArm {
             e => e,
         })?;
         Ok(SpatialArm {
+            yaw_k: yaw_quadratic_form(&pitch),
             pitch,
             axial,
             joint_damping: damping,
@@ -232,9 +443,17 @@ impl SpatialArm {
 
     /// x, J, J̇q̇, G and (½Ġ + S)q̇ at (q, q̇), in one pass.
     pub fn eval(&self, q: &Vector4<f64>, qd: &Vector4<f64>) -> SpatialEval {
-        let p = pitch_of(q);
+        self.eval_trig(&LinkTrig::from_angles(&spatial_angles(q)), qd)
+    }
+
+    /// [`SpatialArm::eval`] from the trigonometry of the angles [`spatial_angles`] of q.
+    fn eval_trig(&self, angles: &LinkTrig<4>, qd: &Vector4<f64>) -> SpatialEval {
         let pd = pitch_of(qd);
-        let t = LinkTrig::new(&p);
+        let t = LinkTrig::<3> {
+            sin: [angles.sin[1], angles.sin[2], angles.sin[3]],
+            cos: [angles.cos[1], angles.cos[2], angles.cos[3]],
+        };
+        let (s1, c1) = (angles.sin[0], angles.cos[0]);
         let arm = &self.pitch;
         let rz = arm.endpoint_from(&t);
         let jp = arm.jacobian_from(&t);
@@ -246,7 +465,6 @@ impl SpatialArm {
             jdp[0] -= arm.lengths[i] * w * w * t.cos[i];
             jdp[1] -= arm.lengths[i] * w * w * t.sin[i];
         }
-        let (s1, c1) = q[0].sin_cos();
         let r = rz.x;
         let x = Vector3::new(r * c1, r * s1, rz.y);
         let mut jac = Matrix3x4::zeros();
@@ -289,24 +507,9 @@ impl SpatialArm {
     }
 
     /// G11 and ∂G11/∂(q2, q3, q4) at link trigonometry `t`.
+    #[inline(always)]
     fn yaw_inertia(&self, t: &LinkTrig<3>) -> (f64, [f64; 3]) {
-        let arm = &self.pitch;
-        // r_ci = Σ_{j<i} l_j cos θ_j + l_ci cos θ_i; ∂r_ci/∂θ_j = −l_j sin θ_j (j < i),
-        // −l_ci sin θ_i (j = i).
-        let mut g11 = 0.0;
-        let mut d_theta = [0.0; 3];
-        let mut base = 0.0;
-        for i in 0..3 {
-            let rc = base + arm.com[i] * t.cos[i];
-            let (m, ip, ia) = (arm.masses[i], arm.inertias[i], self.axial[i]);
-            g11 += m * rc * rc + ip * t.cos[i] * t.cos[i] + ia * t.sin[i] * t.sin[i];
-            for j in 0..i {
-                d_theta[j] += 2.0 * m * rc * (-arm.lengths[j] * t.sin[j]);
-            }
-            d_theta[i] +=
-                2.0 * m * rc * (-arm.com[i] * t.sin[i]) + 2.0 * (ia - ip) * t.sin[i] * t.cos[i];
-            base += arm.lengths[i] * t.cos[i];
-        }
+        let (g11, d_theta) = self.yaw_inertia_abs(&t.sin, &t.cos);
         // ∂/∂q_m = Σ_{j ≥ m} ∂/∂θ_j.
         let d = lt_times(&d_theta);
         (g11, [d[0], d[1], d[2]])
@@ -368,6 +571,58 @@ mod tests {
             qm[m] -= h;
             (arm.tip(&qp)[r] - arm.tip(&qm)[r]) / (2.0 * h)
         })
+    }
+
+    /// A = blockdiag(1, L) of a = A q.
+    fn a_matrix() -> Matrix4<f64> {
+        Matrix4::new(
+            1.0, 0.0, 0.0, 0.0, //
+            0.0, 1.0, 0.0, 0.0, //
+            0.0, 1.0, 1.0, 0.0, //
+            0.0, 1.0, 1.0, 1.0,
+        )
+    }
+
+    #[test]
+    fn the_arm_in_absolute_angles_is_the_joint_angle_arm_after_the_change_of_coordinates() {
+        // J = J_a A, G = Aᵀ G_a A, (½Ġ + S)q̇ = Aᵀ h_a, g = Aᵀ g_a, C0 q̇ = Aᵀ (damping)_a,
+        // the same x and J̇q̇.
+        let arm = arm();
+        let a = a_matrix();
+        let gamma = arm.gravity_coefficients(9.81);
+        let qs = random_vectors(30, 31, 3.0);
+        let qds = random_vectors(30, 32, 2.0);
+        for (q, qd) in qs.iter().zip(&qds) {
+            let ev = arm.eval(q, qd);
+            let p = arm.abs_posture(&LinkTrig::from_angles(&spatial_angles(q)));
+            let w = spatial_angles(qd);
+            assert!((Vector4::from(w) - a * qd).norm() < 1e-14);
+            let m = arm.abs_motion(&p, &w);
+            assert!((p.x - ev.x).norm() < 1e-15);
+            let ja = Matrix3x4::from_columns(&p.jac);
+            assert!((ja * a - ev.jac).norm() < 1e-14, "{} vs {}", ja * a, ev.jac);
+            let mut ga = Matrix4::zeros();
+            ga[(0, 0)] = p.g11;
+            ga.fixed_view_mut::<3, 3>(1, 1).copy_from(&p.h);
+            let g = a.transpose() * ga * a;
+            assert!((g - ev.mass_matrix()).norm() < 1e-14, "{g} vs {}", ev.mass_matrix());
+            assert!((m.x_dot - ev.jac * qd).norm() < 1e-14);
+            assert!((m.jdot_w - ev.jdot_qdot).norm() < 1e-13);
+            let h = a.transpose() * Vector4::from(m.velocity);
+            assert!((h - ev.velocity).norm() < 1e-13, "{h} vs {}", ev.velocity);
+            let gr = a.transpose() * Vector4::from(SpatialArm::abs_gravity(&gamma, &p));
+            assert!((gr - ev.gravity_torque(&gamma)).norm() < 1e-13);
+            let c0 = arm.damping_coefficients(0.7);
+            let d = a.transpose() * Vector4::from(SpatialArm::abs_damping(&c0, &w));
+            assert!((d - arm.damping_torque(0.7, qd)).norm() < 1e-14);
+            // And the three maps between the coordinates.
+            let u = Vector4::new(0.3, -1.2, 0.7, 2.0);
+            let ua = Vector4::from(relative_to_abs_torque(&u.into()));
+            assert!((a.transpose() * ua - u).norm() < 1e-15);
+            let back: [f64; 4] = (a.transpose() * ua).into();
+            assert!((Vector4::from(abs_to_relative_torque(&ua.into())) - Vector4::from(back)).norm() < 1e-15);
+            assert!((Vector4::from(abs_to_relative(&w)) - qd).norm() < 1e-14);
+        }
     }
 
     #[test]

@@ -2,7 +2,9 @@
 //! their update by angle addition, sin(θ + d) = sin θ cos d + cos θ sin d, with short
 //! Taylor polynomials for the small increments of an integration step (exact to rounding
 //! below the stated bounds). The kinematics ([`super::arm`]), the dynamics and the
-//! closed-loop kernels ([`super::control`]) all start from a [`LinkTrig`].
+//! closed-loop kernels ([`super::control`]) all start from a [`LinkTrig`], and
+//! [`TrigCarrier`] carries it along an RK4 run: stage postures by angle addition from the
+//! step's start, refreshed exactly every [`TRIG_REFRESH`] steps.
 
 // Index loops here spell out the subscripts of the formulas they implement.
 #![allow(clippy::needless_range_loop)]
@@ -109,6 +111,98 @@ impl<const N: usize> LinkTrig<N> {
             cos[i] = self.cos[i] * cd - self.sin[i] * sd;
         }
         LinkTrig { sin, cos }
+    }
+}
+
+/// The link trigonometry in the form a closed-loop evaluation holds it ([`LinkTrig`], or
+/// lanes of it), carried along an RK4 run by [`TrigCarrier`].
+pub(crate) trait CarriedTrig<const N: usize>: Copy {
+    /// From the trigonometry of the links.
+    fn exact(t: &LinkTrig<N>) -> Self;
+    /// Back to the trigonometry of the links.
+    fn link_trig(&self) -> LinkTrig<N>;
+    /// See [`LinkTrig::rotated`].
+    fn rotated(&self, d: &[f64; N]) -> Self;
+    /// See [`LinkTrig::rotated_half`].
+    fn rotated_half(&self, d: &[f64; N]) -> Self;
+}
+
+impl<const N: usize> CarriedTrig<N> for LinkTrig<N> {
+    #[inline(always)]
+    fn exact(t: &LinkTrig<N>) -> Self {
+        *t
+    }
+
+    #[inline(always)]
+    fn link_trig(&self) -> LinkTrig<N> {
+        *self
+    }
+
+    #[inline(always)]
+    fn rotated(&self, d: &[f64; N]) -> Self {
+        LinkTrig::rotated(self, d)
+    }
+
+    #[inline(always)]
+    fn rotated_half(&self, d: &[f64; N]) -> Self {
+        LinkTrig::rotated_half(self, d)
+    }
+}
+
+/// Stepping a closed loop with RK4 while carrying the link trigonometry along:
+/// stage postures are reached from the step's start by angle addition, and the start
+/// of each step from the previous one, refreshed exactly every [`TRIG_REFRESH`] steps.
+pub(crate) struct TrigCarrier<const N: usize, T: CarriedTrig<N>> {
+    pub base: T,
+    since_refresh: usize,
+}
+
+/// Steps between exact re-evaluations of the carried trigonometry.
+pub const TRIG_REFRESH: usize = 64;
+
+impl<const N: usize, T: CarriedTrig<N>> TrigCarrier<N, T> {
+    /// Starts at absolute link angles θ.
+    pub fn new(theta: &[f64; N]) -> Self {
+        TrigCarrier {
+            base: T::exact(&LinkTrig::from_angles(theta)),
+            since_refresh: 0,
+        }
+    }
+
+    /// The trigonometry at θ_base + d, the posture of RK4 stage `stage`; the middle
+    /// stages are half steps (see [`LinkTrig::rotated_half`]).
+    #[inline(always)]
+    pub fn at(&self, stage: usize, d: &[f64; N]) -> T {
+        if stage < 3 {
+            self.base.rotated_half(d)
+        } else {
+            self.base.rotated(d)
+        }
+    }
+
+    /// The trigonometry at the base, as a [`LinkTrig`].
+    pub fn base_link_trig(&self) -> LinkTrig<N> {
+        self.base.link_trig()
+    }
+
+    /// Moves the base by the increment `delta` of a step that ended at `theta_new`.
+    #[inline(always)]
+    pub fn advance(&mut self, theta_new: &[f64; N], delta: &[f64; N]) {
+        self.since_refresh += 1;
+        if self.since_refresh >= TRIG_REFRESH {
+            self.refresh(theta_new);
+        } else {
+            self.base = self.base.rotated(delta);
+        }
+    }
+
+    // Out of line: the library sin/cos calls would otherwise force the whole step's
+    // registers onto the stack.
+    #[cold]
+    #[inline(never)]
+    fn refresh(&mut self, theta: &[f64; N]) {
+        self.base = T::exact(&LinkTrig::from_angles(theta));
+        self.since_refresh = 0;
     }
 }
 

@@ -14,7 +14,8 @@ use crate::sim::error::SimError;
 use crate::sim::mechanics::control::CurvePoint;
 use crate::sim::mechanics::control::checks::{MIN_SIGMA_J, check_state};
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
-use crate::sim::mechanics::control::kernel::{Kernel, TrigCarrier};
+use crate::sim::mechanics::control::kernel::Kernel;
+use crate::sim::mechanics::trig::TrigCarrier;
 use crate::sim::mechanics::integrate::rk4_step_offsets;
 use crate::sim::mechanics::linalg::{l_inv, l_times};
 use crate::sim::task::experiment::Experiment;
@@ -128,7 +129,7 @@ fn simulate_ideal<const N: usize, K: Kernel<N>>(
     let mut v_max = [0.0f64; 2];
     let mut theta = l_times(&exp.q0);
     let mut omega = [0.0; N];
-    let mut trig = TrigCarrier::<N, K>::new(&theta);
+    let mut trig = TrigCarrier::<N, K::Trig>::new(&theta);
     for i in 0..=n {
         let t = i as f64 * exp.dt;
         let q = l_inv(&theta);

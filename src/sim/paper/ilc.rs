@@ -15,7 +15,8 @@ use super::ideal::IdealSolution;
 use crate::sim::error::SimError;
 use crate::sim::mechanics::control::checks::check_state;
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
-use crate::sim::mechanics::control::kernel::{Kernel, TrigCarrier};
+use crate::sim::mechanics::control::kernel::Kernel;
+use crate::sim::mechanics::trig::TrigCarrier;
 use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
 use crate::sim::mechanics::linalg::{l_inv, l_times};
 use crate::sim::task::experiment::Experiment;
@@ -205,7 +206,7 @@ fn simulate_trial<const N: usize, K: Kernel<N>>(
     let targets = &exp.target[..=2 * n];
     let mut theta = l_times(&exp.q0);
     let mut omega = [0.0; N];
-    let mut trig = TrigCarrier::<N, K>::new(&theta);
+    let mut trig = TrigCarrier::<N, K::Trig>::new(&theta);
     let (mut sum_pos, mut sum_vel, mut max_pos2) = (0.0, 0.0, 0.0f64);
     for i in 0..=n {
         let t = i as f64 * exp.dt;

@@ -40,8 +40,42 @@ pub struct SurfaceLocal {
     pub hessian: Matrix3<f64>,
 }
 
+/// φ, n = ∇φ and the curvature term ẋᵀ∇²φ ẋ at one point for one velocity: what the
+/// contact force needs at every RK4 stage (see [`Surface::contact_terms`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactTerms {
+    pub phi: f64,
+    pub normal: Vector3<f64>,
+    /// ẋᵀ ∇²φ(x) ẋ [1/s² · m].
+    pub curvature: f64,
+}
+
+/// One of the surfaces of this module by its type, so that a time loop can be compiled
+/// for it (see [`Surface::known`]); `Other` for a surface defined elsewhere.
+#[derive(Debug, Clone, Copy)]
+pub enum KnownSurface<'a> {
+    Plane(&'a Plane),
+    Sphere(&'a Sphere),
+    Cylinder(&'a Cylinder),
+    Other,
+}
+
 /// A smooth surface φ(x) = 0 with a chart; φ is a signed distance near the surface.
 pub trait Surface: Send + Sync + Debug {
+    /// [`ContactTerms`] at x for the velocity ẋ (by default from [`Surface::local`];
+    /// the surfaces here write ẋᵀ∇²φẋ out instead of forming ∇²φ).
+    fn contact_terms(&self, x: &Vector3<f64>, x_dot: &Vector3<f64>) -> ContactTerms {
+        let l = self.local(x);
+        ContactTerms {
+            phi: l.phi,
+            normal: l.normal,
+            curvature: x_dot.dot(&(l.hessian * x_dot)),
+        }
+    }
+    /// This surface by its type, when it is one of this module's.
+    fn known(&self) -> KnownSurface<'_> {
+        KnownSurface::Other
+    }
     /// φ(x) [m].
     fn phi(&self, x: &Vector3<f64>) -> f64;
     /// ∇φ(x) (unit).
@@ -105,6 +139,18 @@ impl Plane {
 }
 
 impl Surface for Plane {
+    #[inline(always)]
+    fn contact_terms(&self, x: &Vector3<f64>, _x_dot: &Vector3<f64>) -> ContactTerms {
+        ContactTerms {
+            phi: self.phi(x),
+            normal: self.normal,
+            curvature: 0.0,
+        }
+    }
+    fn known(&self) -> KnownSurface<'_> {
+        KnownSurface::Plane(self)
+    }
+    #[inline(always)]
     fn phi(&self, x: &Vector3<f64>) -> f64 {
         self.normal.dot(&(x - self.origin))
     }
@@ -166,6 +212,22 @@ fn sinc_of_square(tau: f64) -> (f64, f64, f64, f64) {
 }
 
 impl Surface for Sphere {
+    /// ẋᵀ(I − n nᵀ)ẋ / r.
+    #[inline(always)]
+    fn contact_terms(&self, x: &Vector3<f64>, x_dot: &Vector3<f64>) -> ContactTerms {
+        let d = x - self.center;
+        let r = d.norm();
+        let n = d / r;
+        let vn = n.dot(x_dot);
+        ContactTerms {
+            phi: r - self.radius,
+            normal: n,
+            curvature: (x_dot.norm_squared() - vn * vn) / r,
+        }
+    }
+    fn known(&self) -> KnownSurface<'_> {
+        KnownSurface::Sphere(self)
+    }
     fn phi(&self, x: &Vector3<f64>) -> f64 {
         (x - self.center).norm() - self.radius
     }
@@ -229,6 +291,22 @@ impl Surface for Sphere {
 }
 
 impl Surface for Cylinder {
+    /// ẋᵀ(P⊥ − n nᵀ)ẋ / r with P⊥ the projector across the axis.
+    #[inline(always)]
+    fn contact_terms(&self, x: &Vector3<f64>, x_dot: &Vector3<f64>) -> ContactTerms {
+        let d = x - self.axis_point;
+        let r = (d.x * d.x + d.z * d.z).sqrt();
+        let n = Vector3::new(d.x, 0.0, d.z) / r;
+        let vn = n.dot(x_dot);
+        ContactTerms {
+            phi: r - self.radius,
+            normal: n,
+            curvature: (x_dot.x * x_dot.x + x_dot.z * x_dot.z - vn * vn) / r,
+        }
+    }
+    fn known(&self) -> KnownSurface<'_> {
+        KnownSurface::Cylinder(self)
+    }
     fn phi(&self, x: &Vector3<f64>) -> f64 {
         let d = x - self.axis_point;
         (d.x * d.x + d.z * d.z).sqrt() - self.radius
@@ -392,6 +470,26 @@ mod tests {
             }
         }
         out
+    }
+
+    #[test]
+    fn contact_terms_are_phi_the_gradient_and_the_hessians_quadratic_form() {
+        for s in surfaces() {
+            assert!(!matches!(s.known(), KnownSurface::Other), "{s:?}");
+            for (k, x) in points_near(s.as_ref()).into_iter().enumerate() {
+                let xd = Vector3::new(0.3 - 0.05 * k as f64, 0.2, -0.1 + 0.02 * k as f64);
+                let c = s.contact_terms(&x, &xd);
+                let l = s.local(&x);
+                assert!((c.phi - l.phi).abs() < 1e-15, "{s:?}");
+                assert!((c.normal - l.normal).norm() < 1e-15, "{s:?}");
+                let want = xd.dot(&(l.hessian * xd));
+                assert!(
+                    (c.curvature - want).abs() < 1e-13 * (1.0 + want.abs()),
+                    "{s:?}: {} vs {want}",
+                    c.curvature
+                );
+            }
+        }
     }
 
     #[test]

@@ -5,7 +5,7 @@ use nalgebra::Vector2;
 use super::super::lanes::{F2, lane};
 use super::super::linalg::{Block4, Diag4};
 use super::super::trig::{
-    HALF_ANGLE, LinkTrig, TINY_ANGLE, half_sin_cos_lanes, tiny_sin_cos_lanes,
+    CarriedTrig, HALF_ANGLE, LinkTrig, TINY_ANGLE, half_sin_cos_lanes, tiny_sin_cos_lanes,
 };
 use super::checks::state_ok;
 use super::kernel::Kernel;
@@ -61,8 +61,8 @@ fn rotate_lanes(t: &Trig4, (sd01, cd01): (F2, F2), (sd23, cd23): (F2, F2)) -> Tr
 #[cold]
 #[inline(never)]
 fn rotated4_large<const N: usize>(t: &Trig4, d: &[f64; N]) -> Trig4 {
-    let r = <Plant4 as Kernel<N>>::link_trig(t).rotated(d);
-    <Plant4 as Kernel<N>>::trig(&r)
+    let r = CarriedTrig::<N>::link_trig(t).rotated(d);
+    <Trig4 as CarriedTrig<N>>::exact(&r)
 }
 
 /// [`Posture`] in lane pairs.
@@ -169,13 +169,9 @@ impl Plant4 {
     }
 }
 
-impl<const N: usize> Kernel<N> for Plant4 {
-    type Trig = Trig4;
-    type Posture = Posture4;
-    type Constrained = Constrained4;
-
+impl<const N: usize> CarriedTrig<N> for Trig4 {
     #[inline(always)]
-    fn trig(t: &LinkTrig<N>) -> Trig4 {
+    fn exact(t: &LinkTrig<N>) -> Trig4 {
         Trig4 {
             s01: F2::pair(&t.sin, 0),
             s23: F2::pair(&t.sin, 2),
@@ -185,7 +181,8 @@ impl<const N: usize> Kernel<N> for Plant4 {
     }
 
     #[inline(always)]
-    fn link_trig(t: &Trig4) -> LinkTrig<N> {
+    fn link_trig(&self) -> LinkTrig<N> {
+        let t = self;
         LinkTrig {
             sin: from_lanes(t.s01, t.s23),
             cos: from_lanes(t.c01, t.c23),
@@ -193,7 +190,8 @@ impl<const N: usize> Kernel<N> for Plant4 {
     }
 
     #[inline(always)]
-    fn rotated(t: &Trig4, d: &[f64; N]) -> Trig4 {
+    fn rotated(&self, d: &[f64; N]) -> Trig4 {
+        let t = self;
         let d01 = F2::pair(d, 0);
         let d23 = F2::pair(d, 2);
         if F2::abs_below(d01, d23, TINY_ANGLE) {
@@ -205,16 +203,23 @@ impl<const N: usize> Kernel<N> for Plant4 {
     }
 
     #[inline(always)]
-    fn rotated_half(t: &Trig4, d: &[f64; N]) -> Trig4 {
+    fn rotated_half(&self, d: &[f64; N]) -> Trig4 {
+        let t = self;
         let d01 = F2::pair(d, 0);
         let d23 = F2::pair(d, 2);
         if F2::abs_below(d01, d23, HALF_ANGLE) {
             // LinkTrig::rotated_half in lanes.
             rotate_lanes(t, half_sin_cos_lanes(d01), half_sin_cos_lanes(d23))
         } else {
-            <Self as Kernel<N>>::rotated(t, d)
+            CarriedTrig::<N>::rotated(t, d)
         }
     }
+}
+
+impl<const N: usize> Kernel<N> for Plant4 {
+    type Trig = Trig4;
+    type Posture = Posture4;
+    type Constrained = Constrained4;
 
     #[inline(always)]
     fn posture(&self, t: &Trig4) -> Posture4 {

@@ -13,12 +13,14 @@
 //! paper's frame b = −ẋ/‖ẋ‖ is not used: it is undefined where ẋ_d = 0 (t = 0, T); only
 //! the projector matters.
 
-use nalgebra::{Vector3, Vector4};
 use serde::Serialize;
 
-use super::contact::{InertiaSolve, compensation_torque, tangent_projector};
+use super::contact::{Loop, OnSurface, on_surface, tangent_projector};
 use crate::sim::error::SimError;
-use crate::sim::mechanics::integrate::{State, half_step_index, rk4_step};
+use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
+use crate::sim::mechanics::spatial::{abs_to_relative, spatial_angles};
+use crate::sim::mechanics::trig::{LinkTrig, TrigCarrier};
+use crate::sim::tools::surface::Surface;
 use crate::sim::task::handwriting::HandwritingTask;
 
 /// The ideal motion sampled at t_i = i dt.
@@ -46,78 +48,84 @@ pub struct HandwritingIdeal {
     pub v_max: f64,
 }
 
-/// q̈ and F of the constrained ideal motion at one stage.
-fn ideal_stage(
-    task: &HandwritingTask,
-    q: &Vector4<f64>,
-    qd: &Vector4<f64>,
-    j: usize,
-    t: f64,
-) -> Result<(Vector4<f64>, Vector3<f64>), SimError> {
-    let ev = task.arm.eval(q, qd);
-    let g = ev.gravity_torque(&task.gravity);
-    let r = ev.velocity + task.arm.damping_torque(task.zeta0, qd) + g
-        - compensation_torque(task, &ev, &g);
-    let inv = InertiaSolve::new(&ev, t)?;
-    let ginv_r = inv.solve(&r);
-    let ginv_jt = inv.solve_jt(&ev.jac);
-    let m = ev.jac * ginv_jt;
-    let target = &task.target[j];
-    let x_dot = ev.jac * qd;
-    let t_s = task.stabilisation_time;
-    let a_star = target.xdd - (x_dot - target.xd) * (2.0 / t_s) - (ev.x - target.x) / (t_s * t_s);
-    let rhs = a_star - ev.jdot_qdot + ev.jac * ginv_r;
-    let chol = m.cholesky().ok_or(SimError::SingularJacobian {
-        t,
-        sigma_min: 0.0,
-        limit: 1e-6,
-    })?;
-    let force = chol.solve(&rhs);
-    Ok((ginv_jt * force - ginv_r, force))
-}
-
 /// Integrates the ideal motion (RK4 at the task's dt).
 pub fn ideal_signal(task: &HandwritingTask) -> Result<HandwritingIdeal, SimError> {
-    let n = task.steps;
-    let dt = task.dt;
-    let mut out = HandwritingIdeal {
-        sigma_d_range: [f64::INFINITY, f64::NEG_INFINITY],
-        ..HandwritingIdeal::default()
-    };
-    let mut s = State::at_rest(task.q0);
-    for i in 0..=n {
-        let t = i as f64 * dt;
-        let (qdd, force) = ideal_stage(task, &s.q, &s.qd, 2 * i, t)?;
-        let x = task.arm.tip(&s.q);
-        let nrm = task.surface.gradient(&x);
-        let v = tangent_projector(&nrm) * force;
-        let sigma = task.pressing_force[i] - nrm.dot(&force);
-        out.q.push(s.q.into());
-        out.q_dot.push(s.qd.into());
-        out.q_ddot.push(qdd.into());
-        out.x.push(x.into());
-        out.force.push(force.into());
-        out.normal.push(nrm.into());
-        out.v.push(v.into());
-        out.sigma.push(sigma);
-        out.sigma_d_range = [
-            out.sigma_d_range[0].min(sigma),
-            out.sigma_d_range[1].max(sigma),
-        ];
-        out.v_max = out.v_max.max(v.norm());
-        if i == n {
-            break;
+    on_surface(task, IdealLoop)
+}
+
+/// The time loop of the ideal motion, compiled for the task's surface (see [`on_surface`]).
+struct IdealLoop;
+
+impl OnSurface for IdealLoop {
+    type Output = Result<HandwritingIdeal, SimError>;
+
+    fn run<S: Surface + ?Sized>(self, l: &Loop<'_, S>) -> Result<HandwritingIdeal, SimError> {
+        let task = l.task;
+        let (n, dt) = (task.steps, task.dt);
+        let mut out = HandwritingIdeal {
+            sigma_d_range: [f64::INFINITY, f64::NEG_INFINITY],
+            ..HandwritingIdeal::default()
+        };
+        let mut a = spatial_angles(&task.q0);
+        let mut w = [0.0; 4];
+        let mut trig = TrigCarrier::<4, LinkTrig<4>>::new(&a);
+        for i in 0..=n {
+            let t = i as f64 * dt;
+            let p = l.posture(&trig.base);
+            let (acc, force) = l
+                .ideal(&p, &w, &task.target[2 * i])
+                .map_err(|f| f.at(t))?;
+            let nrm = l.surface.gradient(&p.x);
+            let v = tangent_projector(&nrm) * force;
+            let sigma = task.pressing_force[i] - nrm.dot(&force);
+            out.q.push(abs_to_relative(&a));
+            out.q_dot.push(abs_to_relative(&w));
+            out.q_ddot.push(abs_to_relative(&acc));
+            out.x.push(p.x.into());
+            out.force.push(force.into());
+            out.normal.push(nrm.into());
+            out.v.push(v.into());
+            out.sigma.push(sigma);
+            out.sigma_d_range = [
+                out.sigma_d_range[0].min(sigma),
+                out.sigma_d_range[1].max(sigma),
+            ];
+            out.v_max = out.v_max.max(v.norm());
+            if i == n {
+                break;
+            }
+            let mut failed = None;
+            let (a_new, w_new, delta) = rk4_step_offsets(
+                &a,
+                &w,
+                &acc,
+                dt,
+                #[inline(always)]
+                |stage, d, ws| {
+                    let p = l.posture(&trig.at(stage, d));
+                    let j = half_step_index(i, stage);
+                    match l.ideal(&p, ws, &task.target[j]) {
+                        Ok(r) => r.0,
+                        Err(e) => {
+                            failed.get_or_insert((e, 0.5 * dt * j as f64));
+                            [0.0; 4]
+                        }
+                    }
+                },
+            );
+            if let Some((e, tj)) = failed {
+                return Err(e.at(tj));
+            }
+            if !a_new.iter().chain(&w_new).all(|v| v.is_finite()) {
+                return Err(SimError::Diverged {
+                    t,
+                    what: "the ideal motion is not finite".into(),
+                });
+            }
+            trig.advance(&a_new, &delta);
+            a = a_new;
+            w = w_new;
         }
-        s = rk4_step(&s, dt, |stage, q, qd| {
-            let j = half_step_index(i, stage);
-            ideal_stage(task, q, qd, j, t + 0.5 * dt * (j - 2 * i) as f64).map(|r| r.0)
-        })?;
-        if !s.is_finite() {
-            return Err(SimError::Diverged {
-                t,
-                what: "the ideal motion is not finite".into(),
-            });
-        }
+        Ok(out)
     }
-    Ok(out)
 }

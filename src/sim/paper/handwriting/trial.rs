@@ -6,11 +6,14 @@
 use nalgebra::{Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-use super::contact::{Contact, closed_loop, tangent_projector};
+use super::contact::{Loop, OnSurface, on_surface};
 use super::ideal::HandwritingIdeal;
 use crate::sim::error::SimError;
-use crate::sim::mechanics::integrate::{State, half_step_index, rk4_step};
+use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
+use crate::sim::mechanics::spatial::{abs_to_relative, spatial_angles};
+use crate::sim::mechanics::trig::{LinkTrig, TrigCarrier};
 use crate::sim::task::handwriting::HandwritingTask;
+use crate::sim::tools::surface::Surface;
 
 /// The per-trial numbers of the issue (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -83,7 +86,6 @@ pub fn run_trial(
         v.len() == n + 1 && sigma.len() == n + 1,
         "one sample per step"
     );
-    let dt = task.dt;
     let mut rec = HandwritingTrial {
         q: Vec::with_capacity(n + 1),
         x: Vec::with_capacity(n + 1),
@@ -94,65 +96,24 @@ pub fn run_trial(
         sigma_next: Vec::with_capacity(n + 1),
         ..HandwritingTrial::default()
     };
-    let mut s = State::at_rest(task.q0);
-    let record = |c: &Contact, s: &State<4>, rec: &mut HandwritingTrial| {
-        rec.q.push(s.q.into());
-        rec.x.push(c.x.into());
-        rec.x_dot.push(c.x_dot.into());
-        rec.force.push(c.force);
-        rec.phi.push(c.local.phi);
-    };
-    for i in 0..=n {
-        let t = i as f64 * dt;
-        let c0 = closed_loop(task, &s.q, &s.qd, &task.target[2 * i], &v[i], sigma[i], t)?;
-        // φ at the state the step reached (evaluated with it, not again).
-        if c0.local.phi.abs() > 0.01 {
-            return Err(SimError::Diverged {
-                t,
-                what: format!("the pen left the surface by φ = {:.3e} m", c0.local.phi),
-            });
-        }
-        record(&c0, &s, &mut rec);
-        if i == n {
-            break;
-        }
-        let (v0, v1, s0, s1) = (v[i], v[i + 1], sigma[i], sigma[i + 1]);
-        let mut first = Some(c0.qdd);
-        s = rk4_step(&s, dt, |stage, q, qd| {
-            if stage == 0
-                && let Some(a) = first.take()
-            {
-                return Ok(a);
-            }
-            let j = half_step_index(i, stage);
-            let tj = 0.5 * dt * j as f64;
-            closed_loop(
-                task,
-                q,
-                qd,
-                &task.target[j],
-                &at_stage(v0, v1, stage),
-                at_stage(s0, s1, stage),
-                tj,
-            )
-            .map(|c| c.qdd)
-        })?;
-        if !s.is_finite() {
-            return Err(SimError::Diverged {
-                t: t + dt,
-                what: "the state is not finite".into(),
-            });
-        }
-    }
+    on_surface(
+        task,
+        TrialLoop {
+            v,
+            sigma,
+            rec: &mut rec,
+        },
+    )?;
     // Learning, eq. (77).
     let phi_gain = task.learning_gain;
     let psi = task.force_gain;
-    for i in 0..=n {
-        let xd = Vector3::from(rec.x_dot[i]) - task.target[2 * i].xd;
-        rec.v_next.push((v[i] - phi_gain * xd).into());
-        rec.sigma_next
-            .push(sigma[i] + psi * (task.pressing_force[i] - rec.force[i]));
-    }
+    let samples = task.target.iter().step_by(2).zip(&rec.x_dot).zip(v);
+    rec.v_next.extend(samples.map(|((p, xd), v)| -> [f64; 3] {
+        (v - phi_gain * (Vector3::from(*xd) - p.xd)).into()
+    }));
+    let forces = task.pressing_force.iter().zip(&rec.force).zip(sigma);
+    rec.sigma_next
+        .extend(forces.map(|((fd, f), s)| s + psi * (fd - f)));
     rec.v = v.iter().map(|p| (*p).into()).collect();
     rec.sigma = sigma.to_vec();
     rec.metrics = metrics(task, ideal, &rec, trial);
@@ -178,26 +139,32 @@ fn metrics(
     };
     let (mut et, mut ef, mut ev, mut es, mut eq) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut lifts = 0usize;
-    for i in 0..count {
-        let n_d = task.target_normal[i];
-        let e = Vector3::from(rec.x[i]) - task.target[2 * i].x;
+    let targets = task.target.iter().step_by(2).zip(&task.target_normal);
+    let forces = task.pressing_force.iter().zip(&rec.force).zip(&rec.phi);
+    for (((p, n_d), x), ((fd, f), phi)) in targets.zip(&rec.x).zip(forces) {
+        let e = Vector3::from(*x) - p.x;
         let tang = (e - n_d * n_d.dot(&e)).norm();
         et += tang * tang;
         m.max_tangential_err = m.max_tangential_err.max(tang);
-        let fe = rec.force[i] - task.pressing_force[i];
+        let fe = f - fd;
         ef += fe * fe;
         m.max_force_err = m.max_force_err.max(fe.abs());
-        m.min_force = m.min_force.min(rec.force[i]);
-        lifts += usize::from(rec.force[i] < 0.0);
-        m.max_phi = m.max_phi.max(rec.phi[i].abs());
-        if let Some(id) = ideal {
-            let n = Vector3::from(id.normal[i]);
-            let v = Vector3::from(rec.v_next[i]);
-            let dv = (tangent_projector(&n) * v - Vector3::from(id.v[i])).norm();
+        m.min_force = m.min_force.min(*f);
+        lifts += usize::from(*f < 0.0);
+        m.max_phi = m.max_phi.max(phi.abs());
+    }
+    if let Some(id) = ideal {
+        let learnt = rec.v_next.iter().zip(&rec.sigma_next).zip(&rec.q);
+        let wanted = id.normal.iter().zip(&id.v).zip(&id.sigma).zip(&id.q);
+        for (((v, s), q), (((n, vd), sd), qd)) in learnt.zip(wanted) {
+            let (n, v) = (Vector3::from(*n), Vector3::from(*v));
+            // P_t v − v_d with P_t = I − n nᵀ.
+            let nv = n.dot(&v);
+            let dv = (v - n * nv - Vector3::from(*vd)).norm();
             ev += dv * dv;
-            let ds = rec.sigma_next[i] - n.dot(&v) - id.sigma[i];
+            let ds = s - nv - sd;
             es += ds * ds;
-            let dq = (Vector4::from(rec.q[i]) - Vector4::from(id.q[i])).norm();
+            let dq = (Vector4::from(*q) - Vector4::from(*qd)).norm();
             eq += dq * dq;
         }
     }
@@ -214,4 +181,80 @@ fn metrics(
         m.rms_q_err = f64::NAN;
     }
     m
+}
+
+/// The time loop of a trial, compiled for the task's surface (see [`on_surface`]).
+struct TrialLoop<'a> {
+    v: &'a [Vector3<f64>],
+    sigma: &'a [f64],
+    rec: &'a mut HandwritingTrial,
+}
+
+impl OnSurface for TrialLoop<'_> {
+    type Output = Result<(), SimError>;
+
+    fn run<S: Surface + ?Sized>(self, l: &Loop<'_, S>) -> Result<(), SimError> {
+        let TrialLoop { v, sigma, rec } = self;
+        let task = l.task;
+        let (n, dt) = (task.steps, task.dt);
+        let mut a = spatial_angles(&task.q0);
+        let mut w = [0.0; 4];
+        let mut trig = TrigCarrier::<4, LinkTrig<4>>::new(&a);
+        for i in 0..=n {
+            let t = i as f64 * dt;
+            let p = l.posture(&trig.base);
+            let c0 = l
+                .closed_loop(&p, &w, &task.target[2 * i], &v[i], sigma[i])
+                .map_err(|f| f.at(t))?;
+            // φ at the state the step reached (evaluated with it, not again).
+            if c0.phi.abs() > 0.01 {
+                return Err(SimError::Diverged {
+                    t,
+                    what: format!("the pen left the surface by φ = {:.3e} m", c0.phi),
+                });
+            }
+            rec.q.push(abs_to_relative(&a));
+            rec.x.push(c0.x.into());
+            rec.x_dot.push(c0.x_dot.into());
+            rec.force.push(c0.force);
+            rec.phi.push(c0.phi);
+            if i == n {
+                break;
+            }
+            let (v0, v1, s0, s1) = (v[i], v[i + 1], sigma[i], sigma[i + 1]);
+            let mut failed = None;
+            let (a_new, w_new, delta) = rk4_step_offsets(
+                &a,
+                &w,
+                &c0.acc,
+                dt,
+                #[inline(always)]
+                |stage, d, ws| {
+                    let p = l.posture(&trig.at(stage, d));
+                    let j = half_step_index(i, stage);
+                    let (vj, sj) = (at_stage(v0, v1, stage), at_stage(s0, s1, stage));
+                    match l.closed_loop(&p, ws, &task.target[j], &vj, sj) {
+                        Ok(c) => c.acc,
+                        Err(e) => {
+                            failed.get_or_insert((e, 0.5 * dt * j as f64));
+                            [0.0; 4]
+                        }
+                    }
+                },
+            );
+            if let Some((e, tj)) = failed {
+                return Err(e.at(tj));
+            }
+            if !a_new.iter().chain(&w_new).all(|v| v.is_finite()) {
+                return Err(SimError::Diverged {
+                    t: t + dt,
+                    what: "the state is not finite".into(),
+                });
+            }
+            trig.advance(&a_new, &delta);
+            a = a_new;
+            w = w_new;
+        }
+        Ok(())
+    }
 }
