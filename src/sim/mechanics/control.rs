@@ -292,8 +292,8 @@ mod tests {
     use super::four_link::{Plant4, Trig4};
     use super::kernel::Kernel;
     use super::*;
-    use crate::sim::mechanics::trig::CarriedTrig;
     use crate::sim::mechanics::arm::paper_arm_params;
+    use crate::sim::mechanics::trig::CarriedTrig;
 
     fn plant() -> Plant<4> {
         Plant::new(Arm::new(&paper_arm_params()).unwrap(), 0.5)

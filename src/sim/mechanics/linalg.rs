@@ -259,10 +259,11 @@ pub(crate) fn solve_spd<const N: usize>(m: [[f64; N]; N], b: [f64; N]) -> Option
 /// The inverse of a symmetric positive definite 3 × 3 matrix, as its adjugate over its
 /// determinant: the cofactors are independent products and there is one division, where
 /// a factorisation chains three (what the contact force waits for at every RK4 stage).
+/// Plain numbers, so that it stays in registers.
 #[derive(Debug, Clone, Copy)]
 pub struct Spd3 {
-    /// A⁻¹ (symmetric).
-    inv: Matrix3<f64>,
+    /// A⁻¹ (symmetric): entries 00, 10, 20, 11, 21, 22.
+    inv: [f64; 6],
 }
 
 impl Spd3 {
@@ -270,8 +271,19 @@ impl Spd3 {
     /// non-finite matrix.
     #[inline(always)]
     pub fn new(a: &Matrix3<f64>) -> Option<Self> {
-        let (a00, a10, a20) = (a[(0, 0)], a[(1, 0)], a[(2, 0)]);
-        let (a11, a21, a22) = (a[(1, 1)], a[(2, 1)], a[(2, 2)]);
+        Self::from_lower([
+            a[(0, 0)],
+            a[(1, 0)],
+            a[(2, 0)],
+            a[(1, 1)],
+            a[(2, 1)],
+            a[(2, 2)],
+        ])
+    }
+
+    /// [`Spd3::new`] from the entries 00, 10, 20, 11, 21, 22.
+    #[inline(always)]
+    pub fn from_lower([a00, a10, a20, a11, a21, a22]: [f64; 6]) -> Option<Self> {
         let c00 = a11 * a22 - a21 * a21;
         let c01 = a20 * a21 - a10 * a22;
         let c02 = a10 * a21 - a20 * a11;
@@ -283,16 +295,20 @@ impl Spd3 {
             return None;
         }
         let k = 1.0 / det;
-        let (i01, i02, i12) = (c01 * k, c02 * k, c12 * k);
         Some(Spd3 {
-            inv: Matrix3::new(c00 * k, i01, i02, i01, c11 * k, i12, i02, i12, c22 * k),
+            inv: [c00 * k, c01 * k, c02 * k, c11 * k, c12 * k, c22 * k],
         })
     }
 
     /// A⁻¹ r.
     #[inline(always)]
     pub fn solve(&self, r: &Vector3<f64>) -> Vector3<f64> {
-        self.inv * r
+        let [i00, i10, i20, i11, i21, i22] = self.inv;
+        Vector3::new(
+            i00 * r[0] + i10 * r[1] + i20 * r[2],
+            i10 * r[0] + i11 * r[1] + i21 * r[2],
+            i20 * r[0] + i21 * r[1] + i22 * r[2],
+        )
     }
 }
 
@@ -301,6 +317,36 @@ mod tests {
     use super::*;
     use crate::sim::mechanics::arm::{Arm4, paper_arm_params};
     use crate::sim::test_support::random_vectors as randoms;
+
+    #[test]
+    fn spd3_inverts_positive_definite_matrices_and_refuses_the_others() {
+        for (k, v) in randoms(50, 41, 1.0).iter().enumerate() {
+            // M = B Bᵀ + εI with B random: positive definite, condition up to ~1e4.
+            let b = Matrix3::new(
+                v[0],
+                v[1],
+                v[2],
+                v[3],
+                0.3,
+                -v[0],
+                0.2 * k as f64,
+                v[2],
+                1.0,
+            );
+            let m = b * b.transpose() + Matrix3::identity() * 1e-3;
+            let inv = Spd3::new(&m).unwrap();
+            let r = Vector3::new(v[1], -v[3], 0.5);
+            let x = inv.solve(&r);
+            assert!((m * x - r).norm() < 1e-9 * r.norm() * m.norm(), "{m}");
+        }
+        let indefinite = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(Spd3::new(&indefinite).is_none());
+        let negative = Matrix3::new(-1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(Spd3::new(&negative).is_none());
+        let mut nan = Matrix3::identity();
+        nan[(2, 2)] = f64::NAN;
+        assert!(Spd3::new(&nan).is_none());
+    }
 
     fn arm() -> Arm4 {
         Arm4::new(&paper_arm_params()).unwrap()

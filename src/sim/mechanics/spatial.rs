@@ -153,8 +153,8 @@ pub struct AbsPosture {
     /// G11 and ∂G11/∂θ_j.
     pub g11: f64,
     pub dg11: [f64; 3],
-    /// H(θ) (symmetric).
-    pub h: Matrix3<f64>,
+    /// H(θ) (symmetric): entries 00, 10, 20, 11, 21, 22.
+    pub h: [f64; 6],
     /// b_jk = a_jk sin(θ_j − θ_k) for j < k (the velocity terms).
     pub b: [f64; 3],
     /// cos θ_j.
@@ -199,11 +199,7 @@ impl SpatialArm {
         };
         let ((c01, s01), (c02, s02), (c12, s12)) = (pair(0, 1), pair(0, 2), pair(1, 2));
         let (h01, h02, h12) = (a[0][1] * c01, a[0][2] * c02, a[1][2] * c12);
-        let h = Matrix3::new(
-            a[0][0], h01, h02, //
-            h01, a[1][1], h12, //
-            h02, h12, a[2][2],
-        );
+        let h = [a[0][0], h01, h02, a[1][1], h12, a[2][2]];
         let b = [a[0][1] * s01, a[0][2] * s02, a[1][2] * s12];
         let (g11, dg11) = self.yaw_inertia_abs(&sin, &cos);
         AbsPosture {
@@ -603,9 +599,15 @@ mod tests {
             assert!((ja * a - ev.jac).norm() < 1e-14, "{} vs {}", ja * a, ev.jac);
             let mut ga = Matrix4::zeros();
             ga[(0, 0)] = p.g11;
-            ga.fixed_view_mut::<3, 3>(1, 1).copy_from(&p.h);
+            let [h00, h10, h20, h11, h21, h22] = p.h;
+            ga.fixed_view_mut::<3, 3>(1, 1)
+                .copy_from(&Matrix3::new(h00, h10, h20, h10, h11, h21, h20, h21, h22));
             let g = a.transpose() * ga * a;
-            assert!((g - ev.mass_matrix()).norm() < 1e-14, "{g} vs {}", ev.mass_matrix());
+            assert!(
+                (g - ev.mass_matrix()).norm() < 1e-14,
+                "{g} vs {}",
+                ev.mass_matrix()
+            );
             assert!((m.x_dot - ev.jac * qd).norm() < 1e-14);
             assert!((m.jdot_w - ev.jdot_qdot).norm() < 1e-13);
             let h = a.transpose() * Vector4::from(m.velocity);
@@ -620,7 +622,10 @@ mod tests {
             let ua = Vector4::from(relative_to_abs_torque(&u.into()));
             assert!((a.transpose() * ua - u).norm() < 1e-15);
             let back: [f64; 4] = (a.transpose() * ua).into();
-            assert!((Vector4::from(abs_to_relative_torque(&ua.into())) - Vector4::from(back)).norm() < 1e-15);
+            assert!(
+                (Vector4::from(abs_to_relative_torque(&ua.into())) - Vector4::from(back)).norm()
+                    < 1e-15
+            );
             assert!((Vector4::from(abs_to_relative(&w)) - qd).norm() < 1e-14);
         }
     }

@@ -15,9 +15,9 @@ use crate::sim::mechanics::control::CurvePoint;
 use crate::sim::mechanics::control::checks::{MIN_SIGMA_J, check_state};
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
 use crate::sim::mechanics::control::kernel::Kernel;
-use crate::sim::mechanics::trig::TrigCarrier;
 use crate::sim::mechanics::integrate::rk4_step_offsets;
 use crate::sim::mechanics::linalg::{l_inv, l_times};
+use crate::sim::mechanics::trig::TrigCarrier;
 use crate::sim::task::experiment::Experiment;
 
 /// The ideal motion sampled at t_i = i·dt.

@@ -16,9 +16,9 @@ use crate::sim::error::SimError;
 use crate::sim::mechanics::control::checks::check_state;
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
 use crate::sim::mechanics::control::kernel::Kernel;
-use crate::sim::mechanics::trig::TrigCarrier;
 use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
 use crate::sim::mechanics::linalg::{l_inv, l_times};
+use crate::sim::mechanics::trig::TrigCarrier;
 use crate::sim::task::experiment::Experiment;
 
 /// Most trials a session runs.

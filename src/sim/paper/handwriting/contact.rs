@@ -81,7 +81,7 @@ impl AbsInertia {
     #[inline(always)]
     pub fn new(p: &AbsPosture) -> Result<Self, Failure> {
         // Both tests are also false for NaN: a non-finite state is refused here.
-        let (Some(pitch), true) = (Spd3::new(&p.h), p.g11 > 0.0) else {
+        let (Some(pitch), true) = (Spd3::from_lower(p.h), p.g11 > 0.0) else {
             return Err(Failure::Inertia);
         };
         Ok(AbsInertia {
@@ -225,12 +225,8 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
     #[inline(never)]
     fn null_space_residual(&self, jac: [Vector3<f64>; 4], cos: [f64; 3]) -> [f64; 4] {
         let gamma = &self.task.gravity;
-        let g = abs_to_relative_torque(&[
-            0.0,
-            gamma[0] * cos[0],
-            gamma[1] * cos[1],
-            gamma[2] * cos[2],
-        ]);
+        let g =
+            abs_to_relative_torque(&[0.0, gamma[0] * cos[0], gamma[1] * cos[1], gamma[2] * cos[2]]);
         // J = J_a A: the pitch columns of J are suffix sums of J_a's.
         let c3 = jac[3];
         let c2 = jac[2] + c3;
@@ -262,7 +258,7 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
             - self.drift_d * n.dot(&m.x_dot)
             - self.drift_p * terms.phi;
         let schur = dot4(jtn, &b);
-        if !(schur > 1e-12) {
+        if schur.is_nan() || schur <= 1e-12 {
             return Err(Failure::Singular(schur));
         }
         let force = (gamma - dot4(jtn, &a0)) / schur;
@@ -341,9 +337,7 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
         let t_s_terms = (m.x_dot - target.xd) * self.drift_d + (p.x - target.x) * self.drift_p;
         let a_star = target.xdd - t_s_terms;
         let rhs = a_star - m.jdot_w + j_times(&ginv_r);
-        let force = Spd3::new(&mm)
-            .ok_or(Failure::Singular(0.0))?
-            .solve(&rhs);
+        let force = Spd3::new(&mm).ok_or(Failure::Singular(0.0))?.solve(&rhs);
         let acc = std::array::from_fn(|i| {
             rows[0][i] * force[0] + rows[1][i] * force[1] + rows[2][i] * force[2] - ginv_r[i]
         });

@@ -20,8 +20,8 @@ use crate::sim::error::SimError;
 use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
 use crate::sim::mechanics::spatial::{abs_to_relative, spatial_angles};
 use crate::sim::mechanics::trig::{LinkTrig, TrigCarrier};
-use crate::sim::tools::surface::Surface;
 use crate::sim::task::handwriting::HandwritingTask;
+use crate::sim::tools::surface::Surface;
 
 /// The ideal motion sampled at t_i = i dt.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
@@ -72,9 +72,7 @@ impl OnSurface for IdealLoop {
         for i in 0..=n {
             let t = i as f64 * dt;
             let p = l.posture(&trig.base);
-            let (acc, force) = l
-                .ideal(&p, &w, &task.target[2 * i])
-                .map_err(|f| f.at(t))?;
+            let (acc, force) = l.ideal(&p, &w, &task.target[2 * i]).map_err(|f| f.at(t))?;
             let nrm = l.surface.gradient(&p.x);
             let v = tangent_projector(&nrm) * force;
             let sigma = task.pressing_force[i] - nrm.dot(&force);

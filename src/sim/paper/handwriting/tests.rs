@@ -280,3 +280,75 @@ fn learning_converges_to_the_ideal_signal_on_the_table() {
     );
     assert!(last.max_phi < 1e-8, "drift {}", last.max_phi);
 }
+
+#[test]
+fn the_trial_loop_is_the_joint_angle_closed_loop_integrated_by_rk4() {
+    // The loop integrates a = A q, carries the trigonometry by angle addition, steps with
+    // offsets and is compiled for the surface's type. Integrating eq. (76) in joint angles
+    // (q, q̇ as state, the library's sin/cos at every stage, the trait object) must give
+    // the same trial to rounding, on every surface and with every gravity compensation.
+    // (The evaluation itself is checked by the mechanics tests above and, piece by piece
+    // against the joint-angle arm, in `mechanics::spatial`.)
+    for name in SURFACE_NAMES {
+        for compensation in [
+            Compensation::None,
+            Compensation::Full,
+            Compensation::NullSpace,
+        ] {
+            let mut s = settings(name);
+            s.gravity.compensation = compensation;
+            s.task.duration = 0.6;
+            let task = task_of(&s);
+            let (v, sigma) = initial_signals(&task);
+            let rec = run_trial(&task, None, &v, &sigma, 1).unwrap();
+            let dt = task.dt;
+            let mut st = State::at_rest(task.q0);
+            for i in 0..=task.steps {
+                let c = closed_loop(
+                    &task,
+                    &st.q,
+                    &st.qd,
+                    &task.target[2 * i],
+                    &v[i],
+                    sigma[i],
+                    0.0,
+                )
+                .unwrap();
+                let dq = (st.q - Vector4::from(rec.q[i])).norm();
+                let df = (c.force - rec.force[i]).abs();
+                assert!(
+                    dq < 1e-11 && df < 1e-7,
+                    "{name}, {compensation:?}, t = {}: Δq = {dq:.2e} rad, Δf = {df:.2e} N",
+                    i as f64 * dt
+                );
+                if i == task.steps {
+                    break;
+                }
+                st = rk4_step(&st, dt, |stage, q, qd| {
+                    let j = 2 * i + stage.div_ceil(2);
+                    let mix = |a: f64, b: f64| match stage {
+                        0 => a,
+                        3 => b,
+                        _ => (a + b) * 0.5,
+                    };
+                    let vj = match stage {
+                        0 => v[i],
+                        3 => v[i + 1],
+                        _ => (v[i] + v[i + 1]) * 0.5,
+                    };
+                    closed_loop(
+                        &task,
+                        q,
+                        qd,
+                        &task.target[j],
+                        &vj,
+                        mix(sigma[i], sigma[i + 1]),
+                        0.0,
+                    )
+                    .map(|c| c.qdd)
+                })
+                .unwrap();
+            }
+        }
+    }
+}

@@ -108,9 +108,11 @@ pub fn run_trial(
     let phi_gain = task.learning_gain;
     let psi = task.force_gain;
     let samples = task.target.iter().step_by(2).zip(&rec.x_dot).zip(v);
-    rec.v_next.extend(samples.map(|((p, xd), v)| -> [f64; 3] {
-        (v - phi_gain * (Vector3::from(*xd) - p.xd)).into()
-    }));
+    rec.v_next.extend(
+        samples.map(|((p, xd), v)| -> [f64; 3] {
+            (v - phi_gain * (Vector3::from(*xd) - p.xd)).into()
+        }),
+    );
     let forces = task.pressing_force.iter().zip(&rec.force).zip(sigma);
     rec.sigma_next
         .extend(forces.map(|((fd, f), s)| s + psi * (fd - f)));
