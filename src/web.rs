@@ -20,6 +20,8 @@ use wasm_bindgen::prelude::*;
 
 use crate::app::{AppInit, BernsteinApp};
 use crate::registry;
+use crate::sim::paper::handwriting::HandwritingRun;
+use crate::sim::task::handwriting_presets;
 use crate::sim::{Session4, presets};
 use crate::urlstate;
 
@@ -97,25 +99,39 @@ impl eframe::App for Floor {
     }
 }
 
-/// `?bench`: the paper experiment (ideal signal + 10 trials), median of `repeat` runs.
-fn bench(repeat: usize) -> String {
-    let settings = presets::paper();
+/// Median wall time [ms] of `repeat` runs of `f` after one warm-up run.
+fn median_ms(repeat: usize, f: impl Fn() -> Result<(), String>) -> Result<f64, String> {
     let mut times = Vec::with_capacity(repeat);
     for _ in 0..repeat + 1 {
         let t0 = now_ms();
-        let mut s = match Session4::new(&settings) {
-            Ok(s) => s,
-            Err(e) => return format!("bench failed: {e}"),
-        };
-        if let Err(e) = s.run(10) {
-            return format!("bench failed: {e}");
-        }
+        f()?;
         times.push(now_ms() - t0);
     }
     times.remove(0); // warm-up
     times.sort_by(f64::total_cmp);
-    let median = times[times.len() / 2];
-    format!("paper experiment in the browser: median {median:.2} ms per experiment ({repeat} runs)")
+    Ok(times[times.len() / 2])
+}
+
+/// `?bench`: the paper experiment and the handwriting experiment on the table (ideal
+/// signal + 10 trials each, as `bernstein bench`), median of `repeat` runs.
+fn bench(repeat: usize) -> String {
+    let paper = presets::paper();
+    let paper_ms = median_ms(repeat, || {
+        let mut s = Session4::new(&paper).map_err(|e| e.to_string())?;
+        s.run(10).map_err(|e| e.to_string())
+    });
+    let table = handwriting_presets::default_settings();
+    let handwriting_ms = median_ms(repeat, || {
+        let mut r = HandwritingRun::new(&table).map_err(|e| e.to_string())?;
+        r.run(10).map_err(|e| e.to_string())
+    });
+    match (paper_ms, handwriting_ms) {
+        (Ok(p), Ok(h)) => format!(
+            "paper experiment in the browser: median {p:.2} ms per experiment ({repeat} runs)\n\
+             handwriting experiment (table) in the browser: median {h:.2} ms per experiment ({repeat} runs)"
+        ),
+        (Err(e), _) | (_, Err(e)) => format!("bench failed: {e}"),
+    }
 }
 
 #[wasm_bindgen(start)]
