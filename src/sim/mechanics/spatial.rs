@@ -126,7 +126,7 @@ impl SpatialEval {
 }
 
 /// The angles whose trigonometry the arm needs: the yaw q1 and the absolute pitch
-/// angles θ = L (q2, q3, q4).
+/// angles θ = L (q2, q3, q4), a = A q. The map is linear, so it also gives ȧ = A q̇.
 #[inline(always)]
 pub fn spatial_angles(q: &Vector4<f64>) -> [f64; 4] {
     [q[0], q[1], q[1] + q[2], q[1] + q[2] + q[3]]
@@ -252,15 +252,10 @@ impl SpatialArm {
         }
     }
 
-    /// The gravity torque A⁻ᵀ g = (0, γ_j cos θ_j).
+    /// The gravity torque A⁻ᵀ g = (0, γ_j cos θ_j) at cos θ = `cos` ([`AbsPosture::cos`]).
     #[inline(always)]
-    pub fn abs_gravity(gamma: &[f64; 3], p: &AbsPosture) -> [f64; 4] {
-        [
-            0.0,
-            gamma[0] * p.cos[0],
-            gamma[1] * p.cos[1],
-            gamma[2] * p.cos[2],
-        ]
+    pub fn abs_gravity(gamma: &[f64; 3], cos: &[f64; 3]) -> [f64; 4] {
+        [0.0, gamma[0] * cos[0], gamma[1] * cos[1], gamma[2] * cos[2]]
     }
 
     /// The diagonal of C0 = ζ0 diag(c).
@@ -439,17 +434,9 @@ impl SpatialArm {
 
     /// x, J, J̇q̇, G and (½Ġ + S)q̇ at (q, q̇), in one pass.
     pub fn eval(&self, q: &Vector4<f64>, qd: &Vector4<f64>) -> SpatialEval {
-        self.eval_trig(&LinkTrig::from_angles(&spatial_angles(q)), qd)
-    }
-
-    /// [`SpatialArm::eval`] from the trigonometry of the angles [`spatial_angles`] of q.
-    fn eval_trig(&self, angles: &LinkTrig<4>, qd: &Vector4<f64>) -> SpatialEval {
         let pd = pitch_of(qd);
-        let t = LinkTrig::<3> {
-            sin: [angles.sin[1], angles.sin[2], angles.sin[3]],
-            cos: [angles.cos[1], angles.cos[2], angles.cos[3]],
-        };
-        let (s1, c1) = (angles.sin[0], angles.cos[0]);
+        let t = LinkTrig::new(&pitch_of(q));
+        let (s1, c1) = q[0].sin_cos();
         let arm = &self.pitch;
         let rz = arm.endpoint_from(&t);
         let jp = arm.jacobian_from(&t);
@@ -612,7 +599,7 @@ mod tests {
             assert!((m.jdot_w - ev.jdot_qdot).norm() < 1e-13);
             let h = a.transpose() * Vector4::from(m.velocity);
             assert!((h - ev.velocity).norm() < 1e-13, "{h} vs {}", ev.velocity);
-            let gr = a.transpose() * Vector4::from(SpatialArm::abs_gravity(&gamma, &p));
+            let gr = a.transpose() * Vector4::from(SpatialArm::abs_gravity(&gamma, &p.cos));
             assert!((gr - ev.gravity_torque(&gamma)).norm() < 1e-13);
             let c0 = arm.damping_coefficients(0.7);
             let d = a.transpose() * Vector4::from(SpatialArm::abs_damping(&c0, &w));

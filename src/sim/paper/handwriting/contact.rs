@@ -22,12 +22,13 @@ use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
 
 use crate::sim::error::SimError;
 use crate::sim::mechanics::gravity::Compensation;
+use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
 use crate::sim::mechanics::linalg::Spd3;
 use crate::sim::mechanics::spatial::{
     AbsMotion, AbsPosture, SpatialArm, SpatialEval, abs_to_relative, abs_to_relative_torque,
     relative_to_abs_torque, spatial_angles,
 };
-use crate::sim::mechanics::trig::{CarriedTrig, LinkTrig};
+use crate::sim::mechanics::trig::{CarriedTrig, LinkTrig, TrigCarrier};
 use crate::sim::task::handwriting::{HandwritingTask, SpacePoint};
 use crate::sim::tools::surface::{ContactTerms, KnownSurface, Surface};
 
@@ -214,7 +215,7 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
     fn uncompensated_gravity(&self, p: &AbsPosture) -> [f64; 4] {
         match self.task.compensation {
             Compensation::Full => [0.0; 4],
-            Compensation::None => SpatialArm::abs_gravity(&self.task.gravity, p),
+            Compensation::None => SpatialArm::abs_gravity(&self.task.gravity, &p.cos),
             Compensation::NullSpace => self.null_space_residual(p.jac, p.cos),
         }
     }
@@ -224,9 +225,7 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
     /// reference would keep the whole posture in memory on every path).
     #[inline(never)]
     fn null_space_residual(&self, jac: [Vector3<f64>; 4], cos: [f64; 3]) -> [f64; 4] {
-        let gamma = &self.task.gravity;
-        let g =
-            abs_to_relative_torque(&[0.0, gamma[0] * cos[0], gamma[1] * cos[1], gamma[2] * cos[2]]);
+        let g = abs_to_relative_torque(&SpatialArm::abs_gravity(&self.task.gravity, &cos));
         // J = J_a A: the pitch columns of J are suffix sums of J_a's.
         let c3 = jac[3];
         let c2 = jac[2] + c3;
@@ -305,7 +304,7 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
     ) -> Result<AbsContact, Failure> {
         let m = self.arm().abs_motion(p, w);
         let terms = self.surface.contact_terms(&p.x, &m.x_dot);
-        let g = SpatialArm::abs_gravity(&self.task.gravity, p);
+        let g = SpatialArm::abs_gravity(&self.task.gravity, &p.cos);
         let drive: [f64; 4] = std::array::from_fn(|i| u[i] - g[i]);
         self.contact(p, &m, &terms, &jt_times(p, &terms.normal), w, &drive)
     }
@@ -342,6 +341,81 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
             rows[0][i] * force[0] + rows[1][i] * force[1] + rows[2][i] * force[2] - ginv_r[i]
         });
         Ok((acc, force))
+    }
+}
+
+/// How a step of [`Stepper::step`] failed.
+pub(crate) enum StepError {
+    /// A stage's evaluation failed at time t.
+    Stage(Failure, f64),
+    /// The state it reached is not finite.
+    NotFinite,
+}
+
+/// The arm's state along a time loop, in the angles a: a, ȧ and the trigonometry of a
+/// carried by angle addition (see [`TrigCarrier`]).
+pub(crate) struct Stepper {
+    pub a: [f64; 4],
+    pub w: [f64; 4],
+    trig: TrigCarrier<4, LinkTrig<4>>,
+}
+
+impl Stepper {
+    /// At rest at joint angles q.
+    pub fn at_rest(q: &Vector4<f64>) -> Self {
+        let a = spatial_angles(q);
+        Stepper {
+            a,
+            w: [0.0; 4],
+            trig: TrigCarrier::new(&a),
+        }
+    }
+
+    /// The posture at a.
+    #[inline(always)]
+    pub fn posture<S: Surface + ?Sized>(&self, l: &Loop<'_, S>) -> AbsPosture {
+        l.posture(&self.trig.base)
+    }
+
+    /// One RK4 step of length dt from step `i`: `acc0` is ä at its start (evaluated where
+    /// the caller records the sample), `accel(stage, posture, ȧ, j)` the acceleration of
+    /// the other stages, with j the stage's index on the half-step grid.
+    #[inline(always)]
+    pub fn step<S: Surface + ?Sized>(
+        &mut self,
+        l: &Loop<'_, S>,
+        i: usize,
+        acc0: &[f64; 4],
+        mut accel: impl FnMut(usize, &AbsPosture, &[f64; 4], usize) -> Result<[f64; 4], Failure>,
+    ) -> Result<(), StepError> {
+        let dt = l.task.dt;
+        let mut failed = None;
+        let trig = &self.trig;
+        let (a_new, w_new, delta) = rk4_step_offsets(
+            &self.a,
+            &self.w,
+            acc0,
+            dt,
+            #[inline(always)]
+            |stage, d, ws| {
+                let p = l.posture(&trig.at(stage, d));
+                let j = half_step_index(i, stage);
+                accel(stage, &p, ws, j).unwrap_or_else(|e| {
+                    failed.get_or_insert((e, 0.5 * dt * j as f64));
+                    [0.0; 4]
+                })
+            },
+        );
+        if let Some((e, tj)) = failed {
+            return Err(StepError::Stage(e, tj));
+        }
+        if !a_new.iter().chain(&w_new).all(|v| v.is_finite()) {
+            return Err(StepError::NotFinite);
+        }
+        self.trig.advance(&a_new, &delta);
+        self.a = a_new;
+        self.w = w_new;
+        Ok(())
     }
 }
 

@@ -15,11 +15,9 @@
 
 use serde::Serialize;
 
-use super::contact::{Loop, OnSurface, on_surface, tangent_projector};
+use super::contact::{Loop, OnSurface, StepError, Stepper, on_surface, tangent_projector};
 use crate::sim::error::SimError;
-use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
-use crate::sim::mechanics::spatial::{abs_to_relative, spatial_angles};
-use crate::sim::mechanics::trig::{LinkTrig, TrigCarrier};
+use crate::sim::mechanics::spatial::abs_to_relative;
 use crate::sim::task::handwriting::HandwritingTask;
 use crate::sim::tools::surface::Surface;
 
@@ -66,18 +64,18 @@ impl OnSurface for IdealLoop {
             sigma_d_range: [f64::INFINITY, f64::NEG_INFINITY],
             ..HandwritingIdeal::default()
         };
-        let mut a = spatial_angles(&task.q0);
-        let mut w = [0.0; 4];
-        let mut trig = TrigCarrier::<4, LinkTrig<4>>::new(&a);
+        let mut st = Stepper::at_rest(&task.q0);
         for i in 0..=n {
             let t = i as f64 * dt;
-            let p = l.posture(&trig.base);
-            let (acc, force) = l.ideal(&p, &w, &task.target[2 * i]).map_err(|f| f.at(t))?;
+            let p = st.posture(l);
+            let (acc, force) = l
+                .ideal(&p, &st.w, &task.target[2 * i])
+                .map_err(|f| f.at(t))?;
             let nrm = l.surface.gradient(&p.x);
             let v = tangent_projector(&nrm) * force;
             let sigma = task.pressing_force[i] - nrm.dot(&force);
-            out.q.push(abs_to_relative(&a));
-            out.q_dot.push(abs_to_relative(&w));
+            out.q.push(abs_to_relative(&st.a));
+            out.q_dot.push(abs_to_relative(&st.w));
             out.q_ddot.push(abs_to_relative(&acc));
             out.x.push(p.x.into());
             out.force.push(force.into());
@@ -92,37 +90,20 @@ impl OnSurface for IdealLoop {
             if i == n {
                 break;
             }
-            let mut failed = None;
-            let (a_new, w_new, delta) = rk4_step_offsets(
-                &a,
-                &w,
+            st.step(
+                l,
+                i,
                 &acc,
-                dt,
                 #[inline(always)]
-                |stage, d, ws| {
-                    let p = l.posture(&trig.at(stage, d));
-                    let j = half_step_index(i, stage);
-                    match l.ideal(&p, ws, &task.target[j]) {
-                        Ok(r) => r.0,
-                        Err(e) => {
-                            failed.get_or_insert((e, 0.5 * dt * j as f64));
-                            [0.0; 4]
-                        }
-                    }
-                },
-            );
-            if let Some((e, tj)) = failed {
-                return Err(e.at(tj));
-            }
-            if !a_new.iter().chain(&w_new).all(|v| v.is_finite()) {
-                return Err(SimError::Diverged {
+                |_, p, ws, j| l.ideal(p, ws, &task.target[j]).map(|r| r.0),
+            )
+            .map_err(|e| match e {
+                StepError::Stage(f, tj) => f.at(tj),
+                StepError::NotFinite => SimError::Diverged {
                     t,
                     what: "the ideal motion is not finite".into(),
-                });
-            }
-            trig.advance(&a_new, &delta);
-            a = a_new;
-            w = w_new;
+                },
+            })?;
         }
         Ok(out)
     }

@@ -6,12 +6,10 @@
 use nalgebra::{Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-use super::contact::{Loop, OnSurface, on_surface};
+use super::contact::{Loop, OnSurface, StepError, Stepper, on_surface};
 use super::ideal::HandwritingIdeal;
 use crate::sim::error::SimError;
-use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
-use crate::sim::mechanics::spatial::{abs_to_relative, spatial_angles};
-use crate::sim::mechanics::trig::{LinkTrig, TrigCarrier};
+use crate::sim::mechanics::spatial::abs_to_relative;
 use crate::sim::task::handwriting::HandwritingTask;
 use crate::sim::tools::surface::Surface;
 
@@ -199,14 +197,12 @@ impl OnSurface for TrialLoop<'_> {
         let TrialLoop { v, sigma, rec } = self;
         let task = l.task;
         let (n, dt) = (task.steps, task.dt);
-        let mut a = spatial_angles(&task.q0);
-        let mut w = [0.0; 4];
-        let mut trig = TrigCarrier::<4, LinkTrig<4>>::new(&a);
+        let mut st = Stepper::at_rest(&task.q0);
         for i in 0..=n {
             let t = i as f64 * dt;
-            let p = l.posture(&trig.base);
+            let p = st.posture(l);
             let c0 = l
-                .closed_loop(&p, &w, &task.target[2 * i], &v[i], sigma[i])
+                .closed_loop(&p, &st.w, &task.target[2 * i], &v[i], sigma[i])
                 .map_err(|f| f.at(t))?;
             // φ at the state the step reached (evaluated with it, not again).
             if c0.phi.abs() > 0.01 {
@@ -215,7 +211,7 @@ impl OnSurface for TrialLoop<'_> {
                     what: format!("the pen left the surface by φ = {:.3e} m", c0.phi),
                 });
             }
-            rec.q.push(abs_to_relative(&a));
+            rec.q.push(abs_to_relative(&st.a));
             rec.x.push(c0.x.into());
             rec.x_dot.push(c0.x_dot.into());
             rec.force.push(c0.force);
@@ -224,38 +220,24 @@ impl OnSurface for TrialLoop<'_> {
                 break;
             }
             let (v0, v1, s0, s1) = (v[i], v[i + 1], sigma[i], sigma[i + 1]);
-            let mut failed = None;
-            let (a_new, w_new, delta) = rk4_step_offsets(
-                &a,
-                &w,
+            st.step(
+                l,
+                i,
                 &c0.acc,
-                dt,
                 #[inline(always)]
-                |stage, d, ws| {
-                    let p = l.posture(&trig.at(stage, d));
-                    let j = half_step_index(i, stage);
+                |stage, p, ws, j| {
                     let (vj, sj) = (at_stage(v0, v1, stage), at_stage(s0, s1, stage));
-                    match l.closed_loop(&p, ws, &task.target[j], &vj, sj) {
-                        Ok(c) => c.acc,
-                        Err(e) => {
-                            failed.get_or_insert((e, 0.5 * dt * j as f64));
-                            [0.0; 4]
-                        }
-                    }
+                    l.closed_loop(p, ws, &task.target[j], &vj, sj)
+                        .map(|c| c.acc)
                 },
-            );
-            if let Some((e, tj)) = failed {
-                return Err(e.at(tj));
-            }
-            if !a_new.iter().chain(&w_new).all(|v| v.is_finite()) {
-                return Err(SimError::Diverged {
+            )
+            .map_err(|e| match e {
+                StepError::Stage(f, tj) => f.at(tj),
+                StepError::NotFinite => SimError::Diverged {
                     t: t + dt,
                     what: "the state is not finite".into(),
-                });
-            }
-            trig.advance(&a_new, &delta);
-            a = a_new;
-            w = w_new;
+                },
+            })?;
         }
         Ok(())
     }
