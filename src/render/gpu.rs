@@ -65,6 +65,27 @@ pub(crate) fn clamp_colour(c: Rgba) -> Rgba {
     })
 }
 
+/// A background colour as the clear value of a target of `format`: clamped,
+/// premultiplied by its alpha, and made linear when the target stores sRGB.
+pub(crate) fn clear_value(background: Rgba, format: wgpu::TextureFormat) -> wgpu::Color {
+    let c = clamp_colour(background);
+    let a = c[3];
+    let linear = |v: f32| {
+        if format.is_srgb() {
+            super::colour::srgb_to_linear(v)
+        } else {
+            v
+        }
+    };
+    let ch = |v: f32| f64::from(linear(v) * a);
+    wgpu::Color {
+        r: ch(c[0]),
+        g: ch(c[1]),
+        b: ch(c[2]),
+        a: f64::from(a),
+    }
+}
+
 /// A GPU buffer that grows (to the next power of two) when the data outgrows it.
 pub(crate) struct GrowBuffer {
     label: &'static str,

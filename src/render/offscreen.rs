@@ -12,7 +12,10 @@ use glam::UVec2;
 use image::RgbaImage;
 
 use super::gpu::RendererConfig;
-use super::readback::{PendingImage, check_size, readback_buffer};
+use super::readback::{
+    PendingImage, check_size, encode_flat, encode_space, extent, readback_buffer, readback_config,
+    scoped,
+};
 use super::renderer::Renderer;
 use super::scene::Scene;
 use super::space::{
@@ -198,61 +201,37 @@ impl OffscreenRenderer {
     pub fn render(&mut self, scene: &Scene) -> Result<RgbaImage, RenderError> {
         let size = scene.camera.viewport;
         check_size(&self.device, size)?;
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let result = self.render_unscoped(scene, size);
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(RenderError::Gpu(e.to_string()));
-        }
-        result
-    }
-
-    fn render_unscoped(&mut self, scene: &Scene, size: UVec2) -> Result<RgbaImage, RenderError> {
-        if self.target.as_ref().is_none_or(|t| t.size != size) {
-            self.target = Some(self.create_target(size));
-        }
-        let Some(target) = self.target.as_ref() else {
-            unreachable!("target created above");
-        };
-
-        self.renderer.prepare(&self.device, &self.queue, scene);
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("bernstein offscreen"),
-            });
-        {
+        let device = self.device.clone();
+        scoped(&device, &[wgpu::ErrorFilter::Validation], || {
+            if self.target.as_ref().is_none_or(|t| t.size != size) {
+                self.target = Some(self.create_target(size));
+            }
+            let Some(target) = self.target.as_ref() else {
+                unreachable!("target created above");
+            };
             let (view, resolve_target) = match &target.msaa_view {
                 Some(msaa) => (msaa, Some(&target.view)),
                 None => (&target.view, None),
             };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("bernstein offscreen"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(self.renderer.clear_colour(scene)),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.renderer.paint_cleared(&mut pass);
-        }
-        PendingImage::copy_into(
-            &self.device,
-            &self.queue,
-            encoder,
-            &target.texture,
-            target.readback.clone(),
-            target.padded_row,
-            size,
-        )
-        .wait()
+            let encoder = encode_flat(
+                &self.device,
+                &self.queue,
+                &mut self.renderer,
+                scene,
+                view,
+                resolve_target,
+            );
+            PendingImage::copy_into(
+                &self.device,
+                &self.queue,
+                encoder,
+                &target.texture,
+                target.readback.clone(),
+                target.padded_row,
+                size,
+            )
+            .wait()
+        })
     }
 
     /// Render the 3-D `scene` at `scene.camera.viewport` (with its depth pass, as the
@@ -260,12 +239,10 @@ impl OffscreenRenderer {
     pub fn render_space(&mut self, scene: &SpaceScene) -> Result<RgbaImage, RenderError> {
         let size = scene.camera.viewport;
         check_size(&self.device, size)?;
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let result = self.render_space_unscoped(scene, size);
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(RenderError::Gpu(e.to_string()));
-        }
-        result
+        let device = self.device.clone();
+        scoped(&device, &[wgpu::ErrorFilter::Validation], || {
+            self.render_space_unscoped(scene, size)
+        })
     }
 
     fn render_space_unscoped(
@@ -289,8 +266,7 @@ impl OffscreenRenderer {
                 } else {
                     1
                 };
-            let config = RendererConfig::new(OFFSCREEN_FORMAT);
-            self.space = Some(SpaceRenderer::new(&self.device, config, samples));
+            self.space = Some(SpaceRenderer::new(&self.device, readback_config(), samples));
         }
         if self.space_readback.as_ref().is_none_or(|r| r.0 != size) {
             let (buffer, padded) = readback_buffer(&self.device, size);
@@ -301,15 +277,7 @@ impl OffscreenRenderer {
         else {
             unreachable!("made above");
         };
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("bernstein offscreen 3-D"),
-            });
-        space.draw(&self.device, &self.queue, &mut encoder, 0, scene);
-        let Some(picture) = space.picture(0) else {
-            return Err(RenderError::Readback("the 3-D picture was not made".into()));
-        };
+        let (encoder, picture) = encode_space(&self.device, &self.queue, space, scene)?;
         PendingImage::copy_into(
             &self.device,
             &self.queue,
@@ -363,13 +331,5 @@ impl OffscreenRenderer {
             readback,
             padded_row,
         }
-    }
-}
-
-fn extent(size: UVec2) -> wgpu::Extent3d {
-    wgpu::Extent3d {
-        width: size.x,
-        height: size.y,
-        depth_or_array_layers: 1,
     }
 }

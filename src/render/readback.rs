@@ -3,8 +3,9 @@
 //! [`OFFSCREEN_FORMAT`] and read back without blocking: [`PendingImage::poll`] answers
 //! `None` until the GPU is done. In a browser the readback can only finish between
 //! frames, so the caller polls once a frame; natively `poll` also drives the device.
-//! The pixels are those of [`super::OffscreenRenderer::render`] (the same pipelines,
-//! format and sample count).
+//! The passes are those of [`super::OffscreenRenderer`] ([`encode_flat`],
+//! [`encode_space`]); with its sample count 1 (the default of its 2-D pass) the pixels
+//! are the same.
 
 use std::sync::{Arc, Mutex};
 
@@ -37,6 +38,15 @@ pub(crate) fn readback_buffer(device: &wgpu::Device, size: UVec2) -> (wgpu::Buff
     (buffer, padded_row)
 }
 
+/// A 2-D texture extent of `size`.
+pub(crate) fn extent(size: UVec2) -> wgpu::Extent3d {
+    wgpu::Extent3d {
+        width: size.x,
+        height: size.y,
+        depth_or_array_layers: 1,
+    }
+}
+
 /// A size the device can render.
 pub(crate) fn check_size(device: &wgpu::Device, size: UVec2) -> Result<(), RenderError> {
     let max = device.limits().max_texture_dimension_2d;
@@ -59,6 +69,94 @@ pub struct PendingImage {
     mapped: MapResult,
 }
 
+/// Runs `f` inside error scopes of `filters` natively, so that a GPU error there is a
+/// [`RenderError`] instead of the device's (a panic by default). A browser reports its
+/// errors by itself: there `f` just runs.
+pub(crate) fn scoped<T>(
+    device: &wgpu::Device,
+    filters: &[wgpu::ErrorFilter],
+    f: impl FnOnce() -> Result<T, RenderError>,
+) -> Result<T, RenderError> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let scopes: Vec<_> = filters
+            .iter()
+            .map(|f| device.push_error_scope(*f))
+            .collect();
+        let result = f();
+        for scope in scopes.into_iter().rev() {
+            if let Some(e) = pollster::block_on(scope.pop()) {
+                return Err(RenderError::Gpu(e.to_string()));
+            }
+        }
+        result
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = (device, filters);
+        f()
+    }
+}
+
+/// The 2-D pass of `scene` (prepared on `renderer`) into `view` (an MSAA view resolving
+/// into `resolve_target`, or the target itself): cleared to the background, then painted.
+pub(crate) fn encode_flat(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    view: &wgpu::TextureView,
+    resolve_target: Option<&wgpu::TextureView>,
+) -> wgpu::CommandEncoder {
+    renderer.prepare(device, queue, scene);
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("bernstein readback"),
+    });
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("bernstein readback"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(renderer.clear_colour(scene)),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        renderer.paint_cleared(&mut pass);
+    }
+    encoder
+}
+
+/// The depth pass of the 3-D `scene` on `space`'s slot 0, and the picture it made.
+pub(crate) fn encode_space<'a>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    space: &'a mut SpaceRenderer,
+    scene: &SpaceScene,
+) -> Result<(wgpu::CommandEncoder, &'a wgpu::Texture), RenderError> {
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("bernstein readback 3-D"),
+    });
+    space.draw(device, queue, &mut encoder, 0, scene);
+    let picture = space
+        .picture(0)
+        .ok_or_else(|| RenderError::Readback("the 3-D picture was not made".into()))?;
+    Ok((encoder, picture))
+}
+
+/// GPU memory and validation errors: what a readback on the app's device catches.
+const READBACK_ERRORS: [wgpu::ErrorFilter; 2] = [
+    wgpu::ErrorFilter::OutOfMemory,
+    wgpu::ErrorFilter::Validation,
+];
+
 impl PendingImage {
     /// Renders `scene` at `scene.camera.viewport` with `renderer` (made for
     /// [`readback_config`] on `device`) and starts reading it back. Natively a GPU
@@ -69,70 +167,23 @@ impl PendingImage {
         renderer: &mut Renderer,
         scene: &Scene,
     ) -> Result<Self, RenderError> {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-            let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-            let result = Self::start_unscoped(device, queue, renderer, scene);
-            for scope in [validation, memory] {
-                if let Some(e) = pollster::block_on(scope.pop()) {
-                    return Err(RenderError::Gpu(e.to_string()));
-                }
-            }
-            result
-        }
-        #[cfg(target_arch = "wasm32")]
-        Self::start_unscoped(device, queue, renderer, scene)
-    }
-
-    fn start_unscoped(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        renderer: &mut Renderer,
-        scene: &Scene,
-    ) -> Result<Self, RenderError> {
         let size = scene.camera.viewport;
         check_size(device, size)?;
-        let extent = wgpu::Extent3d {
-            width: size.x,
-            height: size.y,
-            depth_or_array_layers: 1,
-        };
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("bernstein readback target"),
-            size: extent,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        renderer.prepare(device, queue, scene);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("bernstein readback"),
-        });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("bernstein readback"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
+        scoped(device, &READBACK_ERRORS, || {
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("bernstein readback target"),
+                size: extent(size),
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: OFFSCREEN_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
             });
-            renderer.paint(&mut pass);
-        }
-        Ok(Self::copy_and_map(device, queue, encoder, &texture, size))
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let encoder = encode_flat(device, queue, renderer, scene, &view, None);
+            Ok(Self::copy_and_map(device, queue, encoder, &texture, size))
+        })
     }
 
     /// Renders the 3-D `scene` at `scene.camera.viewport` with `space` (made for
@@ -143,38 +194,12 @@ impl PendingImage {
         space: &mut SpaceRenderer,
         scene: &SpaceScene,
     ) -> Result<Self, RenderError> {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-            let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
-            let result = Self::start_space_unscoped(device, queue, space, scene);
-            for scope in [validation, memory] {
-                if let Some(e) = pollster::block_on(scope.pop()) {
-                    return Err(RenderError::Gpu(e.to_string()));
-                }
-            }
-            result
-        }
-        #[cfg(target_arch = "wasm32")]
-        Self::start_space_unscoped(device, queue, space, scene)
-    }
-
-    fn start_space_unscoped(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        space: &mut SpaceRenderer,
-        scene: &SpaceScene,
-    ) -> Result<Self, RenderError> {
         let size = scene.camera.viewport;
         check_size(device, size)?;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("bernstein readback 3-D"),
-        });
-        space.draw(device, queue, &mut encoder, 0, scene);
-        let Some(texture) = space.picture(0) else {
-            return Err(RenderError::Readback("the 3-D picture was not made".into()));
-        };
-        Ok(Self::copy_and_map(device, queue, encoder, texture, size))
+        scoped(device, &READBACK_ERRORS, || {
+            let (encoder, picture) = encode_space(device, queue, space, scene)?;
+            Ok(Self::copy_and_map(device, queue, encoder, picture, size))
+        })
     }
 
     /// Finishes `encoder` with a copy of `texture` into a new buffer and starts mapping it.
@@ -216,11 +241,7 @@ impl PendingImage {
                     rows_per_image: Some(size.y),
                 },
             },
-            wgpu::Extent3d {
-                width: size.x,
-                height: size.y,
-                depth_or_array_layers: 1,
-            },
+            extent(size),
         );
         queue.submit([encoder.finish()]);
         let mapped: MapResult = Arc::new(Mutex::new(None));
@@ -237,11 +258,6 @@ impl PendingImage {
             padded_row,
             mapped,
         }
-    }
-
-    /// The size being read back [px].
-    pub fn size(&self) -> UVec2 {
-        self.size
     }
 
     /// The image once the GPU has finished (`None` until then; call again next frame).

@@ -1,7 +1,7 @@
 //! [`Renderer`]: the pipelines for one target description plus per-canvas GPU buffers.
 
 use super::camera::Camera2d;
-use super::gpu::{Globals, GrowBuffer, RendererConfig, clamp_colour, shader_module};
+use super::gpu::{Globals, GrowBuffer, RendererConfig, clamp_colour, clear_value, shader_module};
 use super::grid::{self, GridLine};
 use super::lines::{self, LineScratch, LineVertex};
 use super::scene::Scene;
@@ -192,22 +192,7 @@ impl Renderer {
 
     /// The clear colour that stands for the background fill of `scene` on this target.
     pub fn clear_colour(&self, scene: &Scene) -> wgpu::Color {
-        let c = clamp_colour(scene.background);
-        let a = c[3];
-        let linear = |v: f32| {
-            if self.config.target_format.is_srgb() {
-                crate::render::colour::srgb_to_linear(v)
-            } else {
-                v
-            }
-        };
-        let ch = |v: f32| f64::from(linear(v) * a);
-        wgpu::Color {
-            r: ch(c[0]),
-            g: ch(c[1]),
-            b: ch(c[2]),
-            a: f64::from(a),
-        }
+        clear_value(scene.background, self.config.target_format)
     }
 
     fn paint_slot_over(&self, pass: &mut wgpu::RenderPass<'_>, slot: usize, fill: bool) {

@@ -8,7 +8,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::SpaceScene;
 use super::pass::{SPACE_SAMPLES, SpaceRenderer};
-use crate::render::canvas::viewport_for_rect;
 use crate::render::renderer::Renderer;
 
 /// Paints one [`SpaceScene`] into the rectangle of an egui paint callback (its
@@ -19,19 +18,8 @@ pub struct SpaceCallback {
 }
 
 impl SpaceCallback {
-    /// The egui paint callback drawing `scene` in `rect` (its camera's viewport replaced
-    /// by the rectangle's size in physical pixels).
-    pub fn paint_callback(
-        rect: egui::Rect,
-        pixels_per_point: f32,
-        mut scene: SpaceScene,
-    ) -> egui::PaintCallback {
-        scene.camera.viewport = viewport_for_rect(rect, pixels_per_point);
-        Self::paint_shared(rect, Arc::new(scene))
-    }
-
     /// The egui paint callback drawing `scene` as it is (its camera's viewport should be
-    /// `rect`'s size in physical pixels, see [`viewport_for_rect`]).
+    /// `rect`'s size in physical pixels, see [`crate::render::canvas::viewport_for_rect`]).
     pub fn paint_shared(rect: egui::Rect, scene: Arc<SpaceScene>) -> egui::PaintCallback {
         let callback = Self {
             scene,

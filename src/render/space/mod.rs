@@ -208,10 +208,7 @@ impl OrbitCamera {
         }
         self.target = 0.5 * (lo + hi);
         self.distance = 1.0;
-        let view = self.view();
-        let right = Vec3::new(view.x_axis.x, view.y_axis.x, view.z_axis.x);
-        let up = Vec3::new(view.x_axis.y, view.y_axis.y, view.z_axis.y);
-        let back = Vec3::new(view.x_axis.z, view.y_axis.z, view.z_axis.z);
+        let (right, up, back) = self.basis();
         let (tx, ty) = ((0.5 * self.fov_x()).tan(), (0.5 * self.fov_y).tan());
         // Centre the points' extent across the picture (orthographically: close enough
         // for a first view), then back off until every one is inside.
@@ -282,15 +279,22 @@ impl OrbitCamera {
     /// World → view (right-handed: the camera looks down −z, y up on screen).
     pub fn view(&self) -> Mat4 {
         let eye = self.eye();
-        let f = (self.target - eye).normalize();
-        let s = f.cross(Vec3::Z).normalize();
-        let u = s.cross(f);
+        let (s, u, back) = self.basis();
+        let f = -back;
         Mat4::from_cols(
             Vec4::new(s.x, u.x, -f.x, 0.0),
             Vec4::new(s.y, u.y, -f.y, 0.0),
             Vec4::new(s.z, u.z, -f.z, 0.0),
             Vec4::new(-s.dot(eye), -u.dot(eye), f.dot(eye), 1.0),
         )
+    }
+
+    /// The camera's right, up and back directions in the world (the rows of
+    /// [`OrbitCamera::view`]'s rotation).
+    pub fn basis(&self) -> (Vec3, Vec3, Vec3) {
+        let f = (self.target - self.eye()).normalize();
+        let s = f.cross(Vec3::Z).normalize();
+        (s, s.cross(f), -f)
     }
 
     /// View → clip: an infinite perspective with reversed depth (the near plane at
@@ -340,9 +344,7 @@ impl OrbitCamera {
 
     /// Move the target by a drag of `delta` physical pixels in the image plane.
     pub fn pan(&mut self, delta: Vec2) {
-        let view = self.view();
-        let right = Vec3::new(view.x_axis.x, view.y_axis.x, view.z_axis.x);
-        let up = Vec3::new(view.x_axis.y, view.y_axis.y, view.z_axis.y);
+        let (right, up, _) = self.basis();
         let per_px = 2.0 * self.distance * (0.5 * self.fov_y).tan() / self.viewport.y.max(1) as f32;
         self.target += per_px * (-delta.x * right + delta.y * up);
     }

@@ -6,7 +6,7 @@ use glam::{UVec2, Vec3};
 
 use super::SpaceScene;
 use super::mesh::{Mesh, SpaceVertex, tessellate};
-use crate::render::gpu::{GrowBuffer, PipelineParts, RendererConfig, clamp_colour, shader_module};
+use crate::render::gpu::{GrowBuffer, PipelineParts, RendererConfig, clear_value, shader_module};
 
 const SPACE_WGSL: &str = include_str!("../../../shaders/space.wgsl");
 const COPY_WGSL: &str = include_str!("../../../shaders/space_copy.wgsl");
@@ -31,7 +31,6 @@ struct SpaceUniform {
 /// The textures of one canvas at one size.
 struct Targets {
     size: UVec2,
-    samples: u32,
     /// Resolved picture: drawn from by the copy, read back offscreen.
     picture: wgpu::Texture,
     picture_view: wgpu::TextureView,
@@ -56,7 +55,6 @@ struct Slot {
 /// several canvases of a frame do not disturb each other) and copies them into a
 /// render pass of `config` (egui's window pass, normally).
 pub struct SpaceRenderer {
-    config: RendererConfig,
     samples: u32,
     group_layout: wgpu::BindGroupLayout,
     copy_layout: wgpu::BindGroupLayout,
@@ -103,8 +101,18 @@ impl SpaceRenderer {
                 count: None,
             }],
         });
-        let two_sided = solid_pipeline(device, &group_layout, samples, None);
-        let solid = solid_pipeline(device, &group_layout, samples, Some(wgpu::Face::Back));
+        let solid_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("bernstein space"),
+            bind_group_layouts: &[Some(&group_layout)],
+            immediate_size: 0,
+        });
+        let solid_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("bernstein space"),
+            source: wgpu::ShaderSource::Wgsl(SPACE_WGSL.into()),
+        });
+        let solids = (&solid_layout, &solid_module);
+        let two_sided = solid_pipeline(device, solids, samples, None);
+        let solid = solid_pipeline(device, solids, samples, Some(wgpu::Face::Back));
         let copy_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("bernstein space copy"),
             bind_group_layouts: &[None, Some(&copy_layout)],
@@ -125,7 +133,6 @@ impl SpaceRenderer {
             },
         );
         Self {
-            config,
             samples,
             group_layout,
             copy_layout,
@@ -136,15 +143,6 @@ impl SpaceRenderer {
             mesh: Mesh::default(),
             canvas_slots: Default::default(),
         }
-    }
-
-    pub fn config(&self) -> RendererConfig {
-        self.config
-    }
-
-    /// MSAA samples of the depth pass.
-    pub fn samples(&self) -> u32 {
-        self.samples
     }
 
     /// Vertices and indices of the last scene drawn.
@@ -170,18 +168,14 @@ impl SpaceRenderer {
         let samples = self.samples;
         let copy_layout = &self.copy_layout;
         let s = &mut self.slots[slot];
-        if s.targets
-            .as_ref()
-            .is_none_or(|t| t.size != size || t.samples != samples)
-        {
+        if s.targets.as_ref().is_none_or(|t| t.size != size) {
             s.targets = Some(create_targets(device, copy_layout, size, samples));
         }
         tessellate(scene, &mut self.mesh);
         let camera = &scene.camera;
         let eye = camera.eye();
         // The light over the viewer's left shoulder, above.
-        let view = camera.view();
-        let right = Vec3::new(view.x_axis.x, view.y_axis.x, view.z_axis.x);
+        let (right, _, _) = camera.basis();
         let light = (eye - camera.target).normalize_or_zero() - 0.6 * right + 0.8 * Vec3::Z;
         let uniform = SpaceUniform {
             view_projection: camera.view_projection().to_cols_array_2d(),
@@ -199,7 +193,6 @@ impl SpaceRenderer {
         let Some(t) = s.targets.as_ref() else {
             return;
         };
-        let bg = clamp_colour(scene.background);
         let (view, resolve_target) = match &t.msaa_view {
             Some(msaa) => (msaa, Some(&t.picture_view)),
             None => (&t.picture_view, None),
@@ -211,12 +204,7 @@ impl SpaceRenderer {
                 depth_slice: None,
                 resolve_target,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: f64::from(bg[0] * bg[3]),
-                        g: f64::from(bg[1] * bg[3]),
-                        b: f64::from(bg[2] * bg[3]),
-                        a: f64::from(bg[3]),
-                    }),
+                    load: wgpu::LoadOp::Clear(clear_value(scene.background, SPACE_COLOUR_FORMAT)),
                     // With MSAA only the resolved picture is kept.
                     store: if resolve_target.is_some() {
                         wgpu::StoreOp::Discard
@@ -295,29 +283,21 @@ impl SpaceRenderer {
     }
 }
 
+/// The depth pass's pipeline on `(layout, module)` of `space.wgsl`.
 fn solid_pipeline(
     device: &wgpu::Device,
-    group_layout: &wgpu::BindGroupLayout,
+    (layout, module): (&wgpu::PipelineLayout, &wgpu::ShaderModule),
     samples: u32,
     cull_mode: Option<wgpu::Face>,
 ) -> wgpu::RenderPipeline {
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("bernstein space"),
-        bind_group_layouts: &[Some(group_layout)],
-        immediate_size: 0,
-    });
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("bernstein space"),
-        source: wgpu::ShaderSource::Wgsl(SPACE_WGSL.into()),
-    });
     let attributes = wgpu::vertex_attr_array![
         0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x2, 4 => Float32
     ];
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("bernstein space"),
-        layout: Some(&layout),
+        layout: Some(layout),
         vertex: wgpu::VertexState {
-            module: &module,
+            module,
             entry_point: Some("vs_space"),
             compilation_options: wgpu::PipelineCompilationOptions::default(),
             buffers: &[Some(wgpu::VertexBufferLayout {
@@ -345,7 +325,7 @@ fn solid_pipeline(
             alpha_to_coverage_enabled: false,
         },
         fragment: Some(wgpu::FragmentState {
-            module: &module,
+            module,
             entry_point: Some("fs_space"),
             compilation_options: wgpu::PipelineCompilationOptions::default(),
             // Everything in the 3-D canvas is opaque (the depth test decides what shows):
@@ -372,11 +352,7 @@ fn create_targets(
         size.x,
         size.y
     );
-    let extent = wgpu::Extent3d {
-        width: size.x,
-        height: size.y,
-        depth_or_array_layers: 1,
-    };
+    let extent = crate::render::readback::extent(size);
     let texture = |label, format, sample_count, usage| {
         device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
@@ -424,7 +400,6 @@ fn create_targets(
     });
     Targets {
         size,
-        samples,
         picture,
         picture_view,
         msaa_view,
