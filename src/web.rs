@@ -20,9 +20,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::app::{AppInit, BernsteinApp};
 use crate::registry;
-use crate::sim::paper::handwriting::HandwritingRun;
-use crate::sim::task::handwriting_presets;
-use crate::sim::{Session4, presets};
+use crate::sim::SimError;
 use crate::urlstate;
 
 fn document() -> Option<web_sys::Document> {
@@ -100,7 +98,7 @@ impl eframe::App for Floor {
 }
 
 /// Median wall time [ms] of `repeat` runs of `f` after one warm-up run.
-fn median_ms(repeat: usize, f: impl Fn() -> Result<(), String>) -> Result<f64, String> {
+fn median_ms(repeat: usize, f: impl Fn() -> Result<(), SimError>) -> Result<f64, SimError> {
     let mut times = Vec::with_capacity(repeat);
     for _ in 0..repeat + 1 {
         let t0 = now_ms();
@@ -115,16 +113,9 @@ fn median_ms(repeat: usize, f: impl Fn() -> Result<(), String>) -> Result<f64, S
 /// `?bench`: the paper experiment and the handwriting experiment on the table (ideal
 /// signal + 10 trials each, as `bernstein bench`), median of `repeat` runs.
 fn bench(repeat: usize) -> String {
-    let paper = presets::paper();
-    let paper_ms = median_ms(repeat, || {
-        let mut s = Session4::new(&paper).map_err(|e| e.to_string())?;
-        s.run(10).map_err(|e| e.to_string())
-    });
-    let table = handwriting_presets::default_settings();
-    let handwriting_ms = median_ms(repeat, || {
-        let mut r = HandwritingRun::new(&table).map_err(|e| e.to_string())?;
-        r.run(10).map_err(|e| e.to_string())
-    });
+    use crate::experiments::bench::{handwriting_experiment, paper_experiment};
+    let paper_ms = median_ms(repeat, || paper_experiment(10).map(drop));
+    let handwriting_ms = median_ms(repeat, || handwriting_experiment(10).map(drop));
     match (paper_ms, handwriting_ms) {
         (Ok(p), Ok(h)) => format!(
             "paper experiment in the browser: median {p:.2} ms per experiment ({repeat} runs)\n\

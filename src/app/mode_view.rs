@@ -23,6 +23,13 @@ use crate::sim::Settings;
 use crate::ui::{self, colour32};
 use crate::view::modes::{fit_camera, with_camera};
 
+/// What makes a CSV text when it is written (see [`ModeView::export_csv`]).
+pub type CsvText<'a> = Box<dyn FnOnce() -> String + 'a>;
+
+/// A mode's per-trial table as CSV from its parameters and outcome (see
+/// [`JobModeView::table_csv`]).
+pub type TableCsv<M> = fn(&<M as JobMode>::Params, &<M as JobMode>::Outcome) -> String;
+
 /// What the frame asks of the mode shown (and, for [`ModeView::poll`], of every mode).
 pub trait ModeView: Any {
     /// The experiment (key, label, blurb).
@@ -101,9 +108,10 @@ pub trait ModeView: Any {
         None
     }
 
-    /// The current result's per-trial table as CSV: its file name and text; `None` for a
-    /// mode without one (the default).
-    fn export_csv(&self) -> Option<(String, String)> {
+    /// The current result's per-trial table as CSV: its file name and what makes its
+    /// text (called only when it is written: the menu asks every frame it is open);
+    /// `None` for a mode without one (the default).
+    fn export_csv(&self) -> Option<(String, CsvText<'_>)> {
         None
     }
 
@@ -129,8 +137,9 @@ pub trait ModeView: Any {
         None
     }
 
-    /// The settings the mode runs with as preset TOML (what "Save as preset" writes): its
-    /// file name and text. The default: the learning settings `base`.
+    /// Settings as preset TOML (what "Save as preset" writes): its file name and text.
+    /// The default, which every mode uses: the learning settings `base` (what
+    /// `bernstein run --config` reads), named after the mode.
     fn export_settings(&self, base: &Settings) -> Result<(String, String), String> {
         crate::sim::presets::to_toml(base)
             .map(|t| (format!("bernstein-{}.toml", self.mode().key()), t))
@@ -269,29 +278,12 @@ pub trait JobModeView: JobMode + Sized {
         None
     }
 
-    /// The outcome's per-trial (or per-cell) table as CSV, for the Export menu; none by
-    /// default.
-    fn table_csv(&self, _params: &Self::Params, _outcome: &Self::Outcome) -> Option<String> {
+    /// What writes the outcome's per-trial (or per-cell) table as CSV, for the Export
+    /// menu; none by default.
+    fn table_csv(&self) -> Option<TableCsv<Self>> {
         None
     }
 
-    /// The figures of an outcome the Export menu offers (drawn by [`crate::figures`]);
-    /// none by default.
-    fn figures(&self, _outcome: &Self::Outcome) -> Vec<FigureExport> {
-        Vec::new()
-    }
-
-    /// The SVG of the figure `file` of [`JobModeView::figures`].
-    fn figure_svg(
-        &self,
-        _file: &str,
-        _params: &Self::Params,
-        _outcome: &Self::Outcome,
-    ) -> Option<String> {
-        None
-    }
-
-    /// The hint at the bottom of the canvas.
     /// A canvas of the mode's own beside the 2-D scene (e.g. a 3-D view): draw into
     /// (part of) `rect`, handle its input, and return the part left for the 2-D scene and
     /// the 3-D scene drawn, if any (for the Export menu). Default: all of `rect`, no
@@ -306,6 +298,7 @@ pub trait JobModeView: JobMode + Sized {
         (rect, None)
     }
 
+    /// The hint at the bottom of the canvas.
     fn canvas_hint(&self) -> &'static str {
         "drag: pan · wheel: zoom · double-click: fit"
     }
@@ -719,21 +712,13 @@ impl<M: JobModeView> ModeView for JobView<M> {
         self.shown_space.clone()
     }
 
-    fn export_csv(&self) -> Option<(String, String)> {
+    fn export_csv(&self) -> Option<(String, CsvText<'_>)> {
         let o = self.outcome.as_ref()?;
-        let text = self.mode.table_csv(&self.params, o)?;
-        Some((format!("bernstein-{}.csv", M::KEY), text))
-    }
-
-    fn export_figures(&self) -> Vec<FigureExport> {
-        self.outcome
-            .as_ref()
-            .map_or_else(Vec::new, |o| self.mode.figures(o))
-    }
-
-    fn export_figure(&self, file: &str) -> Option<String> {
-        let o = self.outcome.as_ref()?;
-        self.mode.figure_svg(file, &self.params, o)
+        let table = self.mode.table_csv()?;
+        Some((
+            format!("bernstein-{}.csv", M::KEY),
+            Box::new(move || table(&self.params, o)),
+        ))
     }
 
     fn link_params(&self) -> Option<String> {

@@ -61,7 +61,7 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
                 "--csv",
                 dir,
                 force,
-                super::run::is_run_file,
+                bernstein::experiments::learning::csv::is_run_file,
             )?)
         }
         None => None,
@@ -112,19 +112,22 @@ pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
         c.create()?;
     }
     for f in &run.files {
-        if let Some(c) = csv_dir.as_mut()
-            && f.path.parent() == Some(c.path())
-            && let Some(name) = f.path.file_name().and_then(|n| n.to_str())
-        {
-            c.write(name, |w| w.write_all(&f.bytes))?;
-            continue;
+        match &f.path {
+            experiments::OutputPath::InCsvDir(name) => {
+                let Some(c) = csv_dir.as_mut() else {
+                    anyhow::bail!("{name}: written into --csv DIR, but there is no --csv DIR");
+                };
+                c.write(name, |w| (f.write)(w))?;
+            }
+            experiments::OutputPath::File(path) => {
+                let option = match path.extension().and_then(|e| e.to_str()) {
+                    Some("png") => "--png",
+                    Some("csv") => "--csv",
+                    _ => "--out",
+                };
+                output::write_file(option, path, |w| (f.write)(w))?;
+            }
         }
-        let option = match f.path.extension().and_then(|e| e.to_str()) {
-            Some("png") => "--png",
-            Some("csv") => "--csv",
-            _ => "--out",
-        };
-        output::write_file(option, &f.path, |w| w.write_all(&f.bytes))?;
     }
     if let Some(c) = csv_dir.take() {
         c.finish()?;

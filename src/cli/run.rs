@@ -16,7 +16,9 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use bernstein::experiments::learning::csv::{write_ideal_csv, write_trial_csv};
+use bernstein::experiments::learning::csv::{
+    IDEAL_FILE, is_run_file, trial_file, write_ideal_csv, write_trial_csv,
+};
 use bernstein::output::{self, CsvDir, short_numbers};
 use bernstein::sim::gravity::{self, GravityReport};
 use bernstein::sim::ilc::check_trial_count;
@@ -183,20 +185,6 @@ enum Stop {
     Output(output::OutputError),
 }
 
-/// The name of a trial's CSV file.
-fn trial_file(trial: usize) -> String {
-    format!("trial-{trial:03}.csv")
-}
-
-/// Whether `name` is a file `run --csv` writes: `trial-<k>.csv` or `ideal.csv`.
-pub(crate) fn is_run_file(name: &str) -> bool {
-    name == "ideal.csv"
-        || name
-            .strip_prefix("trial-")
-            .and_then(|n| n.strip_suffix(".csv"))
-            .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
-}
-
 pub fn run(a: &RunArgs) -> Result<()> {
     run_checked(a).map_err(|e| anyhow!(short_numbers(&format!("{e:#}"))))
 }
@@ -261,7 +249,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
     if let Some(mut c) = csv.take() {
         let written = match (&stop, ideal) {
             (Some(Stop::Output(_)), _) | (_, None) => Ok(()),
-            (_, Some(id)) => c.write("ideal.csv", |w| write_ideal_csv(w, exp, id)),
+            (_, Some(id)) => c.write(IDEAL_FILE, |w| write_ideal_csv(w, exp, id)),
         };
         if let Err(e) = written.and_then(|()| c.finish()) {
             stop.get_or_insert(Stop::Output(e));

@@ -21,10 +21,12 @@
 //! | [`sweep`] | the gain map: a grid of whole learning experiments over two gains |
 //! | [`runner`] | the one runner: a thread natively, time-sliced inline on the web |
 //! | [`cli`] | the registry's CLI subcommands (clap) |
+//! | [`bench`] | the experiments `bernstein bench` and the browser's `?bench` time |
 //!
 //! Each experiment's app side (panel, summary, plots, scene, legend, what a canvas click
 //! means) belongs to the app layer, which builds on this one; nothing here refers to it.
 
+pub mod bench;
 pub mod cli;
 pub mod runner;
 mod steps;
@@ -143,7 +145,7 @@ pub trait JobMode: Send + Sync + 'static {
         &self,
         _cli: &Self::Cli,
         _params: &Self::Params,
-        _outcome: &Self::Outcome,
+        _outcome: &Arc<Self::Outcome>,
     ) -> Result<Vec<OutputFile>, String> {
         Ok(Vec::new())
     }
@@ -186,15 +188,45 @@ pub(crate) fn drive<O>(
     }
 }
 
-/// A file a command line writes: where, and its bytes.
+/// Where a file of a command line goes.
 #[derive(Debug, Clone, PartialEq)]
+pub enum OutputPath {
+    /// A file option's path (`--csv FILE`, `--png FILE`).
+    File(PathBuf),
+    /// A file of the `--csv DIR` directory, by name.
+    InCsvDir(String),
+}
+
+/// What writes a file's bytes.
+pub type WriteBytes = Box<dyn Fn(&mut dyn std::io::Write) -> std::io::Result<()>>;
+
+/// A file a command line writes: where, and how its bytes are made, called when the
+/// file is written (so that the files of many trials are never in memory at once).
 pub struct OutputFile {
-    pub path: PathBuf,
-    pub bytes: Vec<u8>,
+    pub path: OutputPath,
+    pub write: WriteBytes,
+}
+
+impl OutputFile {
+    /// A file whose bytes are made already.
+    pub fn bytes(path: OutputPath, bytes: Vec<u8>) -> Self {
+        OutputFile {
+            path,
+            write: Box::new(move |w| w.write_all(&bytes)),
+        }
+    }
+}
+
+impl std::fmt::Debug for OutputFile {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OutputFile")
+            .field("path", &self.path)
+            .finish()
+    }
 }
 
 /// What a mode's command line produced: the report and the files its options ask for.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct CliRun {
     pub report: Report,
     pub files: Vec<OutputFile>,
@@ -297,7 +329,7 @@ impl<M: JobMode> DynMode for M {
                 .push("interrupted: the results that had finished are kept".into());
         }
         let files = self
-            .cli_files(&cli, &params, &outcome)
+            .cli_files(&cli, &params, &Arc::new(outcome))
             .map_err(CliError::Output)?;
         Ok(CliRun {
             report,

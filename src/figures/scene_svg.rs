@@ -93,50 +93,35 @@ fn grid_group(scene: &Scene, grid: &crate::render::Grid) -> Group {
             .set("stroke-width", n(width))
     };
     let o = grid.origin;
-    let first = |lo: f32, o: f32| ((lo - o) / spacing).ceil() as i64;
-    let last = |hi: f32, o: f32| ((hi - o) / spacing).floor() as i64;
-    let (x0, x1) = (first(lo.x, o.x), last(hi.x, o.x));
-    let (y0, y1) = (first(lo.y, o.y), last(hi.y, o.y));
+    // The line across the view at coordinate `at` of axis `axis` (0: x = at, 1: y = at).
+    let across = |axis: usize, at: f32| {
+        if axis == 0 {
+            (Vec2::new(at, lo.y), Vec2::new(at, hi.y))
+        } else {
+            (Vec2::new(lo.x, at), Vec2::new(hi.x, at))
+        }
+    };
+    let range = |axis: usize| {
+        (
+            ((lo[axis] - o[axis]) / spacing).ceil() as i64,
+            ((hi[axis] - o[axis]) / spacing).floor() as i64,
+        )
+    };
+    let (rx, ry) = (range(0), range(1));
     // At most a few hundred lines (a zoomed-out view falls back to the axes only).
-    if (x1 - x0) + (y1 - y0) < 400 {
-        for k in x0..=x1 {
-            if k != 0 {
-                let x = o.x + k as f32 * spacing;
-                g = g.add(line(
-                    Vec2::new(x, lo.y),
-                    Vec2::new(x, hi.y),
-                    grid.major_colour,
-                    grid.major_width_px,
-                ));
-            }
-        }
-        for k in y0..=y1 {
-            if k != 0 {
-                let y = o.y + k as f32 * spacing;
-                g = g.add(line(
-                    Vec2::new(lo.x, y),
-                    Vec2::new(hi.x, y),
-                    grid.major_colour,
-                    grid.major_width_px,
-                ));
+    if (rx.1 - rx.0) + (ry.1 - ry.0) < 400 {
+        for (axis, (k0, k1)) in [(0, rx), (1, ry)] {
+            for k in (k0..=k1).filter(|&k| k != 0) {
+                let (a, b) = across(axis, o[axis] + k as f32 * spacing);
+                g = g.add(line(a, b, grid.major_colour, grid.major_width_px));
             }
         }
     }
-    if (lo.x..=hi.x).contains(&o.x) {
-        g = g.add(line(
-            Vec2::new(o.x, lo.y),
-            Vec2::new(o.x, hi.y),
-            grid.axis_colour,
-            grid.axis_width_px,
-        ));
-    }
-    if (lo.y..=hi.y).contains(&o.y) {
-        g = g.add(line(
-            Vec2::new(lo.x, o.y),
-            Vec2::new(hi.x, o.y),
-            grid.axis_colour,
-            grid.axis_width_px,
-        ));
+    for axis in 0..2 {
+        if (lo[axis]..=hi[axis]).contains(&o[axis]) {
+            let (a, b) = across(axis, o[axis]);
+            g = g.add(line(a, b, grid.axis_colour, grid.axis_width_px));
+        }
     }
     g
 }

@@ -154,10 +154,6 @@ impl Recording {
         self.encoded as f64 / self.frames().max(1) as f64
     }
 
-    pub fn spec(&self) -> RecordSpec {
-        self.spec
-    }
-
     /// The scene of the next frame (learning the next trial when one begins), `None`
     /// when every frame has been handed out.
     pub fn next_scene(&mut self) -> Result<Option<Scene>, RecordError> {

@@ -19,7 +19,6 @@ use crate::view::record::{RecordSpec, Recording};
 pub struct GifJob {
     /// The file it will be saved as.
     pub file: String,
-    pub spec: RecordSpec,
     inner: Inner,
 }
 
@@ -68,7 +67,6 @@ impl GifJob {
             .map_err(|e| format!("cannot start the recording: {e}"))?;
         Ok(Self {
             file,
-            spec,
             inner: Inner {
                 encoded,
                 frames,
@@ -84,7 +82,6 @@ impl GifJob {
         let recording = Recording::new(settings, spec).map_err(|e| e.to_string())?;
         Ok(Self {
             file,
-            spec,
             inner: Inner {
                 recording: Some(recording),
                 pending: None,

@@ -14,7 +14,7 @@ mod save;
 use image::RgbaImage;
 
 pub use gif::{GifJob, GifPoll};
-pub use save::{Destination, mime};
+pub use save::Destination;
 
 use super::mode_view::ModeView;
 use crate::render::space::{SPACE_SAMPLES, SpaceRenderer, SpaceScene};
@@ -229,7 +229,7 @@ impl ExportUi {
                 None => Err(format!("{file}: nothing to draw yet")),
             },
             Export::Csv => match view.export_csv() {
-                Some((file, text)) => self.destination.save(&file, text.as_bytes()).map(Some),
+                Some((file, text)) => self.destination.save(&file, text().as_bytes()).map(Some),
                 None => Err("no table to export yet".into()),
             },
             Export::Table(file) => match view.export_table(&file) {

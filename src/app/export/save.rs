@@ -13,7 +13,8 @@ fn extension(file: &str) -> String {
         .unwrap_or_default()
 }
 
-/// The MIME type of an export.
+/// The MIME type of an export (what a browser download is labelled with).
+#[cfg(any(target_arch = "wasm32", test))]
 pub fn mime(file: &str) -> &'static str {
     match extension(file).as_str() {
         "png" => "image/png",

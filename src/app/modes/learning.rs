@@ -15,10 +15,11 @@ use glam::UVec2;
 
 use crate::app::canvas::{self, CanvasContent, CanvasState};
 use crate::app::history::TrialHistory;
-use crate::app::mode_view::{FigureExport, ModeView, NewView, Throttle};
+use crate::app::mode_view::{CsvText, FigureExport, ModeView, NewView, Throttle};
 use crate::app::{LOAD_THROTTLE, MAX_CANVAS_PATHS, MAX_PLOT_TRIALS};
 use crate::experiments::DynMode;
 use crate::experiments::learning::Learning;
+use crate::experiments::learning::csv::{IDEAL_FILE, trial_file};
 use crate::experiments::learning::engine::{Command, Event, LearningEngine, LearningRunner};
 use crate::experiments::learning::tour::{Tour, TourStep};
 use crate::figures::{self, Figure, FigureData};
@@ -627,12 +628,11 @@ impl ModeView for LearningView {
     }
 
     /// The per-trial metrics of the session (one row per trial).
-    fn export_csv(&self) -> Option<(String, String)> {
+    fn export_csv(&self) -> Option<(String, CsvText<'_>)> {
         (!self.history.is_empty()).then(|| {
-            (
-                "bernstein-trials.csv".to_string(),
-                crate::experiments::learning::csv::metrics_csv(self.history.metrics()),
-            )
+            let text: CsvText<'_> =
+                Box::new(|| crate::experiments::learning::csv::metrics_csv(self.history.metrics()));
+            ("bernstein-trials.csv".to_string(), text)
         })
     }
 
@@ -644,31 +644,27 @@ impl ModeView for LearningView {
         if self.history.record(sel).is_some() {
             out.push(FigureExport {
                 label: format!("Trial {sel} time series CSV"),
-                file: format!("trial-{sel:03}.csv"),
+                file: trial_file(sel),
             });
         }
         if self.loaded.as_ref().is_some_and(|l| l.ideal.is_ok()) {
             out.push(FigureExport {
                 label: "Ideal solution CSV".into(),
-                file: "ideal.csv".into(),
+                file: IDEAL_FILE.into(),
             });
         }
         out
     }
 
     fn export_table(&self, file: &str) -> Option<String> {
-        use crate::experiments::learning::csv::{write_ideal_csv, write_trial_csv};
+        use crate::experiments::learning::csv::{trial_of_file, write_ideal_csv, write_trial_csv};
         let loaded = self.loaded.as_ref()?;
         let mut out = Vec::new();
-        if file == "ideal.csv" {
+        if file == IDEAL_FILE {
             let ideal = loaded.ideal.as_ref().ok()?;
             write_ideal_csv(&mut out, &loaded.experiment, ideal).ok()?;
         } else {
-            let k: usize = file
-                .strip_prefix("trial-")?
-                .strip_suffix(".csv")?
-                .parse()
-                .ok()?;
+            let k = trial_of_file(file)?;
             let record = self.history.record(k)?;
             write_trial_csv(&mut out, &loaded.experiment, record).ok()?;
         }
@@ -689,7 +685,7 @@ impl ModeView for LearningView {
     }
 
     /// The paper's figures of the session: the trials the plots show (up to the trial
-    /// selected, at most [`MAX_PLOT_TRIALS`]), the error of every trial.
+    /// selected, at most [`MAX_PLOT_TRIALS`]), the error of every trial up to it.
     fn export_figure(&self, file: &str) -> Option<String> {
         let (_, _, fig) = FIGURES.iter().find(|(_, f, _)| *f == file)?;
         let loaded = self.loaded.as_ref()?;

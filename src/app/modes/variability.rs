@@ -4,7 +4,7 @@
 
 use egui_plot::{Line, LineStyle};
 
-use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::app::mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::variability::{Variability, VariabilityOutcome};
 use crate::render::{Marker, Polyline, Scene};
 use crate::sim::Settings;
@@ -182,25 +182,8 @@ impl JobModeView for Variability {
         &Variability
     }
 
-    /// One row per case: its initial posture q⁰ [rad] and how far its start point lies
-    /// from x(q(0)) [m].
-    fn table_csv(&self, _params: &VariabilitySettings, o: &VariabilityOutcome) -> Option<String> {
-        let r = &o.result;
-        let joints = r.initial_postures.first().map_or(0, Vec::len);
-        let mut s = String::from("case");
-        for i in 1..=joints {
-            s.push_str(&format!(",q0_{i}_rad"));
-        }
-        s.push_str(",start_offset_m\n");
-        for (c, q) in r.initial_postures.iter().enumerate() {
-            s.push_str(&(c + 1).to_string());
-            for v in q {
-                s.push_str(&format!(",{v}"));
-            }
-            let offset = r.start_offsets.get(c).copied().unwrap_or(f64::NAN);
-            s.push_str(&format!(",{offset}\n"));
-        }
-        Some(s)
+    fn table_csv(&self) -> Option<TableCsv<Self>> {
+        Some(|_, o| o.cases_csv())
     }
 
     /// Moves of [`APP_SPREAD_DEG`] along N_P (every case at the same start point), where

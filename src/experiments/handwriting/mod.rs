@@ -17,10 +17,12 @@
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use clap::{ArgMatches, Args, FromArgMatches};
 
-use super::{JobMode, Report, Steps};
+use super::learning::csv::{IDEAL_FILE, trial_file};
+use super::{JobMode, OutputFile, OutputPath, Report, Steps};
 
 pub mod csv;
 use crate::sim::error::SimError;
@@ -350,19 +352,24 @@ impl JobMode for Handwriting {
         &self,
         cli: &HandwritingCli,
         _params: &HandwritingParams,
-        o: &HandwritingOutcome,
-    ) -> Result<Vec<super::OutputFile>, String> {
-        let Some(dir) = &cli.csv else {
+        o: &Arc<HandwritingOutcome>,
+    ) -> Result<Vec<OutputFile>, String> {
+        if cli.csv.is_none() {
             return Ok(Vec::new());
-        };
-        let mut files = vec![super::OutputFile {
-            path: dir.join("ideal.csv"),
-            bytes: csv::ideal(&o.run).into_bytes(),
+        }
+        // Each file is made when it is written.
+        let o_ideal = Arc::clone(o);
+        let mut files = vec![OutputFile {
+            path: OutputPath::InCsvDir(IDEAL_FILE.into()),
+            write: Box::new(move |w| w.write_all(csv::ideal(&o_ideal.run).as_bytes())),
         }];
-        for (k, tr) in o.run.trials.iter().enumerate() {
-            files.push(super::OutputFile {
-                path: dir.join(format!("trial-{:03}.csv", k + 1)),
-                bytes: csv::trial(&o.run, tr).into_bytes(),
+        for k in 0..o.run.trials.len() {
+            let o = Arc::clone(o);
+            files.push(OutputFile {
+                path: OutputPath::InCsvDir(trial_file(k + 1)),
+                write: Box::new(move |w| {
+                    w.write_all(csv::trial(&o.run, &o.run.trials[k]).as_bytes())
+                }),
             });
         }
         Ok(files)

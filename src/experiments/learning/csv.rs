@@ -10,6 +10,28 @@ use crate::sim::{Experiment, IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord
 pub const METRICS_HEADER: &str = "trial,rms_pos_err_m,max_pos_err_m,rms_pos_err_inked_m,\
 rms_vel_err_m_per_s,rms_v_err_n,rms_v_applied_err_n,rms_q_err_rad";
 
+/// The ideal solution's file of `bernstein run --csv`.
+pub const IDEAL_FILE: &str = "ideal.csv";
+
+/// Trial k's file of `bernstein run --csv`.
+pub fn trial_file(trial: usize) -> String {
+    format!("trial-{trial:03}.csv")
+}
+
+/// The trial of a [`trial_file`] name (`trial-<digits>.csv`).
+pub fn trial_of_file(name: &str) -> Option<usize> {
+    let k = name.strip_prefix("trial-")?.strip_suffix(".csv")?;
+    if k.is_empty() || !k.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    k.parse().ok()
+}
+
+/// Whether `name` is a file `run --csv` writes: a [`trial_file`] or [`IDEAL_FILE`].
+pub fn is_run_file(name: &str) -> bool {
+    name == IDEAL_FILE || trial_of_file(name).is_some()
+}
+
 fn opt(v: Option<f64>) -> String {
     v.map_or_else(String::new, |v| v.to_string())
 }

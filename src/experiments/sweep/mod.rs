@@ -17,10 +17,11 @@ pub mod png;
 pub mod run;
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use clap::Args;
 
-use super::{JobMode, OutputFile, Report, Steps};
+use super::{JobMode, OutputFile, OutputPath, Report, Steps};
 use crate::sim::{Settings, SimError};
 use cell::Verdict;
 use grid::{Axis, Param, Scale, Shard, parse_axis, parse_shard};
@@ -199,21 +200,18 @@ impl JobMode for GainMap {
         &self,
         cli: &SweepCli,
         _params: &SweepParams,
-        o: &SweepOutcome,
+        o: &Arc<SweepOutcome>,
     ) -> Result<Vec<OutputFile>, String> {
         let mut files = Vec::new();
         if let Some(path) = &cli.csv {
-            files.push(OutputFile {
-                path: path.clone(),
-                bytes: doc::csv(&doc::SweepDoc::new(o)).into_bytes(),
-            });
+            files.push(OutputFile::bytes(
+                OutputPath::File(path.clone()),
+                doc::csv(&doc::SweepDoc::new(o)).into_bytes(),
+            ));
         }
         if let Some(path) = &cli.png {
             let bytes = png::render(o).map_err(|e| format!("cannot draw the map: {e}"))?;
-            files.push(OutputFile {
-                path: path.clone(),
-                bytes,
-            });
+            files.push(OutputFile::bytes(OutputPath::File(path.clone()), bytes));
         }
         Ok(files)
     }

@@ -35,6 +35,29 @@ pub struct VariabilityOutcome {
     pub dt: f64,
 }
 
+impl VariabilityOutcome {
+    /// One row per case as CSV: its initial posture q⁰ [rad] and how far its start point
+    /// lies from x(q(0)) [m].
+    pub fn cases_csv(&self) -> String {
+        let r = &self.result;
+        let joints = r.initial_postures.first().map_or(0, Vec::len);
+        let mut s = String::from("case");
+        for i in 1..=joints {
+            s.push_str(&format!(",q0_{i}_rad"));
+        }
+        s.push_str(",start_offset_m\n");
+        for (c, q) in r.initial_postures.iter().enumerate() {
+            s.push_str(&(c + 1).to_string());
+            for v in q {
+                s.push_str(&format!(",{v}"));
+            }
+            let offset = r.start_offsets.get(c).copied().unwrap_or(f64::NAN);
+            s.push_str(&format!(",{offset}\n"));
+        }
+        s
+    }
+}
+
 /// Learns every case and keeps each one's endpoint path.
 pub fn cases(
     settings: &Settings,

@@ -14,7 +14,7 @@ pub mod space;
 use egui_plot::{Line, LineStyle};
 use glam::Vec2;
 
-use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::app::mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::handwriting::{
     Handwriting, HandwritingOutcome, HandwritingParams, with_surface,
 };
@@ -357,6 +357,15 @@ fn ink(
     }
 }
 
+/// The force the ink's width is scaled by: the largest f_d [N].
+fn force_scale(task: &crate::sim::task::handwriting::HandwritingTask) -> f64 {
+    task.pressing_force
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(1e-9)
+}
+
 /// The unrolled paper: the target and the ink of every trial mapped back through the
 /// surface's chart (u to the writer's right, v away from the writer), in metres.
 /// Only the first `shown` trials are drawn (all when larger).
@@ -365,12 +374,7 @@ pub fn paper_scene(o: &HandwritingOutcome, shown: usize) -> Scene {
     let run = &o.run;
     let task = &run.task;
     let surf = &task.surface;
-    let f_ref = task
-        .pressing_force
-        .iter()
-        .cloned()
-        .fold(0.0, f64::max)
-        .max(1e-9);
+    let f_ref = force_scale(task);
     let k = run.trials.len();
     let unrolled = |x: &nalgebra::Vector3<f64>| v2(surf.unchart(x));
     let target: Vec<Vec2> = (0..=task.steps)
@@ -418,8 +422,8 @@ impl JobModeView for Handwriting {
         paper_scene(o, usize::MAX)
     }
 
-    fn table_csv(&self, _p: &HandwritingParams, o: &HandwritingOutcome) -> Option<String> {
-        Some(crate::experiments::handwriting::csv::metrics(&o.run))
+    fn table_csv(&self) -> Option<TableCsv<Self>> {
+        Some(|_, o| crate::experiments::handwriting::csv::metrics(&o.run))
     }
 
     fn own_canvas(

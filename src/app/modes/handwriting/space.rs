@@ -19,9 +19,9 @@ use crate::render::space::{
 use crate::view::modes::case_colour;
 
 /// Ink [m] at the largest desired pressing force; it scales with f.
-pub const INK_WIDTH: f32 = 1.6e-3;
+const INK_WIDTH: f32 = 1.6e-3;
 /// The pressing-force arrow's length at the largest desired force [m].
-pub const ARROW_LENGTH: f32 = 0.04;
+const ARROW_LENGTH: f32 = 0.04;
 /// Radii of the upper arm, forearm and hand + pen [m].
 const LINK_RADII: [f32; 3] = [0.016, 0.012, 0.006];
 /// Grid points of the sheet along each chart direction.
@@ -101,12 +101,7 @@ pub fn space_scene(o: &HandwritingOutcome, shown: usize, camera: OrbitCamera) ->
     });
 
     // The ink of each trial shown, later trials on top.
-    let f_ref = task
-        .pressing_force
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
-        .max(1e-9);
+    let f_ref = super::force_scale(task);
     let k = run.trials.len();
     for (j, tr) in run.trials.iter().take(shown).enumerate() {
         let lift = 1.5e-4 + 4e-5 * j as f32;

@@ -9,7 +9,7 @@ mod map;
 use egui::{Color32, Pos2};
 use egui_plot::{Line, Plot, PlotPoints};
 
-use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::app::mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::sweep::cell::{Cell, Verdict};
 use crate::experiments::sweep::colour::{FAILED, INK};
 use crate::experiments::sweep::grid::{Axis, MAX_COUNT, Param, Scale};
@@ -217,10 +217,10 @@ impl JobModeView for GainMap {
     }
 
     /// One row per cell (the CLI's `--csv`).
-    fn table_csv(&self, _params: &SweepParams, outcome: &Self::Outcome) -> Option<String> {
-        Some(crate::experiments::sweep::doc::csv(
-            &crate::experiments::sweep::doc::SweepDoc::new(outcome),
-        ))
+    fn table_csv(&self) -> Option<TableCsv<Self>> {
+        Some(|_, o| {
+            crate::experiments::sweep::doc::csv(&crate::experiments::sweep::doc::SweepDoc::new(o))
+        })
     }
 
     fn initial_params(&self, _base: &Settings) -> SweepParams {

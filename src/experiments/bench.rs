@@ -1,0 +1,44 @@
+//! The experiments `bernstein bench` and the browser's `?bench` time, written once.
+
+use crate::sim::paper::handwriting::HandwritingRun;
+use crate::sim::task::handwriting_presets;
+use crate::sim::task::spec::CurveSpec;
+use crate::sim::task::written;
+use crate::sim::{Session4, SimError, presets};
+
+/// Ideal signal + `trials` trials of the paper preset; returns the final RMS error [m].
+pub fn paper_experiment(trials: usize) -> Result<f64, SimError> {
+    let mut s = Session4::new(&presets::paper())?;
+    s.run(trials)?;
+    Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
+}
+
+/// Ideal signal + `trials` trials of the handwriting table preset; returns the final RMS
+/// tangential error [m].
+pub fn handwriting_experiment(trials: usize) -> Result<f64, SimError> {
+    let mut r = HandwritingRun::new(&handwriting_presets::default_settings())?;
+    r.run(trials)?;
+    Ok(r.metrics()
+        .last()
+        .map_or(f64::NAN, |m| m.rms_tangential_err))
+}
+
+/// What the app does between the release of a drawn stroke and its first learnt trial:
+/// the stroke (a loop of 25 points near the α, as the browser test draws it) becomes the
+/// curve with its suggested duration, is validated, and the ideal signal and trial 1 are
+/// computed. Returns trial 1's RMS error [m].
+pub fn stroke_to_first_trial() -> Result<f64, SimError> {
+    let stroke: Vec<[f64; 2]> = (0..=24)
+        .map(|k| {
+            let a = k as f64 / 24.0 * std::f64::consts::TAU;
+            [-0.02 + 0.03 * a.sin(), 0.33 - 0.02 * (1.0 - a.cos())]
+        })
+        .collect();
+    let strokes = vec![stroke];
+    let mut settings = presets::paper();
+    settings.task.duration = written::suggested_duration(&strokes)?;
+    settings.task.curve = CurveSpec::Strokes { strokes };
+    let mut s = Session4::new(&settings)?;
+    s.run(1)?;
+    Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
+}
