@@ -6,18 +6,16 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the images before committing.
 #![cfg(feature = "app")]
 
+mod common;
+
 use bernstein::registry;
-use bernstein::render::OffscreenRenderer;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::sim::presets;
 use glam::UVec2;
 
 #[test]
 fn each_registered_mode_canvas_from_its_defaults() {
-    let mut renderer = match OffscreenRenderer::new() {
-        Ok(r) => r,
-        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
-    };
+    let mut renderer = common::offscreen();
     let settings = presets::paper();
     let viewport = UVec2::new(960, 540);
     let mut failures = Vec::new();

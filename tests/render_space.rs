@@ -4,6 +4,8 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the images before committing.
 #![cfg(feature = "app")]
 
+mod common;
+
 use bernstein::app::modes::handwriting::paper_scene;
 use bernstein::app::modes::handwriting::space::{fitted_camera, space_scene};
 use bernstein::experiments::handwriting::HandwritingOutcome;
@@ -16,9 +18,7 @@ use bernstein::view::modes::fit_camera;
 use glam::{UVec2, Vec2, Vec3};
 
 fn renderer() -> OffscreenRenderer {
-    OffscreenRenderer::new().unwrap_or_else(|e| {
-        panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}")
-    })
+    common::offscreen()
 }
 
 const PAPER: [f32; 4] = [1.0, 1.0, 1.0, 1.0];

@@ -7,12 +7,13 @@
 //! cancelled. Refresh the reference with `UPDATE_SNAPSHOTS=1` and look at it.
 #![cfg(feature = "app")]
 
+mod common;
+
 use std::path::Path;
 
 use bernstein::app::export::{GifJob, GifPoll};
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::experiments::learning::csv::METRICS_HEADER;
-use bernstein::render::OffscreenRenderer;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::sim::{Settings, presets};
 use bernstein::view::record::RecordSpec;
@@ -22,47 +23,16 @@ use egui_kittest::kittest::Queryable;
 const SIZE: [f32; 2] = [1100.0, 720.0];
 
 fn harness(settings: Settings, trials: usize, dir: &Path) -> Harness<'static, BernsteinApp> {
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    bernstein::render::register(&render_state);
+    let render_state = common::app::render_state();
     let mut app = BernsteinApp::from_init(AppInit::new(settings, false))
         .with_trials(trials)
         .with_gpu(render_state.device.clone(), render_state.queue.clone());
     app.export_ui_mut().destination.dir = dir.display().to_string();
-    Harness::builder()
-        .with_size(SIZE)
-        .with_theme(egui::Theme::Light)
-        .with_max_steps(50)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            render_state,
-        ))
-        .build_ui_state(
-            |ui, app: &mut BernsteinApp| {
-                let ctx = ui.ctx().clone();
-                let mut root = egui::Ui::new(
-                    ctx.clone(),
-                    egui::Id::unique("app_root"),
-                    egui::UiBuilder::new()
-                        .layer_id(egui::LayerId::background())
-                        .max_rect(ctx.content_rect()),
-                );
-                app.frame(&mut root);
-            },
-            app,
-        )
+    common::app::harness(SIZE, render_state, app)
 }
 
 fn settle(h: &mut Harness<'_, BernsteinApp>) {
-    for _ in 0..100 {
-        h.step();
-        if !h.state().is_busy() {
-            break;
-        }
-    }
-    assert!(!h.state().is_busy());
-    h.run_steps(3);
+    common::app::settle(h, 100);
 }
 
 /// Opens the Export menu and clicks the item whose label contains `item`; steps until
@@ -154,10 +124,7 @@ fn the_canvas_png_is_read_back_from_the_app_device_and_matches_the_reference() {
     let png = image::open(&path).unwrap().into_rgba8();
     assert_eq!((png.width(), png.height()), (size.x, size.y));
     // The same pixels as an offscreen render of the scene shown.
-    let mut offscreen = match OffscreenRenderer::new() {
-        Ok(r) => r,
-        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
-    };
+    let mut offscreen = common::offscreen();
     let shown = h.state().current_view().export_scene().unwrap();
     assert_eq!(offscreen.render(&shown).unwrap(), png);
     let reference = concat!(
@@ -279,12 +246,7 @@ fn a_job_mode_exports_its_own_table() {
     let mut h = harness(presets::paper(), 0, tmp.path());
     settle(&mut h);
     assert!(h.state_mut().set_mode("variability"));
-    for _ in 0..400 {
-        h.step();
-        if h.state().current_view().has_result() && !h.state().current_view().is_busy() {
-            break;
-        }
-    }
+    common::app::settle_mode(&mut h, 400);
     let cases = h
         .state()
         .view_as::<JobView<Variability>>()
@@ -306,10 +268,7 @@ fn a_job_mode_exports_its_own_table() {
 fn a_readback_too_large_for_the_device_is_an_error_not_a_panic() {
     use bernstein::render::readback::readback_config;
     use bernstein::render::{Camera2d, PendingImage, Renderer, Scene};
-    let offscreen = match OffscreenRenderer::new() {
-        Ok(r) => r,
-        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
-    };
+    let offscreen = common::offscreen();
     let (device, queue) = (offscreen.device(), offscreen.queue());
     let mut renderer = Renderer::new(device, readback_config());
     let max = device.limits().max_texture_dimension_2d;
@@ -341,14 +300,8 @@ fn the_3d_view_of_handwriting_as_png_is_the_offscreen_depth_pass() {
     let mut h = harness(presets::paper(), 0, tmp.path());
     settle(&mut h);
     h.state_mut().set_mode("handwriting");
-    for _ in 0..100 {
-        h.step();
-        let v = h.state().current_view();
-        if !v.is_busy() && v.has_result() {
-            break;
-        }
-    }
-    h.run_steps(3);
+    common::app::settle_mode(&mut h, 100);
+    h.run_steps(1);
     let space = h
         .state()
         .current_view()
@@ -362,10 +315,7 @@ fn the_3d_view_of_handwriting_as_png_is_the_offscreen_depth_pass() {
         .into_rgba8();
     assert_eq!((png.width(), png.height()), (size.x, size.y));
     // The same picture as the offscreen depth pass of the scene shown.
-    let mut offscreen = match OffscreenRenderer::new() {
-        Ok(r) => r,
-        Err(e) => panic!("offscreen renderer unavailable (install mesa-vulkan-drivers): {e}"),
-    };
+    let mut offscreen = common::offscreen();
     let shown = h.state().current_view().export_space_scene().unwrap();
     let reference = offscreen.render_space(&shown).unwrap();
     let differing = png

@@ -7,6 +7,9 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the image before committing.
 #![cfg(feature = "app")]
 
+mod common;
+use common::app::{settle, settle_mode};
+
 use bernstein::app::mode_view::JobView;
 use bernstein::app::mode_view::{JobModeView, ModeView};
 use bernstein::app::{AppInit, BernsteinApp};
@@ -25,50 +28,8 @@ use egui_kittest::kittest::Queryable;
 const SIZE: [f32; 2] = [1280.0, 800.0];
 
 fn harness(settings: Settings, trials: usize) -> Harness<'static, BernsteinApp> {
-    // The harness's own wgpu state, with our canvas renderer registered in it (what
-    // `BernsteinApp::new` does with eframe's).
-    let render_state = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    bernstein::render::register(&render_state);
-    let init = AppInit::new(settings, false);
-    let app = BernsteinApp::from_init(init).with_trials(trials);
-    Harness::builder()
-        .with_size(SIZE)
-        .with_theme(egui::Theme::Light)
-        .with_max_steps(50)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
-            render_state,
-        ))
-        .build_ui_state(
-            |ui, app: &mut BernsteinApp| {
-                // The app lays out the whole window, as under eframe: give it a root `Ui`
-                // over the full screen instead of the harness's framed one.
-                let ctx = ui.ctx().clone();
-                let mut root = egui::Ui::new(
-                    ctx.clone(),
-                    egui::Id::unique("app_root"),
-                    egui::UiBuilder::new()
-                        .layer_id(egui::LayerId::background())
-                        .max_rect(ctx.content_rect()),
-                );
-                app.frame(&mut root);
-            },
-            app,
-        )
-}
-
-/// Steps frames until the app has nothing queued (at most `max` frames).
-fn settle(h: &mut Harness<'_, BernsteinApp>, max: usize) {
-    for _ in 0..max {
-        h.step();
-        if !h.state().is_busy() {
-            break;
-        }
-    }
-    assert!(!h.state().is_busy(), "still busy after {max} frames");
-    h.run_steps(3);
+    let app = BernsteinApp::from_init(AppInit::new(settings, false)).with_trials(trials);
+    common::app::harness(SIZE, common::app::render_state(), app)
 }
 
 #[test]
@@ -294,18 +255,6 @@ fn a_relearn_that_fails_is_tried_again_after_the_next_change() {
 }
 
 /// Steps frames until the current mode has a finished run (at most `max` frames).
-fn settle_mode(h: &mut Harness<'_, BernsteinApp>, max: usize) {
-    for _ in 0..max {
-        h.step();
-        let v = h.state().current_view();
-        if !v.is_busy() && (v.has_result() || v.error().is_some()) {
-            h.run_steps(2);
-            return;
-        }
-    }
-    panic!("no result of {:?} after {max} frames", h.state().mode());
-}
-
 fn reach_view<'a>(h: &'a Harness<'_, BernsteinApp>) -> &'a JobView<Reach> {
     h.state()
         .view_as::<JobView<Reach>>()

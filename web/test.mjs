@@ -182,13 +182,19 @@ try {
   // Export: the menu's "Settings TOML" downloads the settings (a Blob and an anchor; the
   // download event of the page), the preset file of these settings.
   {
-    const [x, y] = centre(s.export_button);
-    await page.mouse.click(x, y);
-    s = await waitFor("the Export menu", (s) => s.export_settings, 10000);
-    // The menu's first frame only sizes it: read where its items are once it shows.
-    await page.waitForTimeout(300);
-    s = await probe();
-    const [sx, sy] = centre(s.export_settings);
+    // Opens the Export menu and answers where its item `key` is. The probe keeps an
+    // item's place from the last opening: wait for frames painted after this click, and
+    // (the menu's first frame only sizes it) read the place once it shows.
+    const openExportItem = async (label, key) => {
+      const [bx, by] = centre(s.export_button);
+      const f0 = (await probe()).frames;
+      await page.mouse.click(bx, by);
+      await waitFor(label, (s) => s[key] && s.frames > f0, 10000);
+      await page.waitForTimeout(300);
+      s = await probe();
+      return centre(s[key]);
+    };
+    const [sx, sy] = await openExportItem("the Export menu", "export_settings");
     const [download] = await Promise.all([
       page.waitForEvent("download", { timeout: 20000 }),
       page.mouse.click(sx, sy),
@@ -205,15 +211,7 @@ try {
 
     // The canvas as PNG: rendered on the page's own GPU device and read back across
     // frames (the browser cannot block on it), then downloaded.
-    const [bx, by] = centre(s.export_button);
-    // The probe keeps the item's place from the last opening: wait for frames painted
-    // after this click, so the menu is open again when its item is clicked.
-    const f0 = (await probe()).frames;
-    await page.mouse.click(bx, by);
-    s = await waitFor("the Export menu again", (s) => s.export_png && s.frames > f0, 10000);
-    await page.waitForTimeout(300);
-    s = await probe();
-    const [px, py] = centre(s.export_png);
+    const [px, py] = await openExportItem("the Export menu again", "export_png");
     await page.mouse.move(px, py);
     await page.waitForTimeout(200);
     const [pngDownload] = await Promise.all([
@@ -239,12 +237,7 @@ try {
     // Record GIF: the recording runs time-sliced in the page's frames (a frame rendered
     // and read back per app frame), shows its progress, and is downloaded at the end.
     {
-      const [gx, gy] = centre(s.export_button);
-      await page.mouse.click(gx, gy);
-      await waitFor("the Export menu once more", (s) => s.export_gif, 10000);
-      await page.waitForTimeout(300);
-      s = await probe();
-      const [rx, ry] = centre(s.export_gif);
+      const [rx, ry] = await openExportItem("the Export menu once more", "export_gif");
       await page.mouse.move(rx, ry);
       await page.waitForTimeout(200);
       const g0 = Date.now();
