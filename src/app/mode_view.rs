@@ -292,7 +292,7 @@ pub trait JobModeView: JobMode + Sized {
         &self,
         _ui: &mut egui::Ui,
         rect: Rect,
-        _outcome: &Self::Outcome,
+        _outcome: &Arc<Self::Outcome>,
         _params: &Self::Params,
     ) -> (Rect, Option<Arc<SpaceScene>>) {
         (rect, None)

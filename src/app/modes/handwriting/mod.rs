@@ -430,7 +430,7 @@ impl JobModeView for Handwriting {
         &self,
         ui: &mut egui::Ui,
         rect: egui::Rect,
-        o: &HandwritingOutcome,
+        o: &std::sync::Arc<HandwritingOutcome>,
         _p: &HandwritingParams,
     ) -> (
         egui::Rect,

@@ -187,11 +187,24 @@ pub fn fitted_camera(scene: &SpaceScene, viewport: UVec2) -> OrbitCamera {
 }
 
 /// What the 3-D canvas keeps between frames (in egui's memory): the camera once the user
-/// moved it (`None`: fitted every frame) and the surface it was fitted to.
+/// moved it (`None`: the fitted one), the surface it was fitted to, and the scene built
+/// for the outcome shown with its fitted camera (rebuilt only when they change).
 #[derive(Clone, Debug, Default)]
 struct Orbit {
     camera: Option<OrbitCamera>,
     surface: String,
+    built: Option<Built>,
+}
+
+/// A scene built for `outcome` with its first `shown` trials, and the camera fitted to it
+/// at `viewport`.
+#[derive(Clone, Debug)]
+struct Built {
+    outcome: Arc<HandwritingOutcome>,
+    shown: usize,
+    scene: Arc<SpaceScene>,
+    viewport: UVec2,
+    fitted: OrbitCamera,
 }
 
 /// The 3-D canvas in `rect`, with its camera controls; returns the scene drawn (for the
@@ -199,7 +212,7 @@ struct Orbit {
 pub fn canvas(
     ui: &mut egui::Ui,
     rect: Rect,
-    o: &HandwritingOutcome,
+    o: &Arc<HandwritingOutcome>,
     shown: usize,
 ) -> Arc<SpaceScene> {
     let id = egui::Id::unique("handwriting_orbit");
@@ -209,12 +222,34 @@ pub fn canvas(
     let mut orbit: Orbit = ui.data(|d| d.get_temp(id)).unwrap_or_default();
     if orbit.surface != surface {
         orbit = Orbit {
-            camera: None,
             surface,
+            ..Orbit::default()
         };
     }
-    let mut scene = space_scene(o, shown, OrbitCamera::new(Vec3::ZERO, 1.0, viewport));
-    let fitted = fitted_camera(&scene, viewport);
+    let built = match orbit.built.take() {
+        Some(b) if Arc::ptr_eq(&b.outcome, o) && b.shown == shown => {
+            if b.viewport == viewport {
+                b
+            } else {
+                Built {
+                    fitted: fitted_camera(&b.scene, viewport),
+                    viewport,
+                    ..b
+                }
+            }
+        }
+        _ => {
+            let scene = space_scene(o, shown, OrbitCamera::new(Vec3::ZERO, 1.0, viewport));
+            Built {
+                outcome: Arc::clone(o),
+                shown,
+                fitted: fitted_camera(&scene, viewport),
+                scene: Arc::new(scene),
+                viewport,
+            }
+        }
+    };
+    let fitted = built.fitted;
     let mut camera = orbit.camera.unwrap_or(fitted).with_viewport(viewport);
 
     let resp = ui.interact(rect, id, Sense::click_and_drag());
@@ -241,8 +276,10 @@ pub fn canvas(
             orbit.camera = Some(camera);
         }
     }
+    let mut scene = (*built.scene).clone();
     scene.camera = camera.with_viewport(viewport);
     let scene = Arc::new(scene);
+    orbit.built = Some(built);
     ui.painter()
         .add(SpaceCallback::paint_shared(rect, Arc::clone(&scene)));
     let button = Rect::from_min_size(
