@@ -47,6 +47,8 @@ pub fn record(a: &RecordArgs) -> Result<()> {
         speed: a.speed,
         size: UVec2::new(a.width, a.height),
     };
+    // Checked here as well as in `Recording::new`: a bad size or rate is named before a
+    // bad preset is.
     spec.check()?;
     let settings = a.settings.load()?;
     let mut rec = Recording::new(&settings, spec)?;

@@ -80,10 +80,11 @@ impl Mesh {
         let n = s.rows * s.cols;
         if s.rows < 2 || s.cols < 2 || s.positions.len() != n || s.normals.len() != n {
             log::warn!(
-                "render: a sheet of {}×{} with {} points skipped",
+                "render: a sheet of {}×{} with {} points and {} normals skipped",
                 s.rows,
                 s.cols,
-                n
+                s.positions.len(),
+                s.normals.len()
             );
             return;
         }
