@@ -319,8 +319,22 @@ impl BernsteinApp {
         }
     }
 
-    /// One frame, everything but the automation.
+    /// One frame, everything but the automation, painting the panels' background.
     pub fn frame(&mut self, ui: &mut egui::Ui) {
+        self.frame_on(ui, false);
+    }
+
+    /// One frame; `cleared` says the window was cleared to the panels' colour
+    /// ([`eframe::App::clear_color`] below), so that the panels paint no fill of their
+    /// own. On a software rasteriser (the browser without a GPU) every pixel an egui
+    /// shape covers is blended through a texture lookup, while the clear is a memset.
+    pub fn frame_on(&mut self, ui: &mut egui::Ui, cleared: bool) {
+        let panel_frame = egui::Frame::side_top_panel(ui.style());
+        let panel_frame = if cleared {
+            panel_frame.fill(egui::Color32::TRANSPARENT)
+        } else {
+            panel_frame
+        };
         let ctx = ui.ctx().clone();
         for v in &mut self.views {
             v.poll();
@@ -332,6 +346,7 @@ impl BernsteinApp {
         let modes: Vec<&'static dyn DynMode> = self.views.iter().map(|v| v.mode()).collect();
         let mut asked = None;
         egui::Panel::top("mode_bar")
+            .frame(panel_frame)
             .resizable(false)
             .show(ui, |ui| {
                 ui.horizontal(|ui| {
@@ -352,10 +367,12 @@ impl BernsteinApp {
         let view = &mut self.views[self.current];
         view.begin_frame(&ctx, dt);
         egui::Panel::bottom("status_bar")
+            .frame(panel_frame)
             .resizable(false)
             .show(ui, |ui| view.status(ui));
         let settings = &mut self.settings;
         egui::Panel::left("controls")
+            .frame(panel_frame)
             .resizable(true)
             .default_size(340.0)
             .min_size(260.0)
@@ -382,6 +399,7 @@ impl BernsteinApp {
                     });
             });
         egui::Panel::bottom("plots")
+            .frame(panel_frame)
             .resizable(true)
             .default_size(260.0)
             .min_size(120.0)
@@ -399,10 +417,16 @@ impl BernsteinApp {
 }
 
 impl eframe::App for BernsteinApp {
+    /// The panels' colour, opaque: the panels paint no fill of their own (see
+    /// [`BernsteinApp::frame_on`]).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         #[cfg(target_arch = "wasm32")]
         self.web_frame_start();
-        self.frame(ui);
+        self.frame_on(ui, true);
         #[cfg(target_arch = "wasm32")]
         self.web_frame_end(ui.ctx());
         #[cfg(not(target_arch = "wasm32"))]

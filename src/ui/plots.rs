@@ -64,8 +64,8 @@ pub(crate) const JOINT: [Color32; 4] = [
     Color32::from_rgb(0x2a, 0x9d, 0x4a),
     Color32::from_rgb(0x8e, 0x44, 0xad),
 ];
-/// Most points drawn per line (signals are subsampled evenly).
-const MAX_POINTS: usize = 1000;
+/// Most samples of a signal [`series`] looks at (longer ones are subsampled evenly first).
+const MAX_POINTS: usize = 20_000;
 
 /// The bottom panel: the error plot on the left, the tabbed time plots on the right.
 pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
@@ -281,16 +281,86 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
     });
 }
 
-/// Evenly subsampled (t, y) points of a signal.
-pub(crate) fn series(t: &[f64], n: usize, y: impl Fn(usize) -> f64) -> PlotPoints<'static> {
+/// The (t, y) points of a signal as plot `p` draws them: the polyline simplified
+/// (Douglas–Peucker, `simplify-polyline`) to within [`SIMPLIFY_PX`] of every sample at the
+/// plot's scale, so that a smooth 2 001-sample signal becomes a few dozen segments. The
+/// scale is the finer of the plot's last bounds (zoomed in: more points) and the signal's
+/// own extent (the bounds not fitted yet). Non-finite samples stay gaps.
+pub(crate) fn series(
+    p: &egui_plot::PlotUi<'_>,
+    t: &[f64],
+    n: usize,
+    y: impl Fn(usize) -> f64,
+) -> PlotPoints<'static> {
     let step = n.div_ceil(MAX_POINTS).max(1);
-    let mut idx: Vec<usize> = (0..n).step_by(step).collect();
-    if n > 0 && idx.last() != Some(&(n - 1)) {
-        idx.push(n - 1);
+    let mut idx: Vec<usize> = (0..n.min(t.len())).step_by(step).collect();
+    if let Some(&last) = idx.last()
+        && last + 1 < n.min(t.len())
+    {
+        idx.push(n.min(t.len()) - 1);
     }
-    idx.into_iter()
-        .filter_map(|i| t.get(i).map(|&ti| [ti, y(i)]))
-        .collect()
+    let samples: Vec<[f64; 2]> = idx.into_iter().map(|i| [t[i], y(i)]).collect();
+    let transform = p.transform();
+    let (frame, bounds) = (transform.frame(), transform.bounds());
+    let px = [f64::from(frame.width()), f64::from(frame.height())];
+    let shown = [bounds.width(), bounds.height()];
+    let sc = std::array::from_fn(|a| per_pixel(&samples, a, shown[a], px[a]));
+    simplified(&samples, sc).into()
+}
+
+/// Largest distance [px] of a sample from the simplified line of [`series`].
+const SIMPLIFY_PX: f64 = 0.2;
+
+/// Data units per pixel along axis `a`: the finer of the shown range and the signal's
+/// own over `px` pixels (1 where neither is a positive number).
+fn per_pixel(samples: &[[f64; 2]], a: usize, shown: f64, px: f64) -> f64 {
+    let (lo, hi) = samples
+        .iter()
+        .map(|s| s[a])
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    let own = hi - lo;
+    let range = match (own > 0.0, shown > 0.0 && shown.is_finite()) {
+        (true, true) => own.min(shown),
+        (true, false) => own,
+        (false, true) => shown,
+        (false, false) => return 1.0,
+    };
+    let scale = range / px.max(1.0);
+    if scale > 0.0 && scale.is_finite() {
+        scale
+    } else {
+        1.0
+    }
+}
+
+/// `samples` simplified to within [`SIMPLIFY_PX`] at `scale` data units per pixel, each
+/// run of finite samples on its own, the runs joined by a gap.
+fn simplified(samples: &[[f64; 2]], scale: [f64; 2]) -> Vec<[f64; 2]> {
+    use simplify_polyline::{Point, simplify};
+    let mut out = Vec::new();
+    for run in samples.split(|s| !(s[0].is_finite() && s[1].is_finite())) {
+        if run.is_empty() {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push([run[0][0], f64::NAN]);
+        }
+        let px: Vec<Point<2, f64>> = run
+            .iter()
+            .map(|s| Point {
+                vec: [s[0] / scale[0], s[1] / scale[1]],
+            })
+            .collect();
+        out.extend(
+            simplify(&px, SIMPLIFY_PX, false)
+                .iter()
+                .map(|q| [q.vec[0] * scale[0], q.vec[1] * scale[1]]),
+        );
+    }
+    out
 }
 
 fn no_record_note(ui: &mut egui::Ui, d: &PlotData<'_>) -> bool {
@@ -338,7 +408,7 @@ fn signal_plots(ui: &mut egui::Ui, d: &PlotData<'_>) {
                                 p.line(
                                     Line::new(
                                         format!("v_d,{name} (ideal)"),
-                                        series(&id.t, id.v.len(), |i| id.v[i][c]),
+                                        series(p, &id.t, id.v.len(), |i| id.v[i][c]),
                                     )
                                     .color(IDEAL)
                                     .style(LineStyle::dashed_dense())
@@ -350,7 +420,7 @@ fn signal_plots(ui: &mut egui::Ui, d: &PlotData<'_>) {
                                     p.line(
                                         Line::new(
                                             format!("(J+)^T g_{name}: gravity's share of v_d"),
-                                            series(&id.t, g.len(), |i| g[i][c]),
+                                            series(p, &id.t, g.len(), |i| g[i][c]),
                                         )
                                         .color(GRAVITY)
                                         .style(LineStyle::dotted_dense())
@@ -361,7 +431,7 @@ fn signal_plots(ui: &mut egui::Ui, d: &PlotData<'_>) {
                             p.line(
                                 Line::new(
                                     format!("v_{k},{name} (learned in trial {k})"),
-                                    series(&rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
+                                    series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
                                 )
                                 .color(COMPONENT[c])
                                 .width(2.0),
@@ -392,7 +462,7 @@ fn over_trials_plot(ui: &mut egui::Ui, d: &PlotData<'_>, c: usize) {
                 p.line(
                     Line::new(
                         format!("k = {}", rec.trial),
-                        series(&rec.t, rec.v_next.len(), |i| rec.v_next[i][c.min(1)]),
+                        series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c.min(1)]),
                     )
                     .color(col)
                     .width(if j + 1 == n { 2.2 } else { 1.4 }),
@@ -402,7 +472,7 @@ fn over_trials_plot(ui: &mut egui::Ui, d: &PlotData<'_>, c: usize) {
                 p.line(
                     Line::new(
                         "v_d (ideal)",
-                        series(&id.t, id.v.len(), |i| id.v[i][c.min(1)]),
+                        series(p, &id.t, id.v.len(), |i| id.v[i][c.min(1)]),
                     )
                     .color(IDEAL)
                     .style(LineStyle::dashed_dense())
@@ -428,7 +498,7 @@ fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
                 p.line(
                     Line::new(
                         format!("q{} (trial {k})", j + 1),
-                        series(&rec.t, rec.q.len(), |i| rec.q[i][j].to_degrees()),
+                        series(p, &rec.t, rec.q.len(), |i| rec.q[i][j].to_degrees()),
                     )
                     .color(colour)
                     .width(1.8),
@@ -437,7 +507,7 @@ fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
                     p.line(
                         Line::new(
                             "q_d, ideal (dashed)",
-                            series(&id.t, id.q.len(), |i| id.q[i][j].to_degrees()),
+                            series(p, &id.t, id.q.len(), |i| id.q[i][j].to_degrees()),
                         )
                         .color(colour.gamma_multiply(0.7))
                         .style(LineStyle::dashed_dense())
@@ -452,6 +522,68 @@ fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Distance from p to the segment ab.
+    fn to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l2 = dx * dx + dy * dy;
+        let u = if l2 > 0.0 {
+            (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (p[0] - a[0] - u * dx).hypot(p[1] - a[1] - u * dy)
+    }
+
+    #[test]
+    fn a_simplified_signal_stays_within_a_fraction_of_a_pixel_of_every_sample() {
+        // v(t) like Fig. 6 at 1 ms on a 250 × 200 px plot: a few dozen points remain,
+        // and every sample is within SIMPLIFY_PX (measured in pixels) of the drawn line.
+        let samples: Vec<[f64; 2]> = (0..=2000)
+            .map(|i| {
+                let t = i as f64 * 1e-3;
+                [t, 2.0 * (7.0 * t).sin() * (-(t - 1.0).powi(2)).exp()]
+            })
+            .collect();
+        let scale = [
+            per_pixel(&samples, 0, 2.2, 250.0),
+            per_pixel(&samples, 1, 4.5, 200.0),
+        ];
+        let out = simplified(&samples, scale);
+        assert!(out.len() < 120, "{} points kept", out.len());
+        assert_eq!(out.first(), samples.first());
+        let px = |p: [f64; 2]| [p[0] / scale[0], p[1] / scale[1]];
+        for s in &samples {
+            let d = out
+                .windows(2)
+                .map(|w| to_segment(px(*s), px(w[0]), px(w[1])))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d <= 2.0 * SIMPLIFY_PX,
+                "sample {s:?} is {d} px from the line"
+            );
+        }
+        // Zoomed in 10× (the plot shows a tenth of the signal's height): more points.
+        let zoomed = [scale[0], per_pixel(&samples, 1, 0.45, 200.0)];
+        assert!(simplified(&samples, zoomed).len() > out.len());
+    }
+
+    #[test]
+    fn non_finite_samples_stay_gaps_and_degenerate_axes_do_not_divide_by_zero() {
+        let samples = vec![
+            [0.0, 1.0],
+            [1.0, 1.0],
+            [2.0, f64::NAN],
+            [3.0, 1.0],
+            [4.0, 1.0],
+        ];
+        // A flat signal and no shown range: one data unit per pixel.
+        assert_eq!(per_pixel(&samples, 1, f64::NAN, 200.0), 1.0);
+        let out = simplified(&samples, [0.01, 1.0]);
+        assert_eq!(out.len(), 5, "{out:?}");
+        assert!(out[2][1].is_nan(), "the gap is kept: {out:?}");
+        assert!(out.iter().filter(|p| p[1].is_finite()).all(|p| p[1] == 1.0));
+    }
 
     #[test]
     fn log_axis_labels() {

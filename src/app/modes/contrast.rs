@@ -86,7 +86,7 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
                         p.line(
                             Line::new(
                                 format!("q{} learnt (q_d)", j + 1),
-                                series(&id.t, id.q.len(), |i| id.q[i][j].to_degrees()),
+                                series(p, &id.t, id.q.len(), |i| id.q[i][j].to_degrees()),
                             )
                             .color(col)
                             .width(2.0),
@@ -95,7 +95,7 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
                     p.line(
                         Line::new(
                             "IK q_ik (dashed)",
-                            series(t, r.q_ik.len(), |i| r.q_ik[i][j].to_degrees()),
+                            series(p, t, r.q_ik.len(), |i| r.q_ik[i][j].to_degrees()),
                         )
                         .color(col.gamma_multiply(0.8))
                         .style(LineStyle::dashed_dense())
@@ -110,7 +110,7 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
                         p.line(
                             Line::new(
                                 format!("u{} learnt J^T v_d", j + 1),
-                                series(&id.t, c.ideal_torque.len(), |i| c.ideal_torque[i][j]),
+                                series(p, &id.t, c.ideal_torque.len(), |i| c.ideal_torque[i][j]),
                             )
                             .color(col)
                             .width(2.0),
@@ -119,7 +119,7 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
                     p.line(
                         Line::new(
                             "IK computed torque (dashed)",
-                            series(t, r.torque.len(), |i| r.torque[i][j]),
+                            series(p, t, r.torque.len(), |i| r.torque[i][j]),
                         )
                         .color(col.gamma_multiply(0.8))
                         .style(LineStyle::dashed_dense())

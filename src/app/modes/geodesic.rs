@@ -79,7 +79,7 @@ fn geodesic(ui: &mut egui::Ui, g: &GeodesicOutcome) {
                     p.line(
                         Line::new(
                             "½ (dq/ds)^T G (dq/ds) along the geodesic",
-                            series(s, n, |i| g.kinetic_energy[i]),
+                            series(p, s, n, |i| g.kinetic_energy[i]),
                         )
                         .color(colour32(GEODESIC_PATH))
                         .width(2.0),
@@ -91,7 +91,7 @@ fn geodesic(ui: &mut egui::Ui, g: &GeodesicOutcome) {
                     p.line(
                         Line::new(
                             format!("q{}", j + 1),
-                            series(s, n, |i| geo.q[i][j].to_degrees()),
+                            series(p, s, n, |i| geo.q[i][j].to_degrees()),
                         )
                         .color(c)
                         .width(1.8),

@@ -166,7 +166,7 @@ fn reach(ui: &mut egui::Ui, r: &ReachOutcome) {
         0 => {
             plot("reach_speed", "t [s]", "|dx/dt| [m/s]").show(ui, |p| {
                 p.line(
-                    Line::new("endpoint speed |dx/dt|", series(t, n, |i| run.speed[i]))
+                    Line::new("endpoint speed |dx/dt|", series(p, t, n, |i| run.speed[i]))
                         .color(colour32(REACH_PATH))
                         .width(2.0),
                 );
@@ -177,7 +177,7 @@ fn reach(ui: &mut egui::Ui, r: &ReachOutcome) {
                 p.line(
                     Line::new(
                         "endpoint acceleration |d²x/dt²|",
-                        series(t, n, |i| run.accel[i]),
+                        series(p, t, n, |i| run.accel[i]),
                     )
                     .color(colour32(GEODESIC_PATH))
                     .width(2.0),
@@ -187,15 +187,21 @@ fn reach(ui: &mut egui::Ui, r: &ReachOutcome) {
         _ => {
             plot("reach_energy", "t [s]", "E [J]").show(ui, |p| {
                 p.line(
-                    Line::new("E(t): kinetic + κ/2 |Δx|²", series(t, n, |i| run.energy[i]))
-                        .color(INK)
-                        .width(2.4),
+                    Line::new(
+                        "E(t): kinetic + κ/2 |Δx|²",
+                        series(p, t, n, |i| run.energy[i]),
+                    )
+                    .color(INK)
+                    .width(2.4),
                 );
                 p.line(
-                    Line::new("E(0) − ∫ dissipation (+ W)", series(t, n, |i| balance[i]))
-                        .color(colour32(GEODESIC_PATH))
-                        .style(LineStyle::dashed_loose())
-                        .width(1.6),
+                    Line::new(
+                        "E(0) − ∫ dissipation (+ W)",
+                        series(p, t, n, |i| balance[i]),
+                    )
+                    .color(colour32(GEODESIC_PATH))
+                    .style(LineStyle::dashed_loose())
+                    .width(1.6),
                 );
             });
         }

@@ -101,7 +101,7 @@ fn variability(ui: &mut egui::Ui, v: &VariabilityOutcome) {
                 p.line(
                     Line::new(
                         format!("joints q − q(0), trial {k}"),
-                        series(&t, n, |i| r.trial_series.joint_motion[i].to_degrees()),
+                        series(p, &t, n, |i| r.trial_series.joint_motion[i].to_degrees()),
                     )
                     .color(colour32(REACH_PATH))
                     .width(2.0),
@@ -110,7 +110,7 @@ fn variability(ui: &mut egui::Ui, v: &VariabilityOutcome) {
                 p.line(
                     Line::new(
                         "ideal q_d − q_d(0)",
-                        series(&t, m, |i| r.ideal_series.joint_motion[i].to_degrees()),
+                        series(p, &t, m, |i| r.ideal_series.joint_motion[i].to_degrees()),
                     )
                     .color(INK)
                     .style(LineStyle::dashed_dense())
@@ -124,7 +124,7 @@ fn variability(ui: &mut egui::Ui, v: &VariabilityOutcome) {
                     p.line(
                         Line::new(
                             format!("endpoint x − x(0), trial {k}"),
-                            series(&t, n, |i| r.trial_series.endpoint_path[i] * 1e3),
+                            series(p, &t, n, |i| r.trial_series.endpoint_path[i] * 1e3),
                         )
                         .color(colour32(GEODESIC_PATH))
                         .width(2.0),
@@ -132,7 +132,7 @@ fn variability(ui: &mut egui::Ui, v: &VariabilityOutcome) {
                     p.line(
                         Line::new(
                             "joint motion seen at the endpoint, σ_max(J) σ_q",
-                            series(&t, n, |i| r.trial_series.motion_at_endpoint[i] * 1e3),
+                            series(p, &t, n, |i| r.trial_series.motion_at_endpoint[i] * 1e3),
                         )
                         .color(colour32(REACH_PATH))
                         .style(LineStyle::dashed_dense())

@@ -213,13 +213,13 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
             plot("hw_force", "t [s]", "f [N]").show(ui, |p| {
                 for (j, tr) in run.trials.iter().enumerate() {
                     p.line(
-                        Line::new(format!("f_{}", j + 1), series(&t, n, |i| tr.force[i]))
+                        Line::new(format!("f_{}", j + 1), series(p, &t, n, |i| tr.force[i]))
                             .color(colour32(case_colour(j, k)))
                             .width(1.4),
                     );
                 }
                 p.line(
-                    Line::new("f_d", series(&t, n, |i| run.task.pressing_force[i]))
+                    Line::new("f_d", series(p, &t, n, |i| run.task.pressing_force[i]))
                         .color(INK)
                         .style(LineStyle::dashed_loose())
                         .width(2.0),
@@ -232,7 +232,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                     p.line(
                         Line::new(
                             "σ_k − n^Tv_k",
-                            series(&t, n, |i| {
+                            series(p, &t, n, |i| {
                                 let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
                                 tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
                             }),
@@ -242,7 +242,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                     );
                 }
                 p.line(
-                    Line::new("σ_d", series(&t, n, |i| run.ideal.sigma[i]))
+                    Line::new("σ_d", series(p, &t, n, |i| run.ideal.sigma[i]))
                         .color(INK)
                         .style(LineStyle::dashed_loose())
                         .width(2.0),
@@ -286,15 +286,18 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                 let axes = ["x", "y", "z"];
                 for (j, axis) in axes.iter().enumerate() {
                     p.line(
-                        Line::new(format!("v_d{axis}"), series(&t, n, |i| run.ideal.v[i][j]))
-                            .color(INK)
-                            .style(LineStyle::dashed_loose()),
+                        Line::new(
+                            format!("v_d{axis}"),
+                            series(p, &t, n, |i| run.ideal.v[i][j]),
+                        )
+                        .color(INK)
+                        .style(LineStyle::dashed_loose()),
                     );
                     if let Some(tr) = run.trials.last() {
                         p.line(
                             Line::new(
                                 format!("(P_t v_k){axis}"),
-                                series(&t, n, |i| {
+                                series(p, &t, n, |i| {
                                     let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
                                     let v = nalgebra::Vector3::from(tr.v_next[i]);
                                     (v - nn * nn.dot(&v))[j]
@@ -312,14 +315,14 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                     p.line(
                         Line::new(
                             format!("q_d{}", j + 1),
-                            series(&t, n, |i| run.ideal.q[i][j]),
+                            series(p, &t, n, |i| run.ideal.q[i][j]),
                         )
                         .color(INK)
                         .style(LineStyle::dashed_loose()),
                     );
                     if let Some(tr) = run.trials.last() {
                         p.line(
-                            Line::new(format!("q_{}", j + 1), series(&t, n, |i| tr.q[i][j]))
+                            Line::new(format!("q_{}", j + 1), series(p, &t, n, |i| tr.q[i][j]))
                                 .width(1.6),
                         );
                     }
