@@ -127,6 +127,8 @@ impl BernsteinApp {
             Some(rs) => render::register(rs),
             None => log::error!("no wgpu render state: the canvas cannot be drawn"),
         }
+        #[cfg(target_arch = "wasm32")]
+        crate::web::mark("renderer_made");
         cc.egui_ctx.set_theme(egui::Theme::Light);
         let mut app = Self::from_init(init);
         if let Some(rs) = &cc.wgpu_render_state {

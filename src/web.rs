@@ -204,6 +204,7 @@ pub fn start() {
                 Box::new(move |cc| {
                     mark("graphics_ready");
                     let mut app = BernsteinApp::new(cc, init);
+                    mark("app_made");
                     if let Some(m) = mode {
                         app.set_mode(m);
                     }

@@ -59,7 +59,8 @@ try {
   results.first_frame_ms = Date.now() - t0;
   // Where the first frame's time goes (ms since the navigation started): the wasm fetched
   // and compiled (its resource entry, then the module's start), the graphics adapter and
-  // device set up (eframe calls the app's creator), the first frame painted.
+  // device set up (eframe calls the app's creator), the canvas renderer's pipelines made,
+  // the app made, the first frame laid out.
   results.start_up = await page.evaluate(() => {
     const wasm = performance.getEntriesByType("resource").find((e) => e.name.endsWith(".wasm"));
     const t = window.bernsteinTimes || {};
@@ -68,6 +69,8 @@ try {
       wasm_fetched: r(wasm && wasm.responseEnd),
       wasm_started: r(t.wasm_started),
       graphics_ready: r(t.graphics_ready),
+      renderer_made: r(t.renderer_made),
+      app_made: r(t.app_made),
       first_frame: r(t.first_frame),
     };
   });
