@@ -20,7 +20,6 @@ use wasm_bindgen::prelude::*;
 
 use crate::app::{AppInit, BernsteinApp};
 use crate::registry;
-use crate::sim::SimError;
 use crate::urlstate;
 
 fn document() -> Option<web_sys::Document> {
@@ -97,29 +96,17 @@ impl eframe::App for Floor {
     }
 }
 
-/// Median wall time [ms] of `repeat` runs of `f` after one warm-up run.
-fn median_ms(repeat: usize, f: impl Fn() -> Result<(), SimError>) -> Result<f64, SimError> {
-    let mut times = Vec::with_capacity(repeat);
-    for _ in 0..repeat + 1 {
-        let t0 = now_ms();
-        f()?;
-        times.push(now_ms() - t0);
-    }
-    times.remove(0); // warm-up
-    times.sort_by(f64::total_cmp);
-    Ok(times[times.len() / 2])
-}
-
 /// `?bench`: the paper experiment and the handwriting experiment on the table (ideal
 /// signal + 10 trials each, as `bernstein bench`), median of `repeat` runs.
 fn bench(repeat: usize) -> String {
-    use crate::experiments::bench::{handwriting_experiment, paper_experiment};
-    let paper_ms = median_ms(repeat, || paper_experiment(10).map(drop));
-    let handwriting_ms = median_ms(repeat, || handwriting_experiment(10).map(drop));
-    match (paper_ms, handwriting_ms) {
+    use crate::experiments::bench::{handwriting_experiment, paper_experiment, time_runs};
+    let paper = time_runs(repeat, now_ms, || paper_experiment(10));
+    let handwriting = time_runs(repeat, now_ms, || handwriting_experiment(10));
+    match (paper, handwriting) {
         (Ok(p), Ok(h)) => format!(
-            "paper experiment in the browser: median {p:.2} ms per experiment ({repeat} runs)\n\
-             handwriting experiment (table) in the browser: median {h:.2} ms per experiment ({repeat} runs)"
+            "paper experiment in the browser: median {:.2} ms per experiment ({repeat} runs)\n\
+             handwriting experiment (table) in the browser: median {:.2} ms per experiment ({repeat} runs)",
+            p.median, h.median
         ),
         (Err(e), _) | (_, Err(e)) => format!("bench failed: {e}"),
     }

@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::Args;
 
 use bernstein::experiments::bench::{
-    handwriting_experiment, paper_experiment, stroke_to_first_trial,
+    handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
 };
 
 #[derive(Debug, Args)]
@@ -20,17 +20,11 @@ pub struct BenchArgs {
     pub trials: usize,
 }
 
-/// Median, min and max wall time [ms] of `repeat` runs of `f` after one warm-up run.
+/// [`time_runs`] on this process's monotonic clock.
 fn time(repeat: usize, f: impl Fn() -> Result<f64>) -> Result<(f64, f64, f64)> {
-    f()?;
-    let mut times = Vec::with_capacity(repeat);
-    for _ in 0..repeat {
-        let t0 = Instant::now();
-        std::hint::black_box(f()?);
-        times.push(t0.elapsed().as_secs_f64() * 1e3);
-    }
-    times.sort_by(f64::total_cmp);
-    Ok((times[times.len() / 2], times[0], times[times.len() - 1]))
+    let start = Instant::now();
+    let t = time_runs(repeat, || start.elapsed().as_secs_f64() * 1e3, f)?;
+    Ok((t.median, t.min, t.max))
 }
 
 pub fn bench(a: &BenchArgs) -> Result<()> {

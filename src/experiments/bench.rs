@@ -6,6 +6,36 @@ use crate::sim::task::spec::CurveSpec;
 use crate::sim::task::written;
 use crate::sim::{Session4, SimError, presets};
 
+/// Median, min and max wall time [ms] of some runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// Times `repeat` (at least 1) runs of `f` after one warm-up run, reading the time in ms
+/// from `now_ms` (a monotonic clock: `Instant` natively, `performance.now()` in a browser).
+pub fn time_runs<T, E>(
+    repeat: usize,
+    now_ms: impl Fn() -> f64,
+    mut f: impl FnMut() -> Result<T, E>,
+) -> Result<Timing, E> {
+    f()?;
+    let mut times = Vec::with_capacity(repeat.max(1));
+    for _ in 0..repeat.max(1) {
+        let t0 = now_ms();
+        std::hint::black_box(f()?);
+        times.push(now_ms() - t0);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(Timing {
+        median: times[times.len() / 2],
+        min: times[0],
+        max: times[times.len() - 1],
+    })
+}
+
 /// Ideal signal + `trials` trials of the paper preset; returns the final RMS error [m].
 pub fn paper_experiment(trials: usize) -> Result<f64, SimError> {
     let mut s = Session4::new(&presets::paper())?;

@@ -14,7 +14,7 @@ use image::RgbaImage;
 use super::gpu::RendererConfig;
 use super::readback::{
     PendingImage, check_size, encode_flat, encode_space, extent, readback_buffer, readback_config,
-    scoped,
+    readback_texture, scoped,
 };
 use super::renderer::Renderer;
 use super::scene::Scene;
@@ -297,17 +297,7 @@ impl OffscreenRenderer {
 
     fn create_target(&self, size: UVec2) -> Target {
         log::debug!("offscreen: creating {}x{} target", size.x, size.y);
-        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("bernstein offscreen target"),
-            size: extent(size),
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let (texture, view) = readback_texture(&self.device, size, "bernstein offscreen target");
         let msaa_view = (self.options.sample_count > 1).then(|| {
             self.device
                 .create_texture(&wgpu::TextureDescriptor {

@@ -38,6 +38,27 @@ pub(crate) fn readback_buffer(device: &wgpu::Device, size: UVec2) -> (wgpu::Buff
     (buffer, padded_row)
 }
 
+/// A single-sampled [`OFFSCREEN_FORMAT`] texture of `size` to render into and copy out
+/// of, and its view.
+pub(crate) fn readback_texture(
+    device: &wgpu::Device,
+    size: UVec2,
+    label: &str,
+) -> (wgpu::Texture, wgpu::TextureView) {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: extent(size),
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: OFFSCREEN_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    (texture, view)
+}
+
 /// A 2-D texture extent of `size`.
 pub(crate) fn extent(size: UVec2) -> wgpu::Extent3d {
     wgpu::Extent3d {
@@ -170,17 +191,7 @@ impl PendingImage {
         let size = scene.camera.viewport;
         check_size(device, size)?;
         scoped(device, &READBACK_ERRORS, || {
-            let texture = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("bernstein readback target"),
-                size: extent(size),
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: OFFSCREEN_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            });
-            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let (texture, view) = readback_texture(device, size, "bernstein readback target");
             let encoder = encode_flat(device, queue, renderer, scene, &view, None);
             Ok(Self::copy_and_map(device, queue, encoder, &texture, size))
         })

@@ -282,8 +282,9 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
 }
 
 /// The (t, y) points of a signal as plot `p` draws them: the polyline simplified
-/// (Douglas–Peucker, `simplify-polyline`) to within [`SIMPLIFY_PX`] of every sample at the
-/// plot's scale, so that a smooth 2 001-sample signal becomes a few dozen segments. The
+/// (`simplify-polyline`: a radial-distance pass, then Douglas–Peucker, each to
+/// [`SIMPLIFY_PX`]) so that every sample stays within 2 × [`SIMPLIFY_PX`] of the drawn
+/// line at the plot's scale; a smooth 2 001-sample signal becomes a few dozen segments. The
 /// scale is the finer of the plot's last bounds (zoomed in: more points) and the signal's
 /// own extent (the bounds not fitted yet). Non-finite samples stay gaps.
 pub(crate) fn series(
@@ -292,14 +293,12 @@ pub(crate) fn series(
     n: usize,
     y: impl Fn(usize) -> f64,
 ) -> PlotPoints<'static> {
-    let step = n.div_ceil(MAX_POINTS).max(1);
-    let mut idx: Vec<usize> = (0..n.min(t.len())).step_by(step).collect();
-    if let Some(&last) = idx.last()
-        && last + 1 < n.min(t.len())
-    {
-        idx.push(n.min(t.len()) - 1);
+    let len = n.min(t.len());
+    let step = len.div_ceil(MAX_POINTS).max(1);
+    let mut samples: Vec<[f64; 2]> = (0..len).step_by(step).map(|i| [t[i], y(i)]).collect();
+    if len > 0 && !(len - 1).is_multiple_of(step) {
+        samples.push([t[len - 1], y(len - 1)]);
     }
-    let samples: Vec<[f64; 2]> = idx.into_iter().map(|i| [t[i], y(i)]).collect();
     let transform = p.transform();
     let (frame, bounds) = (transform.frame(), transform.bounds());
     let px = [f64::from(frame.width()), f64::from(frame.height())];
@@ -308,7 +307,7 @@ pub(crate) fn series(
     simplified(&samples, sc).into()
 }
 
-/// Largest distance [px] of a sample from the simplified line of [`series`].
+/// The tolerance [px] of each pass of [`series`]' simplification.
 const SIMPLIFY_PX: f64 = 0.2;
 
 /// Data units per pixel along axis `a`: the finer of the shown range and the signal's

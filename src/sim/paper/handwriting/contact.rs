@@ -352,6 +352,21 @@ pub(crate) enum StepError {
     NotFinite,
 }
 
+impl StepError {
+    /// The [`SimError`] of this failure: a stage's at its own time, a non-finite state
+    /// as "`what` is not finite" at `t`.
+    #[cold]
+    pub fn at(self, t: f64, what: &str) -> SimError {
+        match self {
+            StepError::Stage(f, tj) => f.at(tj),
+            StepError::NotFinite => SimError::Diverged {
+                t,
+                what: format!("{what} is not finite"),
+            },
+        }
+    }
+}
+
 /// The arm's state along a time loop, in the angles a: a, ȧ and the trigonometry of a
 /// carried by angle addition (see [`TrigCarrier`]).
 pub(crate) struct Stepper {

@@ -15,7 +15,7 @@
 
 use serde::Serialize;
 
-use super::contact::{Loop, OnSurface, StepError, Stepper, on_surface, tangent_projector};
+use super::contact::{Loop, OnSurface, Stepper, on_surface, tangent_projector};
 use crate::sim::error::SimError;
 use crate::sim::mechanics::spatial::abs_to_relative;
 use crate::sim::task::handwriting::HandwritingTask;
@@ -97,13 +97,7 @@ impl OnSurface for IdealLoop {
                 #[inline(always)]
                 |_, p, ws, j| l.ideal(p, ws, &task.target[j]).map(|r| r.0),
             )
-            .map_err(|e| match e {
-                StepError::Stage(f, tj) => f.at(tj),
-                StepError::NotFinite => SimError::Diverged {
-                    t,
-                    what: "the ideal motion is not finite".into(),
-                },
-            })?;
+            .map_err(|e| e.at(t, "the ideal motion"))?;
         }
         Ok(out)
     }

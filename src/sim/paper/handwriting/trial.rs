@@ -6,7 +6,7 @@
 use nalgebra::{Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-use super::contact::{Loop, OnSurface, StepError, Stepper, on_surface};
+use super::contact::{Loop, OnSurface, Stepper, on_surface};
 use super::ideal::HandwritingIdeal;
 use crate::sim::error::SimError;
 use crate::sim::mechanics::spatial::abs_to_relative;
@@ -231,13 +231,7 @@ impl OnSurface for TrialLoop<'_> {
                         .map(|c| c.acc)
                 },
             )
-            .map_err(|e| match e {
-                StepError::Stage(f, tj) => f.at(tj),
-                StepError::NotFinite => SimError::Diverged {
-                    t: t + dt,
-                    what: "the state is not finite".into(),
-                },
-            })?;
+            .map_err(|e| e.at(t + dt, "the state"))?;
         }
         Ok(())
     }
