@@ -1,26 +1,9 @@
 // Background fill and metric grid.
 //
-// The fill is one full-viewport triangle. Grid lines are instanced quads around
-// pixel-snapped lines with colours already mixed over the background (opaque), so
+// The fill is one grid line as wide as the viewport (src/render/grid.rs). Grid lines
+// are instanced quads around pixel-snapped lines with colours already mixed over the background (opaque), so
 // crossings do not darken and a 1 px line is one crisp pixel wide; only the pixels
 // near a line are shaded, which matters on software rasterisers.
-
-struct BgOut {
-    @builtin(position) clip: vec4<f32>,
-};
-
-@vertex
-fn vs_fill(@builtin(vertex_index) i: u32) -> BgOut {
-    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
-    var out: BgOut;
-    out.clip = vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
-    return out;
-}
-
-@fragment
-fn fs_fill(in: BgOut) -> @location(0) vec4<f32> {
-    return output(premultiply(globals.background));
-}
 
 struct GridIn {
     @builtin(vertex_index) corner: u32,

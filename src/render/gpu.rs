@@ -45,6 +45,11 @@ pub(crate) struct Globals {
 }
 
 impl Globals {
+    /// The viewport [px] the globals describe.
+    pub(crate) fn viewport(&self) -> [f32; 2] {
+        self.viewport
+    }
+
     pub(crate) fn new(scene: &Scene, camera: &Camera2d) -> Self {
         Self {
             viewport: camera.viewport.max(glam::UVec2::ONE).as_vec2().to_array(),

@@ -1,4 +1,5 @@
-//! The background fill and the metric [`Grid`] (`shaders/background.wgsl`).
+//! The background fill and the metric [`Grid`] (`shaders/background.wgsl`), both drawn as
+//! grid lines (the fill is one line as wide as the viewport, [`fill_line`]).
 //!
 //! Grid lines are generated on the CPU for the visible part of the world: one
 //! instanced quad per line, snapped to the pixel grid, its colour mixed over the
@@ -125,32 +126,29 @@ pub(crate) fn push_grid(grid: &Grid, background: Rgba, camera: &Camera2d, out: &
     }
 }
 
-/// The pipelines of the background fill and of the grid lines.
-pub(crate) fn create_pipelines(
+/// The background fill of a `viewport` (px) as a grid line: one vertical line as wide as
+/// the viewport, centred on it, so that every pixel is fully covered. The fill and the grid
+/// share one pipeline (one shader program fewer to compile and link when the app starts).
+pub(crate) fn fill_line(background: Rgba, viewport: [f32; 2]) -> GridLine {
+    GridLine {
+        line: [0.5 * viewport[0], viewport[0], 1.0, 0.0],
+        colour: pack_straight(background),
+    }
+}
+
+/// The pipeline of the grid lines and of the background fill ([`fill_line`]).
+pub(crate) fn create_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     config: &RendererConfig,
     module: &wgpu::ShaderModule,
-) -> (wgpu::RenderPipeline, wgpu::RenderPipeline) {
-    let fill = pipeline(
-        device,
-        config,
-        PipelineParts {
-            label: "bernstein background",
-            layout,
-            module,
-            vs: "vs_fill",
-            fs: "fs_fill",
-            buffers: &[],
-            topology: wgpu::PrimitiveTopology::TriangleList,
-        },
-    );
+) -> wgpu::RenderPipeline {
     let buffers = [Some(wgpu::VertexBufferLayout {
         array_stride: std::mem::size_of::<GridLine>() as wgpu::BufferAddress,
         step_mode: wgpu::VertexStepMode::Instance,
         attributes: &ATTRIBUTES,
     })];
-    let lines = pipeline(
+    pipeline(
         device,
         config,
         PipelineParts {
@@ -162,8 +160,7 @@ pub(crate) fn create_pipelines(
             buffers: &buffers,
             topology: wgpu::PrimitiveTopology::TriangleStrip,
         },
-    );
-    (fill, lines)
+    )
 }
 
 #[cfg(test)]

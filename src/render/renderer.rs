@@ -39,7 +39,6 @@ struct Slot {
 pub struct Renderer {
     config: RendererConfig,
     layout: wgpu::BindGroupLayout,
-    fill: wgpu::RenderPipeline,
     grid: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
     shapes: wgpu::RenderPipeline,
@@ -76,14 +75,13 @@ impl Renderer {
             immediate_size: 0,
         });
         let module = shader_module(device, "bernstein background", BACKGROUND_WGSL);
-        let (fill, grid) = grid::create_pipelines(device, &pipeline_layout, &config, &module);
+        let grid = grid::create_pipeline(device, &pipeline_layout, &config, &module);
         let lines = lines::create_pipeline(device, &pipeline_layout, &config);
         let shapes = shapes::create_pipeline(device, &pipeline_layout, &config);
         log::debug!("render: pipelines created for {config:?}");
         Self {
             config,
             layout,
-            fill,
             grid,
             lines,
             shapes,
@@ -131,9 +129,12 @@ impl Renderer {
             self.slots.push(self.new_slot(device));
         }
         let globals = Globals::new(scene, camera);
+        // The background fill first (see `paint_slot_over`), then the grid.
+        let background = clamp_colour(scene.background);
         self.grid_lines.clear();
+        self.grid_lines
+            .push(grid::fill_line(background, globals.viewport()));
         if let Some(g) = &scene.grid {
-            let background = clamp_colour(scene.background);
             grid::push_grid(g, background, camera, &mut self.grid_lines);
         }
 
@@ -201,14 +202,14 @@ impl Renderer {
             return;
         };
         pass.set_bind_group(0, &s.bind_group, &[]);
-        if fill {
-            pass.set_pipeline(&self.fill);
-            pass.draw(0..3, 0..1);
-        }
-        if let Some(grid) = s.grid_lines.slice() {
+        // Instance 0 is the background fill.
+        let first = u32::from(!fill);
+        if let Some(grid) = s.grid_lines.slice()
+            && s.grid_count > first
+        {
             pass.set_pipeline(&self.grid);
             pass.set_vertex_buffer(0, grid);
-            pass.draw(0..4, 0..s.grid_count);
+            pass.draw(0..4, first..s.grid_count);
         }
         if let (Some(vb), Some(ib)) = (s.line_vertices.slice(), s.line_indices.slice()) {
             pass.set_pipeline(&self.lines);

@@ -2,6 +2,8 @@
 
 use nalgebra::SVector;
 
+use super::fused::{Madd, Plain};
+
 /// Joint state (q, q̇).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State<const N: usize> {
@@ -79,24 +81,36 @@ pub(crate) fn rk4_step_offsets<const N: usize>(
     omega: &[f64; N],
     a0: &[f64; N],
     h: f64,
+    accel: impl FnMut(usize, &[f64; N], &[f64; N]) -> [f64; N],
+) -> ([f64; N], [f64; N], [f64; N]) {
+    rk4_step_offsets_with::<Plain, N>(theta, omega, a0, h, accel)
+}
+
+/// [`rk4_step_offsets`] in the rounding `A`.
+#[inline(always)]
+pub(crate) fn rk4_step_offsets_with<A: Madd, const N: usize>(
+    theta: &[f64; N],
+    omega: &[f64; N],
+    a0: &[f64; N],
+    h: f64,
     mut accel: impl FnMut(usize, &[f64; N], &[f64; N]) -> [f64; N],
 ) -> ([f64; N], [f64; N], [f64; N]) {
     let half = 0.5 * h;
     let d1: [f64; N] = std::array::from_fn(|i| omega[i] * half);
-    let w1: [f64; N] = std::array::from_fn(|i| omega[i] + a0[i] * half);
+    let w1: [f64; N] = std::array::from_fn(|i| A::madd(a0[i], half, omega[i]));
     let a1 = accel(1, &d1, &w1);
     let d2: [f64; N] = std::array::from_fn(|i| w1[i] * half);
-    let w2: [f64; N] = std::array::from_fn(|i| omega[i] + a1[i] * half);
+    let w2: [f64; N] = std::array::from_fn(|i| A::madd(a1[i], half, omega[i]));
     let a2 = accel(2, &d2, &w2);
     let d3: [f64; N] = std::array::from_fn(|i| w2[i] * h);
-    let w3: [f64; N] = std::array::from_fn(|i| omega[i] + a2[i] * h);
+    let w3: [f64; N] = std::array::from_fn(|i| A::madd(a2[i], h, omega[i]));
     let a3 = accel(3, &d3, &w3);
     let sixth = h / 6.0;
     let delta: [f64; N] =
         std::array::from_fn(|i| (omega[i] + (w1[i] + w2[i]) * 2.0 + w3[i]) * sixth);
     let theta_new = std::array::from_fn(|i| theta[i] + delta[i]);
     let omega_new =
-        std::array::from_fn(|i| omega[i] + (a0[i] + (a1[i] + a2[i]) * 2.0 + a3[i]) * sixth);
+        std::array::from_fn(|i| A::madd(a0[i] + (a1[i] + a2[i]) * 2.0 + a3[i], sixth, omega[i]));
     (theta_new, omega_new, delta)
 }
 

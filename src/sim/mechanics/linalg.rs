@@ -12,6 +12,7 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
+use super::fused::{Madd, Plain};
 use super::lanes::F2;
 
 /// Lᵀ M L for L the lower-triangular matrix of ones: (Lᵀ M L)_mn = Σ_{j ≥ m} Σ_{k ≥ n} M_jk.
@@ -283,14 +284,22 @@ impl Spd3 {
 
     /// [`Spd3::new`] from the entries 00, 10, 20, 11, 21, 22.
     #[inline(always)]
-    pub fn from_lower([a00, a10, a20, a11, a21, a22]: [f64; 6]) -> Option<Self> {
-        let c00 = a11 * a22 - a21 * a21;
-        let c01 = a20 * a21 - a10 * a22;
-        let c02 = a10 * a21 - a20 * a11;
-        let c11 = a00 * a22 - a20 * a20;
-        let c12 = a10 * a20 - a00 * a21;
-        let c22 = a00 * a11 - a10 * a10;
-        let det = a00 * c00 + a10 * c01 + a20 * c02;
+    pub fn from_lower(a: [f64; 6]) -> Option<Self> {
+        Self::from_lower_with::<Plain>(a)
+    }
+
+    /// [`Spd3::from_lower`] in the rounding `A`.
+    #[inline(always)]
+    pub(crate) fn from_lower_with<A: Madd>(
+        [a00, a10, a20, a11, a21, a22]: [f64; 6],
+    ) -> Option<Self> {
+        let c00 = A::madd(a11, a22, -(a21 * a21));
+        let c01 = A::madd(a20, a21, -(a10 * a22));
+        let c02 = A::madd(a10, a21, -(a20 * a11));
+        let c11 = A::madd(a00, a22, -(a20 * a20));
+        let c12 = A::madd(a10, a20, -(a00 * a21));
+        let c22 = A::madd(a00, a11, -(a10 * a10));
+        let det = A::dot3(&[a00, a10, a20], &[c00, c01, c02]);
         if !(a00 > 0.0 && c22 > 0.0 && det > 0.0) {
             return None;
         }
@@ -303,11 +312,18 @@ impl Spd3 {
     /// A⁻¹ r.
     #[inline(always)]
     pub fn solve(&self, r: &Vector3<f64>) -> Vector3<f64> {
+        self.solve_with::<Plain>(r)
+    }
+
+    /// [`Spd3::solve`] in the rounding `A`.
+    #[inline(always)]
+    pub(crate) fn solve_with<A: Madd>(&self, r: &Vector3<f64>) -> Vector3<f64> {
         let [i00, i10, i20, i11, i21, i22] = self.inv;
+        let r = [r[0], r[1], r[2]];
         Vector3::new(
-            i00 * r[0] + i10 * r[1] + i20 * r[2],
-            i10 * r[0] + i11 * r[1] + i21 * r[2],
-            i20 * r[0] + i21 * r[1] + i22 * r[2],
+            A::dot3(&[i00, i10, i20], &r),
+            A::dot3(&[i10, i11, i21], &r),
+            A::dot3(&[i20, i21, i22], &r),
         )
     }
 }

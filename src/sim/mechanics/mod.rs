@@ -16,6 +16,7 @@
 pub mod arm;
 pub mod control;
 pub mod dynamics;
+pub(crate) mod fused;
 pub mod gravity;
 pub mod integrate;
 pub(crate) mod lanes;

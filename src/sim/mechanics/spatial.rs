@@ -33,6 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use super::arm::{Arm, ArmParams};
 use super::dynamics::AbsState;
+use super::fused::{Madd, Plain};
 use super::linalg::{congruence_l, lt_times};
 use super::trig::LinkTrig;
 use crate::sim::error::{SimError, require_finite, require_positive};
@@ -176,13 +177,19 @@ impl SpatialArm {
     /// [`AbsPosture`] at the trigonometry of a.
     #[inline(always)]
     pub fn abs_posture(&self, t: &LinkTrig<4>) -> AbsPosture {
+        self.abs_posture_with::<Plain>(t)
+    }
+
+    /// [`SpatialArm::abs_posture`] in the rounding `A`.
+    #[inline(always)]
+    pub(crate) fn abs_posture_with<A: Madd>(&self, t: &LinkTrig<4>) -> AbsPosture {
         let arm = &self.pitch;
         let (s1, c1) = (t.sin[0], t.cos[0]);
         let sin = [t.sin[1], t.sin[2], t.sin[3]];
         let cos = [t.cos[1], t.cos[2], t.cos[3]];
         let jr: [f64; 3] = std::array::from_fn(|i| -arm.lengths[i] * sin[i]);
         let jz: [f64; 3] = std::array::from_fn(|i| arm.lengths[i] * cos[i]);
-        let reach = arm.lengths[0] * cos[0] + arm.lengths[1] * cos[1] + arm.lengths[2] * cos[2];
+        let reach = A::dot3(&arm.lengths, &cos);
         let z = -(jr[0] + jr[1] + jr[2]);
         let jac = [
             Vector3::new(-reach * s1, reach * c1, 0.0),
@@ -193,15 +200,15 @@ impl SpatialArm {
         let a = &arm.a;
         let pair = |j: usize, k: usize| {
             (
-                cos[j] * cos[k] + sin[j] * sin[k],
-                sin[j] * cos[k] - cos[j] * sin[k],
+                A::madd(sin[j], sin[k], cos[j] * cos[k]),
+                A::madd(sin[j], cos[k], -(cos[j] * sin[k])),
             )
         };
         let ((c01, s01), (c02, s02), (c12, s12)) = (pair(0, 1), pair(0, 2), pair(1, 2));
         let (h01, h02, h12) = (a[0][1] * c01, a[0][2] * c02, a[1][2] * c12);
         let h = [a[0][0], h01, h02, a[1][1], h12, a[2][2]];
         let b = [a[0][1] * s01, a[0][2] * s02, a[1][2] * s12];
-        let (g11, dg11) = self.yaw_inertia_abs(&sin, &cos);
+        let (g11, dg11) = self.yaw_inertia_abs::<A>(&sin, &cos);
         AbsPosture {
             x: Vector3::new(reach * c1, reach * s1, z),
             jac,
@@ -220,30 +227,44 @@ impl SpatialArm {
     /// [`AbsMotion`] at posture `p` and velocity ȧ = `w`.
     #[inline(always)]
     pub fn abs_motion(&self, p: &AbsPosture, w: &[f64; 4]) -> AbsMotion {
+        Self::abs_motion_with::<Plain>(p, w)
+    }
+
+    /// [`SpatialArm::abs_motion`] in the rounding `A`.
+    #[inline(always)]
+    pub(crate) fn abs_motion_with<A: Madd>(p: &AbsPosture, w: &[f64; 4]) -> AbsMotion {
         let (s1, c1) = p.yaw;
         let w1 = w[0];
         let th = [w[1], w[2], w[3]];
-        let r_dot = p.jr[0] * th[0] + p.jr[1] * th[1] + p.jr[2] * th[2];
-        let z_dot = p.jz[0] * th[0] + p.jz[1] * th[1] + p.jz[2] * th[2];
+        let r_dot = A::dot3(&p.jr, &th);
+        let z_dot = A::dot3(&p.jz, &th);
         let r = p.reach;
-        let x_dot = Vector3::new(c1 * r_dot - r * s1 * w1, s1 * r_dot + r * c1 * w1, z_dot);
+        let x_dot = Vector3::new(
+            A::madd(c1, r_dot, -(r * s1 * w1)),
+            A::madd(s1, r_dot, r * c1 * w1),
+            z_dot,
+        );
         // J̇_p ṗ = −Σ l_i θ̇_i² (cos θ_i, sin θ_i) = Σ θ̇_i² (−jz_i, jr_i).
         let th2 = [th[0] * th[0], th[1] * th[1], th[2] * th[2]];
-        let jdr = -(p.jz[0] * th2[0] + p.jz[1] * th2[1] + p.jz[2] * th2[2]);
-        let jdz = p.jr[0] * th2[0] + p.jr[1] * th2[1] + p.jr[2] * th2[2];
+        let jdr = -A::dot3(&p.jz, &th2);
+        let jdz = A::dot3(&p.jr, &th2);
         let jdot_w = Vector3::new(
-            jdr * c1 - 2.0 * r_dot * s1 * w1 - r * c1 * w1 * w1,
-            jdr * s1 + 2.0 * r_dot * c1 * w1 - r * s1 * w1 * w1,
+            A::madd(
+                -(r * c1 * w1),
+                w1,
+                A::madd(-(2.0 * r_dot * s1), w1, jdr * c1),
+            ),
+            A::madd(-(r * s1 * w1), w1, A::madd(2.0 * r_dot * c1, w1, jdr * s1)),
             jdz,
         );
         // Pitch: h_j = Σ_k a_jk sin(θ_j − θ_k) θ̇_k² − ½ ∂G11/∂θ_j q̇1²; yaw: (∇G11 · θ̇) q̇1.
         let [b01, b02, b12] = p.b;
         let half_w1 = 0.5 * w1 * w1;
         let velocity = [
-            (p.dg11[0] * th[0] + p.dg11[1] * th[1] + p.dg11[2] * th[2]) * w1,
-            b01 * th2[1] + b02 * th2[2] - p.dg11[0] * half_w1,
-            b12 * th2[2] - b01 * th2[0] - p.dg11[1] * half_w1,
-            -b02 * th2[0] - b12 * th2[1] - p.dg11[2] * half_w1,
+            A::dot3(&p.dg11, &th) * w1,
+            A::madd(-p.dg11[0], half_w1, A::madd(b02, th2[2], b01 * th2[1])),
+            A::madd(-p.dg11[1], half_w1, A::madd(-b01, th2[0], b12 * th2[2])),
+            A::madd(-p.dg11[2], half_w1, A::madd(-b12, th2[1], -b02 * th2[0])),
         ];
         AbsMotion {
             x_dot,
@@ -275,16 +296,17 @@ impl SpatialArm {
     /// G11 = cᵀ K c + Σ I∥_i sin²θ_i ([`SpatialArm::yaw_k`]), so
     /// ∂G11/∂θ_j = 2 sin θ_j (I∥_j cos θ_j − (K c)_j).
     #[inline(always)]
-    fn yaw_inertia_abs(&self, sin: &[f64; 3], cos: &[f64; 3]) -> (f64, [f64; 3]) {
+    fn yaw_inertia_abs<A: Madd>(&self, sin: &[f64; 3], cos: &[f64; 3]) -> (f64, [f64; 3]) {
         let k = &self.yaw_k;
-        let kc: [f64; 3] =
-            std::array::from_fn(|j| k[j][0] * cos[0] + k[j][1] * cos[1] + k[j][2] * cos[2]);
+        let kc: [f64; 3] = std::array::from_fn(|j| A::dot3(&k[j], cos));
         let ia = &self.axial;
-        let g11 = cos[0] * kc[0]
-            + cos[1] * kc[1]
-            + cos[2] * kc[2]
-            + (ia[0] * sin[0] * sin[0] + ia[1] * sin[1] * sin[1] + ia[2] * sin[2] * sin[2]);
-        let d = std::array::from_fn(|j| 2.0 * sin[j] * (ia[j] * cos[j] - kc[j]));
+        let axial = A::madd(
+            ia[2] * sin[2],
+            sin[2],
+            A::madd(ia[1] * sin[1], sin[1], ia[0] * sin[0] * sin[0]),
+        );
+        let g11 = A::dot3(cos, &kc) + axial;
+        let d = std::array::from_fn(|j| 2.0 * sin[j] * A::madd(ia[j], cos[j], -kc[j]));
         (g11, d)
     }
 }
@@ -492,7 +514,7 @@ impl SpatialArm {
     /// G11 and ∂G11/∂(q2, q3, q4) at link trigonometry `t`.
     #[inline(always)]
     fn yaw_inertia(&self, t: &LinkTrig<3>) -> (f64, [f64; 3]) {
-        let (g11, d_theta) = self.yaw_inertia_abs(&t.sin, &t.cos);
+        let (g11, d_theta) = self.yaw_inertia_abs::<Plain>(&t.sin, &t.cos);
         // ∂/∂q_m = Σ_{j ≥ m} ∂/∂θ_j.
         let d = lt_times(&d_theta);
         (g11, [d[0], d[1], d[2]])

@@ -11,6 +11,7 @@
 
 use nalgebra::SVector;
 
+use super::fused::{Madd, Plain};
 use super::lanes::F2;
 
 /// Sines and cosines of the absolute link angles θ_i.
@@ -65,20 +66,32 @@ impl<const N: usize> LinkTrig<N> {
     /// [`TINY_ANGLE`] short Taylor polynomials suffice (see [`tiny_sin_cos`]).
     #[inline(always)]
     pub fn rotated(&self, d: &[f64; N]) -> Self {
+        self.rotated_with::<Plain>(d)
+    }
+
+    /// [`LinkTrig::rotated`] in the rounding `A`.
+    #[inline(always)]
+    pub(crate) fn rotated_with<A: Madd>(&self, d: &[f64; N]) -> Self {
         // One test for all links keeps longer polynomials and library calls (and the
         // register spills a call forces) off the common path.
         if d.iter().all(|v| v.abs() < TINY_ANGLE) {
-            let mut sin = [0.0; N];
-            let mut cos = [0.0; N];
-            for i in 0..N {
-                let (sd, cd) = tiny_sin_cos(d[i]);
-                sin[i] = self.sin[i] * cd + self.cos[i] * sd;
-                cos[i] = self.cos[i] * cd - self.sin[i] * sd;
-            }
-            LinkTrig { sin, cos }
+            self.added::<A>(&d.map(tiny_sin_cos_with::<A>))
         } else {
             self.rotated_large(d)
         }
+    }
+
+    /// The angle addition itself, from sin d and cos d.
+    #[inline(always)]
+    fn added<A: Madd>(&self, sc: &[(f64, f64); N]) -> Self {
+        let mut sin = [0.0; N];
+        let mut cos = [0.0; N];
+        for i in 0..N {
+            let (sd, cd) = sc[i];
+            sin[i] = A::madd(self.cos[i], sd, self.sin[i] * cd);
+            cos[i] = A::madd(-self.sin[i], sd, self.cos[i] * cd);
+        }
+        LinkTrig { sin, cos }
     }
 
     /// [`LinkTrig::rotated`] for the half-step offsets of RK4's middle stages, h/2 θ̇:
@@ -86,31 +99,23 @@ impl<const N: usize> LinkTrig<N> {
     /// larger offsets take [`LinkTrig::rotated`].
     #[inline(always)]
     pub fn rotated_half(&self, d: &[f64; N]) -> Self {
+        self.rotated_half_with::<Plain>(d)
+    }
+
+    /// [`LinkTrig::rotated_half`] in the rounding `A`.
+    #[inline(always)]
+    pub(crate) fn rotated_half_with<A: Madd>(&self, d: &[f64; N]) -> Self {
         if d.iter().all(|v| v.abs() < HALF_ANGLE) {
-            let mut sin = [0.0; N];
-            let mut cos = [0.0; N];
-            for i in 0..N {
-                let (sd, cd) = half_sin_cos(d[i]);
-                sin[i] = self.sin[i] * cd + self.cos[i] * sd;
-                cos[i] = self.cos[i] * cd - self.sin[i] * sd;
-            }
-            LinkTrig { sin, cos }
+            self.added::<A>(&d.map(half_sin_cos_with::<A>))
         } else {
-            self.rotated(d)
+            self.rotated_with::<A>(d)
         }
     }
 
     #[cold]
     #[inline(never)]
     fn rotated_large(&self, d: &[f64; N]) -> Self {
-        let mut sin = [0.0; N];
-        let mut cos = [0.0; N];
-        for i in 0..N {
-            let (sd, cd) = small_sin_cos(d[i]);
-            sin[i] = self.sin[i] * cd + self.cos[i] * sd;
-            cos[i] = self.cos[i] * cd - self.sin[i] * sd;
-        }
-        LinkTrig { sin, cos }
+        self.added::<Plain>(&d.map(small_sin_cos))
     }
 }
 
@@ -206,6 +211,29 @@ impl<const N: usize, T: CarriedTrig<N>> TrigCarrier<N, T> {
     }
 }
 
+impl<const N: usize> TrigCarrier<N, LinkTrig<N>> {
+    /// [`TrigCarrier::at`] in the rounding `A`.
+    #[inline(always)]
+    pub fn at_with<A: Madd>(&self, stage: usize, d: &[f64; N]) -> LinkTrig<N> {
+        if stage < 3 {
+            self.base.rotated_half_with::<A>(d)
+        } else {
+            self.base.rotated_with::<A>(d)
+        }
+    }
+
+    /// [`TrigCarrier::advance`] in the rounding `A`.
+    #[inline(always)]
+    pub fn advance_with<A: Madd>(&mut self, theta_new: &[f64; N], delta: &[f64; N]) {
+        self.since_refresh += 1;
+        if self.since_refresh >= TRIG_REFRESH {
+            self.refresh(theta_new);
+        } else {
+            self.base = self.base.rotated_with::<A>(delta);
+        }
+    }
+}
+
 /// Below this the Taylor polynomials of [`small_sin_cos`] are exact to rounding.
 pub const SMALL_ANGLE: f64 = 0.0625;
 
@@ -231,9 +259,15 @@ pub const HALF_ANGLE: f64 = 0.00390625;
 /// below d⁶/6! < 5e-18, a twentieth of an ulp of 1).
 #[inline(always)]
 pub fn half_sin_cos(d: f64) -> (f64, f64) {
+    half_sin_cos_with::<Plain>(d)
+}
+
+/// [`half_sin_cos`] in the rounding `A`.
+#[inline(always)]
+pub(crate) fn half_sin_cos_with<A: Madd>(d: f64) -> (f64, f64) {
     let z = d * d;
-    let s = d + d * z * (TINY_S3 + z * TINY_S5);
-    let c = (1.0 + TINY_C2 * z) + (z * z) * TINY_C4;
+    let s = A::madd(d * z, A::madd(z, TINY_S5, TINY_S3), d);
+    let c = A::madd(z * z, TINY_C4, A::madd(TINY_C2, z, 1.0));
     (s, c)
 }
 
@@ -253,9 +287,19 @@ pub(crate) fn half_sin_cos_lanes(d: F2) -> (F2, F2) {
 pub fn tiny_sin_cos(d: f64) -> (f64, f64) {
     // cos in Estrin's form, (1 + C2 z) + z² (C4 + C6 z): in RK4 the angle waits for the
     // previous stage, and this is a shorter chain than Horner's.
+    tiny_sin_cos_with::<Plain>(d)
+}
+
+/// [`tiny_sin_cos`] in the rounding `A`.
+#[inline(always)]
+pub(crate) fn tiny_sin_cos_with<A: Madd>(d: f64) -> (f64, f64) {
     let z = d * d;
-    let s = d + d * z * (TINY_S3 + z * TINY_S5);
-    let c = (1.0 + TINY_C2 * z) + (z * z) * (TINY_C4 + TINY_C6 * z);
+    let s = A::madd(d * z, A::madd(z, TINY_S5, TINY_S3), d);
+    let c = A::madd(
+        z * z,
+        A::madd(TINY_C6, z, TINY_C4),
+        A::madd(TINY_C2, z, 1.0),
+    );
     (s, c)
 }
 

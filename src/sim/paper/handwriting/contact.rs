@@ -21,8 +21,9 @@
 use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
 
 use crate::sim::error::SimError;
+use crate::sim::mechanics::fused::{Fused, Madd, Plain};
 use crate::sim::mechanics::gravity::Compensation;
-use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
+use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets_with};
 use crate::sim::mechanics::linalg::Spd3;
 use crate::sim::mechanics::spatial::{
     AbsMotion, AbsPosture, SpatialArm, SpatialEval, abs_to_relative, abs_to_relative_torque,
@@ -80,9 +81,9 @@ pub(crate) struct AbsInertia {
 
 impl AbsInertia {
     #[inline(always)]
-    pub fn new(p: &AbsPosture) -> Result<Self, Failure> {
+    pub fn new<A: Madd>(p: &AbsPosture) -> Result<Self, Failure> {
         // Both tests are also false for NaN: a non-finite state is refused here.
-        let (Some(pitch), true) = (Spd3::from_lower(p.h), p.g11 > 0.0) else {
+        let (Some(pitch), true) = (Spd3::from_lower_with::<A>(p.h), p.g11 > 0.0) else {
             return Err(Failure::Inertia);
         };
         Ok(AbsInertia {
@@ -93,8 +94,8 @@ impl AbsInertia {
 
     /// G_a⁻¹ r.
     #[inline(always)]
-    pub fn solve(&self, r: &[f64; 4]) -> [f64; 4] {
-        let x = self.pitch.solve(&Vector3::new(r[1], r[2], r[3]));
+    pub fn solve<A: Madd>(&self, r: &[f64; 4]) -> [f64; 4] {
+        let x = self.pitch.solve_with::<A>(&Vector3::new(r[1], r[2], r[3]));
         [r[0] * self.inv_g11, x[0], x[1], x[2]]
     }
 }
@@ -148,19 +149,21 @@ pub(crate) fn compensation_torque(
     }
 }
 
+/// a · b in the rounding `A`.
 #[inline(always)]
-fn dot4(a: &[f64; 4], b: &[f64; 4]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+fn dot3<A: Madd>(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    A::dot3(&(*a).into(), &(*b).into())
 }
 
 /// J_aᵀ F.
 #[inline(always)]
-fn jt_times(p: &AbsPosture, f: &Vector3<f64>) -> [f64; 4] {
-    std::array::from_fn(|i| p.jac[i].dot(f))
+fn jt_times<A: Madd>(p: &AbsPosture, f: &Vector3<f64>) -> [f64; 4] {
+    std::array::from_fn(|i| dot3::<A>(&p.jac[i], f))
 }
 
-/// The closed loop of a task on a surface of type `S`, with its constants.
-pub(crate) struct Loop<'a, S: Surface + ?Sized> {
+/// The closed loop of a task on a surface of type `S`, with its constants, its arithmetic
+/// rounded as `A` says ([`Plain`], or [`Fused`] in the FMA copy of [`on_surface`]).
+pub(crate) struct Loop<'a, S: Surface + ?Sized, A = Plain> {
     pub task: &'a HandwritingTask,
     pub surface: &'a S,
     /// The diagonal of C0; ζ √κ, 2/T_s, 1/T_s².
@@ -168,27 +171,101 @@ pub(crate) struct Loop<'a, S: Surface + ?Sized> {
     kd: f64,
     drift_d: f64,
     drift_p: f64,
+    rounding: std::marker::PhantomData<A>,
 }
 
 /// A job to run on [`Loop`] for the task's surface as its own type (see [`on_surface`]).
 pub(crate) trait OnSurface {
     type Output;
-    fn run<S: Surface + ?Sized>(self, l: &Loop<'_, S>) -> Self::Output;
+    /// Mark implementations `#[inline(always)]`: so the whole time loop is compiled inside
+    /// the FMA copy of [`on_surface`] (left out of line, its fused multiply-adds would be
+    /// library calls).
+    fn run<S: Surface + ?Sized, A: Madd>(self, l: &Loop<'_, S, A>) -> Self::Output;
 }
 
 /// Runs `job` on the loop of `task`, compiled for the surfaces this program knows
-/// (static calls, inlined), and through the trait object for any other.
+/// (static calls, inlined), and through the trait object for any other; compiled a second
+/// time for FMA (and AVX2's three-operand instructions) and chosen when the CPU has it.
+/// The two differ only in the rounding of a·b + c: their results agree to rounding, not
+/// bit for bit.
 pub(crate) fn on_surface<J: OnSurface>(task: &HandwritingTask, job: J) -> J::Output {
+    #[cfg(target_arch = "x86_64")]
+    if fused_available() && !plain_only() {
+        // SAFETY: the CPU has FMA and AVX2, checked just above.
+        return unsafe { on_surface_fma(task, job) };
+    }
+    on_surface_as::<J, Plain>(task, job)
+}
+
+/// Whether this CPU runs the FMA copy of [`on_surface`].
+pub(crate) fn fused_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Set by [`plain_rounding`]: [`on_surface`] then runs the plain copy.
+    static PLAIN_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with this thread's time loops in the plain rounding (the copy of a CPU
+/// without FMA), so that the tests check both copies.
+#[cfg(test)]
+pub(crate) fn plain_rounding<R>(f: impl FnOnce() -> R) -> R {
+    PLAIN_ONLY.set(true);
+    let r = f();
+    PLAIN_ONLY.set(false);
+    r
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn plain_only() -> bool {
+    #[cfg(test)]
+    {
+        PLAIN_ONLY.get()
+    }
+    #[cfg(not(test))]
+    {
+        false
+    }
+}
+
+/// [`on_surface`] compiled for FMA and AVX2 (the caller checks the CPU).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn on_surface_fma<J: OnSurface>(task: &HandwritingTask, job: J) -> J::Output {
+    on_surface_as::<J, Fused>(task, job)
+}
+
+/// [`on_surface`] in the rounding `A`.
+#[inline(always)]
+pub(crate) fn on_surface_as<J: OnSurface, A: Madd>(task: &HandwritingTask, job: J) -> J::Output {
     match task.surface.known() {
-        KnownSurface::Plane(s) => job.run(&Loop::new(task, s)),
-        KnownSurface::Sphere(s) => job.run(&Loop::new(task, s)),
-        KnownSurface::Cylinder(s) => job.run(&Loop::new(task, s)),
-        KnownSurface::Other => job.run(&Loop::new(task, &*task.surface)),
+        KnownSurface::Plane(s) => job.run(&Loop::<_, A>::rounded(task, s)),
+        KnownSurface::Sphere(s) => job.run(&Loop::<_, A>::rounded(task, s)),
+        KnownSurface::Cylinder(s) => job.run(&Loop::<_, A>::rounded(task, s)),
+        KnownSurface::Other => job.run(&Loop::<_, A>::rounded(task, &*task.surface)),
     }
 }
 
 impl<'a, S: Surface + ?Sized> Loop<'a, S> {
     pub fn new(task: &'a HandwritingTask, surface: &'a S) -> Self {
+        Self::rounded(task, surface)
+    }
+}
+
+impl<'a, S: Surface + ?Sized, A: Madd> Loop<'a, S, A> {
+    /// The loop of `task` on `surface` in the rounding `A`.
+    #[inline(always)]
+    pub fn rounded(task: &'a HandwritingTask, surface: &'a S) -> Self {
         let t_s = task.stabilisation_time;
         Loop {
             task,
@@ -197,6 +274,7 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
             kd: task.damping_ratio * task.stiffness.sqrt(),
             drift_d: 2.0 / t_s,
             drift_p: 1.0 / (t_s * t_s),
+            rounding: std::marker::PhantomData,
         }
     }
 
@@ -207,7 +285,7 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
     /// The arm's posture at the trigonometry of a (as a time loop carries it).
     #[inline(always)]
     pub fn posture<T: CarriedTrig<4>>(&self, t: &T) -> AbsPosture {
-        self.arm().abs_posture(&t.link_trig())
+        self.arm().abs_posture_with::<A>(&t.link_trig())
     }
 
     /// (g − g_c) in the angles a: the gravity the controller leaves to the arm.
@@ -247,22 +325,27 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
         drive: &[f64; 4],
     ) -> Result<AbsContact, Failure> {
         let n = terms.normal;
-        let inertia = AbsInertia::new(p)?;
+        let inertia = AbsInertia::new::<A>(p)?;
         let damping = SpatialArm::abs_damping(&self.c0, w);
         let r: [f64; 4] = std::array::from_fn(|i| drive[i] - m.velocity[i] - damping[i]);
-        let a0 = inertia.solve(&r);
-        let b = inertia.solve(jtn);
-        let gamma = -terms.curvature
-            - n.dot(&m.jdot_w)
-            - self.drift_d * n.dot(&m.x_dot)
-            - self.drift_p * terms.phi;
-        let schur = dot4(jtn, &b);
+        let a0 = inertia.solve::<A>(&r);
+        let b = inertia.solve::<A>(jtn);
+        let gamma = A::madd(
+            -self.drift_p,
+            terms.phi,
+            A::madd(
+                -self.drift_d,
+                dot3::<A>(&n, &m.x_dot),
+                -terms.curvature - dot3::<A>(&n, &m.jdot_w),
+            ),
+        );
+        let schur = A::dot4(jtn, &b);
         if schur.is_nan() || schur <= 1e-12 {
             return Err(Failure::Singular(schur));
         }
-        let force = (gamma - dot4(jtn, &a0)) / schur;
+        let force = (gamma - A::dot4(jtn, &a0)) / schur;
         Ok(AbsContact {
-            acc: std::array::from_fn(|i| a0[i] + b[i] * force),
+            acc: std::array::from_fn(|i| A::madd(b[i], force, a0[i])),
             force,
             x: p.x,
             x_dot: m.x_dot,
@@ -282,14 +365,17 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
         v: &Vector3<f64>,
         sigma: f64,
     ) -> Result<AbsContact, Failure> {
-        let m = self.arm().abs_motion(p, w);
+        let m = SpatialArm::abs_motion_with::<A>(p, w);
         let terms = self.surface.contact_terms(&p.x, &m.x_dot);
         // Jᵀ(F − σ n) with F the PD force and the learnt v; Jᵀn serves the contact too.
-        let force = -(p.x - target.x) * self.task.stiffness - (m.x_dot - target.xd) * self.kd + v;
-        let jtf = jt_times(p, &force);
-        let jtn = jt_times(p, &terms.normal);
+        let (e, e_dot) = (p.x - target.x, m.x_dot - target.xd);
+        let (k, kd) = (self.task.stiffness, self.kd);
+        let force = Vector3::from_fn(|i, _| A::madd(-e_dot[i], kd, -e[i] * k) + v[i]);
+        let jtf = jt_times::<A>(p, &force);
+        let jtn = jt_times::<A>(p, &terms.normal);
         let residual = self.uncompensated_gravity(p);
-        let drive: [f64; 4] = std::array::from_fn(|i| jtf[i] - sigma * jtn[i] - residual[i]);
+        let drive: [f64; 4] =
+            std::array::from_fn(|i| A::madd(-sigma, jtn[i], jtf[i]) - residual[i]);
         self.contact(p, &m, &terms, &jtn, w, &drive)
     }
 
@@ -302,11 +388,11 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
         w: &[f64; 4],
         u: &[f64; 4],
     ) -> Result<AbsContact, Failure> {
-        let m = self.arm().abs_motion(p, w);
+        let m = SpatialArm::abs_motion_with::<A>(p, w);
         let terms = self.surface.contact_terms(&p.x, &m.x_dot);
         let g = SpatialArm::abs_gravity(&self.task.gravity, &p.cos);
         let drive: [f64; 4] = std::array::from_fn(|i| u[i] - g[i]);
-        self.contact(p, &m, &terms, &jt_times(p, &terms.normal), w, &drive)
+        self.contact(p, &m, &terms, &jt_times::<A>(p, &terms.normal), w, &drive)
     }
 
     /// ä and the endpoint force F of the constrained ideal motion (see [`super::ideal`]):
@@ -318,15 +404,15 @@ impl<'a, S: Surface + ?Sized> Loop<'a, S> {
         w: &[f64; 4],
         target: &SpacePoint,
     ) -> Result<([f64; 4], Vector3<f64>), Failure> {
-        let m = self.arm().abs_motion(p, w);
+        let m = SpatialArm::abs_motion_with::<A>(p, w);
         let damping = SpatialArm::abs_damping(&self.c0, w);
         let residual = self.uncompensated_gravity(p);
         let r: [f64; 4] = std::array::from_fn(|i| m.velocity[i] + damping[i] + residual[i]);
-        let inv = AbsInertia::new(p)?;
-        let ginv_r = inv.solve(&r);
+        let inv = AbsInertia::new::<A>(p)?;
+        let ginv_r = inv.solve::<A>(&r);
         // The columns of G⁻¹ Jᵀ: G⁻¹ applied to the rows of J.
         let rows: [[f64; 4]; 3] = std::array::from_fn(|c| {
-            inv.solve(&[p.jac[0][c], p.jac[1][c], p.jac[2][c], p.jac[3][c]])
+            inv.solve::<A>(&[p.jac[0][c], p.jac[1][c], p.jac[2][c], p.jac[3][c]])
         });
         let j_times = |y: &[f64; 4]| -> Vector3<f64> {
             p.jac[0] * y[0] + p.jac[1] * y[1] + p.jac[2] * y[2] + p.jac[3] * y[3]
@@ -388,7 +474,7 @@ impl Stepper {
 
     /// The posture at a.
     #[inline(always)]
-    pub fn posture<S: Surface + ?Sized>(&self, l: &Loop<'_, S>) -> AbsPosture {
+    pub fn posture<S: Surface + ?Sized, A: Madd>(&self, l: &Loop<'_, S, A>) -> AbsPosture {
         l.posture(&self.trig.base)
     }
 
@@ -396,9 +482,9 @@ impl Stepper {
     /// the caller records the sample), `accel(stage, posture, ȧ, j)` the acceleration of
     /// the other stages, with j the stage's index on the half-step grid.
     #[inline(always)]
-    pub fn step<S: Surface + ?Sized>(
+    pub fn step<S: Surface + ?Sized, A: Madd>(
         &mut self,
-        l: &Loop<'_, S>,
+        l: &Loop<'_, S, A>,
         i: usize,
         acc0: &[f64; 4],
         mut accel: impl FnMut(usize, &AbsPosture, &[f64; 4], usize) -> Result<[f64; 4], Failure>,
@@ -406,14 +492,14 @@ impl Stepper {
         let dt = l.task.dt;
         let mut failed = None;
         let trig = &self.trig;
-        let (a_new, w_new, delta) = rk4_step_offsets(
+        let (a_new, w_new, delta) = rk4_step_offsets_with::<A, 4>(
             &self.a,
             &self.w,
             acc0,
             dt,
             #[inline(always)]
             |stage, d, ws| {
-                let p = l.posture(&trig.at(stage, d));
+                let p = l.posture(&trig.at_with::<A>(stage, d));
                 let j = half_step_index(i, stage);
                 accel(stage, &p, ws, j).unwrap_or_else(|e| {
                     failed.get_or_insert((e, 0.5 * dt * j as f64));
@@ -427,7 +513,7 @@ impl Stepper {
         if !a_new.iter().chain(&w_new).all(|v| v.is_finite()) {
             return Err(StepError::NotFinite);
         }
-        self.trig.advance(&a_new, &delta);
+        self.trig.advance_with::<A>(&a_new, &delta);
         self.a = a_new;
         self.w = w_new;
         Ok(())

@@ -17,6 +17,7 @@ use serde::Serialize;
 
 use super::contact::{Loop, OnSurface, Stepper, on_surface, tangent_projector};
 use crate::sim::error::SimError;
+use crate::sim::mechanics::fused::Madd;
 use crate::sim::mechanics::spatial::abs_to_relative;
 use crate::sim::task::handwriting::HandwritingTask;
 use crate::sim::tools::surface::Surface;
@@ -57,7 +58,11 @@ struct IdealLoop;
 impl OnSurface for IdealLoop {
     type Output = Result<HandwritingIdeal, SimError>;
 
-    fn run<S: Surface + ?Sized>(self, l: &Loop<'_, S>) -> Result<HandwritingIdeal, SimError> {
+    #[inline(always)]
+    fn run<S: Surface + ?Sized, A: Madd>(
+        self,
+        l: &Loop<'_, S, A>,
+    ) -> Result<HandwritingIdeal, SimError> {
         let task = l.task;
         let (n, dt) = (task.steps, task.dt);
         let mut out = HandwritingIdeal {

@@ -352,3 +352,39 @@ fn the_trial_loop_is_the_joint_angle_closed_loop_integrated_by_rk4() {
         }
     }
 }
+
+#[test]
+fn the_fma_copy_of_the_loops_agrees_with_the_plain_copy_to_rounding() {
+    // On a CPU with FMA the loops run in a second copy whose a·b + c is rounded once
+    // (`contact::on_surface`). Both copies must give the same trial and ideal to
+    // rounding, and on such a CPU they must differ somewhere (or the FMA copy did not run).
+    let mut differs = false;
+    for name in SURFACE_NAMES {
+        let mut s = settings(name);
+        s.task.duration = 0.6;
+        let task = task_of(&s);
+        let (v, sigma) = initial_signals(&task);
+        let fused = run_trial(&task, None, &v, &sigma, 1).unwrap();
+        let plain = contact::plain_rounding(|| run_trial(&task, None, &v, &sigma, 1).unwrap());
+        for i in 0..=task.steps {
+            let dq = (Vector4::from(fused.q[i]) - Vector4::from(plain.q[i])).norm();
+            let df = (fused.force[i] - plain.force[i]).abs();
+            assert!(
+                dq < 1e-12 && df < 1e-8,
+                "{name}, step {i}: Δq = {dq:.2e} rad, Δf = {df:.2e} N"
+            );
+            differs |= fused.q[i] != plain.q[i];
+        }
+        let id_fused = ideal::ideal_signal(&task).unwrap();
+        let id_plain = contact::plain_rounding(|| ideal::ideal_signal(&task).unwrap());
+        for (a, b) in id_fused.q.iter().zip(&id_plain.q) {
+            let dq = (Vector4::from(*a) - Vector4::from(*b)).norm();
+            assert!(dq < 1e-12, "{name}, ideal: Δq = {dq:.2e} rad");
+        }
+    }
+    assert_eq!(
+        differs,
+        contact::fused_available(),
+        "the FMA copy ran: {differs}"
+    );
+}

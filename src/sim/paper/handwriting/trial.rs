@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::contact::{Loop, OnSurface, Stepper, on_surface};
 use super::ideal::HandwritingIdeal;
 use crate::sim::error::SimError;
+use crate::sim::mechanics::fused::Madd;
 use crate::sim::mechanics::spatial::abs_to_relative;
 use crate::sim::task::handwriting::HandwritingTask;
 use crate::sim::tools::surface::Surface;
@@ -193,7 +194,8 @@ struct TrialLoop<'a> {
 impl OnSurface for TrialLoop<'_> {
     type Output = Result<(), SimError>;
 
-    fn run<S: Surface + ?Sized>(self, l: &Loop<'_, S>) -> Result<(), SimError> {
+    #[inline(always)]
+    fn run<S: Surface + ?Sized, A: Madd>(self, l: &Loop<'_, S, A>) -> Result<(), SimError> {
         let TrialLoop { v, sigma, rec } = self;
         let task = l.task;
         let (n, dt) = (task.steps, task.dt);
