@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the release WebAssembly bundle into web/dist/ (index.html, bernstein.js,
-# bernstein_bg.wasm). Usage: web/build.sh   (WASM_OPT=1 also runs binaryen's wasm-opt)
+# bernstein_bg.wasm). Usage: web/build.sh   (WASM_OPT=1 also runs binaryen's wasm-opt;
+# KEEP_NAMES=1 keeps the functions' names)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 bash "$ROOT/web/setup.sh"
@@ -9,7 +10,11 @@ DIST="$ROOT/web/dist"
 
 # Debian's toolchain, named explicitly (rustup's proxies come first on PATH).
 export RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1
-export CARGO_TARGET_DIR="$ROOT/target/wasm"
+export CARGO_TARGET_DIR="$ROOT/target/wasm-simd"
+# WebAssembly's 128-bit SIMD (every current browser; index.html checks for it): egui's
+# glyph rasteriser (vello_cpu) and our f64 arithmetic use it; the first frame is laid out
+# 50–80 ms sooner in headless chromium.
+export RUSTFLAGS="-C target-feature=+simd128"
 # Small and fast: whole-program optimisation for size, only for this build.
 export CARGO_PROFILE_RELEASE_OPT_LEVEL=s CARGO_PROFILE_RELEASE_LTO=fat \
        CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 CARGO_PROFILE_RELEASE_PANIC=abort \
@@ -20,7 +25,10 @@ cd "$ROOT"
 WASM="$CARGO_TARGET_DIR/wasm32-unknown-unknown/release/bernstein.wasm"
 rm -rf "$DIST"
 mkdir -p "$DIST"
-"$TOOLS/bin/wasm-bindgen" --target web --no-typescript --remove-name-section \
+# KEEP_NAMES=1 keeps the functions' names (for profiles: web/startup_cpu.mjs).
+strip=(--remove-name-section)
+[ "${KEEP_NAMES:-0}" = 1 ] && strip=()
+"$TOOLS/bin/wasm-bindgen" --target web --no-typescript "${strip[@]}" \
     --remove-producers-section --out-dir "$DIST" "$WASM"
 if [ "${WASM_OPT:-0}" = 1 ]; then
     # Debian's binaryen 108 breaks the output; npm's binaryen works.

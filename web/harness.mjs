@@ -1,6 +1,7 @@
-// What the browser test and the page measurements share: a static server of web/dist on
-// a free loopback port, and headless Debian chromium (WebGL2 on SwiftShader) launched the
-// way this machine needs (no sandbox as root, no background networking).
+// What the browser test and the page measurements share: a static server of web/dist (or
+// of the folder of web/ that $DIST names) on a free loopback port, and headless Debian
+// chromium (WebGL2 on SwiftShader) launched the way this machine needs (no sandbox as
+// root, no background networking).
 import { createServer } from "node:http";
 import { readFile } from "node:fs/promises";
 import { extname, join, dirname } from "node:path";
@@ -8,7 +9,7 @@ import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
 
 export const here = dirname(fileURLToPath(import.meta.url));
-const dist = join(here, "dist");
+const dist = join(here, process.env.DIST || "dist");
 const types = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm", ".png": "image/png" };
 
 /// Serves web/dist; returns the server and its base URL.

@@ -39,6 +39,7 @@ impl Madd for Plain {
 /// One rounding ([`f64::mul_add`]). Outside code compiled for FMA this is a library call,
 /// so only the FMA copies of the loops use it.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) struct Fused;
 
 impl Madd for Fused {

@@ -21,7 +21,9 @@
 use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
 
 use crate::sim::error::SimError;
-use crate::sim::mechanics::fused::{Fused, Madd, Plain};
+#[cfg(target_arch = "x86_64")]
+use crate::sim::mechanics::fused::Fused;
+use crate::sim::mechanics::fused::{Madd, Plain};
 use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets_with};
 use crate::sim::mechanics::linalg::Spd3;
@@ -189,9 +191,9 @@ pub(crate) trait OnSurface {
 /// The two differ only in the rounding of a·b + c: their results agree to rounding, not
 /// bit for bit.
 pub(crate) fn on_surface<J: OnSurface>(task: &HandwritingTask, job: J) -> J::Output {
-    #[cfg(target_arch = "x86_64")]
     if fused_available() && !plain_only() {
         // SAFETY: the CPU has FMA and AVX2, checked just above.
+        #[cfg(target_arch = "x86_64")]
         return unsafe { on_surface_fma(task, job) };
     }
     on_surface_as::<J, Plain>(task, job)
@@ -225,7 +227,6 @@ pub(crate) fn plain_rounding<R>(f: impl FnOnce() -> R) -> R {
     r
 }
 
-#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn plain_only() -> bool {
     #[cfg(test)]
