@@ -248,7 +248,7 @@ fn on_surface_fma<J: OnSurface>(task: &HandwritingTask, job: J) -> J::Output {
 
 /// [`on_surface`] in the rounding `A`.
 #[inline(always)]
-pub(crate) fn on_surface_as<J: OnSurface, A: Madd>(task: &HandwritingTask, job: J) -> J::Output {
+fn on_surface_as<J: OnSurface, A: Madd>(task: &HandwritingTask, job: J) -> J::Output {
     match task.surface.known() {
         KnownSurface::Plane(s) => job.run(&Loop::<_, A>::rounded(task, s)),
         KnownSurface::Sphere(s) => job.run(&Loop::<_, A>::rounded(task, s)),
