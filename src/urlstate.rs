@@ -71,11 +71,17 @@ fn curve_value(s: &Settings) -> Option<String> {
 
 /// A note when the curve is too long for the link (which then leaves it out).
 pub fn curve_note(s: &Settings) -> Option<String> {
+    // Where the curve can be kept: a preset file written (natively) or downloaded.
+    let keep = if cfg!(target_arch = "wasm32") {
+        "Export ▸ Settings TOML"
+    } else {
+        "\"Save as preset\""
+    };
     let n = curve_value(s)?.len();
     (n > urlcurve::MAX_CURVE_CHARS).then(|| {
         format!(
             "the curve is too long for the link ({n} characters, at most {}): the link \
-             opens the preset's curve; use \"Save as preset\" to keep it",
+             opens the preset's curve; use {keep} to keep it",
             urlcurve::MAX_CURVE_CHARS
         )
     })

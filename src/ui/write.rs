@@ -354,18 +354,12 @@ impl WriteUi {
 }
 
 /// Writes settings as preset TOML, atomically (`crate::output`: a temporary file beside
-/// it, renamed).
+/// it, renamed). Natively only: in the browser the Export menu's "Settings TOML"
+/// downloads the same text.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn save_preset(settings: &Settings, path: &std::path::Path) -> Result<(), String> {
     let text = crate::sim::presets::to_toml(settings).map_err(|e| e.to_string())?;
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        crate::output::write_text("Save as preset", path, &text).map_err(|e| e.to_string())
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
-        let _ = (path, text);
-        Err("the browser cannot write files: copy the link instead".into())
-    }
+    crate::output::write_text("Save as preset", path, &text).map_err(|e| e.to_string())
 }
 
 /// The panel; returns whether the settings changed (the caller reloads and learns).
