@@ -285,14 +285,14 @@ pub(crate) fn half_sin_cos_lanes(d: F2) -> (F2, F2) {
 /// truncation errors d⁷/7! < 4e-19 and d⁸/8! < 4e-22 are below half an ulp.
 #[inline(always)]
 pub fn tiny_sin_cos(d: f64) -> (f64, f64) {
-    // cos in Estrin's form, (1 + C2 z) + z² (C4 + C6 z): in RK4 the angle waits for the
-    // previous stage, and this is a shorter chain than Horner's.
     tiny_sin_cos_with::<Plain>(d)
 }
 
 /// [`tiny_sin_cos`] in the rounding `A`.
 #[inline(always)]
 pub(crate) fn tiny_sin_cos_with<A: Madd>(d: f64) -> (f64, f64) {
+    // cos in Estrin's form, (1 + C2 z) + z² (C4 + C6 z): in RK4 the angle waits for the
+    // previous stage, and this is a shorter chain than Horner's.
     let z = d * d;
     let s = A::madd(d * z, A::madd(z, TINY_S5, TINY_S3), d);
     let c = A::madd(
