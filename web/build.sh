@@ -12,8 +12,8 @@ DIST="$ROOT/web/dist"
 export RUSTC=/usr/bin/rustc RUSTDOC=/usr/bin/rustdoc RUSTC_BOOTSTRAP=1
 export CARGO_TARGET_DIR="$ROOT/target/wasm-simd"
 # WebAssembly's 128-bit SIMD (every current browser; index.html checks for it): egui's
-# glyph rasteriser (vello_cpu) and our f64 arithmetic use it; the first frame is laid out
-# 50–80 ms sooner in headless chromium.
+# glyph rasteriser (vello_cpu) uses it, and the first frame is laid out 50–80 ms sooner in
+# headless chromium (the experiments' times in the page did not change measurably).
 export RUSTFLAGS="-C target-feature=+simd128"
 # Small and fast: whole-program optimisation for size, only for this build.
 export CARGO_PROFILE_RELEASE_OPT_LEVEL=s CARGO_PROFILE_RELEASE_LTO=fat \
