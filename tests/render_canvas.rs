@@ -9,6 +9,7 @@ mod common;
 
 use std::sync::Arc;
 
+use bernstein::render::readback::{extent, readback_texture};
 use bernstein::render::{
     CanvasCallback, OFFSCREEN_FORMAT, OffscreenRenderer, Renderer, RendererConfig, Scene,
 };
@@ -45,22 +46,7 @@ fn paint_frame(
         size_in_pixels: SCREEN,
         pixels_per_point,
     };
-    let size = wgpu::Extent3d {
-        width: SCREEN[0],
-        height: SCREEN[1],
-        depth_or_array_layers: 1,
-    };
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("test screen"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: OFFSCREEN_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = texture.create_view(&Default::default());
+    let (texture, view) = readback_texture(device, UVec2::from(SCREEN), "test screen");
     let mut encoder = device.create_command_encoder(&Default::default());
     let mut commands =
         egui_renderer.update_buffers(device, queue, &mut encoder, &primitives, &screen);
@@ -108,7 +94,7 @@ fn paint_frame(
                 rows_per_image: None,
             },
         },
-        size,
+        extent(UVec2::from(SCREEN)),
     );
     commands.push(encoder.finish());
     queue.submit(commands);

@@ -7,8 +7,9 @@ use anyhow::Result;
 use clap::Args;
 
 use bernstein::experiments::bench::{
-    handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
+    Timing, handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
 };
+use bernstein::sim::SimError;
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -21,30 +22,31 @@ pub struct BenchArgs {
 }
 
 /// [`time_runs`] on this process's monotonic clock.
-fn time(repeat: usize, f: impl Fn() -> Result<f64>) -> Result<(f64, f64, f64)> {
+fn time(repeat: usize, f: impl FnMut() -> Result<f64, SimError>) -> Result<Timing, SimError> {
     let start = Instant::now();
-    let t = time_runs(repeat, || start.elapsed().as_secs_f64() * 1e3, f)?;
-    Ok((t.median, t.min, t.max))
+    time_runs(repeat, || start.elapsed().as_secs_f64() * 1e3, f)
 }
 
 pub fn bench(a: &BenchArgs) -> Result<()> {
     let repeat = a.repeat.clamp(1, 100_000);
+    let trials = a.trials;
     // The handwriting experiment first: the paper's median stays the last line.
-    let (hw_median, lo, hi) = time(repeat, || Ok(handwriting_experiment(a.trials)?))?;
+    let hw = time(repeat, || handwriting_experiment(trials))?;
     println!(
-        "handwriting experiment (table, ideal signal + {} trials, dt = 1 ms, RK4 with the contact force every stage), {repeat} runs: min {lo:.3} ms, max {hi:.3} ms",
-        a.trials
+        "handwriting experiment (table, ideal signal + {trials} trials, dt = 1 ms, RK4 with the contact force every stage), {repeat} runs: min {:.3} ms, max {:.3} ms",
+        hw.min, hw.max
     );
-    println!("median {hw_median:.3} ms per handwriting experiment");
-    let (st_median, lo, hi) = time(repeat, || Ok(stroke_to_first_trial()?))?;
+    println!("median {:.3} ms per handwriting experiment", hw.median);
+    let st = time(repeat, stroke_to_first_trial)?;
     println!(
-        "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {st_median:.3} ms, min {lo:.3} ms, max {hi:.3} ms"
+        "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {:.3} ms, min {:.3} ms, max {:.3} ms",
+        st.median, st.min, st.max
     );
-    let (median, lo, hi) = time(repeat, || Ok(paper_experiment(a.trials)?))?;
+    let paper = time(repeat, || paper_experiment(trials))?;
     println!(
-        "paper experiment (ideal signal + {} trials, dt = 1 ms, RK4), {repeat} runs: min {lo:.3} ms, max {hi:.3} ms",
-        a.trials
+        "paper experiment (ideal signal + {trials} trials, dt = 1 ms, RK4), {repeat} runs: min {:.3} ms, max {:.3} ms",
+        paper.min, paper.max
     );
-    println!("median {median:.3} ms per experiment");
+    println!("median {:.3} ms per experiment", paper.median);
     Ok(())
 }

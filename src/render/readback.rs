@@ -40,7 +40,7 @@ pub(crate) fn readback_buffer(device: &wgpu::Device, size: UVec2) -> (wgpu::Buff
 
 /// A single-sampled [`OFFSCREEN_FORMAT`] texture of `size` to render into and copy out
 /// of, and its view.
-pub(crate) fn readback_texture(
+pub fn readback_texture(
     device: &wgpu::Device,
     size: UVec2,
     label: &str,
@@ -60,7 +60,7 @@ pub(crate) fn readback_texture(
 }
 
 /// A 2-D texture extent of `size`.
-pub(crate) fn extent(size: UVec2) -> wgpu::Extent3d {
+pub fn extent(size: UVec2) -> wgpu::Extent3d {
     wgpu::Extent3d {
         width: size.x,
         height: size.y,

@@ -537,7 +537,8 @@ mod tests {
     #[test]
     fn a_simplified_signal_stays_within_a_fraction_of_a_pixel_of_every_sample() {
         // v(t) like Fig. 6 at 1 ms on a 250 × 200 px plot: a few dozen points remain,
-        // and every sample is within SIMPLIFY_PX (measured in pixels) of the drawn line.
+        // and every sample is within 2 × SIMPLIFY_PX (measured in pixels) of the drawn
+        // line (each of the two passes may move it by SIMPLIFY_PX).
         let samples: Vec<[f64; 2]> = (0..=2000)
             .map(|i| {
                 let t = i as f64 * 1e-3;

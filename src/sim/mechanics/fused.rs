@@ -1,8 +1,8 @@
 //! How a kernel rounds a·b + c: [`Plain`] (the product rounded, then the sum: what the
-//! source says) or [`Fused`] (one rounding, the CPU's fused multiply-add). The hot time
-//! loops are written once over [`Madd`] and compiled twice; the fused copy runs only
-//! inside code compiled for FMA (see `paper::handwriting::contact::on_surface`), where it is
-//! one instruction for two and a shorter dependency chain.
+//! source says) or [`Fused`] (one rounding, the CPU's fused multiply-add). The handwriting
+//! time loops are written once over [`Madd`] and compiled twice; the fused copy runs only
+//! inside code compiled for FMA (see `paper::handwriting::contact::on_surface`), where it
+//! is one instruction for two and a shorter dependency chain.
 
 /// a·b + c in the kernel's rounding.
 pub(crate) trait Madd: Copy {

@@ -130,6 +130,19 @@ pub(crate) trait CarriedTrig<const N: usize>: Copy {
     fn rotated(&self, d: &[f64; N]) -> Self;
     /// See [`LinkTrig::rotated_half`].
     fn rotated_half(&self, d: &[f64; N]) -> Self;
+
+    /// [`CarriedTrig::rotated`] in the rounding `A`. By default the form's own rounding
+    /// (the lane pairs of SSE2 have no fused multiply-add).
+    #[inline(always)]
+    fn rotated_with<A: Madd>(&self, d: &[f64; N]) -> Self {
+        self.rotated(d)
+    }
+
+    /// [`CarriedTrig::rotated_half`] in the rounding `A` (see [`CarriedTrig::rotated_with`]).
+    #[inline(always)]
+    fn rotated_half_with<A: Madd>(&self, d: &[f64; N]) -> Self {
+        self.rotated_half(d)
+    }
 }
 
 impl<const N: usize> CarriedTrig<N> for LinkTrig<N> {
@@ -151,6 +164,16 @@ impl<const N: usize> CarriedTrig<N> for LinkTrig<N> {
     #[inline(always)]
     fn rotated_half(&self, d: &[f64; N]) -> Self {
         LinkTrig::rotated_half(self, d)
+    }
+
+    #[inline(always)]
+    fn rotated_with<A: Madd>(&self, d: &[f64; N]) -> Self {
+        LinkTrig::rotated_with::<A>(self, d)
+    }
+
+    #[inline(always)]
+    fn rotated_half_with<A: Madd>(&self, d: &[f64; N]) -> Self {
+        LinkTrig::rotated_half_with::<A>(self, d)
     }
 }
 
@@ -178,10 +201,16 @@ impl<const N: usize, T: CarriedTrig<N>> TrigCarrier<N, T> {
     /// stages are half steps (see [`LinkTrig::rotated_half`]).
     #[inline(always)]
     pub fn at(&self, stage: usize, d: &[f64; N]) -> T {
+        self.at_with::<Plain>(stage, d)
+    }
+
+    /// [`TrigCarrier::at`] in the rounding `A`.
+    #[inline(always)]
+    pub fn at_with<A: Madd>(&self, stage: usize, d: &[f64; N]) -> T {
         if stage < 3 {
-            self.base.rotated_half(d)
+            self.base.rotated_half_with::<A>(d)
         } else {
-            self.base.rotated(d)
+            self.base.rotated_with::<A>(d)
         }
     }
 
@@ -193,33 +222,7 @@ impl<const N: usize, T: CarriedTrig<N>> TrigCarrier<N, T> {
     /// Moves the base by the increment `delta` of a step that ended at `theta_new`.
     #[inline(always)]
     pub fn advance(&mut self, theta_new: &[f64; N], delta: &[f64; N]) {
-        self.since_refresh += 1;
-        if self.since_refresh >= TRIG_REFRESH {
-            self.refresh(theta_new);
-        } else {
-            self.base = self.base.rotated(delta);
-        }
-    }
-
-    // Out of line: the library sin/cos calls would otherwise force the whole step's
-    // registers onto the stack.
-    #[cold]
-    #[inline(never)]
-    fn refresh(&mut self, theta: &[f64; N]) {
-        self.base = T::exact(&LinkTrig::from_angles(theta));
-        self.since_refresh = 0;
-    }
-}
-
-impl<const N: usize> TrigCarrier<N, LinkTrig<N>> {
-    /// [`TrigCarrier::at`] in the rounding `A`.
-    #[inline(always)]
-    pub fn at_with<A: Madd>(&self, stage: usize, d: &[f64; N]) -> LinkTrig<N> {
-        if stage < 3 {
-            self.base.rotated_half_with::<A>(d)
-        } else {
-            self.base.rotated_with::<A>(d)
-        }
+        self.advance_with::<Plain>(theta_new, delta);
     }
 
     /// [`TrigCarrier::advance`] in the rounding `A`.
@@ -231,6 +234,15 @@ impl<const N: usize> TrigCarrier<N, LinkTrig<N>> {
         } else {
             self.base = self.base.rotated_with::<A>(delta);
         }
+    }
+
+    // Out of line: the library sin/cos calls would otherwise force the whole step's
+    // registers onto the stack.
+    #[cold]
+    #[inline(never)]
+    fn refresh(&mut self, theta: &[f64; N]) {
+        self.base = T::exact(&LinkTrig::from_angles(theta));
+        self.since_refresh = 0;
     }
 }
 

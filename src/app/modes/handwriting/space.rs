@@ -196,8 +196,8 @@ struct Orbit {
     built: Option<Built>,
 }
 
-/// A scene built for `outcome` with its first `shown` trials, and the camera fitted to it
-/// at `viewport`.
+/// A scene built for `outcome` with its first `shown` trials (seen through the camera of
+/// the last frame drawn), and the camera fitted to it at `viewport`.
 #[derive(Clone, Debug)]
 struct Built {
     outcome: Arc<HandwritingOutcome>,
@@ -226,7 +226,7 @@ pub fn canvas(
             ..Orbit::default()
         };
     }
-    let built = match orbit.built.take() {
+    let mut built = match orbit.built.take() {
         Some(b) if Arc::ptr_eq(&b.outcome, o) && b.shown == shown => {
             if b.viewport == viewport {
                 b
@@ -276,9 +276,12 @@ pub fn canvas(
             orbit.camera = Some(camera);
         }
     }
-    let mut scene = (*built.scene).clone();
-    scene.camera = camera.with_viewport(viewport);
-    let scene = Arc::new(scene);
+    // A copy of the scene only when the camera moved and the last frame's is still held.
+    let camera = camera.with_viewport(viewport);
+    if built.scene.camera != camera {
+        Arc::make_mut(&mut built.scene).camera = camera;
+    }
+    let scene = Arc::clone(&built.scene);
     orbit.built = Some(built);
     ui.painter()
         .add(SpaceCallback::paint_shared(rect, Arc::clone(&scene)));
