@@ -17,14 +17,18 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod automation;
-pub mod canvas;
 pub mod export;
-pub mod history;
+pub mod job_mode_view;
+pub mod job_view;
+pub mod legend;
 pub mod mode_view;
 pub mod modes;
+pub mod navigate;
+pub mod throttle;
 #[cfg(target_arch = "wasm32")]
 pub mod web_state;
 
+use std::any::Any;
 use std::time::Duration;
 
 use crate::experiments::DynMode;
@@ -32,18 +36,12 @@ use crate::registry;
 use crate::render;
 use crate::sim::{Settings, presets};
 use crate::ui;
-use crate::ui::trials::TrialsUi;
 use modes::learning::LearningView;
+use modes::learning::history::TrialHistory;
+use modes::learning::trials::TrialsUi;
 
-use history::TrialHistory;
 use mode_view::{ModeRequest, ModeView};
 
-/// Most endpoint paths drawn on the canvas (log-spaced over the trials).
-pub const MAX_CANVAS_PATHS: usize = 40;
-/// Most trials in the Fig. 7 plot.
-pub const MAX_PLOT_TRIALS: usize = 8;
-/// While a slider is dragged, settings are sent at most this often [s].
-pub const LOAD_THROTTLE: f64 = 0.25;
 /// Trials learnt and played when the app greets a first visit.
 pub const GREETING_TRIALS: usize = 10;
 /// Frame interval asked for while animating or learning.
@@ -155,13 +153,17 @@ impl BernsteinApp {
 
     /// The app without any graphics context (the caller registers the renderer).
     pub fn from_init(init: AppInit) -> Self {
-        let views = registry::modes()
+        let views: Vec<Box<dyn ModeView>> = registry::modes()
             .map(|e| (e.view)(&init.settings, init.threaded))
             .collect();
+        let current = views
+            .iter()
+            .position(|v| v.mode().key() == registry::default_key())
+            .unwrap_or(0);
         let mut app = Self {
             settings: init.settings,
             views,
-            current: 0,
+            current,
             frames: 0,
             export: export::ExportUi::default(),
             #[cfg(not(target_arch = "wasm32"))]
@@ -190,29 +192,29 @@ impl BernsteinApp {
     /// The learning experiment's view.
     pub fn learning(&self) -> &LearningView {
         self.view_as::<LearningView>()
-            .unwrap_or_else(|| unreachable!("the registry's first mode is learning"))
+            .unwrap_or_else(|| unreachable!("the registry has Learning (α)"))
     }
 
     /// The learning experiment's view, to change it.
     pub fn learning_mut(&mut self) -> &mut LearningView {
-        self.views
-            .iter_mut()
-            .find_map(|v| v.as_any_mut().downcast_mut::<LearningView>())
-            .unwrap_or_else(|| unreachable!("the registry's first mode is learning"))
+        self.view_as_mut::<LearningView>()
+            .unwrap_or_else(|| unreachable!("the registry has Learning (α)"))
     }
 
     /// The view of type `V` (e.g. `JobView<Reach>`), if a mode has it.
     pub fn view_as<V: 'static>(&self) -> Option<&V> {
-        self.views
-            .iter()
-            .find_map(|v| v.as_any().downcast_ref::<V>())
+        self.views.iter().find_map(|v| {
+            let any: &dyn Any = v.as_ref();
+            any.downcast_ref::<V>()
+        })
     }
 
     /// The view of type `V`, to change it.
     pub fn view_as_mut<V: 'static>(&mut self) -> Option<&mut V> {
-        self.views
-            .iter_mut()
-            .find_map(|v| v.as_any_mut().downcast_mut::<V>())
+        self.views.iter_mut().find_map(|v| {
+            let any: &mut dyn Any = v.as_mut();
+            any.downcast_mut::<V>()
+        })
     }
 
     /// The view of the mode shown.
@@ -432,22 +434,18 @@ impl eframe::App for BernsteinApp {
         #[cfg(target_arch = "wasm32")]
         self.web_frame_end(ui.ctx());
         #[cfg(not(target_arch = "wasm32"))]
-        if let Some(a) = &mut self.automation {
-            let l = self
-                .views
-                .iter()
-                .find_map(|v| v.as_any().downcast_ref::<LearningView>());
-            let learn = l.and_then(|l| {
-                a.on_frame(
-                    ui.ctx(),
-                    automation::FrameInfo {
-                        ready: !l.is_learning(),
-                        learning: l.has_queued(),
-                        trials: l.trial_count(),
-                        error: l.last_error(),
-                    },
-                )
-            });
+        if let Some(mut a) = self.automation.take() {
+            let l = self.learning();
+            let learn = a.on_frame(
+                ui.ctx(),
+                automation::FrameInfo {
+                    ready: !l.is_learning(),
+                    learning: l.has_queued(),
+                    trials: l.trial_count(),
+                    error: l.last_error(),
+                },
+            );
+            self.automation = Some(a);
             if let Some(n) = learn {
                 self.learning_mut().learn(n);
             }

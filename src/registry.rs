@@ -1,85 +1,83 @@
-//! The one registry of experiments: the mode picker, the link (`mode=`), `bernstein app
+//! The one registry of modes: the mode picker, the link (`mode=`), `bernstein app
 //! --mode`, the CLI subcommands, the per-mode snapshot test and the browser test all read
-//! this list. **Adding an experiment is its folder under `src/experiments/`, its app side
-//! in `src/app/modes/`, and one line in [`every_mode`]**, which declares both and lists
-//! the experiment in [`MODES`] (see ARCHITECTURE.md).
+//! [`MODES`]. **Adding a mode is its folder under `src/experiments/`, its app side in
+//! `src/app/modes/`, and one line in [`MODES`]** (see ARCHITECTURE.md, "How to add a
+//! mode"); a test checks that every folder there is registered.
 //!
 //! This file joins the experiment layer (which knows nothing of the app) to the app side
 //! of each mode: with feature `app`, an entry also says how to make the mode's view.
 
-use crate::experiments::DynMode;
+use crate::experiments::{self, DynMode};
 
-/// A registered experiment.
-pub struct Entry {
+/// A registered mode: its experiment (key, label, blurb, CLI, run) and, with feature
+/// `app`, the function that makes its view.
+pub struct ModeEntry {
     pub mode: &'static dyn DynMode,
     /// Makes the mode's app side from the learning settings; `threaded`: run its work on
     /// a thread of its own (natively) rather than time-sliced inline (web).
     #[cfg(feature = "app")]
-    pub view: fn(&crate::sim::Settings, bool) -> Box<dyn crate::app::mode_view::ModeView>,
+    pub view: crate::app::mode_view::MakeView,
 }
 
-/// An entry for the mode value `$m` of type `$t` (its view made by
-/// [`crate::app::mode_view::NewView`]).
-macro_rules! entry {
-    ($m:expr, $t:ty) => {
-        $crate::registry::Entry {
-            mode: &$m,
-            #[cfg(feature = "app")]
-            view: <$t as $crate::app::mode_view::NewView>::new_view,
-        }
-    };
-}
+/// Every mode, in the order of the mode picker; [`default_key`] is the one the app opens.
+pub static MODES: &[ModeEntry] = &[
+    ModeEntry {
+        mode: &experiments::learning::Learning,
+        #[cfg(feature = "app")]
+        view: crate::app::modes::learning::new_view,
+    },
+    ModeEntry {
+        mode: &experiments::reach::Reach,
+        #[cfg(feature = "app")]
+        view: crate::app::job_view::new_view::<experiments::reach::Reach>,
+    },
+    ModeEntry {
+        mode: &experiments::geodesic::Geodesic,
+        #[cfg(feature = "app")]
+        view: crate::app::job_view::new_view::<experiments::geodesic::Geodesic>,
+    },
+    ModeEntry {
+        mode: &experiments::variability::Variability,
+        #[cfg(feature = "app")]
+        view: crate::app::job_view::new_view::<experiments::variability::Variability>,
+    },
+    ModeEntry {
+        mode: &experiments::contrast::Contrast,
+        #[cfg(feature = "app")]
+        view: crate::app::job_view::new_view::<experiments::contrast::Contrast>,
+    },
+    ModeEntry {
+        mode: &experiments::handwriting::Handwriting,
+        #[cfg(feature = "app")]
+        view: crate::app::job_view::new_view::<experiments::handwriting::Handwriting>,
+    },
+    ModeEntry {
+        mode: &experiments::sweep::Sweep,
+        #[cfg(feature = "app")]
+        view: crate::app::job_view::new_view::<experiments::sweep::Sweep>,
+    },
+];
+
+/// The modes registered only in the crate's own unit tests: they show that a new mode
+/// appears in the picker, the link parser and the CLI without any of them being touched.
 #[cfg(test)]
-pub(crate) use entry;
+static TEST_MODES: &[ModeEntry] = &[ModeEntry {
+    mode: &experiments::dummy::Dummy,
+    #[cfg(feature = "app")]
+    view: crate::app::job_view::new_view::<experiments::dummy::Dummy>,
+}];
 
-/// The registry itself, the one list of experiments: `folder => Type`, in picker order
-/// (the first is the default). Every reader expands it through a callback macro:
-/// `src/experiments/mod.rs` declares the experiment folders (`crate::experiments::folder`),
-/// `src/app/modes/mod.rs` the app side of each (`crate::app::modes::folder`), and this file
-/// lists `folder::Type` in [`MODES`].
-macro_rules! every_mode {
-    ($then:ident) => {
-        $then! {
-            learning => Learning,
-            reach => Reach,
-            geodesic => GeodesicMode,
-            variability => Variability,
-            contrast => Contrast,
-            handwriting => Handwriting,
-            sweep => GainMap,
-        }
-    };
-}
-pub(crate) use every_mode;
-
-macro_rules! list_modes {
-    ($($folder:ident => $t:ident),+ $(,)?) => {
-        /// Every experiment, in the order of the mode picker; the first is the default.
-        pub static MODES: &[Entry] = &[$(entry!(
-            crate::experiments::$folder::$t,
-            crate::experiments::$folder::$t
-        )),+];
-    };
-}
-every_mode!(list_modes);
-
-/// The registered modes (with, in the crate's own unit tests, a test-only one).
-pub fn modes() -> impl Iterator<Item = &'static Entry> {
-    let extra: &'static [Entry] = {
-        #[cfg(test)]
-        {
-            crate::experiments::dummy::ENTRIES
-        }
-        #[cfg(not(test))]
-        {
-            &[]
-        }
-    };
-    MODES.iter().chain(extra.iter())
+/// The registered modes (with, in the crate's own unit tests, the test-only ones).
+pub fn modes() -> impl Iterator<Item = &'static ModeEntry> {
+    #[cfg(test)]
+    let extra = TEST_MODES;
+    #[cfg(not(test))]
+    let extra: &[ModeEntry] = &[];
+    MODES.iter().chain(extra)
 }
 
 /// The mode registered under `key`.
-pub fn find(key: &str) -> Option<&'static Entry> {
+pub fn find(key: &str) -> Option<&'static ModeEntry> {
     modes().find(|e| e.mode.key() == key)
 }
 
@@ -88,9 +86,19 @@ pub fn keys() -> Vec<&'static str> {
     modes().map(|e| e.mode.key()).collect()
 }
 
-/// The default mode (learning).
+/// The mode the app opens and links leave out: Learning (α).
 pub fn default_key() -> &'static str {
-    MODES[0].mode.key()
+    experiments::learning::Learning::KEY
+}
+
+/// The subcommand of every registered mode that has one, in registry order, each
+/// passed through `common` (which adds the options every command shares: where the
+/// settings come from, `--json`).
+pub fn subcommands(common: impl Fn(clap::Command) -> clap::Command) -> Vec<clap::Command> {
+    modes()
+        .filter_map(|e| e.mode.cli_command())
+        .map(common)
+        .collect()
 }
 
 #[cfg(test)]
@@ -105,13 +113,68 @@ mod tests {
             assert_eq!(find(k).map(|e| e.mode.key()), Some(*k));
         }
         assert!(find("nope").is_none());
-        assert_eq!(default_key(), "learning");
+        assert!(find(default_key()).is_some());
+    }
+
+    /// The names under `dir` that are folders (`folders`) or Rust files and folders
+    /// (otherwise), without `mod.rs` and the `.rs`.
+    fn entries(dir: &str, folders: bool) -> Vec<String> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .flatten()
+            .filter_map(|e| {
+                let name = e.file_name().into_string().ok()?;
+                if e.path().is_dir() {
+                    Some(name)
+                } else if folders || name == "mod.rs" {
+                    None
+                } else {
+                    name.strip_suffix(".rs").map(str::to_string)
+                }
+            })
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn every_experiment_folder_and_app_side_is_a_registered_mode() {
+        let mut keys: Vec<String> = keys().iter().map(|k| k.to_string()).collect();
+        keys.sort();
+        assert_eq!(
+            entries("src/experiments", true),
+            keys,
+            "the folders under src/experiments/ and the keys of the registry"
+        );
+        #[cfg(feature = "app")]
+        assert_eq!(
+            entries("src/app/modes", false),
+            keys,
+            "the files and folders under src/app/modes/ and the keys of the registry"
+        );
+    }
+
+    #[test]
+    fn every_registered_mode_with_a_command_is_a_subcommand() {
+        let names: Vec<String> = subcommands(|c| c)
+            .iter()
+            .map(|c| c.get_name().to_string())
+            .collect();
+        let with_command: Vec<&str> = modes()
+            .filter(|e| e.mode.key() != default_key())
+            .map(|e| e.mode.key())
+            .collect();
+        assert_eq!(names, with_command);
+        // Learning's command is `run`, not one of these.
+        assert!(!names.iter().any(|n| n == default_key()));
     }
 
     #[test]
     fn the_test_only_mode_is_registered_and_its_link_is_understood() {
-        let key = crate::experiments::dummy::Dummy::KEY_STR;
+        let key = experiments::dummy::Dummy::KEY_STR;
         assert!(keys().contains(&key));
+        assert!(subcommands(|c| c).iter().any(|c| c.get_name() == key));
         let frag = crate::urlstate::with_mode(
             crate::urlstate::to_fragment(&crate::sim::presets::paper()),
             Some(key),

@@ -1,5 +1,5 @@
 //! Handwriting (Sections 7–8) through the public API and the command line: the presets on
-//! every surface learn as HANDWRITING.md §6 expects, bad inputs are refused with the field
+//! every surface learn as docs/handwriting.md ("What learning shows") expects, bad inputs are refused with the field
 //! named, and `bernstein handwriting --json` writes the documented fields.
 
 use std::process::Command;

@@ -240,7 +240,7 @@ fn a_small_recording_off_the_ui_thread_has_a_frame_per_step() {
 
 #[test]
 fn a_job_mode_exports_its_own_table() {
-    use bernstein::app::mode_view::JobView;
+    use bernstein::app::job_view::JobView;
     use bernstein::experiments::variability::Variability;
     let tmp = tempfile::tempdir().unwrap();
     let mut h = harness(presets::paper(), 0, tmp.path());

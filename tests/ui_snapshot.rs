@@ -10,11 +10,12 @@
 mod common;
 use common::app::{settle, settle_mode};
 
-use bernstein::app::mode_view::JobView;
-use bernstein::app::mode_view::{JobModeView, ModeView};
+use bernstein::app::job_mode_view::JobModeView;
+use bernstein::app::job_view::JobView;
+use bernstein::app::mode_view::ModeView;
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::experiments::reach::Reach;
-use bernstein::experiments::sweep::GainMap;
+use bernstein::experiments::sweep::Sweep;
 use bernstein::experiments::sweep::grid::{Axis, Param, Scale};
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::viewport_for_rect;
@@ -477,7 +478,7 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     {
         let v = h
             .state_mut()
-            .view_as_mut::<JobView<GainMap>>()
+            .view_as_mut::<JobView<Sweep>>()
             .expect("the gain map mode");
         v.params.x = Axis::new(Param::Kappa, 5.0, 20.0, Scale::Log, 3);
         v.params.y = Axis::new(Param::Phi, 5.0, 20.0, Scale::Log, 2);
@@ -486,7 +487,7 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     h.get_by_label("Gain map").click();
     settle_mode(&mut h, 60);
     assert_eq!(h.state().mode(), "sweep");
-    let v = h.state().view_as::<JobView<GainMap>>().unwrap();
+    let v = h.state().view_as::<JobView<Sweep>>().unwrap();
     let outcome = v.outcome().cloned().expect("a map");
     assert!(outcome.is_complete());
     let params = v.params.clone();
@@ -494,7 +495,7 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     let rect = probe::get(&h.ctx, probe::MODE_CANVAS).expect("the canvas probe");
     let ppp = h.ctx.pixels_per_point();
     let scene = with_camera(
-        GainMap.scene(&outcome, &params, false),
+        Sweep.scene(&outcome, &params, false),
         None,
         viewport_for_rect(rect, ppp),
     );

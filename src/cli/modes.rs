@@ -13,13 +13,13 @@ use clap::{Arg, ArgMatches, Args, FromArgMatches};
 
 use bernstein::experiments::{self, Cancel};
 use bernstein::output;
-use bernstein::registry::Entry;
+use bernstein::registry::{self, ModeEntry};
 
 use super::SettingsArgs;
 
 /// One subcommand per registered mode that has one.
 pub fn subcommands() -> Vec<clap::Command> {
-    experiments::cli::subcommands(|c| {
+    registry::subcommands(|c| {
         // The settings' options, keeping the mode's own `about` (clap would take the
         // doc comment of `SettingsArgs` for it).
         let about = c.get_about().cloned();
@@ -38,7 +38,7 @@ pub fn subcommands() -> Vec<clap::Command> {
 }
 
 /// Runs the mode of `entry` on the command line `m`.
-pub fn run(entry: &'static Entry, m: &ArgMatches) -> Result<()> {
+pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
     let json = m.get_one::<String>("json").cloned();
     // The output path is checked before the work.
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {

@@ -1,17 +1,5 @@
-//! The registry's experiments on the command line: one subcommand per registered mode
-//! that has one ([`subcommands`]), and the small parsers their options share.
-
-use crate::registry;
-
-/// The subcommand of every registered mode that has one, in registry order, each
-/// passed through `common` (which adds the options every command shares: where the
-/// settings come from, `--json`).
-pub fn subcommands(common: impl Fn(clap::Command) -> clap::Command) -> Vec<clap::Command> {
-    registry::modes()
-        .filter_map(|e| e.mode.cli_command())
-        .map(common)
-        .collect()
-}
+//! The small parsers the modes' command-line options share (their subcommands are
+//! `crate::registry::subcommands`).
 
 /// Parses "X,Y" [m].
 pub fn parse_pair(s: &str) -> Result<[f64; 2], String> {
@@ -49,24 +37,5 @@ mod tests {
         assert!(parse_pair("1,2,3").is_err());
         assert!(parse_pair("a,2").unwrap_err().contains("`a`"));
         assert_eq!(parse_list("10,20,30,40"), Ok(vec![10.0, 20.0, 30.0, 40.0]));
-    }
-
-    #[test]
-    fn every_registered_mode_with_a_command_is_a_subcommand() {
-        let names: Vec<String> = subcommands(|c| c)
-            .iter()
-            .map(|c| c.get_name().to_string())
-            .collect();
-        for key in ["reach", "geodesic", "variability", "contrast"] {
-            assert!(names.iter().any(|n| n == key), "{key} in {names:?}");
-        }
-        // Learning's command is `run`, not one of these.
-        assert!(!names.iter().any(|n| n == "learning"));
-        // The test-only mode shows up without any list being touched.
-        assert!(
-            names
-                .iter()
-                .any(|n| n == crate::experiments::dummy::Dummy::KEY_STR)
-        );
     }
 }

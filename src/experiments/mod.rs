@@ -1,6 +1,6 @@
 //! The experiment layer: one [`JobMode`] (or, for learning, one [`DynMode`]) per
 //! experiment of the paper, each in its own folder, all listed once in
-//! [`crate::registry`]. No egui, wgpu or web crate is used here (a test guards it): the
+//! `crate::registry`. No egui, wgpu or web crate is used here (a test guards it): the
 //! CLI, the app, the link and the tests all read the same definitions.
 //!
 //! An experiment has a key (`reach`, used in links, `--mode` and as its CLI command), a
@@ -31,16 +31,16 @@ pub mod cli;
 pub mod runner;
 mod steps;
 
-// The experiment folders, one per line of the registry (`crate::registry::every_mode`).
-macro_rules! declare_folders {
-    ($($folder:ident => $t:ident),+ $(,)?) => {
-        $(pub mod $folder;)+
-    };
-}
-crate::registry::every_mode!(declare_folders);
-
+// The modes' folders, each registered in `crate::registry::MODES`.
+pub mod contrast;
 #[cfg(test)]
-pub(crate) mod dummy;
+pub mod dummy;
+pub mod geodesic;
+pub mod handwriting;
+pub mod learning;
+pub mod reach;
+pub mod sweep;
+pub mod variability;
 
 use std::fmt::Debug;
 use std::path::PathBuf;

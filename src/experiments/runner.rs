@@ -403,13 +403,13 @@ mod tests {
 
     #[test]
     fn a_run_with_partial_results_sends_them_after_each_slice() {
-        use crate::experiments::sweep::{GainMap, default_params, run::default_batch};
+        use crate::experiments::sweep::{Sweep, default_params, run::default_batch};
         let s = presets::paper();
         let mut params = default_params();
         params.x.count = default_batch() + 1;
         params.y.count = 1;
         params.trials = 1;
-        let mut r = Runner::inline(JobEngine::new(&GainMap), 1);
+        let mut r = Runner::inline(JobEngine::new(&Sweep), 1);
         r.send(JobCommand::Submit {
             id: 1,
             base: Box::new(s.clone()),

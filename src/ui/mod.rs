@@ -16,15 +16,9 @@
 //! Each experiment's own panel, summary and plots are in its app side
 //! (`crate::app::modes`).
 
-pub mod arm;
-pub mod gains;
-pub mod mode_plots;
 pub mod modes;
-pub mod plots;
+pub mod plot;
 pub mod probe;
-pub mod status;
-pub mod trials;
-pub mod write;
 
 use std::ops::RangeInclusive;
 
@@ -172,9 +166,25 @@ pub fn show_note(ui: &mut egui::Ui, note: &Option<String>) {
     }
 }
 
+/// Millimetres with a sensible number of digits.
+pub fn mm(metres: f64) -> String {
+    let v = metres * 1e3;
+    if !v.is_finite() {
+        "–".into()
+    } else if v >= 100.0 {
+        format!("{v:.0} mm")
+    } else if v >= 1.0 {
+        format!("{v:.2} mm")
+    } else if v >= 0.01 {
+        format!("{v:.3} mm")
+    } else {
+        format!("{:.2} µm", v * 1e3)
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::fmt_num;
+    use super::{fmt_num, mm};
 
     #[test]
     fn short_numbers() {
@@ -184,5 +194,13 @@ mod tests {
         assert_eq!(fmt_num(3.1e-4), "3.1e-4");
         assert_eq!(fmt_num(-3.0), "-3");
         assert_eq!(fmt_num(2.5e6), "2.5e6");
+    }
+
+    #[test]
+    fn millimetres() {
+        assert_eq!(mm(0.0269), "26.90 mm");
+        assert_eq!(mm(0.000_15), "0.150 mm");
+        assert_eq!(mm(2e-6), "2.00 µm");
+        assert_eq!(mm(f64::NAN), "–");
     }
 }

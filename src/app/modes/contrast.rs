@@ -4,14 +4,14 @@
 
 use egui_plot::{Line, LineStyle};
 
-use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::app::job_mode_view::{JobModeView, LegendRow};
 use crate::experiments::contrast::{Contrast, ContrastOutcome, ContrastParams, NullSpace};
 use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::PAPER_DOF;
-use crate::ui::mode_plots::{plot, side_by_side};
 use crate::ui::modes::{grid, list, row};
-use crate::ui::plots::{JOINT, series};
+use crate::ui::plot::{JOINT, series};
+use crate::ui::plot::{plot, side_by_side};
 use crate::ui::{Param, param_slider};
 use crate::view::modes::{IK_MOTION, LEARNT_MOTION, empty_scene, joints, path, tinted};
 use crate::view::to_vec2;

@@ -5,18 +5,18 @@
 
 use egui_plot::Line;
 
-use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::app::job_mode_view::{JobModeView, LegendRow};
 use crate::app::modes::reach::{APP_REACH_RISE, APP_REACH_STIFFNESS, reach_params, target_row};
 use crate::experiments::JobMode;
-use crate::experiments::geodesic::{GeodesicMode, GeodesicOutcome, GeodesicParams};
+use crate::experiments::geodesic::{Geodesic, GeodesicOutcome, GeodesicParams};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::PAPER_DOF;
 use crate::sim::Settings;
 use crate::sim::reach::ReachSettings;
-use crate::ui::mode_plots::{plot, side_by_side};
+use crate::ui::mm;
 use crate::ui::modes::{grid, row, straightness};
-use crate::ui::plots::{JOINT, series};
-use crate::ui::status::mm;
+use crate::ui::plot::{JOINT, series};
+use crate::ui::plot::{plot, side_by_side};
 use crate::ui::{Param, colour32, count_slider};
 use crate::view::modes::{
     GEODESIC_PATH, REACH_PATH, empty_scene, joints, path, refused_marker, target_marker, tinted,
@@ -134,9 +134,9 @@ pub fn geodesic_scene(g: &GeodesicOutcome, refused: Option<[f64; 2]>) -> Scene {
     scene
 }
 
-impl JobModeView for GeodesicMode {
+impl JobModeView for Geodesic {
     fn instance() -> &'static Self {
-        &GeodesicMode
+        &Geodesic
     }
 
     fn initial_params(&self, base: &Settings) -> GeodesicParams {

@@ -1,11 +1,13 @@
-//! The app side of every experiment, one file (or folder) per line of the registry
-//! (`crate::registry::every_mode`): its `JobModeView` (panel, summary, plots, scene,
-//! legend, what a canvas click means) or, for learning, its whole view.
+//! The app side of every mode, one file or folder per line of `crate::registry::MODES`:
+//! its `JobModeView` (panel, summary, plots, scene, legend, what a canvas click means) or,
+//! for Learning (α), its whole view.
 
-// One module per experiment of the registry.
-macro_rules! declare_views {
-    ($($folder:ident => $t:ident),+ $(,)?) => {
-        $(pub mod $folder;)+
-    };
-}
-crate::registry::every_mode!(declare_views);
+pub mod contrast;
+#[cfg(test)]
+pub mod dummy;
+pub mod geodesic;
+pub mod handwriting;
+pub mod learning;
+pub mod reach;
+pub mod sweep;
+pub mod variability;

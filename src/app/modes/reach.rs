@@ -4,16 +4,16 @@
 
 use egui_plot::{Line, LineStyle};
 
-use crate::app::mode_view::{JobModeView, LegendRow};
+use crate::app::job_mode_view::{JobModeView, LegendRow};
 use crate::experiments::reach::{Reach, ReachOutcome};
 use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::Settings;
 use crate::sim::reach::ReachSettings;
-use crate::ui::mode_plots::{INK, plot, side_by_side};
+use crate::ui::mm;
 use crate::ui::modes::{grid, row};
-use crate::ui::plots::series;
-use crate::ui::status::mm;
+use crate::ui::plot::series;
+use crate::ui::plot::{INK, plot, side_by_side};
 use crate::ui::{Param, colour32, param_slider};
 use crate::view::modes::{
     GEODESIC_PATH, REACH_PATH, REFERENCE, empty_scene, joints, path, refused_marker, target_marker,

@@ -4,15 +4,15 @@
 
 use egui_plot::{Line, LineStyle};
 
-use crate::app::mode_view::{JobModeView, LegendRow, TableCsv};
+use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::variability::{Variability, VariabilityOutcome};
 use crate::render::{Marker, Polyline, Scene};
 use crate::sim::Settings;
 use crate::sim::variability::{MAX_CASES, MAX_SPREAD_DEG, PerturbMode, VariabilitySettings};
-use crate::ui::mode_plots::{INK, plot, side_by_side};
+use crate::ui::mm;
 use crate::ui::modes::{grid, row};
-use crate::ui::plots::series;
-use crate::ui::status::mm;
+use crate::ui::plot::series;
+use crate::ui::plot::{INK, plot, side_by_side};
 use crate::ui::{Param, colour32, count_slider, param_slider};
 use crate::view::modes::{
     GEODESIC_PATH, REACH_PATH, case_colour, empty_scene, fixed, joints, path, tinted,

@@ -22,7 +22,7 @@ use super::reach::ReachOptions;
 use super::{JobMode, Report};
 use crate::sim::arm::Arm;
 use crate::sim::experiment::arm_and_start;
-use crate::sim::geodesic::{self, Geodesic, GeodesicSettings, GeodesicStart};
+use crate::sim::geodesic::{self, GeodesicSettings, GeodesicStart};
 use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
 use crate::sim::tools::manifold::{project_to_fibre, straight_line_length};
 use crate::sim::tools::paths::{PathComparison, compare_paths, straightness};
@@ -31,7 +31,7 @@ use crate::sim::{PAPER_DOF, Settings, SimError};
 type Q = SVector<f64, PAPER_DOF>;
 
 /// The geodesic experiment.
-pub struct GeodesicMode;
+pub struct Geodesic;
 
 /// The parameters: the reaching movement it is compared with (its target is x_d) and
 /// the shooting of the geodesic.
@@ -53,9 +53,9 @@ pub struct GeodesicOutcome {
     pub target: [f64; 2],
     pub q0: [f64; PAPER_DOF],
     /// The transversal (shortest) geodesic.
-    pub geodesic: Geodesic<PAPER_DOF>,
+    pub geodesic: geodesic::Geodesic<PAPER_DOF>,
     /// The geodesic that starts with q̇(0) = Jᵀλ (eq. 19 at t = 0).
-    pub range_jt: Geodesic<PAPER_DOF>,
+    pub range_jt: geodesic::Geodesic<PAPER_DOF>,
     pub reach: ReachResult<PAPER_DOF>,
     pub reach_summary: ReachSummary,
     /// The endpoint path of the geodesic against the reaching path.
@@ -140,7 +140,7 @@ pub struct GeodesicCli {
     pub max_iterations: usize,
 }
 
-fn geodesic_json(g: &Geodesic<PAPER_DOF>, reach_path: &[[f64; 2]]) -> serde_json::Value {
+fn geodesic_json(g: &geodesic::Geodesic<PAPER_DOF>, reach_path: &[[f64; 2]]) -> serde_json::Value {
     let (a, b) = (g.x[0], g.x[g.x.len() - 1]);
     json!({
         "length": g.length,
@@ -156,7 +156,7 @@ fn geodesic_json(g: &Geodesic<PAPER_DOF>, reach_path: &[[f64; 2]]) -> serde_json
     })
 }
 
-impl JobMode for GeodesicMode {
+impl JobMode for Geodesic {
     type Params = GeodesicParams;
     type Outcome = GeodesicOutcome;
     type Cli = GeodesicCli;

@@ -28,7 +28,7 @@ use grid::{Axis, Param, Scale, Shard, parse_axis, parse_shard};
 pub use run::{DEFAULT_THRESHOLD, Metric, SweepOutcome, SweepParams, SweepRun, sweep};
 
 /// The gain map.
-pub struct GainMap;
+pub struct Sweep;
 
 /// The command line's default x axis: κ from 1 to 100 N/m, log, 16 values.
 pub const DEFAULT_X: &str = "kappa=1:100:log:16";
@@ -150,7 +150,7 @@ pub fn summary(o: &SweepOutcome) -> String {
     out
 }
 
-impl JobMode for GainMap {
+impl JobMode for Sweep {
     type Params = SweepParams;
     type Outcome = SweepOutcome;
     type Cli = SweepCli;

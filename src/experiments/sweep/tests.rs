@@ -124,7 +124,7 @@ fn a_cancelled_map_stops_within_one_batch_and_keeps_what_finished() {
     // Without keeping partial results, cancelled is cancelled.
     let cancel = Cancel::new();
     cancel.cancel();
-    let r = GainMap.run(&base, &p, &mut |_| {}, &cancel);
+    let r = Sweep.run(&base, &p, &mut |_| {}, &cancel);
     assert_eq!(r.err(), Some(RunError::Cancelled));
 }
 
@@ -216,7 +216,7 @@ fn the_report_and_files_say_what_the_map_shows() {
     let base = presets::paper();
     let p = small();
     let o = sweep(&base, &p).unwrap();
-    let r = GainMap.report(&p, &o);
+    let r = Sweep.report(&p, &o);
     assert!(r.summary.contains("6 / 6 cells"), "{}", r.summary);
     let axes = &r.json["axes"];
     assert_eq!(axes["x"]["name"], "kappa");

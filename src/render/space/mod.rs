@@ -7,7 +7,7 @@
 //! Why a texture of its own: egui's render pass has no depth attachment that our
 //! pipelines could share (and egui_kittest renders without one), so the depth pass runs
 //! in the callback's `prepare`, on egui's command encoder, and `paint` only copies the
-//! finished picture (see HANDWRITING.md §8).
+//! finished picture (see docs/handwriting.md § Drawing it).
 //!
 //! | file | what |
 //! |---|---|

@@ -60,7 +60,7 @@ pub struct SpatialArmParams {
 }
 
 impl SpatialArmParams {
-    /// The proposed arm of HANDWRITING.md: the reconstructed Table 1 upper arm and forearm,
+    /// The proposed arm of docs/handwriting.md: the reconstructed Table 1 upper arm and forearm,
     /// hand and pen as one rigid link; I∥ = ½ m ρ² with ρ = (0.04, 0.03, 0.02) m.
     pub fn proposed() -> Self {
         let masses = [1.96, 1.12, 0.42];

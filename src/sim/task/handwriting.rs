@@ -407,7 +407,7 @@ impl HandwritingTask {
 }
 
 impl HandwritingSettings {
-    /// The settings of HANDWRITING.md on the table (the built-in preset's values).
+    /// The settings of docs/handwriting.md on the table (the built-in preset's values).
     pub fn proposed_table() -> Self {
         HandwritingSettings {
             name: "handwriting-table".into(),

@@ -101,7 +101,7 @@ mod tests {
             let back = parse(name, &to_toml(&s).unwrap()).unwrap();
             assert_eq!(back, s);
         }
-        // The table preset is the settings of HANDWRITING.md.
+        // The table preset is the settings of docs/handwriting.md.
         let mut want = HandwritingSettings::proposed_table();
         let got = default_settings();
         want.description = got.description.clone();

@@ -353,7 +353,7 @@ pub enum SurfaceSpec {
     Cylinder { axis_point: [f64; 3], radius: f64 },
 }
 
-/// The names of the built-in placements of HANDWRITING.md.
+/// The names of the built-in placements of docs/handwriting.md.
 pub const SURFACE_NAMES: [&str; 4] = ["table", "incline", "sphere", "cylinder"];
 
 impl SurfaceSpec {

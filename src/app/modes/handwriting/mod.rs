@@ -14,7 +14,7 @@ pub mod space;
 use egui_plot::{Line, LineStyle};
 use glam::Vec2;
 
-use crate::app::mode_view::{JobModeView, LegendRow, TableCsv};
+use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::handwriting::{
     Handwriting, HandwritingOutcome, HandwritingParams, with_surface,
 };
@@ -23,9 +23,9 @@ use crate::render::{Marker, Polyline, Scene};
 use crate::sim::gravity::Compensation;
 use crate::sim::task::handwriting::{LearningGain3, PressingForce};
 use crate::sim::tools::surface::SURFACE_NAMES;
-use crate::ui::mode_plots::{INK, plot, side_by_side};
 use crate::ui::modes::{grid, row};
-use crate::ui::plots::series;
+use crate::ui::plot::series;
+use crate::ui::plot::{INK, plot, side_by_side};
 use crate::ui::{Param, colour32, param_slider};
 use crate::view::modes::{case_colour, empty_scene};
 

@@ -9,18 +9,18 @@ mod map;
 use egui::{Color32, Pos2};
 use egui_plot::{Line, Plot, PlotPoints};
 
-use crate::app::mode_view::{JobModeView, LegendRow, TableCsv};
+use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::sweep::cell::{Cell, Verdict};
 use crate::experiments::sweep::colour::{FAILED, INK};
 use crate::experiments::sweep::grid::{Axis, MAX_COUNT, Param, Scale};
 use crate::experiments::sweep::png::number as tick_label;
 use crate::experiments::sweep::{
-    GainMap, Metric, SweepOutcome, SweepParams, default_params, verdicts,
+    Metric, Sweep, SweepOutcome, SweepParams, default_params, verdicts,
 };
 use crate::render::Scene;
 use crate::sim::{Settings, presets};
+use crate::ui::mm;
 use crate::ui::modes::{grid, row};
-use crate::ui::status::mm;
 use crate::ui::{Param as UiParam, count_slider, param_slider};
 use map::rgba;
 pub use map::{cell_at, cell_centre, map_scene};
@@ -211,9 +211,9 @@ fn cell_ui(ui: &mut egui::Ui, o: &SweepOutcome, c: &Cell) {
     ui.weak("click: learn with these gains in Learning (α)");
 }
 
-impl JobModeView for GainMap {
+impl JobModeView for Sweep {
     fn instance() -> &'static Self {
-        &GainMap
+        &Sweep
     }
 
     /// One row per cell (the CLI's `--csv`).

@@ -1,4 +1,5 @@
-//! Structural tests of HANDWRITING.md §7 for the contact, the ideal and the learning.
+//! Structural tests of docs/handwriting.md § Structural tests, for the contact, the ideal
+//! and the learning.
 
 // Index loops compare samples of several series at once.
 #![allow(clippy::needless_range_loop)]

@@ -14,7 +14,7 @@ use crate::sim::mechanics::spatial::abs_to_relative;
 use crate::sim::task::handwriting::HandwritingTask;
 use crate::sim::tools::surface::Surface;
 
-/// The per-trial numbers of the issue (SI units).
+/// The numbers of one trial (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct HandwritingMetrics {
     /// Trial k, from 1.

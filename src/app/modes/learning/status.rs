@@ -3,7 +3,7 @@
 
 use crate::sim::TrialMetrics;
 
-use super::{ERROR, WARN};
+use crate::ui::{ERROR, WARN, mm};
 
 /// What the worker is doing, as far as the app knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,22 +25,6 @@ pub struct StatusInfo<'a> {
     pub error: Option<&'a str>,
     /// Notes of lesser weight (e.g. "no ideal signal").
     pub notes: &'a [String],
-}
-
-/// Millimetres with a sensible number of digits.
-pub fn mm(metres: f64) -> String {
-    let v = metres * 1e3;
-    if !v.is_finite() {
-        "–".into()
-    } else if v >= 100.0 {
-        format!("{v:.0} mm")
-    } else if v >= 1.0 {
-        format!("{v:.2} mm")
-    } else if v >= 0.01 {
-        format!("{v:.3} mm")
-    } else {
-        format!("{:.2} µm", v * 1e3)
-    }
 }
 
 pub fn show(ui: &mut egui::Ui, s: &StatusInfo<'_>) {
@@ -77,17 +61,4 @@ pub fn show(ui: &mut egui::Ui, s: &StatusInfo<'_>) {
             ui.colored_label(ERROR, e);
         }
     });
-}
-
-#[cfg(test)]
-mod tests {
-    use super::mm;
-
-    #[test]
-    fn millimetres() {
-        assert_eq!(mm(0.0269), "26.90 mm");
-        assert_eq!(mm(0.000_15), "0.150 mm");
-        assert_eq!(mm(2e-6), "2.00 µm");
-        assert_eq!(mm(f64::NAN), "–");
-    }
 }

@@ -107,7 +107,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
             .on_hover_text(
                 "Run trial k + 1 with the signal learned so far (Space or the right arrow key)",
             );
-        super::probe::record(ui.ctx(), super::probe::STEP_BUTTON, step.rect);
+        crate::ui::probe::record(ui.ctx(), crate::ui::probe::STEP_BUTTON, step.rect);
         if step.clicked() {
             out.push(TrialsAction::Run(1));
         }

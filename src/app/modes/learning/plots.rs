@@ -12,7 +12,8 @@ use egui_plot::{
 use crate::render::trial_colour;
 use crate::sim::{IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
 
-use super::colour32;
+use crate::ui::colour32;
+use crate::ui::plot::{JOINT, series};
 
 /// Which plot the right-hand side shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -58,15 +59,6 @@ const COMPONENT: [Color32; 2] = [
     Color32::from_rgb(0x1f, 0x6f, 0xb4),
     Color32::from_rgb(0xd0, 0x5a, 0x16),
 ];
-pub(crate) const JOINT: [Color32; 4] = [
-    Color32::from_rgb(0x1f, 0x6f, 0xb4),
-    Color32::from_rgb(0xd0, 0x5a, 0x16),
-    Color32::from_rgb(0x2a, 0x9d, 0x4a),
-    Color32::from_rgb(0x8e, 0x44, 0xad),
-];
-/// Most samples of a signal [`series`] looks at (longer ones are subsampled evenly first).
-const MAX_POINTS: usize = 20_000;
-
 /// The bottom panel: the error plot on the left, the tabbed time plots on the right.
 pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
     let size = ui.available_size();
@@ -250,7 +242,7 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
             let k = if log_trials { 10f64.powf(p.x) } else { p.x };
             Some(format!(
                 "{name}\ntrial {k:.0}: {}",
-                crate::ui::status::mm(10f64.powf(p.y) * 1e-3)
+                crate::ui::mm(10f64.powf(p.y) * 1e-3)
             ))
         })
         .include_x(x_of(1.0))
@@ -279,87 +271,6 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
             );
         }
     });
-}
-
-/// The (t, y) points of a signal as plot `p` draws them: the polyline simplified
-/// (`simplify-polyline`: a radial-distance pass, then Douglas–Peucker, each to
-/// [`SIMPLIFY_PX`]) so that every sample stays within 2 × [`SIMPLIFY_PX`] of the drawn
-/// line at the plot's scale; a smooth 2 001-sample signal becomes a few dozen segments. The
-/// scale is the finer of the plot's last bounds (zoomed in: more points) and the signal's
-/// own extent (the bounds not fitted yet). Non-finite samples stay gaps.
-pub(crate) fn series(
-    p: &egui_plot::PlotUi<'_>,
-    t: &[f64],
-    n: usize,
-    y: impl Fn(usize) -> f64,
-) -> PlotPoints<'static> {
-    let len = n.min(t.len());
-    let step = len.div_ceil(MAX_POINTS).max(1);
-    let mut samples: Vec<[f64; 2]> = (0..len).step_by(step).map(|i| [t[i], y(i)]).collect();
-    if len > 0 && !(len - 1).is_multiple_of(step) {
-        samples.push([t[len - 1], y(len - 1)]);
-    }
-    let transform = p.transform();
-    let (frame, bounds) = (transform.frame(), transform.bounds());
-    let px = [f64::from(frame.width()), f64::from(frame.height())];
-    let shown = [bounds.width(), bounds.height()];
-    let sc = std::array::from_fn(|a| per_pixel(&samples, a, shown[a], px[a]));
-    simplified(&samples, sc).into()
-}
-
-/// The tolerance [px] of each pass of [`series`]' simplification.
-const SIMPLIFY_PX: f64 = 0.2;
-
-/// Data units per pixel along axis `a`: the finer of the shown range and the signal's
-/// own over `px` pixels (1 where neither is a positive number).
-fn per_pixel(samples: &[[f64; 2]], a: usize, shown: f64, px: f64) -> f64 {
-    let (lo, hi) = samples
-        .iter()
-        .map(|s| s[a])
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-    let own = hi - lo;
-    let range = match (own > 0.0, shown > 0.0 && shown.is_finite()) {
-        (true, true) => own.min(shown),
-        (true, false) => own,
-        (false, true) => shown,
-        (false, false) => return 1.0,
-    };
-    let scale = range / px.max(1.0);
-    if scale > 0.0 && scale.is_finite() {
-        scale
-    } else {
-        1.0
-    }
-}
-
-/// `samples` simplified to within [`SIMPLIFY_PX`] at `scale` data units per pixel, each
-/// run of finite samples on its own, the runs joined by a gap.
-fn simplified(samples: &[[f64; 2]], scale: [f64; 2]) -> Vec<[f64; 2]> {
-    use simplify_polyline::{Point, simplify};
-    let mut out = Vec::new();
-    for run in samples.split(|s| !(s[0].is_finite() && s[1].is_finite())) {
-        if run.is_empty() {
-            continue;
-        }
-        if !out.is_empty() {
-            out.push([run[0][0], f64::NAN]);
-        }
-        let px: Vec<Point<2, f64>> = run
-            .iter()
-            .map(|s| Point {
-                vec: [s[0] / scale[0], s[1] / scale[1]],
-            })
-            .collect();
-        out.extend(
-            simplify(&px, SIMPLIFY_PX, false)
-                .iter()
-                .map(|q| [q.vec[0] * scale[0], q.vec[1] * scale[1]]),
-        );
-    }
-    out
 }
 
 fn no_record_note(ui: &mut egui::Ui, d: &PlotData<'_>) -> bool {
@@ -521,69 +432,6 @@ fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Distance from p to the segment ab.
-    fn to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let l2 = dx * dx + dy * dy;
-        let u = if l2 > 0.0 {
-            (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        (p[0] - a[0] - u * dx).hypot(p[1] - a[1] - u * dy)
-    }
-
-    #[test]
-    fn a_simplified_signal_stays_within_a_fraction_of_a_pixel_of_every_sample() {
-        // v(t) like Fig. 6 at 1 ms on a 250 × 200 px plot: a few dozen points remain,
-        // and every sample is within 2 × SIMPLIFY_PX (measured in pixels) of the drawn
-        // line (each of the two passes may move it by SIMPLIFY_PX).
-        let samples: Vec<[f64; 2]> = (0..=2000)
-            .map(|i| {
-                let t = i as f64 * 1e-3;
-                [t, 2.0 * (7.0 * t).sin() * (-(t - 1.0).powi(2)).exp()]
-            })
-            .collect();
-        let scale = [
-            per_pixel(&samples, 0, 2.2, 250.0),
-            per_pixel(&samples, 1, 4.5, 200.0),
-        ];
-        let out = simplified(&samples, scale);
-        assert!(out.len() < 120, "{} points kept", out.len());
-        assert_eq!(out.first(), samples.first());
-        let px = |p: [f64; 2]| [p[0] / scale[0], p[1] / scale[1]];
-        for s in &samples {
-            let d = out
-                .windows(2)
-                .map(|w| to_segment(px(*s), px(w[0]), px(w[1])))
-                .fold(f64::INFINITY, f64::min);
-            assert!(
-                d <= 2.0 * SIMPLIFY_PX,
-                "sample {s:?} is {d} px from the line"
-            );
-        }
-        // Zoomed in 10× (the plot shows a tenth of the signal's height): more points.
-        let zoomed = [scale[0], per_pixel(&samples, 1, 0.45, 200.0)];
-        assert!(simplified(&samples, zoomed).len() > out.len());
-    }
-
-    #[test]
-    fn non_finite_samples_stay_gaps_and_degenerate_axes_do_not_divide_by_zero() {
-        let samples = vec![
-            [0.0, 1.0],
-            [1.0, 1.0],
-            [2.0, f64::NAN],
-            [3.0, 1.0],
-            [4.0, 1.0],
-        ];
-        // A flat signal and no shown range: one data unit per pixel.
-        assert_eq!(per_pixel(&samples, 1, f64::NAN, 200.0), 1.0);
-        let out = simplified(&samples, [0.01, 1.0]);
-        assert_eq!(out.len(), 5, "{out:?}");
-        assert!(out[2][1].is_nan(), "the gap is kept: {out:?}");
-        assert!(out.iter().filter(|p| p[1].is_finite()).all(|p| p[1] == 1.0));
-    }
 
     #[test]
     fn log_axis_labels() {

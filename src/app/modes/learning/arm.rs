@@ -5,7 +5,7 @@
 use crate::sim::gravity::{Compensation, InitialFeedforward, MAX_GRAVITY, STANDARD_GRAVITY};
 use crate::sim::{Anchor, Settings, presets};
 
-use super::{ERROR, Param, fmt_num, param_slider, show_note};
+use crate::ui::{ERROR, Param, fmt_num, param_slider, show_note};
 
 /// T, the duration of one trial.
 pub const DURATION: Param = Param {

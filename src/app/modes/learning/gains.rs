@@ -3,7 +3,7 @@
 
 use crate::sim::{LearningGain, Settings, presets};
 
-use super::{Param, param_slider, show_note};
+use crate::ui::{Param, param_slider, show_note};
 
 /// κ, task-space stiffness.
 pub const STIFFNESS: Param = Param {

@@ -6,7 +6,8 @@
 
 use egui::{Color32, Pos2, Stroke};
 
-use crate::app::canvas::{Shown, world_at};
+use super::canvas::Shown;
+use crate::app::navigate::world_at;
 use crate::sim::letters::{DEFAULT_BOX, Font};
 use crate::sim::spec::CurveSpec;
 use crate::sim::written::{self, Placement};

@@ -7,16 +7,22 @@
 //! whatever results have arrived. Each `Load` starts a new engine generation; events of
 //! older generations are dropped, so a result of replaced settings never shows.
 
-use std::any::Any;
+pub mod arm;
+pub mod canvas;
+pub mod gains;
+pub mod history;
+pub mod plots;
+pub mod status;
+pub mod trials;
+pub mod write;
+
 use std::sync::Arc;
 
 use egui::{Key, Modifiers};
 use glam::UVec2;
 
-use crate::app::canvas::{self, CanvasContent, CanvasState};
-use crate::app::history::TrialHistory;
-use crate::app::mode_view::{CsvText, FigureExport, ModeView, NewView, Throttle};
-use crate::app::{LOAD_THROTTLE, MAX_CANVAS_PATHS, MAX_PLOT_TRIALS};
+use crate::app::mode_view::{CsvText, FigureExport, ModeView};
+use crate::app::throttle::{LOAD_THROTTLE, Throttle};
 use crate::experiments::DynMode;
 use crate::experiments::learning::Learning;
 use crate::experiments::learning::csv::{IDEAL_FILE, trial_file};
@@ -25,10 +31,14 @@ use crate::experiments::learning::tour::{Tour, TourStep};
 use crate::figures::{self, Figure, FigureData};
 use crate::render::Scene;
 use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError};
-use crate::ui::status::WorkerState;
-use crate::ui::trials::{TrialsAction, TrialsInfo, TrialsUi};
-use crate::ui::{self, arm::ArmUi, gains::GainsUi, plots::PlotsUi};
 use crate::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
+use arm::ArmUi;
+use canvas::{CanvasContent, CanvasState};
+use gains::GainsUi;
+use history::TrialHistory;
+use plots::PlotsUi;
+use status::WorkerState;
+use trials::{TrialsAction, TrialsInfo, TrialsUi};
 
 /// The session the shown trials belong to.
 struct Loaded {
@@ -68,7 +78,7 @@ pub struct LearningView {
     /// The greeting of a first open, while it plays.
     tour: Option<Tour>,
     /// Write your own: the Draw tool, a word, a file.
-    pub write: ui::write::WriteUi,
+    pub write: write::WriteUi,
     /// A written curve was applied: learn at once when it is loaded.
     learn_written: bool,
     /// The canvas scene drawn last (for the Export menu).
@@ -83,10 +93,14 @@ pub const TOUR_HINT: &str = "The paper's first 10 trials play in turn, each clos
 /// Trials learned at once on a curve just drawn, typed or dropped.
 pub const WRITTEN_TRIALS: usize = 10;
 
-impl NewView for Learning {
-    fn new_view(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
-        Box::new(LearningView::new(base, threaded))
-    }
+/// Most endpoint paths drawn on the canvas (log-spaced over the trials).
+pub const MAX_CANVAS_PATHS: usize = 40;
+/// Most trials in the Fig. 7 plot.
+pub const MAX_PLOT_TRIALS: usize = 8;
+
+/// The view of Learning (α) (a [`crate::app::mode_view::MakeView`]).
+pub fn new_view(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
+    Box::new(LearningView::new(base, threaded))
 }
 
 impl LearningView {
@@ -125,7 +139,7 @@ impl LearningView {
             plots_ui: PlotsUi::default(),
             canvas: CanvasState::default(),
             tour: None,
-            write: ui::write::WriteUi::default(),
+            write: write::WriteUi::default(),
             learn_written: false,
             shown: None,
         };
@@ -439,7 +453,7 @@ impl LearningView {
         let actions = egui::CollapsingHeader::new("Trials")
             .id_salt("trials_panel")
             .default_open(true)
-            .show(ui, |ui| ui::trials::show(ui, &mut self.trials_ui, &info))
+            .show(ui, |ui| trials::show(ui, &mut self.trials_ui, &info))
             .body_returned
             .unwrap_or_default();
         for a in actions {
@@ -450,20 +464,20 @@ impl LearningView {
             .id_salt("gains_panel")
             .default_open(true)
             .show(ui, |ui| {
-                changed |= ui::gains::show(ui, settings, &mut self.gains_ui);
+                changed |= gains::show(ui, settings, &mut self.gains_ui);
             });
         egui::CollapsingHeader::new("Arm and task")
             .id_salt("arm_panel")
             .default_open(true)
             .show(ui, |ui| {
-                changed |= ui::arm::show(ui, settings, &mut self.arm_ui);
+                changed |= arm::show(ui, settings, &mut self.arm_ui);
             });
         // Last, below the fold of the paper's layout.
         egui::CollapsingHeader::new("Write your own")
             .id_salt("write_panel")
             .default_open(true)
             .show(ui, |ui| {
-                if ui::write::panel(ui, &mut self.write, settings) {
+                if write::panel(ui, &mut self.write, settings) {
                     changed = true;
                     self.learn_written = true;
                 }
@@ -485,7 +499,7 @@ impl LearningView {
         let record = record.filter(|_| sel > 0);
         let over = self.history.records_up_to(sel, MAX_PLOT_TRIALS);
         let ideal = self.loaded.as_ref().and_then(|l| l.ideal.as_ref().ok());
-        let data = ui::plots::PlotData {
+        let data = plots::PlotData {
             metrics: self.history.metrics(),
             selected: sel,
             record: record.as_deref(),
@@ -493,7 +507,7 @@ impl LearningView {
             ideal: ideal.map(|a| a.as_ref()),
             time: self.trials_ui.time,
         };
-        ui::plots::show(ui, &mut self.plots_ui, &data);
+        plots::show(ui, &mut self.plots_ui, &data);
     }
 
     pub(crate) fn canvas_panel(&mut self, ui: &mut egui::Ui) {
@@ -528,9 +542,9 @@ impl LearningView {
 
     pub(crate) fn status_bar(&self, ui: &mut egui::Ui) {
         let latest = self.history.metrics().last();
-        ui::status::show(
+        status::show(
             ui,
-            &ui::status::StatusInfo {
+            &status::StatusInfo {
                 trials: self.history.len(),
                 latest,
                 worker: self.worker_state(),
@@ -705,14 +719,6 @@ impl ModeView for LearningView {
             metrics,
         };
         Some(figures::svg(*fig, &data))
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 }
 

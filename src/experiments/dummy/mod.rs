@@ -1,11 +1,10 @@
-//! A test-only experiment: registered under `#[cfg(test)]` to show that a new mode shows
+//! A test-only mode: registered under `#[cfg(test)]` (`crate::registry`) to show that a new mode shows
 //! up in the picker, the link parser and the CLI without any of them being touched.
 
 use clap::Args;
 use serde_json::json;
 
-use super::{JobMode, Report};
-use crate::registry::{Entry, entry};
+use crate::experiments::{JobMode, Report};
 use crate::sim::{Settings, SimError};
 
 /// Doubles a number.
@@ -14,8 +13,6 @@ pub struct Dummy;
 impl Dummy {
     pub const KEY_STR: &'static str = "dummy";
 }
-
-pub static ENTRIES: &[Entry] = &[entry!(Dummy, Dummy)];
 
 #[derive(Debug, Args, Clone)]
 pub struct DummyCli {

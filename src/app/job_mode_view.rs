@@ -1,0 +1,139 @@
+//! What a [`JobMode`] shows in the app ([`JobModeView`]): its panel, summary, plots,
+//! scene, legend and what a canvas click means, every one with a default. The generic
+//! view that runs it is [`crate::app::job_view::JobView`].
+
+use std::sync::Arc;
+
+use egui::{Pos2, Rect};
+use glam::UVec2;
+
+use crate::experiments::JobMode;
+use crate::render::space::SpaceScene;
+use crate::render::{Camera2d, Rgba, Scene};
+use crate::sim::Settings;
+
+/// A mode's per-trial table as CSV from its parameters and outcome (see
+/// [`JobModeView::table_csv`]).
+pub type TableCsv<M> = fn(&<M as JobMode>::Params, &<M as JobMode>::Outcome) -> String;
+
+/// One row of a canvas legend: label, colour, dashed.
+pub type LegendRow = (String, Rgba, bool);
+
+/// What a [`JobMode`] shows in the app. Every method has a default, so a new mode can
+/// start with nothing but `impl JobModeView for MyMode { fn instance() ... }`.
+pub trait JobModeView: JobMode + Sized {
+    /// The mode's static value (its views refer to it).
+    fn instance() -> &'static Self;
+
+    /// The parameters the app opens with (default: the paper's, as the CLI).
+    fn initial_params(&self, base: &Settings) -> Self::Params {
+        self.default_params(base)
+    }
+
+    /// The parameter widgets; returns whether one changed. `note` shows a clamped input.
+    fn params_ui(
+        &self,
+        _ui: &mut egui::Ui,
+        _params: &mut Self::Params,
+        _note: &mut Option<String>,
+    ) -> bool {
+        false
+    }
+
+    /// The numbers of an outcome.
+    fn summary_ui(&self, ui: &mut egui::Ui, _outcome: &Self::Outcome) {
+        ui.label("done");
+    }
+
+    /// The plots of an outcome.
+    fn plots_ui(&self, _ui: &mut egui::Ui, _outcome: &Self::Outcome) {}
+
+    /// The canvas scene of an outcome (camera fitted later). `refused`: the last run with
+    /// `params` failed (e.g. a target out of reach, drawn in red).
+    fn scene(&self, _outcome: &Self::Outcome, _params: &Self::Params, _refused: bool) -> Scene {
+        Scene::new(Camera2d::new(
+            glam::Vec2::ZERO,
+            1000.0,
+            UVec2::new(800, 600),
+        ))
+    }
+
+    /// The canvas legend, top left.
+    fn legend(&self, _outcome: &Self::Outcome) -> Vec<LegendRow> {
+        Vec::new()
+    }
+
+    /// A click on the canvas at world point `p` [m]: returns whether it changed `params`
+    /// (the default: a click means nothing).
+    fn on_click(&self, _params: &mut Self::Params, _p: [f64; 2]) -> bool {
+        false
+    }
+
+    /// A click on the canvas at world point `p` [m] that means "learn with these
+    /// settings": the settings and the trials to learn (the default: none). Asked after
+    /// [`JobModeView::on_click`].
+    fn learn_at(
+        &self,
+        _outcome: &Self::Outcome,
+        _params: &Self::Params,
+        _p: [f64; 2],
+    ) -> Option<(Settings, usize)> {
+        None
+    }
+
+    /// Whether the pointer over world point `p` [m] has something to show
+    /// ([`JobModeView::hover_ui`], in a tooltip); the default: nothing.
+    fn hovers(&self, _outcome: &Self::Outcome, _p: [f64; 2]) -> bool {
+        false
+    }
+
+    /// The tooltip of the pointer over world point `p` [m].
+    fn hover_ui(&self, _ui: &mut egui::Ui, _outcome: &Self::Outcome, _p: [f64; 2]) {}
+
+    /// Text and marks over the canvas (axis labels, a colour bar's numbers), with
+    /// `to_screen` from world points [m] to the painter's coordinates; nothing by default.
+    fn overlay(
+        &self,
+        _painter: &egui::Painter,
+        _to_screen: &dyn Fn([f64; 2]) -> Pos2,
+        _outcome: &Self::Outcome,
+        _params: &Self::Params,
+    ) {
+    }
+
+    /// The parameters in the link (`&p=…`, without `&`, `=`, `#`, `%` or spaces), for a
+    /// mode whose parameters are worth sharing (the default: none).
+    fn params_link(&self, _params: &Self::Params) -> Option<String> {
+        None
+    }
+
+    /// The parameters of a link written by [`JobModeView::params_link`].
+    fn params_from_link(&self, _link: &str) -> Option<Self::Params> {
+        None
+    }
+
+    /// What writes the outcome's per-trial (or per-cell) table as CSV, for the Export
+    /// menu; none by default.
+    fn table_csv(&self) -> Option<TableCsv<Self>> {
+        None
+    }
+
+    /// A canvas of the mode's own beside the 2-D scene (e.g. a 3-D view): draw into
+    /// (part of) `rect`, handle its input, and return the part left for the 2-D scene and
+    /// the 3-D scene drawn, if any (for the Export menu). Default: all of `rect`, no
+    /// canvas of its own.
+    fn own_canvas(
+        &self,
+        _ui: &mut egui::Ui,
+        rect: Rect,
+        _outcome: &Arc<Self::Outcome>,
+        _params: &Self::Params,
+    ) -> (Rect, Option<Arc<SpaceScene>>) {
+        (rect, None)
+    }
+
+    /// The hint at the bottom of the canvas.
+    fn canvas_hint(&self) -> &'static str {
+        "drag: pan · wheel: zoom · double-click: fit"
+    }
+}

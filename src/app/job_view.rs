@@ -1,0 +1,463 @@
+//! The view of a [`JobMode`] ([`JobView`]), built from the few things each such mode says
+//! about itself ([`JobModeView`]).
+//!
+//! A job mode runs again whenever what it would run (the learning settings it reads and
+//! its own parameters) differs from what it ran last, at most every
+//! [`LOAD_THROTTLE`] seconds while a slider is dragged. Its runner starts when
+//! the mode first has work.
+
+use std::sync::Arc;
+
+use egui::{Align2, Color32, FontId, Pos2, Sense, Vec2};
+use glam::UVec2;
+
+use crate::app::job_mode_view::JobModeView;
+use crate::app::legend::paint_rows;
+use crate::app::mode_view::{CsvText, ModeRequest, ModeView};
+use crate::app::navigate::{navigate, world_at};
+use crate::app::throttle::{LOAD_THROTTLE, Throttle};
+use crate::experiments::runner::{JobCommand, JobEngine, JobEvent, JobRunner, Runner};
+use crate::experiments::{DynMode, gravity_note};
+use crate::render::colour::PAPER;
+use crate::render::space::SpaceScene;
+use crate::render::{Camera2d, CanvasCallback, Scene, viewport_for_rect};
+use crate::sim::Settings;
+use crate::ui::{self, colour32};
+use crate::view::modes::{fit_camera, with_camera};
+
+/// The view of the job mode `M` (a [`crate::app::mode_view::MakeView`]).
+pub fn new_view<M: JobModeView>(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
+    Box::new(JobView::<M>::new(M::instance(), base, threaded))
+}
+
+/// The app's state of a [`JobMode`]: its parameters, the last result and error, the run
+/// in flight and the canvas camera.
+pub struct JobView<M: JobModeView> {
+    mode: &'static M,
+    pub params: M::Params,
+    outcome: Option<Arc<M::Outcome>>,
+    error: Option<String>,
+    /// Started when the mode first has work (see [`JobView::runner`]).
+    runner: Option<JobRunner<M>>,
+    /// Its work on a thread of its own (natively) rather than inside the frames.
+    threaded: bool,
+    /// The last job submitted (its number, the settings and parameters it ran with).
+    submitted: Option<(u64, Box<Settings>, M::Params)>,
+    /// The number of the last job answered.
+    answered: u64,
+    progress: f64,
+    throttle: Throttle,
+    /// `None`: fitted to the scene every frame (until the user pans, zooms or clicks).
+    pub camera: Option<Camera2d>,
+    note: Option<String>,
+    /// What a click asked of the frame, until it takes it.
+    request: Option<ModeRequest>,
+    /// The scene drawn last (for the Export menu).
+    shown: Option<Arc<Scene>>,
+    /// The 3-D scene of the mode's own canvas as last drawn, if it has one.
+    shown_space: Option<Arc<SpaceScene>>,
+}
+
+impl<M: JobModeView> JobView<M> {
+    pub fn new(mode: &'static M, base: &Settings, threaded: bool) -> Self {
+        JobView {
+            mode,
+            params: mode.initial_params(base),
+            outcome: None,
+            error: None,
+            runner: None,
+            threaded,
+            submitted: None,
+            answered: 0,
+            progress: 0.0,
+            throttle: Throttle::new(LOAD_THROTTLE),
+            camera: None,
+            note: None,
+            request: None,
+            shown: None,
+            shown_space: None,
+        }
+    }
+
+    /// The mode's runner, started on first use.
+    fn runner(&mut self) -> &mut JobRunner<M> {
+        let (mode, threaded) = (self.mode, self.threaded);
+        self.runner.get_or_insert_with(|| {
+            let engine = JobEngine::new(mode);
+            if threaded {
+                Runner::spawn(engine, &format!("bernstein-{}", M::KEY))
+            } else {
+                Runner::inline(engine, 1)
+            }
+        })
+    }
+
+    /// Whether the mode's runner has been started (it is, once the mode has had work).
+    pub fn has_runner(&self) -> bool {
+        self.runner.is_some()
+    }
+
+    /// The last result.
+    pub fn outcome(&self) -> Option<&Arc<M::Outcome>> {
+        self.outcome.as_ref()
+    }
+
+    /// Whether the last job submitted has not been answered.
+    pub fn is_running(&self) -> bool {
+        self.submitted
+            .as_ref()
+            .is_some_and(|(id, _, _)| self.answered < *id)
+    }
+
+    /// A click on the canvas at world point `p` [m]: the mode's parameters, or a
+    /// request to learn (see [`JobModeView::learn_at`]).
+    pub fn click(&mut self, p: [f64; 2]) -> bool {
+        let changed = self.mode.on_click(&mut self.params, p);
+        if changed {
+            self.note = None;
+        }
+        if let Some(o) = &self.outcome
+            && let Some((settings, trials)) = self.mode.learn_at(o, &self.params, p)
+        {
+            self.request = Some(ModeRequest::Learn {
+                settings: Box::new(settings),
+                trials,
+            });
+        }
+        changed
+    }
+
+    /// Jobs submitted so far.
+    pub fn submitted(&self) -> u64 {
+        self.submitted.as_ref().map_or(0, |s| s.0)
+    }
+
+    /// Takes the result of a run: a success replaces the outcome and clears the error, a
+    /// failure keeps the outcome and sets the error.
+    fn accept(&mut self, result: Result<Arc<M::Outcome>, crate::sim::SimError>) {
+        match result {
+            Ok(o) => {
+                self.outcome = Some(o);
+                self.error = None;
+            }
+            Err(e) => {
+                self.error = Some(if self.outcome.is_some() {
+                    format!("{e} (the previous result is shown)")
+                } else {
+                    e.to_string()
+                });
+            }
+        }
+    }
+}
+
+impl<M: JobModeView> ModeView for JobView<M> {
+    fn mode(&self) -> &'static dyn DynMode {
+        self.mode
+    }
+
+    fn poll(&mut self) {
+        let Some(runner) = &mut self.runner else {
+            return;
+        };
+        for ev in runner.poll() {
+            match ev {
+                JobEvent::Progress { fraction, .. } => self.progress = fraction,
+                // The newest job's outcome so far (a map filling in).
+                JobEvent::Partial { id, outcome } => {
+                    if id == self.submitted() {
+                        self.outcome = Some(outcome);
+                    }
+                }
+                JobEvent::Finished { id, result } => {
+                    self.answered = self.answered.max(id);
+                    self.progress = 0.0;
+                    if let Some(r) = result {
+                        self.accept(r);
+                    }
+                }
+            }
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui, base: &mut Settings) {
+        let key = M::KEY;
+        egui::CollapsingHeader::new("Parameters")
+            .id_salt(("mode_params", key))
+            .default_open(true)
+            .show(ui, |ui| {
+                if self.mode.params_ui(ui, &mut self.params, &mut self.note) {
+                    // A typed change: show the result where the user is looking.
+                    ui.ctx().request_repaint();
+                }
+                ui::show_note(ui, &self.note);
+            });
+        egui::CollapsingHeader::new("Results")
+            .id_salt(("mode_results", key))
+            .default_open(true)
+            .show(ui, |ui| {
+                if self.is_running() {
+                    ui.horizontal(|ui| {
+                        ui.spinner();
+                        if self.progress > 0.0 {
+                            ui.label(format!("running… {:.0} %", 100.0 * self.progress));
+                        } else {
+                            ui.label("running…");
+                        }
+                    });
+                }
+                if let Some(e) = &self.error {
+                    ui.colored_label(ui::ERROR, e);
+                }
+                match &self.outcome {
+                    None if !self.is_running() && self.error.is_none() => {
+                        ui.weak("no result yet");
+                    }
+                    None => {}
+                    Some(o) => self.mode.summary_ui(ui, o),
+                }
+            });
+        ui.add_space(6.0);
+        if let Some(note) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
+            ui.label(
+                egui::RichText::new(format!(
+                    "The learning settings put the arm in a vertical plane; {note}."
+                ))
+                .small()
+                .color(ui::WARN),
+            );
+        }
+        ui.label(
+            egui::RichText::new(
+                "Arm, q(0), κ and ζ0 defaults come from the learning settings \
+                 (Learning (α), Arm and task).",
+            )
+            .small()
+            .weak(),
+        );
+    }
+
+    fn plots(&mut self, ui: &mut egui::Ui) {
+        // The panel keeps the size of its contents: fill it, also before the first result.
+        ui.set_min_size(ui.available_size());
+        match &self.outcome {
+            None => {
+                ui.weak("The plots appear when the run has finished.");
+            }
+            Some(o) => self.mode.plots_ui(ui, o),
+        }
+    }
+
+    fn canvas(&mut self, ui: &mut egui::Ui) {
+        let (full, _) = ui.allocate_exact_size(ui.available_size(), Sense::hover());
+        let ppp = ui.ctx().pixels_per_point();
+        ui::probe::record(ui.ctx(), ui::probe::MODE_CANVAS, full);
+        let Some(outcome) = self.outcome.clone() else {
+            let rect = full;
+            ui.painter().rect_filled(rect, 0.0, colour32(PAPER));
+            let text = match self.error {
+                Some(_) => "no result (see the note on the left)",
+                None => "running the experiment…",
+            };
+            ui.painter().text(
+                rect.center(),
+                Align2::CENTER_CENTER,
+                text,
+                FontId::proportional(16.0),
+                Color32::from_gray(90),
+            );
+            return;
+        };
+        let (rect, space) = self.mode.own_canvas(ui, full, &outcome, &self.params);
+        self.shown_space = space;
+        let resp = ui.interact(
+            rect,
+            egui::Id::unique(("mode_canvas", M::KEY)),
+            Sense::click_and_drag(),
+        );
+        let mut scene = self
+            .mode
+            .scene(&outcome, &self.params, self.error.is_some());
+        let camera = navigate(ui, &resp, rect, &mut self.camera, |vp| {
+            fit_camera(&scene, vp)
+        });
+        if resp.clicked()
+            && !resp.double_clicked()
+            && let Some(pos) = resp.interact_pointer_pos()
+        {
+            let p = world_at(&camera, rect, ppp, pos);
+            if self.click([f64::from(p.x), f64::from(p.y)]) {
+                // Keep the view where it is while the new result comes in.
+                self.camera = Some(camera);
+            }
+        }
+        if let Some(pos) = resp.hover_pos() {
+            let p = world_at(&camera, rect, ppp, pos);
+            let p = [f64::from(p.x), f64::from(p.y)];
+            if self.mode.hovers(&outcome, p) {
+                resp.clone()
+                    .on_hover_ui_at_pointer(|ui| self.mode.hover_ui(ui, &outcome, p));
+            }
+        }
+        scene.camera = camera.with_viewport(viewport_for_rect(rect, ppp));
+        let scene = Arc::new(scene);
+        self.shown = Some(Arc::clone(&scene));
+        ui.painter()
+            .add(CanvasCallback::paint_callback(rect, ppp, scene));
+        let shown = camera.with_viewport(viewport_for_rect(rect, ppp));
+        let to_screen = |p: [f64; 2]| {
+            let px = shown.world_to_screen(glam::Vec2::new(p[0] as f32, p[1] as f32));
+            rect.min + Vec2::new(px.x, px.y) / ppp
+        };
+        self.mode
+            .overlay(&ui.painter_at(rect), &to_screen, &outcome, &self.params);
+        paint_rows(ui, full, &self.mode.legend(&outcome));
+        ui.painter_at(full).text(
+            Pos2::new(full.min.x + 10.0, full.max.y - 8.0),
+            Align2::LEFT_BOTTOM,
+            self.mode.canvas_hint(),
+            FontId::proportional(11.0),
+            Color32::from_gray(110),
+        );
+    }
+
+    fn status(&self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(M::LABEL);
+            ui.separator();
+            if self.is_running() {
+                ui.label("running…");
+            } else if self.outcome.is_some() {
+                ui.label("done");
+            } else {
+                ui.weak("no result yet");
+            }
+            if let Some(e) = &self.error {
+                ui.separator();
+                ui.colored_label(ui::ERROR, e);
+            }
+        });
+    }
+
+    fn update(&mut self, base: &Settings, now: f64, pointer_down: bool) {
+        let changed = self
+            .submitted
+            .as_ref()
+            .is_none_or(|(_, b, p)| **b != *base || *p != self.params);
+        if changed && self.throttle.due(now, pointer_down) {
+            let id = self.submitted() + 1;
+            let params = self.params.clone();
+            self.runner().send(JobCommand::Submit {
+                id,
+                base: Box::new(base.clone()),
+                params,
+            });
+            self.submitted = Some((id, Box::new(base.clone()), self.params.clone()));
+            self.throttle.sent(now);
+        }
+    }
+
+    fn is_busy(&self) -> bool {
+        self.runner.as_ref().is_some_and(|r| r.is_busy()) || self.is_running()
+    }
+
+    fn has_result(&self) -> bool {
+        self.outcome.is_some()
+    }
+
+    fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String> {
+        let params = self.mode.initial_params(base);
+        let outcome = self
+            .mode
+            .compute(base, &params)
+            .map_err(|e| e.to_string())?;
+        Ok(with_camera(
+            self.mode.scene(&outcome, &params, false),
+            None,
+            viewport,
+        ))
+    }
+
+    fn take_request(&mut self) -> Option<ModeRequest> {
+        self.request.take()
+    }
+
+    fn export_scene(&self) -> Option<Arc<Scene>> {
+        self.shown.clone()
+    }
+
+    fn export_space_scene(&self) -> Option<Arc<SpaceScene>> {
+        self.shown_space.clone()
+    }
+
+    fn export_csv(&self) -> Option<(String, CsvText<'_>)> {
+        let o = self.outcome.as_ref()?;
+        let table = self.mode.table_csv()?;
+        Some((
+            format!("bernstein-{}.csv", M::KEY),
+            Box::new(move || table(&self.params, o)),
+        ))
+    }
+
+    fn link_params(&self) -> Option<String> {
+        self.mode.params_link(&self.params)
+    }
+
+    fn set_link_params(&mut self, link: &str) -> bool {
+        match self.mode.params_from_link(link) {
+            Some(p) => {
+                self.params = p;
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::reach::Reach;
+    use crate::sim::presets;
+
+    #[test]
+    fn a_mode_runs_once_per_change_and_a_bad_target_keeps_the_result() {
+        let s = presets::paper();
+        let mut m = JobView::new(&Reach, &s, false);
+        m.update(&s, 0.0, false);
+        assert!(m.is_running());
+        m.poll();
+        assert!(!m.is_running());
+        let first = m.submitted();
+        // Nothing changed: no new run.
+        m.update(&s, 1.0, false);
+        assert_eq!(m.submitted(), first);
+        // An unreachable target: the error is noted, the result stays.
+        m.params.target = [0.0, 5.0];
+        m.update(&s, 2.0, false);
+        m.poll();
+        assert!(m.outcome().is_some());
+        assert!(
+            m.error().is_some_and(|e| e.contains("reach.target")),
+            "{:?}",
+            m.error()
+        );
+        // While dragging, changes within the throttle interval wait.
+        m.params.target = [0.0, 0.3];
+        m.update(&s, 2.1, true);
+        assert_eq!(m.submitted(), first + 1);
+        m.update(&s, 2.3, true);
+        assert_eq!(m.submitted(), first + 2);
+        m.poll();
+        assert!(m.error().is_none());
+        // The learning settings feed the modes too.
+        let mut s2 = s.clone();
+        s2.task.initial_posture_deg[0] += 2.0;
+        m.update(&s2, 3.0, false);
+        assert_eq!(m.submitted(), first + 3);
+    }
+}
