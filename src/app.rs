@@ -24,6 +24,8 @@ pub mod legend;
 pub mod mode_view;
 pub mod modes;
 pub mod navigate;
+#[cfg(target_arch = "wasm32")]
+pub mod page;
 pub mod throttle;
 #[cfg(target_arch = "wasm32")]
 pub mod web_state;
@@ -82,7 +84,7 @@ pub fn share_link(settings: &Settings, key: &str, params: Option<&str>) -> Strin
     let frag = fragment(settings, key, params);
     #[cfg(target_arch = "wasm32")]
     {
-        web_state::share_link(&frag)
+        page::share_link(&frag)
     }
     #[cfg(not(target_arch = "wasm32"))]
     {
@@ -126,7 +128,7 @@ impl BernsteinApp {
             None => log::error!("no wgpu render state: the canvas cannot be drawn"),
         }
         #[cfg(target_arch = "wasm32")]
-        crate::web::mark("renderer_made");
+        page::mark("renderer_made");
         cc.egui_ctx.set_theme(egui::Theme::Light);
         let mut app = Self::from_init(init);
         if let Some(rs) = &cc.wgpu_render_state {

@@ -132,6 +132,40 @@ pub fn percent_encode(s: &str) -> String {
     out
 }
 
+/// The inverse of [`percent_encode`] (also `+` as a space); a `%` not followed by two
+/// hex digits stays as it is.
+pub fn percent_decode(s: &str) -> String {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'%' if i + 2 < bytes.len() => {
+                let hex = std::str::from_utf8(&bytes[i + 1..i + 3]).ok();
+                match hex.and_then(|h| u8::from_str_radix(h, 16).ok()) {
+                    Some(b) => {
+                        out.push(b);
+                        i += 3;
+                    }
+                    None => {
+                        out.push(b'%');
+                        i += 1;
+                    }
+                }
+            }
+            b'+' => {
+                out.push(b' ');
+                i += 1;
+            }
+            b => {
+                out.push(b);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
 /// The link value of a curve (already percent-encoded where needed).
 pub fn encode(spec: &CurveSpec) -> String {
     let mut out = String::new();
@@ -231,7 +265,7 @@ mod tests {
             },
         ] {
             let enc = encode(&spec);
-            let link = crate::urlstate::percent_decode(&enc);
+            let link = percent_decode(&enc);
             assert_eq!(decode(&link), Some(spec), "{enc}");
         }
     }

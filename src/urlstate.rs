@@ -13,7 +13,7 @@
 use crate::sim::experiment::LearningGain;
 use crate::sim::gravity::{Compensation, InitialFeedforward};
 use crate::sim::{Experiment, PAPER_DOF, Settings, presets};
-use crate::urlcurve;
+use crate::urlcurve::{self, percent_decode};
 
 fn fmt(v: f64) -> String {
     // Shortest representation that round-trips.
@@ -134,38 +134,6 @@ fn parse_list(v: &str, n: usize) -> Option<Vec<f64>> {
 
 fn parse_num(v: &str) -> Option<f64> {
     v.trim().parse::<f64>().ok().filter(|x| x.is_finite())
-}
-
-pub(crate) fn percent_decode(s: &str) -> String {
-    let bytes = s.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'%' if i + 2 < bytes.len() => {
-                let hex = std::str::from_utf8(&bytes[i + 1..i + 3]).ok();
-                match hex.and_then(|h| u8::from_str_radix(h, 16).ok()) {
-                    Some(b) => {
-                        out.push(b);
-                        i += 3;
-                    }
-                    None => {
-                        out.push(b'%');
-                        i += 1;
-                    }
-                }
-            }
-            b'+' => {
-                out.push(b' ');
-                i += 1;
-            }
-            b => {
-                out.push(b);
-                i += 1;
-            }
-        }
-    }
-    String::from_utf8_lossy(&out).into_owned()
 }
 
 /// Settings from a fragment or query string (a leading `#` or `?` is ignored), with a

@@ -18,6 +18,7 @@
 
 use wasm_bindgen::prelude::*;
 
+use crate::app::page::{mark, now_ms};
 use crate::app::{AppInit, BernsteinApp};
 use crate::registry;
 use crate::urlstate;
@@ -38,35 +39,10 @@ fn show_error(text: &str) {
     }
 }
 
-/// Notes `performance.now()` under `name` in the page's `window.bernsteinTimes` (what the
-/// start-up's time goes to: the wasm fetched and compiled, the graphics set up, the first
-/// frame painted), once per name.
-pub(crate) fn mark(name: &str) {
-    let Some(w) = web_sys::window() else { return };
-    let times = match js_sys::Reflect::get(&w, &"bernsteinTimes".into()) {
-        Ok(t) if t.is_object() => t,
-        _ => {
-            let t: JsValue = js_sys::Object::new().into();
-            let _ = js_sys::Reflect::set(&w, &"bernsteinTimes".into(), &t);
-            t
-        }
-    };
-    if js_sys::Reflect::has(&times, &name.into()).unwrap_or(true) {
-        return;
-    }
-    let _ = js_sys::Reflect::set(&times, &name.into(), &now_ms().into());
-}
-
 fn hide_overlay() {
     if let Some(el) = document().and_then(|d| d.get_element_by_id("overlay")) {
         let _ = el.set_attribute("class", "hidden");
     }
-}
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
 }
 
 /// `?floor`: one panel, one label, a repaint every frame.
@@ -80,7 +56,7 @@ impl eframe::App for Floor {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let dt_ms = f64::from(ui.ctx().input(|i| i.unstable_dt)) * 1e3;
         if self.frames > 2 && dt_ms > 0.0 && dt_ms < 1000.0 {
-            self.frame_ms = crate::app::web_state::ema(self.frame_ms, dt_ms);
+            self.frame_ms = crate::app::page::ema(self.frame_ms, dt_ms);
         }
         self.frames += 1;
         egui::CentralPanel::default().show(ui, |ui| {
@@ -183,7 +159,7 @@ pub fn start() {
         init.greet = hash.trim_start_matches('#').is_empty()
             && !query.contains("notour")
             && !still
-            && crate::app::web_state::tour_on_open();
+            && crate::app::page::tour_on_open();
         let result = eframe::WebRunner::new()
             .start(
                 canvas,

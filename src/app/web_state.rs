@@ -7,6 +7,7 @@
 use std::cell::RefCell;
 
 use super::BernsteinApp;
+use super::page::{ema, mark, now_ms};
 use crate::ui::probe;
 
 #[derive(Default)]
@@ -23,20 +24,6 @@ thread_local! {
     static STATE: RefCell<WebState> = RefCell::new(WebState::default());
 }
 
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
-}
-
-pub(crate) fn ema(old: f64, new: f64) -> f64 {
-    if old == 0.0 {
-        new
-    } else {
-        0.9 * old + 0.1 * new
-    }
-}
-
 fn rect_json(r: Option<egui::Rect>) -> String {
     r.map_or("null".into(), |r| {
         format!(
@@ -47,22 +34,6 @@ fn rect_json(r: Option<egui::Rect>) -> String {
             r.height()
         )
     })
-}
-
-/// The page's address with `frag` as its fragment.
-pub fn share_link(frag: &str) -> String {
-    let base = web_sys::window()
-        .and_then(|w| {
-            let l = w.location();
-            Some(format!(
-                "{}{}{}",
-                l.origin().ok()?,
-                l.pathname().ok()?,
-                l.search().ok()?
-            ))
-        })
-        .unwrap_or_default();
-    format!("{base}#{frag}")
 }
 
 impl BernsteinApp {
@@ -142,24 +113,6 @@ impl BernsteinApp {
         {
             el.set_text_content(Some(&json));
         }
-        crate::web::mark("first_frame");
-    }
-}
-
-/// The browser's storage key of the "play the trials on open" choice.
-const TOUR_KEY: &str = "bernstein.tour-on-open";
-
-/// Whether a first open plays the trials (unless the visitor chose not to, in this browser).
-pub fn tour_on_open() -> bool {
-    web_sys::window()
-        .and_then(|w| w.local_storage().ok().flatten())
-        .and_then(|s| s.get_item(TOUR_KEY).ok().flatten())
-        .is_none_or(|v| v != "off")
-}
-
-/// Keeps the visitor's choice in the browser's storage.
-pub fn set_tour_on_open(on: bool) {
-    if let Some(s) = web_sys::window().and_then(|w| w.local_storage().ok().flatten()) {
-        let _ = s.set_item(TOUR_KEY, if on { "on" } else { "off" });
+        mark("first_frame");
     }
 }

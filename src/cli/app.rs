@@ -11,7 +11,7 @@ use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::registry;
 use bernstein::sim::MAX_TRIALS;
 
-use super::SettingsArgs;
+use super::settings::SettingsArgs;
 
 #[derive(Debug, Args)]
 pub struct AppArgs {

@@ -14,7 +14,7 @@ use bernstein::figures::{self, Figure, FigureData};
 use bernstein::output;
 use bernstein::sim::{MAX_TRIALS, Session4};
 
-use super::SettingsArgs;
+use super::settings::SettingsArgs;
 
 #[derive(Debug, Args)]
 pub struct FigureArgs {

@@ -1,12 +1,9 @@
 //! Command-line interface (clap).
 
-use std::path::PathBuf;
-
 use anyhow::{Context, Result};
-use clap::{Args, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 
-use bernstein::sim::gravity::Compensation;
-use bernstein::sim::{Settings, presets};
+use bernstein::sim::presets;
 
 #[cfg(feature = "app")]
 mod app;
@@ -20,6 +17,7 @@ mod record;
 mod run;
 #[cfg(feature = "app")]
 mod screenshot;
+mod settings;
 mod sweep_merge;
 
 #[derive(Debug, Parser)]
@@ -66,64 +64,6 @@ pub fn command() -> clap::Command {
         cmd = cmd.subcommand(sub);
     }
     cmd
-}
-
-/// Where the settings come from.
-#[derive(Debug, Args, Clone, Default)]
-pub struct SettingsArgs {
-    /// A built-in preset (see `bernstein presets`).
-    #[arg(long, conflicts_with = "config")]
-    pub preset: Option<String>,
-    /// A preset file (TOML).
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override the integration step [s].
-    #[arg(long, allow_hyphen_values = true)]
-    pub dt: Option<f64>,
-    /// Put the arm in a vertical plane with this g [m/s²] (Section 6; 0 = horizontal).
-    #[arg(long, allow_hyphen_values = true, value_name = "G")]
-    pub gravity: Option<f64>,
-    /// What the joints feed forward against gravity: none, null-space (g2) or full.
-    #[arg(long, value_enum)]
-    pub compensation: Option<CompensationArg>,
-}
-
-/// [`Compensation`] on the command line.
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum CompensationArg {
-    None,
-    NullSpace,
-    Full,
-}
-
-impl From<CompensationArg> for Compensation {
-    fn from(c: CompensationArg) -> Self {
-        match c {
-            CompensationArg::None => Compensation::None,
-            CompensationArg::NullSpace => Compensation::NullSpace,
-            CompensationArg::Full => Compensation::Full,
-        }
-    }
-}
-
-impl SettingsArgs {
-    pub fn load(&self) -> Result<Settings> {
-        let mut s = match (&self.preset, &self.config) {
-            (_, Some(path)) => presets::from_file(path)?,
-            (Some(name), None) => presets::builtin(name)?,
-            (None, None) => presets::builtin(presets::DEFAULT_PRESET)?,
-        };
-        if let Some(dt) = self.dt {
-            s.task.dt = dt;
-        }
-        if let Some(g) = self.gravity {
-            s.gravity.acceleration = g;
-        }
-        if let Some(c) = self.compensation {
-            s.gravity.compensation = c.into();
-        }
-        Ok(s)
-    }
 }
 
 /// Runs the command line `matches` (of [`command`]).

@@ -15,7 +15,7 @@ use bernstein::experiments::{self, Cancel};
 use bernstein::output;
 use bernstein::registry::{self, ModeEntry};
 
-use super::SettingsArgs;
+use super::settings::SettingsArgs;
 
 /// One subcommand per registered mode that has one.
 pub fn subcommands() -> Vec<clap::Command> {

@@ -15,7 +15,7 @@ use bernstein::output;
 use bernstein::render::OffscreenRenderer;
 use bernstein::view::record::{RecordSpec, Recording};
 
-use super::SettingsArgs;
+use super::settings::SettingsArgs;
 
 #[derive(Debug, Args)]
 pub struct RecordArgs {

@@ -24,8 +24,8 @@ use bernstein::sim::gravity::{self, GravityReport};
 use bernstein::sim::ilc::check_trial_count;
 use bernstein::sim::{Experiment, PAPER_DOF, Session4, Settings, SimError, TrialMetrics};
 
-use super::SettingsArgs;
 use super::curve_args::CurveArgs;
+use super::settings::SettingsArgs;
 
 #[derive(Debug, Args)]
 pub struct RunArgs {

@@ -19,8 +19,8 @@ use bernstein::render::OffscreenRenderer;
 use bernstein::sim::Session4;
 use bernstein::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 
-use super::SettingsArgs;
 use super::run::{experiment_within_memory, note_settings};
+use super::settings::SettingsArgs;
 
 #[derive(Debug, Args)]
 pub struct ScreenshotArgs {

@@ -5,7 +5,7 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use super::{OutputError, check_dir_writable, write_file};
+use super::file::{OutputError, check_dir_writable, write_file};
 
 /// A directory the files of one run go into, each written atomically ([`write_file`]).
 ///

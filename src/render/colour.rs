@@ -1,8 +1,9 @@
 //! Colours: the paper-figure palette, the trial colour ramp and sRGB helpers.
 //!
-//! All colours are [`Rgba`]: sRGB-encoded, straight alpha, 0..1 (see [`super::scene`]).
+//! All colours are [`Rgba`]: sRGB-encoded, straight alpha, 0..1 .
 
-use super::scene::Rgba;
+/// sRGB-encoded RGBA, 0..1, straight alpha.
+pub type Rgba = [f32; 4];
 
 /// Canvas background: a warm paper white.
 pub const PAPER: Rgba = [0.992, 0.990, 0.982, 1.0];

@@ -6,7 +6,8 @@ use std::borrow::Cow;
 use bytemuck::{Pod, Zeroable};
 
 use super::camera::Camera2d;
-use super::scene::{Rgba, Scene};
+use super::colour::Rgba;
+use super::scene::Scene;
 
 /// WGSL shared by all shaders (uniform block, colour output, coverage).
 const COMMON_WGSL: &str = include_str!("../../shaders/common.wgsl");
@@ -228,4 +229,13 @@ pub(crate) fn pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// A 2-D texture extent of `size`.
+pub fn extent(size: glam::UVec2) -> wgpu::Extent3d {
+    wgpu::Extent3d {
+        width: size.x,
+        height: size.y,
+        depth_or_array_layers: 1,
+    }
 }

@@ -10,9 +10,10 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::camera::Camera2d;
+use super::colour::Rgba;
 use super::colour::pack_straight;
 use super::gpu::{PipelineParts, RendererConfig, pipeline};
-use super::scene::{Grid, Rgba};
+use super::scene::Grid;
 
 /// One grid line (see `GridIn` in `shaders/background.wgsl`).
 #[repr(C)]

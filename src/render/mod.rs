@@ -19,12 +19,13 @@
 //! | [`space`] | the 3-D canvas: [`space::SpaceScene`], orbit camera, the depth pass |
 //!
 //! Frame of the data: world x right, y up, metres; screen origin top-left, y down,
-//! physical pixels. Colours are sRGB-encoded with straight alpha (see [`scene::Rgba`]).
+//! physical pixels. Colours are sRGB-encoded with straight alpha (see [`colour::Rgba`]).
 
 pub mod bounds;
 pub mod camera;
 mod canvas;
 pub mod colour;
+mod error;
 mod gpu;
 mod grid;
 mod lines;
@@ -33,17 +34,19 @@ pub mod readback;
 mod renderer;
 pub mod scene;
 mod shapes;
+mod slots;
 pub mod snapshot;
 pub mod space;
 
 pub use bounds::Bounds;
 pub use camera::Camera2d;
 pub use canvas::{CanvasCallback, register, register_with, viewport_for_rect};
-pub use colour::{trial_colour, viridis};
-pub use gpu::RendererConfig;
+pub use colour::{Rgba, trial_colour, viridis};
+pub use error::{OFFSCREEN_FORMAT, RenderError};
+pub use gpu::{RendererConfig, extent};
 pub use lines::{MITER_LIMIT, SIMPLIFY_TOLERANCE_PX};
-pub use offscreen::{OFFSCREEN_FORMAT, OffscreenOptions, OffscreenRenderer, RenderError};
+pub use offscreen::{OffscreenOptions, OffscreenRenderer};
 pub use readback::PendingImage;
 pub use renderer::{PrepareStats, Renderer};
-pub use scene::{ArmPose, BaseMarker, Dash, Grid, Marker, MarkerShape, Polyline, Rgba, Scene};
+pub use scene::{ArmPose, BaseMarker, Dash, Grid, Marker, MarkerShape, Polyline, Scene};
 pub use shapes::MAX_CHAIN_POINTS;

@@ -12,8 +12,8 @@ use std::sync::{Arc, Mutex};
 use glam::UVec2;
 use image::RgbaImage;
 
-use super::gpu::RendererConfig;
-use super::offscreen::{OFFSCREEN_FORMAT, RenderError};
+use super::error::{OFFSCREEN_FORMAT, RenderError};
+use super::gpu::{RendererConfig, extent};
 use super::renderer::Renderer;
 use super::scene::Scene;
 use super::space::{SpaceRenderer, SpaceScene};
@@ -57,15 +57,6 @@ pub fn readback_texture(
     });
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     (texture, view)
-}
-
-/// A 2-D texture extent of `size`.
-pub fn extent(size: UVec2) -> wgpu::Extent3d {
-    wgpu::Extent3d {
-        width: size.x,
-        height: size.y,
-        depth_or_array_layers: 1,
-    }
 }
 
 /// A size the device can render.

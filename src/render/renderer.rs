@@ -50,7 +50,7 @@ pub struct Renderer {
     shape_instances: Vec<ShapeInstance>,
     stats: PrepareStats,
     // Slot bookkeeping of the egui canvas callbacks (see `canvas.rs`).
-    pub(crate) canvas_slots: crate::render::canvas::CanvasSlots,
+    pub(crate) canvas_slots: crate::render::slots::CanvasSlots,
 }
 
 impl Renderer {

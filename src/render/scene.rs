@@ -9,13 +9,11 @@
 //! happens in that space on a `Unorm` target, exactly as egui itself blends, so a canvas
 //! in the window and an offscreen screenshot look the same.
 
+use super::colour::{PAPER, Rgba};
 use glam::Vec2;
 
 pub use super::bounds::Bounds;
 pub use super::camera::Camera2d;
-
-/// sRGB-encoded RGBA, 0..1, straight alpha.
-pub type Rgba = [f32; 4];
 
 /// Everything one frame of the canvas shows, drawn in this order:
 /// background and grid, polylines (in order), arms (in order), markers (in order).
@@ -35,7 +33,7 @@ impl Scene {
     pub fn new(camera: Camera2d) -> Self {
         Self {
             camera,
-            background: super::colour::PAPER,
+            background: PAPER,
             grid: Some(Grid::default()),
             polylines: Vec::new(),
             arms: Vec::new(),

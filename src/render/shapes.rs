@@ -13,9 +13,10 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec2;
 
 use super::camera::Camera2d;
+use super::colour::Rgba;
 use super::colour::pack_straight;
 use super::gpu::{PipelineParts, RendererConfig, pipeline, shader_module};
-use super::scene::{ArmPose, BaseMarker, Marker, MarkerShape, Rgba};
+use super::scene::{ArmPose, BaseMarker, Marker, MarkerShape};
 
 /// Joints one shape instance can hold.
 pub const MAX_CHAIN_POINTS: usize = 8;

@@ -67,38 +67,4 @@ pub type Session4 = Session<PAPER_DOF>;
 
 /// Fixtures shared by the unit tests of the sim modules.
 #[cfg(test)]
-pub(crate) mod test_support {
-    use nalgebra::{SVector, Vector4};
-
-    use super::mechanics::arm::{Arm, paper_arm_params};
-
-    /// The reconstructed Table 1 arm.
-    pub fn paper_arm() -> Arm<4> {
-        Arm::new(&paper_arm_params()).expect("the paper arm is valid")
-    }
-
-    /// q(0) of Table 2 [rad].
-    pub fn paper_q0() -> SVector<f64, 4> {
-        SVector::<f64, 4>::new(21.02, 75.47, 44.20, 64.87).map(f64::to_radians)
-    }
-
-    /// Deterministic pseudo-random vectors with entries in [−scale, scale) (xorshift).
-    pub fn random_vectors(n: usize, seed: u64, scale: f64) -> Vec<Vector4<f64>> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                Vector4::from_fn(|_, _| {
-                    s ^= s << 13;
-                    s ^= s >> 7;
-                    s ^= s << 17;
-                    ((s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * scale
-                })
-            })
-            .collect()
-    }
-
-    /// Deterministic pseudo-random postures, every angle in [−π, π).
-    pub fn random_postures(n: usize, seed: u64) -> Vec<Vector4<f64>> {
-        random_vectors(n, seed, std::f64::consts::PI)
-    }
-}
+pub(crate) mod test_support;

@@ -6,8 +6,8 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::SpaceScene;
 use super::pass::{SPACE_SAMPLES, SpaceRenderer};
+use super::scene::SpaceScene;
 use crate::render::renderer::Renderer;
 
 /// Paints one [`SpaceScene`] into the rectangle of an egui paint callback (its

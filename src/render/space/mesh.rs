@@ -8,8 +8,8 @@ use std::f32::consts::{FRAC_PI_2, TAU};
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3};
 
-use super::{Arrow, Ball, Capsule, Ribbon, Sheet, SpaceScene};
-use crate::render::scene::Rgba;
+use super::scene::{Arrow, Ball, Capsule, Ribbon, Sheet, SpaceScene};
+use crate::render::colour::Rgba;
 
 /// Shaded with the light (links, balls, arrows).
 pub const KIND_SOLID: f32 = 0.0;

@@ -4,8 +4,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{UVec2, Vec3};
 
-use super::SpaceScene;
 use super::mesh::{Mesh, SpaceVertex, tessellate};
+use super::scene::SpaceScene;
 use crate::render::gpu::{GrowBuffer, PipelineParts, RendererConfig, clear_value, shader_module};
 
 const SPACE_WGSL: &str = include_str!("../../../shaders/space.wgsl");
@@ -65,7 +65,7 @@ pub struct SpaceRenderer {
     slots: Vec<Slot>,
     mesh: Mesh,
     // Slot bookkeeping of the egui canvas callbacks (see `canvas.rs`).
-    pub(crate) canvas_slots: crate::render::canvas::CanvasSlots,
+    pub(crate) canvas_slots: crate::render::slots::CanvasSlots,
 }
 
 impl SpaceRenderer {
@@ -352,7 +352,7 @@ fn create_targets(
         size.x,
         size.y
     );
-    let extent = crate::render::readback::extent(size);
+    let extent = crate::render::gpu::extent(size);
     let texture = |label, format, sample_count, usage| {
         device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),

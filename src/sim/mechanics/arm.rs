@@ -296,6 +296,18 @@ pub fn paper_arm_params() -> ArmParams {
     }
 }
 
+/// The reconstructed Table 1 arm.
+#[cfg(test)]
+pub(crate) fn paper_arm() -> Arm<4> {
+    Arm::new(&paper_arm_params()).expect("the paper arm is valid")
+}
+
+/// q(0) of Table 2 [rad].
+#[cfg(test)]
+pub(crate) fn paper_q0() -> nalgebra::SVector<f64, 4> {
+    nalgebra::SVector::<f64, 4>::new(21.02, 75.47, 44.20, 64.87).map(f64::to_radians)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -258,7 +258,7 @@ fn theta_jacobian<const N: usize>(arm: &Arm<N>, t: &LinkTrig<N>) -> ([f64; N], [
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::test_support::{paper_arm, paper_q0};
+    use crate::sim::mechanics::arm::{paper_arm, paper_q0};
     use nalgebra::Vector4;
 
     fn model(c: Compensation) -> Gravity<4> {

@@ -409,7 +409,7 @@ fn finish<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::test_support::{paper_arm as arm, paper_q0 as q0};
+    use crate::sim::mechanics::arm::{paper_arm as arm, paper_q0 as q0};
 
     #[test]
     fn euler_equation_6_is_the_free_motion_of_eq_4() {

@@ -342,7 +342,7 @@ pub fn run<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::test_support::{paper_arm as arm, paper_q0 as q0};
+    use crate::sim::mechanics::arm::{paper_arm as arm, paper_q0 as q0};
 
     #[test]
     fn perturbations_have_the_requested_size_and_kind() {

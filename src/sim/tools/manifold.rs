@@ -100,7 +100,7 @@ pub fn straight_line_length<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::test_support::{paper_arm as arm, paper_q0 as q0};
+    use crate::sim::mechanics::arm::{paper_arm as arm, paper_q0 as q0};
 
     #[test]
     fn null_basis_spans_the_kernel_of_j() {

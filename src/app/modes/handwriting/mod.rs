@@ -343,7 +343,7 @@ fn ink(
     pts: &[Vec2],
     force: &[f64],
     f_ref: f64,
-    colour: crate::render::scene::Rgba,
+    colour: crate::render::colour::Rgba,
 ) {
     let chunk = 40;
     let mut i = 0;
@@ -360,15 +360,6 @@ fn ink(
     }
 }
 
-/// The force the ink's width is scaled by: the largest f_d [N].
-fn force_scale(task: &crate::sim::task::handwriting::HandwritingTask) -> f64 {
-    task.pressing_force
-        .iter()
-        .copied()
-        .fold(0.0, f64::max)
-        .max(1e-9)
-}
-
 /// The unrolled paper: the target and the ink of every trial mapped back through the
 /// surface's chart (u to the writer's right, v away from the writer), in metres.
 /// Only the first `shown` trials are drawn (all when larger).
@@ -377,7 +368,7 @@ pub fn paper_scene(o: &HandwritingOutcome, shown: usize) -> Scene {
     let run = &o.run;
     let task = &run.task;
     let surf = &task.surface;
-    let f_ref = force_scale(task);
+    let f_ref = space::force_scale(task);
     let k = run.trials.len();
     let unrolled = |x: &nalgebra::Vector3<f64>| v2(surf.unchart(x));
     let target: Vec<Vec2> = (0..=task.steps)

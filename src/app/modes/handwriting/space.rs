@@ -101,7 +101,7 @@ pub fn space_scene(o: &HandwritingOutcome, shown: usize, camera: OrbitCamera) ->
     });
 
     // The ink of each trial shown, later trials on top.
-    let f_ref = super::force_scale(task);
+    let f_ref = force_scale(task);
     let k = run.trials.len();
     for (j, tr) in run.trials.iter().take(shown).enumerate() {
         let lift = 1.5e-4 + 4e-5 * j as f32;
@@ -299,4 +299,13 @@ pub fn canvas(
     }
     ui.data_mut(|d| d.insert_temp(id, orbit));
     scene
+}
+
+/// The force the ink's width is scaled by: the largest f_d [N].
+pub(crate) fn force_scale(task: &crate::sim::task::handwriting::HandwritingTask) -> f64 {
+    task.pressing_force
+        .iter()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(1e-9)
 }

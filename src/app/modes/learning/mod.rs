@@ -436,7 +436,7 @@ impl LearningView {
                     .on_hover_text("Open on a still arm next time (kept in this browser)")
                     .clicked()
                 {
-                    crate::app::web_state::set_tour_on_open(false);
+                    crate::app::page::set_tour_on_open(false);
                     stop = true;
                 }
             });

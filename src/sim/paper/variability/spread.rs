@@ -166,7 +166,7 @@ fn ratio(a: f64, b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::test_support::{paper_arm as arm, paper_q0 as q0};
+    use crate::sim::mechanics::arm::{paper_arm as arm, paper_q0 as q0};
 
     #[test]
     fn spread_of_identical_and_translated_cases() {

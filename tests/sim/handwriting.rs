@@ -55,7 +55,7 @@ fn bad_inputs_are_refused_with_the_field_named() {
         e.contains("task.initial_posture_deg") && e.contains("assemble"),
         "{e}"
     );
-    let src = include_str!("../assets/presets/handwriting-sphere.toml")
+    let src = include_str!("../../assets/presets/handwriting-sphere.toml")
         .replace("radius = 0.20", "radius = -0.20");
     let e = HandwritingTask::new(&hw::parse("bad", &src).unwrap())
         .unwrap_err()

@@ -5,15 +5,14 @@
 //! Run with `WGPU_BACKEND=vulkan`.
 #![cfg(feature = "app")]
 
-mod common;
-
 use std::sync::Arc;
 
-use bernstein::render::readback::{extent, readback_texture};
+use crate::common::synthetic::synthetic_scene;
+use bernstein::render::extent;
+use bernstein::render::readback::readback_texture;
 use bernstein::render::{
     CanvasCallback, OFFSCREEN_FORMAT, OffscreenRenderer, Renderer, RendererConfig, Scene,
 };
-use common::synthetic::synthetic_scene;
 use egui::{Rect, pos2, vec2};
 use glam::UVec2;
 use image::RgbaImage;

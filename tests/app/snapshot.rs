@@ -7,8 +7,7 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the image before committing.
 #![cfg(feature = "app")]
 
-mod common;
-use common::app::{settle, settle_mode};
+use crate::common::app::{settle, settle_mode};
 
 use bernstein::app::job_mode_view::JobModeView;
 use bernstein::app::job_view::JobView;
@@ -30,7 +29,7 @@ const SIZE: [f32; 2] = [1280.0, 800.0];
 
 fn harness(settings: Settings, trials: usize) -> Harness<'static, BernsteinApp> {
     let app = BernsteinApp::from_init(AppInit::new(settings, false)).with_trials(trials);
-    common::app::harness(SIZE, common::app::render_state(), app)
+    crate::common::app::harness(SIZE, crate::common::app::render_state(), app)
 }
 
 #[test]

@@ -5,8 +5,6 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the images before committing.
 #![cfg(feature = "app")]
 
-mod common;
-
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::{Camera2d, OffscreenRenderer};
 use bernstein::sim::{Session4, presets};
@@ -36,7 +34,7 @@ fn render_at_mid_trial(
 
 #[test]
 fn paper_view_after_1_3_5_10_trials() {
-    let mut renderer = common::offscreen();
+    let mut renderer = crate::common::offscreen();
     let mut session = Session4::new(&presets::paper()).unwrap();
     let exp = session.experiment().clone();
     let viewport = UVec2::new(960, 540);
@@ -62,7 +60,7 @@ fn paper_view_after_1_3_5_10_trials() {
 /// (the paths close in on α) and without compensation after 10 (they do not).
 #[test]
 fn gravity_views_with_and_without_the_remedy() {
-    let mut renderer = common::offscreen();
+    let mut renderer = crate::common::offscreen();
     let viewport = UVec2::new(960, 540);
     let mut failures = Vec::new();
     for (preset, trials, file) in [
@@ -89,7 +87,7 @@ fn gravity_views_with_and_without_the_remedy() {
 /// solid, pen-up moves faint.
 #[test]
 fn the_word_bernstein_after_20_trials() {
-    let mut renderer = common::offscreen();
+    let mut renderer = crate::common::offscreen();
     let mut session = Session4::new(&presets::builtin("word-bernstein").unwrap()).unwrap();
     session.run(20).unwrap();
     let camera = fit_camera(session.experiment(), UVec2::new(960, 540));

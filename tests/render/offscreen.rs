@@ -5,16 +5,14 @@
 //! reference with `UPDATE_SNAPSHOTS=1` and look at it before committing.
 #![cfg(feature = "app")]
 
-mod common;
-
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
+use crate::common::synthetic::synthetic_scene;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::{
     ArmPose, BaseMarker, Camera2d, OffscreenOptions, OffscreenRenderer, Polyline, RenderError,
     Scene,
 };
-use common::synthetic::synthetic_scene;
 use glam::{UVec2, Vec2};
 use image::RgbaImage;
 
@@ -314,51 +312,5 @@ fn msaa_target_renders_the_same_picture() {
     assert!(
         differing < a.pixels().len() / 100,
         "{differing} pixels differ strongly"
-    );
-}
-
-/// Median milliseconds of `frames` renders of `scene` (after one warm-up).
-fn median_ms(r: &mut OffscreenRenderer, scene: &Scene, frames: usize) -> f64 {
-    r.render(scene).expect("warm-up");
-    let mut times: Vec<f64> = (0..frames)
-        .map(|_| {
-            let t = std::time::Instant::now();
-            r.render(scene).expect("render");
-            t.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
-}
-
-/// Not a check: prints the median time of render + readback of the synthetic scene
-/// with 10 trial paths × 2001 points at 1280×720, and of its parts. Run with
-/// `cargo test --release --test render_offscreen -- --ignored --nocapture timing`.
-#[test]
-#[ignore]
-fn timing_render_and_readback() {
-    let full = synthetic_scene(UVec2::new(1280, 720), 10, 2001);
-    let mut r = renderer();
-    let mut parts = Vec::new();
-    let mut s = full.clone();
-    s.grid = None;
-    s.polylines.clear();
-    s.arms.clear();
-    s.markers.clear();
-    parts.push(("background only", s.clone()));
-    s.grid = full.grid.clone();
-    parts.push(("+ grid", s.clone()));
-    s.polylines = full.polylines.clone();
-    parts.push(("+ 11 polylines", s.clone()));
-    parts.push(("full scene", full.clone()));
-    for (name, scene) in &parts {
-        let ms = median_ms(&mut r, scene, 30);
-        println!("{name:>16}: median {ms:.2} ms");
-    }
-    println!(
-        "render+readback 1280x720, 10 trials x 2001 points on `{}`: median {:.2} ms; {:?}",
-        r.adapter_info().name,
-        median_ms(&mut r, &full, 40),
-        r.renderer().stats()
     );
 }

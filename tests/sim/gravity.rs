@@ -4,10 +4,8 @@
 use bernstein::sim::gravity::{Compensation, Gravity, GravitySettings, STANDARD_GRAVITY};
 use bernstein::sim::integrate::State;
 
-mod common;
-
+use crate::common::energy::rk4_drift;
 use bernstein::sim::{Experiment, IdealSolution, Session4, Settings, ideal_signal, presets};
-use common::energy::rk4_drift;
 use nalgebra::{Matrix2, Vector2, Vector4};
 
 fn vertical(c: Compensation) -> Settings {
@@ -240,7 +238,7 @@ fn gravity_settings_are_checked_and_named() {
     ] {
         let src = format!(
             "{}\n[gravity]\n{toml}\n",
-            include_str!("../assets/presets/paper-alpha.toml")
+            include_str!("../../assets/presets/paper-alpha.toml")
         );
         let e = match presets::parse("test", &src) {
             Ok(s) => Experiment::<4>::new(&s).unwrap_err().to_string(),

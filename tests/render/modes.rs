@@ -6,8 +6,6 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the images before committing.
 #![cfg(feature = "app")]
 
-mod common;
-
 use bernstein::registry;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::sim::presets;
@@ -15,11 +13,10 @@ use glam::UVec2;
 
 #[test]
 fn each_registered_mode_canvas_from_its_defaults() {
-    let mut renderer = common::offscreen();
+    let mut renderer = crate::common::offscreen();
     let settings = presets::paper();
     let viewport = UVec2::new(960, 540);
     let mut failures = Vec::new();
-    let mut count = 0;
     for entry in registry::modes() {
         let key = entry.mode.key();
         let view = (entry.view)(&settings, false);
@@ -39,8 +36,31 @@ fn each_registered_mode_canvas_from_its_defaults() {
         if let Err(e) = compare_or_update(&reference, &image) {
             failures.push(e.to_string());
         }
-        count += 1;
     }
-    assert_eq!(count, registry::MODES.len());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every `mode_<key>.png` reference belongs to a registered mode: a mode removed or
+/// renamed leaves no stale snapshot behind (the test above asks for each one there is).
+#[test]
+fn every_mode_snapshot_is_of_a_registered_mode() {
+    let dir = format!("{}/tests/snapshots", env!("CARGO_MANIFEST_DIR"));
+    let mut found: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{dir}: {e}"))
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            let key = name.strip_prefix("mode_")?.strip_suffix(".png")?;
+            (!key.contains('.')).then(|| key.to_string())
+        })
+        .collect();
+    found.sort();
+    let mut keys: Vec<String> = registry::modes()
+        .map(|e| e.mode.key().to_string())
+        .collect();
+    keys.sort();
+    assert_eq!(
+        found, keys,
+        "tests/snapshots/mode_*.png and the registry's keys"
+    );
 }

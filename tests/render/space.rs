@@ -4,21 +4,19 @@
 //! Refresh with `UPDATE_SNAPSHOTS=1` and look at the images before committing.
 #![cfg(feature = "app")]
 
-mod common;
-
 use bernstein::app::modes::handwriting::paper_scene;
 use bernstein::app::modes::handwriting::space::{fitted_camera, space_scene};
 use bernstein::experiments::handwriting::HandwritingOutcome;
+use bernstein::render::OffscreenRenderer;
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::space::{Ball, Capsule, OrbitCamera, Sheet, SpaceScene};
-use bernstein::render::{OffscreenOptions, OffscreenRenderer};
 use bernstein::sim::paper::handwriting::HandwritingRun;
 use bernstein::sim::task::handwriting_presets as hw;
 use bernstein::view::modes::fit_camera;
 use glam::{UVec2, Vec2, Vec3};
 
 fn renderer() -> OffscreenRenderer {
-    common::offscreen()
+    crate::common::offscreen()
 }
 
 const PAPER: [f32; 4] = [1.0, 1.0, 1.0, 1.0];
@@ -200,64 +198,4 @@ fn the_ink_follows_the_pen_on_the_picture() {
     let c = image.get_pixel(s.x as u32, s.y as u32).0;
     let paper = image.get_pixel(2, 2).0;
     assert_ne!(c, paper, "ink at {s}");
-}
-/// Not a check: prints the median time of render + readback of the 3-D canvas of the
-/// table after 10 trials at 1280×720, and of its parts. Run with
-/// `cargo test --release --test render_space -- --ignored --nocapture timing`.
-#[test]
-#[ignore]
-fn timing_render_and_readback() {
-    let viewport = UVec2::new(1280, 720);
-    let o = learned("table", 10);
-    let mut full = space_scene(&o, 10, OrbitCamera::new(Vec3::ZERO, 1.0, viewport));
-    full.camera = fitted_camera(&full, viewport);
-    let median = |r: &mut OffscreenRenderer, s: &SpaceScene| {
-        r.render_space(s).unwrap();
-        let mut t: Vec<f64> = (0..30)
-            .map(|_| {
-                let t0 = std::time::Instant::now();
-                r.render_space(s).unwrap();
-                t0.elapsed().as_secs_f64() * 1e3
-            })
-            .collect();
-        t.sort_by(f64::total_cmp);
-        t[t.len() / 2]
-    };
-    let mut one = OffscreenRenderer::with_options(OffscreenOptions {
-        space_sample_count: 1,
-        ..OffscreenOptions::default()
-    })
-    .unwrap();
-    println!("without MSAA, all: {:.2} ms", median(&mut one, &full));
-    let mut r = renderer();
-    println!("with 4× MSAA (the default):");
-    let mut s = full.clone();
-    s.sheets.clear();
-    s.capsules.clear();
-    s.balls.clear();
-    s.ribbons.clear();
-    s.arrows.clear();
-    println!("background only: {:.2} ms", median(&mut r, &s));
-    s.sheets = full.sheets.clone();
-    println!("+ paper: {:.2} ms", median(&mut r, &s));
-    s.capsules = full.capsules.clone();
-    s.balls = full.balls.clone();
-    s.arrows = full.arrows.clone();
-    println!("+ arm and force: {:.2} ms", median(&mut r, &s));
-    s.ribbons = full.ribbons.clone();
-    let t = median(&mut r, &s);
-    let (v, i) = r.space_renderer().unwrap().mesh_size();
-    println!(
-        "+ target and 10 inks (all, {v} vertices, {} triangles): {t:.2} ms",
-        i / 3
-    );
-    let t0 = std::time::Instant::now();
-    let mut mesh = bernstein::render::space::Mesh::default();
-    for _ in 0..30 {
-        bernstein::render::space::tessellate(&full, &mut mesh);
-    }
-    println!(
-        "of which tessellation: {:.2} ms",
-        t0.elapsed().as_secs_f64() * 1e3 / 30.0
-    );
 }

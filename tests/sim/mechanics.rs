@@ -1,10 +1,8 @@
 //! Structural tests of the simulation core on the paper's arm: energy, the ideal
 //! signal's defining equations, and the learning claims of Section 5.
 
-mod common;
-
+use crate::common::energy::rk4_drift;
 use bernstein::sim::{Arm4, Experiment, Session4, ideal_signal, presets};
-use common::energy::rk4_drift;
 use nalgebra::{Matrix2, Vector2, Vector4};
 
 fn paper_arm() -> Arm4 {

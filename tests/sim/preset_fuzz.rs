@@ -4,7 +4,7 @@
 use bernstein::sim::{Experiment, PAPER_DOF, presets};
 use proptest::prelude::*;
 
-const PAPER: &str = include_str!("../assets/presets/paper-alpha.toml");
+const PAPER: &str = include_str!("../../assets/presets/paper-alpha.toml");
 
 /// Values that have broken parsers and validators before.
 const NASTY: &[&str] = &[

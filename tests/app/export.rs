@@ -7,8 +7,6 @@
 //! cancelled. Refresh the reference with `UPDATE_SNAPSHOTS=1` and look at it.
 #![cfg(feature = "app")]
 
-mod common;
-
 use std::path::Path;
 
 use bernstein::app::export::{GifJob, GifPoll};
@@ -23,16 +21,16 @@ use egui_kittest::kittest::Queryable;
 const SIZE: [f32; 2] = [1100.0, 720.0];
 
 fn harness(settings: Settings, trials: usize, dir: &Path) -> Harness<'static, BernsteinApp> {
-    let render_state = common::app::render_state();
+    let render_state = crate::common::app::render_state();
     let mut app = BernsteinApp::from_init(AppInit::new(settings, false))
         .with_trials(trials)
         .with_gpu(render_state.device.clone(), render_state.queue.clone());
     app.export_ui_mut().destination.dir = dir.display().to_string();
-    common::app::harness(SIZE, render_state, app)
+    crate::common::app::harness(SIZE, render_state, app)
 }
 
 fn settle(h: &mut Harness<'_, BernsteinApp>) {
-    common::app::settle(h, 100);
+    crate::common::app::settle(h, 100);
 }
 
 /// Opens the Export menu and clicks the item whose label contains `item`; steps until
@@ -124,7 +122,7 @@ fn the_canvas_png_is_read_back_from_the_app_device_and_matches_the_reference() {
     let png = image::open(&path).unwrap().into_rgba8();
     assert_eq!((png.width(), png.height()), (size.x, size.y));
     // The same pixels as an offscreen render of the scene shown.
-    let mut offscreen = common::offscreen();
+    let mut offscreen = crate::common::offscreen();
     let shown = h.state().current_view().export_scene().unwrap();
     assert_eq!(offscreen.render(&shown).unwrap(), png);
     let reference = concat!(
@@ -246,7 +244,7 @@ fn a_job_mode_exports_its_own_table() {
     let mut h = harness(presets::paper(), 0, tmp.path());
     settle(&mut h);
     assert!(h.state_mut().set_mode("variability"));
-    common::app::settle_mode(&mut h, 400);
+    crate::common::app::settle_mode(&mut h, 400);
     let cases = h
         .state()
         .view_as::<JobView<Variability>>()
@@ -268,7 +266,7 @@ fn a_job_mode_exports_its_own_table() {
 fn a_readback_too_large_for_the_device_is_an_error_not_a_panic() {
     use bernstein::render::readback::readback_config;
     use bernstein::render::{Camera2d, PendingImage, Renderer, Scene};
-    let offscreen = common::offscreen();
+    let offscreen = crate::common::offscreen();
     let (device, queue) = (offscreen.device(), offscreen.queue());
     let mut renderer = Renderer::new(device, readback_config());
     let max = device.limits().max_texture_dimension_2d;
@@ -300,7 +298,7 @@ fn the_3d_view_of_handwriting_as_png_is_the_offscreen_depth_pass() {
     let mut h = harness(presets::paper(), 0, tmp.path());
     settle(&mut h);
     h.state_mut().set_mode("handwriting");
-    common::app::settle_mode(&mut h, 100);
+    crate::common::app::settle_mode(&mut h, 100);
     h.run_steps(1);
     let space = h
         .state()
@@ -315,7 +313,7 @@ fn the_3d_view_of_handwriting_as_png_is_the_offscreen_depth_pass() {
         .into_rgba8();
     assert_eq!((png.width(), png.height()), (size.x, size.y));
     // The same picture as the offscreen depth pass of the scene shown.
-    let mut offscreen = common::offscreen();
+    let mut offscreen = crate::common::offscreen();
     let shown = h.state().current_view().export_space_scene().unwrap();
     let reference = offscreen.render_space(&shown).unwrap();
     let differing = png

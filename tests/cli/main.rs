@@ -1,0 +1,15 @@
+//! The command line, run as a user would: every command, its outputs and files, bad input.
+//!
+//! One test binary of modules (linking the crate once for all of them).
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod bad_input;
+mod commands;
+mod figure;
+mod modes;
+mod no_adapter;
+mod output;
+mod record;
+mod sweep;
