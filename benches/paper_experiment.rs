@@ -5,7 +5,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::sync::Arc;
 
-use bernstein::sim::{Experiment, Session4, ideal_signal, presets};
+use bernstein::sim::{Session4, Setup, ideal_signal, task::presets};
 
 /// The allocator of the `bernstein` binary, so that the numbers are the command's.
 #[global_allocator]
@@ -22,14 +22,14 @@ fn paper(c: &mut Criterion) {
             black_box(s.metrics().last().copied())
         })
     });
-    let exp = Arc::new(Experiment::<4>::new(&settings).unwrap());
+    let exp = Arc::new(Setup::<4>::new(&settings).unwrap());
     g.bench_function("ideal signal", |b| {
         b.iter(|| black_box(ideal_signal(&exp).unwrap()))
     });
     g.bench_function("one trial", |b| {
-        let base = Session4::from_experiment(exp.clone());
+        let base = Session4::from_setup(exp.clone());
         b.iter_batched(
-            || Session4::from_experiment(base.experiment().clone()),
+            || Session4::from_setup(base.setup().clone()),
             |mut s| black_box(s.step().unwrap().metrics),
             criterion::BatchSize::LargeInput,
         )

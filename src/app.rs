@@ -3,17 +3,20 @@
 //! below it, its status at the bottom — laid out once for every mode.
 //!
 //! The app never runs the simulation itself: each mode's view ([`mode_view::ModeView`],
-//! in the mode's folder under `crate::experiments`) sends commands to its runner and
-//! draws whatever results have arrived.
+//! in the mode's file or folder under [`modes`]) sends commands to its runner and draws
+//! whatever results have arrived.
 //!
 //! | file | what |
 //! |---|---|
 //! | `app.rs` | [`BernsteinApp`], [`AppInit`]: the views of the modes, the layout |
-//! | [`mode_view`] | what every mode's view does; the generic view of a job mode |
-//! | [`history`] | the learning trials kept, with bounded memory |
-//! | [`canvas`] | the learning canvas (paint callback, pan/zoom, legend) |
+//! | [`mode_view`] | what the frame asks of every mode's view |
+//! | [`job_mode_view`] | what a job mode says about itself in the app |
+//! | [`job_view`] | the generic view of a job mode |
+//! | [`modes`] | each mode's app side (Learning's whole view in `modes/learning/`) |
+//! | [`navigate`], [`legend`], [`throttle`] | pan/zoom/fit, canvas legends, sending at most every so often |
 //! | [`export`] | the Export menu: canvas PNG/SVG, figures, CSV, settings, GIF |
 //! | [`automation`] | native only: `--exit-after-frames`, `--screenshot`, fps/RSS report |
+//! | `page`, `web_state` | browser only: the page around the app (clock, marks, storage, link); the URL and state probe kept in step |
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod automation;
@@ -36,7 +39,7 @@ use std::time::Duration;
 use crate::experiments::DynMode;
 use crate::registry;
 use crate::render;
-use crate::sim::{Settings, presets};
+use crate::sim::{Settings, task::presets};
 use crate::ui;
 use modes::learning::LearningView;
 use modes::learning::history::TrialHistory;

@@ -7,17 +7,19 @@
 //! * [`sim`]: the pure mathematics (arm, dynamics, curves, controllers, ILC, the ideal
 //!   signal, the paper's experiments, presets). No graphics or windowing crate is used
 //!   here; it builds and tests with `--no-default-features`.
-//! * [`experiments`]: one folder per experiment (its definition: key, label, blurb,
-//!   parameters, run in slices, JSON and summary; and, with feature `app`, its view), the
-//!   one [`experiments::runner`] (a thread natively, time-sliced on the web) and, in
-//!   [`registry`], the one list of experiments that the app, the CLI, the link and the
-//!   tests read. [`urlstate`] is the shareable state as a URL fragment, [`urlcurve`] its curve.
+//! * [`experiments`]: one folder per mode: its experiment (key, label, blurb,
+//!   parameters, run in slices, JSON and summary), and the one [`experiments::runner`] (a
+//!   thread natively, time-sliced on the web). [`registry`] is the one list of modes that
+//!   the app, the CLI, the link and the tests read; with feature `app` it also names each
+//!   mode's view (in `app::modes`). [`urlstate`] is the shareable state as a URL
+//!   fragment, [`urlcurve`] its curve.
 //! * `render` (feature `app`): a plain [`render::Scene`] drawn by our own wgpu
 //!   pipelines, in an egui paint callback or into an offscreen texture.
 //! * [`output`] (native, no graphics): output files checked before the work and written
 //!   atomically, and numbers in messages in short form.
-//! * `ui` / `app` / `view` (feature `app`): egui widgets, the eframe application and
-//!   the scenes built from simulation results; `web` is the wasm entry point.
+//! * `ui` / `view` / `app` (feature `app`): the widgets every mode shares, the scenes
+//!   built from simulation results, and the eframe application with each mode's app side;
+//!   `figures` the paper's figures as SVG; `web` is the wasm entry point.
 
 pub mod experiments;
 #[cfg(not(target_arch = "wasm32"))]

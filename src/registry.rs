@@ -176,7 +176,7 @@ mod tests {
         assert!(keys().contains(&key));
         assert!(subcommands(|c| c).iter().any(|c| c.get_name() == key));
         let frag = crate::urlstate::with_mode(
-            crate::urlstate::to_fragment(&crate::sim::presets::paper()),
+            crate::urlstate::to_fragment(&crate::sim::task::presets::paper()),
             Some(key),
         );
         let parsed = crate::urlstate::mode_key(&frag);

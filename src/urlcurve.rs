@@ -12,9 +12,9 @@
 //! A link longer than [`MAX_CURVE_CHARS`] for its curve leaves the curve out (the app
 //! says so and offers "Save as preset", in the browser Export ▸ Settings TOML).
 
-use crate::sim::letters::Font;
-use crate::sim::spec::CurveSpec;
-use crate::sim::written::GRID_PER_METRE;
+use crate::sim::task::letters::Font;
+use crate::sim::task::spec::CurveSpec;
+use crate::sim::task::written::GRID_PER_METRE;
 
 /// The most characters the curve may take in a link: 8000, well within what browsers
 /// keep in a URL fragment (and about 2 000 drawn points).

@@ -10,9 +10,9 @@
 //! Reading is forgiving: an unknown key or a malformed or out-of-range value is ignored
 //! and reported as a note (shown in the app), never an error and never a blank page.
 
-use crate::sim::experiment::LearningGain;
-use crate::sim::gravity::{Compensation, InitialFeedforward};
-use crate::sim::{Experiment, PAPER_DOF, Settings, presets};
+use crate::sim::mechanics::gravity::{Compensation, InitialFeedforward};
+use crate::sim::task::settings::LearningGain;
+use crate::sim::{PAPER_DOF, Settings, Setup, task::presets};
 use crate::urlcurve::{self, percent_decode};
 
 fn fmt(v: f64) -> String {
@@ -221,7 +221,7 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
             notes.push(format!("ignored `{key}={value}` in the link: {why}"));
             continue;
         }
-        match Experiment::<PAPER_DOF>::new(&candidate) {
+        match Setup::<PAPER_DOF>::new(&candidate) {
             Ok(_) => settings = candidate,
             Err(e) => notes.push(format!("ignored `{key}={value}` in the link: {e}")),
         }
@@ -244,7 +244,7 @@ mod tests {
         s.task.dt = 0.0005;
         s.task.initial_posture_deg[1] = 70.0;
         s.gravity.acceleration = 3.5;
-        s.gravity.compensation = crate::sim::gravity::Compensation::None;
+        s.gravity.compensation = crate::sim::mechanics::gravity::Compensation::None;
         s.gravity.initial_feedforward = InitialFeedforward::Zero;
         let frag = to_fragment(&s);
         let (back, notes) = from_fragment(&format!("#{frag}"));
@@ -310,8 +310,9 @@ mod tests {
             vec![[0.06, 0.33], [0.07, 0.29]],
         ];
         let mut s = presets::paper();
-        s.task.curve =
-            crate::sim::written::strokes_spec(crate::sim::written::prepare(&drawn, true).unwrap());
+        s.task.curve = crate::sim::task::written::strokes_spec(
+            crate::sim::task::written::prepare(&drawn, true).unwrap(),
+        );
         s.task.duration = 2.5;
         let frag = to_fragment(&s);
         assert!(frag.contains("&curve=s"), "{frag}");
@@ -339,7 +340,7 @@ mod tests {
             "{notes:?}"
         );
         // Out of reach: refused by the experiment's validation, named.
-        let far = crate::sim::spec::CurveSpec::Strokes {
+        let far = crate::sim::task::spec::CurveSpec::Strokes {
             strokes: vec![vec![[0.0, 0.3], [0.9, 0.3]]],
         };
         let (_, notes) = from_fragment(&format!("curve={}", urlcurve::encode(&far)));
@@ -353,7 +354,7 @@ mod tests {
                 ]
             })
             .collect();
-        big.task.curve = crate::sim::spec::CurveSpec::Strokes {
+        big.task.curve = crate::sim::task::spec::CurveSpec::Strokes {
             strokes: vec![points],
         };
         assert!(curve_note(&big).unwrap().contains("too long"));

@@ -1,8 +1,8 @@
 //! From simulation results to a [`Scene`]: the main canvas of the app, of `bernstein
 //! screenshot` and of the screenshot tests (the paper's Fig. 5 view).
 //!
-//! This is the only place that knows both `sim` and `render`; both stay ignorant of
-//! each other.
+//! It turns simulation results into render scenes: it imports `sim` and `render`,
+//! which import nothing of it (see ARCHITECTURE.md, "Layers").
 
 pub mod modes;
 pub mod record;
@@ -14,7 +14,7 @@ use nalgebra::SVector;
 
 use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Camera2d, Marker, Polyline, Scene, trial_colour};
-use crate::sim::{Experiment, IdealSolution, PAPER_DOF, TrialRecord};
+use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialRecord};
 
 /// An endpoint path of one trial, kept by the app (possibly decimated).
 #[derive(Debug, Clone, PartialEq)]
@@ -70,7 +70,7 @@ impl Default for ViewOptions {
 
 /// The inputs of one canvas frame.
 pub struct CanvasInput<'a> {
-    pub experiment: &'a Experiment<PAPER_DOF>,
+    pub setup: &'a Setup<PAPER_DOF>,
     pub ideal: Option<&'a IdealSolution<PAPER_DOF>>,
     /// Endpoint paths, oldest first.
     pub paths: &'a [TrialPath],
@@ -85,7 +85,7 @@ pub fn to_vec2(p: [f64; 2]) -> Vec2 {
 }
 
 /// Joint positions of the arm at posture q.
-pub fn arm_joints(exp: &Experiment<PAPER_DOF>, q: &[f64; PAPER_DOF]) -> Vec<Vec2> {
+pub fn arm_joints(exp: &Setup<PAPER_DOF>, q: &[f64; PAPER_DOF]) -> Vec<Vec2> {
     exp.arm()
         .joint_positions(&SVector::from(*q))
         .iter()
@@ -107,7 +107,7 @@ pub fn posture_at(rec: &TrialRecord<PAPER_DOF>, dt: f64, t: f64) -> [f64; PAPER_
 }
 
 /// A camera that shows the arm's base, the curve and the start posture.
-pub fn fit_camera(exp: &Experiment<PAPER_DOF>, viewport: UVec2) -> Camera2d {
+pub fn fit_camera(exp: &Setup<PAPER_DOF>, viewport: UVec2) -> Camera2d {
     let mut pts: Vec<Vec2> = exp.target_path().into_iter().map(to_vec2).collect();
     let q0: [f64; PAPER_DOF] = exp.q0.into();
     pts.extend(arm_joints(exp, &q0));
@@ -148,7 +148,7 @@ fn pen_runs(target: &[Vec2], inked: &[bool]) -> Vec<Polyline> {
 /// coloured by trial number (the latest opaque and thicker), the optional ideal path,
 /// ghost postures, the arm at the animation time with the pen tip and the target point.
 pub fn canvas_scene(input: &CanvasInput<'_>, camera: Camera2d, opts: &ViewOptions) -> Scene {
-    let exp = input.experiment;
+    let exp = input.setup;
     let mut scene = Scene::new(camera);
     let target: Vec<Vec2> = exp.target_path().into_iter().map(to_vec2).collect();
     match &exp.inked {
@@ -215,7 +215,7 @@ pub fn canvas_scene(input: &CanvasInput<'_>, camera: Camera2d, opts: &ViewOption
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Session4, presets};
+    use crate::sim::{Session4, task::presets};
 
     #[test]
     fn decimation_keeps_the_ends() {
@@ -241,10 +241,10 @@ mod tests {
         let mut s = Session4::new(&presets::paper()).unwrap();
         s.run(3).unwrap();
         let paths: Vec<TrialPath> = s.records().iter().map(|r| TrialPath::of(r)).collect();
-        let exp = s.experiment().clone();
+        let exp = s.setup().clone();
         let rec = s.records().last().unwrap().clone();
         let input = CanvasInput {
-            experiment: &exp,
+            setup: &exp,
             ideal: s.ideal().ok().map(|a| a.as_ref()),
             paths: &paths,
             animated: Some(&rec),

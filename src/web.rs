@@ -2,8 +2,8 @@
 //! starts the same app as natively, on WebGPU where the browser has it and WebGL2
 //! otherwise, and reports errors on the page.
 //!
-//! The simulation runs inside the page's frame loop, time-sliced through
-//! [`Worker::inline`]: one trial of the paper's experiment costs a few milliseconds,
+//! The simulation runs inside the page's frame loop, time-sliced by each mode's runner
+//! (`experiments::runner::Runner::inline`): one trial of the paper's experiment costs a few milliseconds,
 //! so one trial per frame keeps the page responsive without a Web Worker (which would
 //! need a second wasm instance, shared memory headers on the server and a message
 //! protocol, for no gain at this cost per trial).

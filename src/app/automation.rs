@@ -45,7 +45,7 @@ pub struct FrameInfo<'a> {
     pub error: Option<&'a str>,
 }
 
-/// Frame-rate bookkeeping: all frames, and frames while the worker learns.
+/// Frame-rate bookkeeping: all frames, and frames while the runner learns.
 #[derive(Debug, Default)]
 struct FpsMeter {
     start: Option<Instant>,

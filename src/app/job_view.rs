@@ -422,7 +422,7 @@ impl<M: JobModeView> ModeView for JobView<M> {
 mod tests {
     use super::*;
     use crate::experiments::reach::Reach;
-    use crate::sim::presets;
+    use crate::sim::task::presets;
 
     #[test]
     fn a_mode_runs_once_per_change_and_a_bad_target_keeps_the_result() {

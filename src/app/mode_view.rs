@@ -126,7 +126,7 @@ pub trait ModeView: Any {
     /// The default, which every mode uses: the learning settings `base` (what
     /// `bernstein run --config` reads), named after the mode.
     fn export_settings(&self, base: &Settings) -> Result<(String, String), String> {
-        crate::sim::presets::to_toml(base)
+        crate::sim::task::presets::to_toml(base)
             .map(|t| (format!("bernstein-{}.toml", self.mode().key()), t))
             .map_err(|e| e.to_string())
     }

@@ -93,7 +93,7 @@ pub fn app(a: &AppArgs) -> Result<()> {
     };
     let settings = a.settings.load()?;
     // Refuse bad settings here, in words, rather than in a window nobody watches.
-    bernstein::sim::Experiment::<{ bernstein::sim::PAPER_DOF }>::new(&settings)
+    bernstein::sim::Setup::<{ bernstein::sim::PAPER_DOF }>::new(&settings)
         .context("the settings cannot be simulated")?;
     #[cfg(target_os = "linux")]
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {

@@ -7,9 +7,9 @@ use anyhow::{Result, bail};
 use clap::Args;
 
 use bernstein::sim::Settings;
-use bernstein::sim::letters::{DEFAULT_BOX, Font};
-use bernstein::sim::spec::CurveSpec;
-use bernstein::sim::written::{self, Placement};
+use bernstein::sim::task::letters::{DEFAULT_BOX, Font};
+use bernstein::sim::task::spec::CurveSpec;
+use bernstein::sim::task::written::{self, Placement};
 
 #[derive(Debug, Args, Clone, Default)]
 pub struct CurveArgs {

@@ -74,7 +74,7 @@ pub fn figure(a: &FigureArgs) -> Result<()> {
         }
     }
     let data = FigureData {
-        experiment: session.experiment(),
+        setup: session.setup(),
         ideal: session.ideal().ok().map(|a| a.as_ref()),
         records: &records,
         metrics: session.metrics(),

@@ -3,7 +3,7 @@
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 
-use bernstein::sim::presets;
+use bernstein::sim::task::presets;
 
 #[cfg(feature = "app")]
 mod app;

@@ -68,7 +68,7 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
     };
     // A mode with settings of its own (handwriting) reads `--preset` / `--config` itself.
     let base = if entry.mode.own_settings() {
-        bernstein::sim::presets::paper()
+        bernstein::sim::task::presets::paper()
     } else {
         SettingsArgs::from_arg_matches(m)?.load()?
     };

@@ -20,9 +20,10 @@ use bernstein::experiments::learning::csv::{
     IDEAL_FILE, is_run_file, trial_file, write_ideal_csv, write_trial_csv,
 };
 use bernstein::output::{self, CsvDir, short_numbers};
-use bernstein::sim::gravity::{self, GravityReport};
-use bernstein::sim::ilc::check_trial_count;
-use bernstein::sim::{Experiment, PAPER_DOF, Session4, Settings, SimError, TrialMetrics};
+use bernstein::sim::mechanics::gravity;
+use bernstein::sim::paper::gravity_report::{self, GravityReport};
+use bernstein::sim::paper::ilc::check_trial_count;
+use bernstein::sim::{PAPER_DOF, Session4, Settings, Setup, SimError, TrialMetrics};
 
 use super::curve_args::CurveArgs;
 use super::settings::SettingsArgs;
@@ -66,8 +67,8 @@ pub fn memory_needed(steps: usize) -> u64 {
 pub fn experiment_within_memory(
     settings: &Settings,
     extra: (u64, u64),
-) -> Result<Experiment<PAPER_DOF>> {
-    let exp = Experiment::<PAPER_DOF>::new(settings)?;
+) -> Result<Setup<PAPER_DOF>> {
+    let exp = Setup::<PAPER_DOF>::new(settings)?;
     let need = memory_needed(exp.steps) + extra.0 + (exp.steps as u64 + 1) * extra.1;
     if need > MEMORY_LIMIT {
         bail!(
@@ -206,7 +207,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
     let interrupted = interrupt_flag();
     // The first and the latest record stay (the fewest a session keeps); CSVs are written
     // from the record each step returns.
-    let mut session = Session4::from_experiment(Arc::new(exp)).with_record_limit(2);
+    let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
     if let Some(c) = &csv {
         c.create()?;
     }
@@ -227,7 +228,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         bar.inc(1);
         bar.set_message(format!("rms|dx| {:.3} mm", rec.metrics.rms_pos_err * 1e3));
         if let Some(c) = csv.as_mut() {
-            let exp = session.experiment();
+            let exp = session.setup();
             if let Err(e) = c.write(&trial_file(rec.trial), |w| write_trial_csv(w, exp, &rec)) {
                 stop = Some(Stop::Output(e));
                 break;
@@ -235,7 +236,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         }
     }
     bar.finish_and_clear();
-    let exp = session.experiment();
+    let exp = session.setup();
     let out = table(session.metrics());
     if to_stdout {
         eprint!("{out}");
@@ -256,7 +257,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         }
     }
     let gravity = match ideal {
-        Some(id) => gravity::report(exp, id)?,
+        Some(id) => gravity_report::report(exp, id)?,
         None => None,
     };
     if let Some(g) = &gravity {

@@ -69,7 +69,7 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
     }
     let settings = a.settings.load()?;
     if a.trials > 0 {
-        bernstein::sim::ilc::check_trial_count(a.trials)?;
+        bernstein::sim::paper::ilc::check_trial_count(a.trials)?;
     }
     output::check_file("--out", &a.out, &["png"])?;
     note_settings(&a.settings, &settings);
@@ -78,7 +78,7 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
         ..ViewOptions::default()
     };
     let exp = experiment_within_memory(&settings, drawing_memory(&opts))?;
-    let mut session = Session4::from_experiment(Arc::new(exp)).with_record_limit(2);
+    let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
     // The canvas draws the latest `max_paths` trials: keep those paths, not the records.
     let keep = opts.max_paths.max(1);
     let mut paths: VecDeque<TrialPath> = VecDeque::with_capacity(keep + 1);
@@ -89,10 +89,10 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
         }
         paths.push_back(TrialPath::of(&rec));
     }
-    let exp = session.experiment().clone();
+    let exp = session.setup().clone();
     let last = session.records().last().cloned();
     let input = CanvasInput {
-        experiment: &exp,
+        setup: &exp,
         ideal: session.ideal().ok().map(|a| a.as_ref()),
         paths: paths.make_contiguous(),
         animated: last.as_deref(),

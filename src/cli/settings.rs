@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 
-use bernstein::sim::gravity::Compensation;
-use bernstein::sim::{Settings, presets};
+use bernstein::sim::mechanics::gravity::Compensation;
+use bernstein::sim::{Settings, task::presets};
 
 /// Where the settings come from.
 #[derive(Debug, Args, Clone, Default)]

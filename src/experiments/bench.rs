@@ -4,7 +4,7 @@ use crate::sim::paper::handwriting::HandwritingRun;
 use crate::sim::task::handwriting_presets;
 use crate::sim::task::spec::CurveSpec;
 use crate::sim::task::written;
-use crate::sim::{Session4, SimError, presets};
+use crate::sim::{Session4, SimError, task::presets};
 
 /// Median, min and max wall time [ms] of some runs.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -345,7 +345,7 @@ pub type JobRunner<M> = Runner<JobEngine<M>>;
 mod tests {
     use super::*;
     use crate::experiments::reach::Reach;
-    use crate::sim::presets;
+    use crate::sim::task::presets;
 
     fn wait<E: Engine>(r: &mut Runner<E>) -> Vec<E::Event> {
         let mut out = Vec::new();

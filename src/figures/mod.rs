@@ -21,7 +21,7 @@ use svg::node::element::{Circle, Group, Polyline, Rectangle};
 
 use crate::render::colour::{ARM_LINK, ARM_OUTLINE, ENDPOINT, TARGET};
 use crate::render::{Rgba, trial_colour};
-use crate::sim::{Experiment, IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
+use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialMetrics, TrialRecord};
 use plot::{Axis, Plot, hex, text};
 pub use scene_svg::scene_svg;
 
@@ -44,7 +44,7 @@ pub enum Figure {
 
 /// What the figures are drawn from.
 pub struct FigureData<'a> {
-    pub experiment: &'a Experiment<PAPER_DOF>,
+    pub setup: &'a Setup<PAPER_DOF>,
     pub ideal: Option<&'a IdealSolution<PAPER_DOF>>,
     /// The chosen trials' records, oldest first.
     pub records: &'a [Arc<TrialRecord<PAPER_DOF>>],
@@ -91,9 +91,9 @@ fn colour_of(d: &FigureData<'_>, j: usize) -> Rgba {
 
 /// Fig. 5: x–y in mm, equal scale.
 fn paths(d: &FigureData<'_>, frame: [f64; 4]) -> Group {
-    let target = d.experiment.target_path();
-    let arm = d.experiment.arm();
-    let q0 = d.experiment.q0;
+    let target = d.setup.target_path();
+    let arm = d.setup.arm();
+    let q0 = d.setup.q0;
     let last_q = d.records.last().and_then(|r| r.q.last()).copied();
     let joints = |q: &SVector<f64, PAPER_DOF>| -> Vec<(f64, f64)> {
         arm.joint_positions(q)
@@ -224,7 +224,7 @@ fn signal(d: &FigureData<'_>, frame: [f64; 4]) -> Group {
 
 /// Fig. 7: v_x(t) of each chosen trial.
 fn signal_over_trials(d: &FigureData<'_>, frame: [f64; 4]) -> Group {
-    let duration = d.experiment.duration();
+    let duration = d.setup.duration();
     let mut values: Vec<f64> = d
         .records
         .iter()
@@ -335,7 +335,7 @@ pub fn png(svg_text: &str, dpi: f64) -> Result<Vec<u8>, PngError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Session4, presets};
+    use crate::sim::{Session4, task::presets};
 
     fn session() -> Session4 {
         let mut s = Session4::new(&presets::paper()).unwrap();
@@ -345,7 +345,7 @@ mod tests {
 
     fn data(s: &Session4) -> FigureData<'_> {
         FigureData {
-            experiment: s.experiment(),
+            setup: s.setup(),
             ideal: s.ideal().ok().map(|a| a.as_ref()),
             records: s.records(),
             metrics: s.metrics(),

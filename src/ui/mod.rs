@@ -1,20 +1,8 @@
-//! The egui panels of the app, one file per panel. Each panel edits plain state
-//! (settings or its own view state) and reports what the user asked for; the app
-//! (`crate::app`) turns that into worker commands.
-//!
-//! | file | panel |
-//! |---|---|
-//! | [`gains`] | κ, ζ1, ζ0, Φ, joint dampings c_i |
-//! | [`arm`] | preset, link parameters, T, dt, q(0), anchor |
-//! | [`trials`] | step / run / reset, trial selector, animation |
-//! | [`plots`] | error per trial, v_k vs v_d (Fig. 6), v_x over trials (Fig. 7), q_k vs q_d |
-//! | [`status`] | the status bar |
-//! | [`write`] | write your own: the Draw tool, a word, a dropped file, undo, save as preset |
-//! | [`modes`] | the mode picker; the rows of the modes' summaries |
-//! | [`mode_plots`] | what the modes' plots share |
-//!
-//! Each experiment's own panel, summary and plots are in its app side
-//! (`crate::app::modes`).
+//! The widgets every mode shares: numeric parameters with their accepted range
+//! ([`Param`], [`param_slider`]), notes, short numbers and millimetres, the mode picker
+//! ([`modes`]), the plots' layout and signal series ([`plot`]), and the probe that tells
+//! the tests where widgets are ([`probe`]). Each mode's own panels, summary and plots are
+//! in its app side (`crate::app::modes`; Learning's in `crate::app::modes::learning`).
 
 pub mod modes;
 pub mod plot;

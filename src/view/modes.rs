@@ -8,7 +8,7 @@ use nalgebra::SVector;
 use crate::render::colour::TARGET;
 use crate::render::{ArmPose, Camera2d, Marker, Rgba, Scene, viridis};
 use crate::sim::PAPER_DOF;
-use crate::sim::arm::Arm;
+use crate::sim::mechanics::arm::Arm;
 
 use super::to_vec2;
 

@@ -12,7 +12,7 @@ use image::RgbaImage;
 
 use super::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 use crate::render::{Camera2d, Scene};
-use crate::sim::{Experiment, PAPER_DOF, Session4, Settings, SimError, TrialRecord};
+use crate::sim::{PAPER_DOF, Session4, Settings, Setup, SimError, TrialRecord};
 
 /// Most frames of a recording (memory and time stay bounded: frames are encoded as they
 /// are rendered, only the paths are kept).
@@ -93,7 +93,7 @@ struct Current {
 /// A recording in progress (see the module doc).
 pub struct Recording {
     session: Session4,
-    experiment: Arc<Experiment<PAPER_DOF>>,
+    setup: Arc<Setup<PAPER_DOF>>,
     spec: RecordSpec,
     per_trial: u64,
     /// Frames handed out so far.
@@ -112,8 +112,8 @@ impl Recording {
     pub fn new(settings: &Settings, spec: RecordSpec) -> Result<Self, RecordError> {
         spec.check()?;
         let session = Session4::new(settings)?.with_record_limit(2);
-        let experiment = Arc::clone(session.experiment());
-        let duration = experiment.duration();
+        let setup = Arc::clone(session.setup());
+        let duration = setup.duration();
         let per_trial = ((duration / spec.speed) * f64::from(spec.fps))
             .ceil()
             .max(1.0) as u64;
@@ -125,9 +125,9 @@ impl Recording {
         let mut encoder = gif::Encoder::new(Vec::new(), w, h, &[])?;
         encoder.set_repeat(gif::Repeat::Infinite)?;
         Ok(Self {
-            camera: fit_camera(&experiment, spec.size),
+            camera: fit_camera(&setup, spec.size),
             session,
-            experiment,
+            setup,
             spec,
             per_trial,
             next: 0,
@@ -172,7 +172,7 @@ impl Recording {
         let Some(current) = &self.current else {
             unreachable!("a trial is learnt at the first frame of each")
         };
-        let exp = &self.experiment;
+        let exp = &self.setup;
         let duration = exp.duration();
         let t = (duration * (f + 1) as f64 / self.per_trial as f64).min(duration);
         // The path so far of the trial being written.
@@ -184,7 +184,7 @@ impl Recording {
             points: Arc::new(current.path.points[..upto].to_vec()),
         });
         let input = CanvasInput {
-            experiment: exp,
+            setup: exp,
             ideal: self.session.ideal().ok().map(|a| a.as_ref()),
             paths: &paths,
             animated: Some(current.record.as_ref()),

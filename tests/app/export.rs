@@ -13,7 +13,7 @@ use bernstein::app::export::{GifJob, GifPoll};
 use bernstein::app::{AppInit, BernsteinApp};
 use bernstein::experiments::learning::csv::METRICS_HEADER;
 use bernstein::render::snapshot::compare_or_update;
-use bernstein::sim::{Settings, presets};
+use bernstein::sim::{Settings, task::presets};
 use bernstein::view::record::RecordSpec;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;

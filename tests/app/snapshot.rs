@@ -18,8 +18,8 @@ use bernstein::experiments::sweep::Sweep;
 use bernstein::experiments::sweep::grid::{Axis, Param, Scale};
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::viewport_for_rect;
-use bernstein::sim::gravity::{Compensation, InitialFeedforward};
-use bernstein::sim::{LearningGain, Settings, presets};
+use bernstein::sim::mechanics::gravity::{Compensation, InitialFeedforward};
+use bernstein::sim::{LearningGain, Settings, task::presets};
 use bernstein::ui::probe;
 use bernstein::view::modes::with_camera;
 use egui_kittest::Harness;
@@ -422,7 +422,7 @@ fn a_stroke_drawn_on_the_canvas_becomes_the_curve_and_is_learned() {
     settle(&mut h, 200);
     let s = h.state().settings().clone();
     match &s.task.curve {
-        bernstein::sim::spec::CurveSpec::Strokes { strokes } => assert!(strokes.len() >= 2),
+        bernstein::sim::task::spec::CurveSpec::Strokes { strokes } => assert!(strokes.len() >= 2),
         other => panic!("not a drawn curve: {other:?}"),
     }
     assert!(h.state().learning().write.refused.is_none());

@@ -119,7 +119,7 @@ fn without_a_display_the_app_says_so() {
 fn settings_that_cannot_be_simulated_are_refused_in_words() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("bad.toml");
-    let toml = bernstein::sim::presets::to_toml(&bernstein::sim::presets::paper())
+    let toml = bernstein::sim::task::presets::to_toml(&bernstein::sim::task::presets::paper())
         .unwrap()
         .replace("stiffness = 10.0", "stiffness = -1.0");
     assert!(toml.contains("stiffness = -1.0"), "{toml}");

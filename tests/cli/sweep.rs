@@ -59,7 +59,7 @@ fn a_map_writes_json_csv_and_png_and_its_cells_equal_run() {
     // Cell (1, 0): κ = 20, Φ = 5, as `bernstein run` computes it.
     let cell = cells.iter().find(|c| c["ix"] == 1 && c["iy"] == 0).unwrap();
     let preset = dir.path().join("cell.toml");
-    let mut s = bernstein::sim::presets::paper();
+    let mut s = bernstein::sim::task::presets::paper();
     s.gains.stiffness = 20.0;
     s.gains.learning_gain = bernstein::sim::LearningGain::Scalar(5.0);
     std::fs::write(&preset, toml::to_string(&s).unwrap()).unwrap();

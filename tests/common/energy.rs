@@ -1,7 +1,7 @@
 //! RK4 energy drift of a conservative arm, for the energy tests.
 
 use bernstein::sim::SimError;
-use bernstein::sim::integrate::{State, rk4_step};
+use bernstein::sim::mechanics::integrate::{State, rk4_step};
 use nalgebra::Vector4;
 
 /// The largest |E(t) − E(0)| over 1 s of RK4 steps of size `h` from (q0, q̇0), divided by

@@ -8,7 +8,7 @@
 
 use bernstein::registry;
 use bernstein::render::snapshot::compare_or_update;
-use bernstein::sim::presets;
+use bernstein::sim::task::presets;
 use glam::UVec2;
 
 #[test]

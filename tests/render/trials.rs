@@ -7,7 +7,7 @@
 
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::{Camera2d, OffscreenRenderer};
-use bernstein::sim::{Session4, presets};
+use bernstein::sim::{Session4, task::presets};
 use bernstein::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 use glam::UVec2;
 
@@ -18,11 +18,11 @@ fn render_at_mid_trial(
     session: &Session4,
     camera: Camera2d,
 ) -> image::RgbaImage {
-    let exp = session.experiment();
+    let exp = session.setup();
     let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
     let last = session.records().last().cloned().unwrap();
     let input = CanvasInput {
-        experiment: exp,
+        setup: exp,
         ideal: session.ideal().ok().map(|a| a.as_ref()),
         paths: &paths,
         animated: Some(&last),
@@ -36,7 +36,7 @@ fn render_at_mid_trial(
 fn paper_view_after_1_3_5_10_trials() {
     let mut renderer = crate::common::offscreen();
     let mut session = Session4::new(&presets::paper()).unwrap();
-    let exp = session.experiment().clone();
+    let exp = session.setup().clone();
     let viewport = UVec2::new(960, 540);
     let camera = fit_camera(&exp, viewport);
     let mut failures = Vec::new();
@@ -73,7 +73,7 @@ fn gravity_views_with_and_without_the_remedy() {
     ] {
         let mut session = Session4::new(&presets::builtin(preset).unwrap()).unwrap();
         session.run(trials).unwrap();
-        let camera = fit_camera(session.experiment(), viewport);
+        let camera = fit_camera(session.setup(), viewport);
         let image = render_at_mid_trial(&mut renderer, &session, camera);
         let reference = format!("{}/tests/snapshots/{file}.png", env!("CARGO_MANIFEST_DIR"));
         if let Err(e) = compare_or_update(&reference, &image) {
@@ -90,7 +90,7 @@ fn the_word_bernstein_after_20_trials() {
     let mut renderer = crate::common::offscreen();
     let mut session = Session4::new(&presets::builtin("word-bernstein").unwrap()).unwrap();
     session.run(20).unwrap();
-    let camera = fit_camera(session.experiment(), UVec2::new(960, 540));
+    let camera = fit_camera(session.setup(), UVec2::new(960, 540));
     let image = render_at_mid_trial(&mut renderer, &session, camera);
     let reference = format!(
         "{}/tests/snapshots/word_bernstein_20.png",

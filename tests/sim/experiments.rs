@@ -2,14 +2,14 @@
 //! spring-damper (eqs. 13–15), geodesics to N_P' (eqs. 6, 18), variability (Section 8) and
 //! the IK + computed-torque contrast (eqs. 9–10). Structural properties, not sample values.
 
-use bernstein::sim::arm::Arm;
-use bernstein::sim::contrast::{self, ContrastSettings, NullSpaceTerm};
-use bernstein::sim::geodesic::{self, GeodesicSettings, GeodesicStart};
-use bernstein::sim::reach::{self, ReachProblem, ReachSettings};
+use bernstein::sim::mechanics::arm::Arm;
+use bernstein::sim::paper::contrast::{self, ContrastSettings, NullSpaceTerm};
+use bernstein::sim::paper::geodesic::{self, GeodesicSettings, GeodesicStart};
+use bernstein::sim::paper::reach::{self, ReachProblem, ReachSettings};
+use bernstein::sim::paper::variability::{self, PerturbMode, VariabilitySettings};
 use bernstein::sim::tools::checks::posture_from_deg;
 use bernstein::sim::tools::{manifold, paths};
-use bernstein::sim::variability::{self, PerturbMode, VariabilitySettings};
-use bernstein::sim::{Experiment, SimError, ideal_signal, presets};
+use bernstein::sim::{Setup, SimError, ideal_signal, task::presets};
 use nalgebra::{SVector, Vector2};
 
 type Q = SVector<f64, 4>;
@@ -374,10 +374,10 @@ fn variability_bad_input_names_the_field() {
 
 // --- The classical contrast, eqs. (9)–(10) ---------------------------------------------------
 
-fn contrast_exp() -> Experiment<4> {
+fn contrast_exp() -> Setup<4> {
     let mut s = presets::paper();
     s.task.dt = 0.002;
-    Experiment::new(&s).unwrap()
+    Setup::new(&s).unwrap()
 }
 
 #[test]

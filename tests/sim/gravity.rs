@@ -1,11 +1,13 @@
 //! Section 6: the arm in a vertical plane. Structural tests of the gravity model, of the
 //! ideal motion of eqs. (53)–(57) under each compensation, and of learning with it.
 
-use bernstein::sim::gravity::{Compensation, Gravity, GravitySettings, STANDARD_GRAVITY};
-use bernstein::sim::integrate::State;
+use bernstein::sim::mechanics::gravity::{
+    Compensation, Gravity, GravitySettings, STANDARD_GRAVITY,
+};
+use bernstein::sim::mechanics::integrate::State;
 
 use crate::common::energy::rk4_drift;
-use bernstein::sim::{Experiment, IdealSolution, Session4, Settings, ideal_signal, presets};
+use bernstein::sim::{IdealSolution, Session4, Settings, Setup, ideal_signal, task::presets};
 use nalgebra::{Matrix2, Vector2, Vector4};
 
 fn vertical(c: Compensation) -> Settings {
@@ -18,8 +20,8 @@ fn vertical(c: Compensation) -> Settings {
     s
 }
 
-fn ideal(s: &Settings) -> (Experiment<4>, IdealSolution<4>) {
-    let exp = Experiment::<4>::new(s).unwrap();
+fn ideal(s: &Settings) -> (Setup<4>, IdealSolution<4>) {
+    let exp = Setup::<4>::new(s).unwrap();
     let id = ideal_signal(&exp).unwrap();
     (exp, id)
 }
@@ -41,7 +43,7 @@ fn max_dist<const M: usize>(a: &[[f64; M]], b: &[[f64; M]]) -> f64 {
 /// RK4's error shrinks like h⁴.
 #[test]
 fn rk4_conserves_kinetic_plus_potential_energy() {
-    let exp = Experiment::<4>::new(&vertical(Compensation::None)).unwrap();
+    let exp = Setup::<4>::new(&vertical(Compensation::None)).unwrap();
     let arm = exp.arm();
     let grav = exp.gravity().unwrap();
     let q0 = Vector4::new(0.4, 1.2, 0.7, 1.0);
@@ -80,7 +82,7 @@ fn gravity_off_is_section_5_exactly() {
     };
     let mut a = Session4::new(&presets::paper()).unwrap();
     let mut b = Session4::new(&off).unwrap();
-    assert!(b.experiment().gravity().is_none());
+    assert!(b.setup().gravity().is_none());
     a.run(3).unwrap();
     b.run(3).unwrap();
     assert_eq!(a.metrics(), b.metrics());
@@ -94,7 +96,7 @@ fn gravity_off_is_section_5_exactly() {
 fn full_compensation_reduces_to_section_5() {
     let mut a = Session4::new(&presets::paper()).unwrap();
     let mut b = Session4::new(&vertical(Compensation::Full)).unwrap();
-    assert!(b.experiment().gravity().is_some());
+    assert!(b.setup().gravity().is_some());
     a.run(4).unwrap();
     b.run(4).unwrap();
     let (ia, ib) = (a.ideal().unwrap(), b.ideal().unwrap());
@@ -190,7 +192,7 @@ fn uncompensated_ideal_motion_satisfies_eq_51_and_leaves_section_5() {
 #[test]
 fn learning_takes_over_gravity_in_the_task_space() {
     let mut s = Session4::new(&presets::builtin("paper-alpha-gravity").unwrap()).unwrap();
-    let v0 = s.experiment().initial_feedforward();
+    let v0 = s.setup().initial_feedforward();
     assert!(v0.norm() > 10.0, "trial 1 starts from the hold force: {v0}");
     assert!(s.next_signal().iter().all(|v| *v == v0));
     s.run(20).unwrap();
@@ -214,7 +216,7 @@ fn learning_takes_over_gravity_in_the_task_space() {
 
 #[test]
 fn hold_force_is_the_static_balance_at_the_start() {
-    let exp = Experiment::<4>::new(&vertical(Compensation::NullSpace)).unwrap();
+    let exp = Setup::<4>::new(&vertical(Compensation::NullSpace)).unwrap();
     let arm = exp.arm();
     let grav: &Gravity<4> = exp.gravity().unwrap();
     // Jᵀ v_0 + g2 = g at q(0): the arm starts at rest.
@@ -241,7 +243,7 @@ fn gravity_settings_are_checked_and_named() {
             include_str!("../../assets/presets/paper-alpha.toml")
         );
         let e = match presets::parse("test", &src) {
-            Ok(s) => Experiment::<4>::new(&s).unwrap_err().to_string(),
+            Ok(s) => Setup::<4>::new(&s).unwrap_err().to_string(),
             Err(e) => e.to_string(),
         };
         assert!(e.contains(field), "{toml}: {e}");

@@ -1,17 +1,17 @@
 //! Bad input gets a typed error naming the field, value or time; never a panic, a hang
 //! or a corrupted session. Presets round-trip through TOML.
 
-use bernstein::sim::experiment::LearningGain;
-use bernstein::sim::ilc::check_trial_count;
-use bernstein::sim::spec::CurveSpec;
-use bernstein::sim::{Anchor, Experiment, MAX_TRIALS, Session4, Settings, SimError, presets};
+use bernstein::sim::paper::ilc::check_trial_count;
+use bernstein::sim::task::settings::LearningGain;
+use bernstein::sim::task::spec::CurveSpec;
+use bernstein::sim::{Anchor, MAX_TRIALS, Session4, Settings, Setup, SimError, task::presets};
 
 fn paper() -> Settings {
     presets::paper()
 }
 
 fn err_of(s: &Settings) -> SimError {
-    match Experiment::<4>::new(s) {
+    match Setup::<4>::new(s) {
         Ok(_) => panic!("settings were accepted"),
         Err(e) => e,
     }
@@ -230,7 +230,7 @@ fn presets_round_trip_through_toml() {
         let text = presets::to_toml(&s).unwrap();
         let back = presets::parse(name, &text).unwrap();
         assert_eq!(s, back, "{name} did not round-trip:\n{text}");
-        Experiment::<4>::new(&s).unwrap();
+        Setup::<4>::new(&s).unwrap();
     }
     let mut s = paper();
     s.gains.learning_gain = LearningGain::Matrix([[10.0, 1.0], [-1.0, 8.0]]);

@@ -4,7 +4,7 @@
 use std::time::{Duration, Instant};
 
 use bernstein::experiments::learning::{Command, Event, LearningEngine, LearningRunner};
-use bernstein::sim::{LearningGain, presets};
+use bernstein::sim::{LearningGain, task::presets};
 
 fn collect_until_idle(w: &mut LearningRunner, timeout: Duration) -> Vec<Event> {
     let t0 = Instant::now();

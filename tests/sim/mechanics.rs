@@ -2,7 +2,7 @@
 //! signal's defining equations, and the learning claims of Section 5.
 
 use crate::common::energy::rk4_drift;
-use bernstein::sim::{Arm4, Experiment, Session4, ideal_signal, presets};
+use bernstein::sim::{Arm4, Session4, Setup, ideal_signal, task::presets};
 use nalgebra::{Matrix2, Vector2, Vector4};
 
 fn paper_arm() -> Arm4 {
@@ -38,7 +38,7 @@ fn rk4_conserves_energy_of_the_free_arm_to_fourth_order() {
 
 #[test]
 fn ideal_motion_tracks_the_curve_exactly() {
-    let exp = Experiment::<4>::new(&presets::paper()).unwrap();
+    let exp = Setup::<4>::new(&presets::paper()).unwrap();
     let id = ideal_signal(&exp).unwrap();
     let arm = exp.arm();
     let mut worst_x = 0.0f64;
@@ -59,7 +59,7 @@ fn ideal_motion_tracks_the_curve_exactly() {
 #[test]
 fn ideal_residual_lies_in_the_range_of_j_transpose() {
     let settings = presets::paper();
-    let exp = Experiment::<4>::new(&settings).unwrap();
+    let exp = Setup::<4>::new(&settings).unwrap();
     let id = ideal_signal(&exp).unwrap();
     let arm = exp.arm();
     let zeta0 = settings.gains.joint_damping_scale;
@@ -94,11 +94,11 @@ fn ideal_residual_lies_in_the_range_of_j_transpose() {
 #[test]
 fn ideal_signal_is_unique_and_starts_with_zero_null_velocity() {
     let mut settings = presets::paper();
-    let exp = Experiment::<4>::new(&settings).unwrap();
+    let exp = Setup::<4>::new(&settings).unwrap();
     let a = ideal_signal(&exp).unwrap();
     assert!(a.q_dot[0].iter().all(|v| *v == 0.0));
     settings.task.dt = 0.0005;
-    let exp2 = Experiment::<4>::new(&settings).unwrap();
+    let exp2 = Setup::<4>::new(&settings).unwrap();
     let b = ideal_signal(&exp2).unwrap();
     let mut worst = 0.0f64;
     for i in 0..a.t.len() {
@@ -163,7 +163,7 @@ fn the_first_trial_is_pure_pd_and_learning_applies_phi() {
     let mut s = Session4::new(&settings).unwrap();
     let r1 = s.step().unwrap();
     assert!(r1.v.iter().all(|v| v[0] == 0.0 && v[1] == 0.0), "v_0 = 0");
-    let exp = s.experiment().clone();
+    let exp = s.setup().clone();
     // v_1 = v_0 − Φ Δẋ_1 sample by sample.
     for i in (0..r1.t.len()).step_by(97) {
         let dxd = Vector2::from(r1.x_dot[i]) - exp.target_at(i).xd;
@@ -184,6 +184,6 @@ fn curve_anchor_keeps_the_written_curve_and_still_learns() {
     let m = s.metrics();
     // The 0.024 mm start offset stays as an error the learning cannot remove entirely.
     assert!(m[9].rms_pos_err < 1e-4, "{}", m[9].rms_pos_err);
-    let exp = s.experiment();
+    let exp = s.setup();
     assert!((exp.target_at(0).x - Vector2::new(0.075, 0.400)).norm() < 1e-15);
 }

@@ -1,7 +1,7 @@
 //! The preset parser on mutated presets (proptest): never a panic, and every refusal is
 //! one line that names a field or a position, and is short.
 
-use bernstein::sim::{Experiment, PAPER_DOF, presets};
+use bernstein::sim::{PAPER_DOF, Setup, task::presets};
 use proptest::prelude::*;
 
 const PAPER: &str = include_str!("../../assets/presets/paper-alpha.toml");
@@ -76,7 +76,7 @@ proptest! {
         let text = mutate(line, value, op, cut);
         let error = match presets::parse("fuzz", &text) {
             Err(e) => Some(e.to_string()),
-            Ok(s) => Experiment::<PAPER_DOF>::new(&s).err().map(|e| e.to_string()),
+            Ok(s) => Setup::<PAPER_DOF>::new(&s).err().map(|e| e.to_string()),
         };
         if let Some(e) = error {
             prop_assert!(!e.contains('\n'), "more than one line: {e}");

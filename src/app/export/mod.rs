@@ -9,7 +9,7 @@
 //! browser they are downloaded. The outcome is one line beside the menu.
 
 mod gif;
-mod save;
+pub mod save;
 
 use image::RgbaImage;
 

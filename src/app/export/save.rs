@@ -122,6 +122,15 @@ fn download(file: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
+/// Writes settings as preset TOML, atomically (`crate::output`: a temporary file beside
+/// it, renamed). Natively only: in the browser the Export menu's "Settings TOML"
+/// downloads the same text.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn save_preset(settings: &crate::sim::Settings, path: &std::path::Path) -> Result<(), String> {
+    let text = crate::sim::task::presets::to_toml(settings).map_err(|e| e.to_string())?;
+    crate::output::write_text("Save as preset", path, &text).map_err(|e| e.to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

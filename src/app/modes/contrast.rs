@@ -145,7 +145,7 @@ fn at_time(q: &[[f64; PAPER_DOF]], dt: f64, t: f64) -> Option<[f64; PAPER_DOF]> 
 /// middle and the end of the motion (blue links: learnt, orange: IK); the start posture.
 pub fn contrast_scene(c: &ContrastOutcome) -> Scene {
     let mut scene = empty_scene();
-    let exp = &c.experiment;
+    let exp = &c.setup;
     let arm = exp.arm();
     let target = exp.target_path();
     scene

@@ -15,7 +15,7 @@ mod tests {
     use glam::UVec2;
 
     use super::*;
-    use crate::sim::presets;
+    use crate::sim::task::presets;
 
     #[test]
     fn a_mode_with_nothing_but_defaults_has_a_view() {

@@ -12,7 +12,7 @@ use crate::experiments::geodesic::{Geodesic, GeodesicOutcome, GeodesicParams};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::PAPER_DOF;
 use crate::sim::Settings;
-use crate::sim::reach::ReachSettings;
+use crate::sim::paper::reach::ReachSettings;
 use crate::ui::mm;
 use crate::ui::modes::{grid, row, straightness};
 use crate::ui::plot::{JOINT, series};

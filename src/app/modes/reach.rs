@@ -9,7 +9,7 @@ use crate::experiments::reach::{Reach, ReachOutcome};
 use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::Settings;
-use crate::sim::reach::ReachSettings;
+use crate::sim::paper::reach::ReachSettings;
 use crate::ui::mm;
 use crate::ui::modes::{grid, row};
 use crate::ui::plot::series;
@@ -104,7 +104,7 @@ pub(crate) fn reach_params(
             .clicked()
         {
             r.stiffness = 10.0;
-            r.damping_ratio = crate::sim::reach::DEFAULT_DAMPING_RATIO;
+            r.damping_ratio = crate::sim::paper::reach::DEFAULT_DAMPING_RATIO;
             r.stiffness_rise = 0.0;
             changed = true;
         }

@@ -8,7 +8,7 @@ use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::variability::{Variability, VariabilityOutcome};
 use crate::render::{Marker, Polyline, Scene};
 use crate::sim::Settings;
-use crate::sim::variability::{MAX_CASES, MAX_SPREAD_DEG, PerturbMode, VariabilitySettings};
+use crate::sim::paper::variability::{MAX_CASES, MAX_SPREAD_DEG, PerturbMode, VariabilitySettings};
 use crate::ui::mm;
 use crate::ui::modes::{grid, row};
 use crate::ui::plot::series;

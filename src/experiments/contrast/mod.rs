@@ -20,8 +20,8 @@ use serde_json::json;
 
 use super::cli::{NumberList, parse_number_list};
 use super::{JobMode, Report, deg};
-use crate::sim::contrast::{self, ContrastResult, ContrastSettings, NullSpaceTerm};
-use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Settings, SimError, ideal_signal};
+use crate::sim::paper::contrast::{self, ContrastResult, ContrastSettings, NullSpaceTerm};
+use crate::sim::{IdealSolution, PAPER_DOF, Settings, Setup, SimError, ideal_signal};
 
 type Q = SVector<f64, PAPER_DOF>;
 
@@ -85,7 +85,7 @@ impl ContrastParams {
 /// The IK + computed-torque motions (with both indices) and the learnt (ideal) one.
 #[derive(Debug, Clone)]
 pub struct ContrastOutcome {
-    pub experiment: Arc<Experiment<PAPER_DOF>>,
+    pub setup: Arc<Setup<PAPER_DOF>>,
     /// The run with the chosen index.
     pub result: ContrastResult<PAPER_DOF>,
     /// The run with the other index.
@@ -108,14 +108,14 @@ pub fn contrast_runs(settings: &Settings, p: &ContrastParams) -> Result<Contrast
             ));
         }
     }
-    let experiment = Arc::new(Experiment::<PAPER_DOF>::new(settings)?);
-    let (ideal, ideal_error) = match ideal_signal(&experiment) {
+    let setup = Arc::new(Setup::<PAPER_DOF>::new(settings)?);
+    let (ideal, ideal_error) = match ideal_signal(&setup) {
         Ok(id) => (Some(Arc::new(id)), None),
         Err(e) => (None, Some(e.to_string())),
     };
     let run = |kind| {
         contrast::run(
-            &experiment,
+            &setup,
             ideal.as_deref(),
             &ContrastSettings {
                 null_space: p.term(kind),
@@ -125,7 +125,7 @@ pub fn contrast_runs(settings: &Settings, p: &ContrastParams) -> Result<Contrast
     };
     let result = run(p.null_space)?;
     let alternative = run(p.alternative())?;
-    let arm = experiment.arm();
+    let arm = setup.arm();
     let ideal_torque = ideal.as_ref().map_or_else(Vec::new, |id| {
         id.q.iter()
             .zip(&id.v)
@@ -133,7 +133,7 @@ pub fn contrast_runs(settings: &Settings, p: &ContrastParams) -> Result<Contrast
             .collect()
     });
     Ok(ContrastOutcome {
-        experiment,
+        setup,
         result,
         alternative,
         ideal,

@@ -18,12 +18,12 @@ use clap::Args;
 use nalgebra::{SVector, Vector2};
 use serde_json::json;
 
-use super::reach::ReachOptions;
+use super::reach::ReachCli;
 use super::{JobMode, Report};
-use crate::sim::arm::Arm;
-use crate::sim::experiment::arm_and_start;
-use crate::sim::geodesic::{self, GeodesicSettings, GeodesicStart};
-use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
+use crate::sim::mechanics::arm::Arm;
+use crate::sim::paper::geodesic::{self, GeodesicSettings, GeodesicStart};
+use crate::sim::paper::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
+use crate::sim::task::setup::arm_and_start;
 use crate::sim::tools::manifold::{project_to_fibre, straight_line_length};
 use crate::sim::tools::paths::{PathComparison, compare_paths, straightness};
 use crate::sim::{PAPER_DOF, Settings, SimError};
@@ -128,7 +128,7 @@ pub fn geodesics(settings: &Settings, p: &GeodesicParams) -> Result<GeodesicOutc
 #[derive(Debug, Args, Clone)]
 pub struct GeodesicCli {
     #[command(flatten)]
-    pub reach: ReachOptions,
+    pub reach: ReachCli,
     /// RK4 steps along the geodesic.
     #[arg(long, default_value_t = geodesic::DEFAULT_STEPS)]
     pub steps: usize,

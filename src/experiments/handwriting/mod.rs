@@ -30,7 +30,7 @@ use crate::sim::paper::handwriting::{HandwritingRun, MAX_HANDWRITING_TRIALS};
 use crate::sim::task::handwriting::HandwritingSettings;
 use crate::sim::task::handwriting_presets as hw_presets;
 use crate::sim::tools::surface::SURFACE_NAMES;
-use crate::sim::{Settings, presets};
+use crate::sim::{Settings, task::presets};
 
 /// The handwriting experiment.
 pub struct Handwriting;

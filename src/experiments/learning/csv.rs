@@ -4,7 +4,7 @@
 
 use std::io::{self, Write};
 
-use crate::sim::{Experiment, IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
+use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialMetrics, TrialRecord};
 
 /// The header of [`metrics_csv`].
 pub const METRICS_HEADER: &str = "trial,rms_pos_err_m,max_pos_err_m,rms_pos_err_inked_m,\
@@ -68,7 +68,7 @@ fn header(w: &mut dyn Write, prefix: &str, n: usize) -> io::Result<()> {
 /// signal applied and the one learnt.
 pub fn write_trial_csv(
     w: &mut dyn Write,
-    exp: &Experiment<PAPER_DOF>,
+    exp: &Setup<PAPER_DOF>,
     rec: &TrialRecord<PAPER_DOF>,
 ) -> io::Result<()> {
     w.write_all(b"t")?;
@@ -94,7 +94,7 @@ pub fn write_trial_csv(
 /// The ideal solution's time series (`ideal.csv` of `run --csv`).
 pub fn write_ideal_csv(
     w: &mut dyn Write,
-    exp: &Experiment<PAPER_DOF>,
+    exp: &Setup<PAPER_DOF>,
     id: &IdealSolution<PAPER_DOF>,
 ) -> io::Result<()> {
     w.write_all(b"t")?;
@@ -119,7 +119,7 @@ pub fn write_ideal_csv(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::{Session4, presets};
+    use crate::sim::{Session4, task::presets};
 
     #[test]
     fn one_metrics_row_per_trial_and_one_time_series_row_per_sample() {
@@ -138,7 +138,7 @@ mod tests {
         }
         let rec = s.records().last().unwrap();
         let mut out = Vec::new();
-        write_trial_csv(&mut out, s.experiment(), rec).unwrap();
+        write_trial_csv(&mut out, s.setup(), rec).unwrap();
         let text = String::from_utf8(out).unwrap();
         assert_eq!(text.lines().count(), rec.t.len() + 1);
     }

@@ -9,7 +9,7 @@
 use std::sync::Arc;
 
 use crate::experiments::runner::{Engine, Runner};
-use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError, TrialRecord};
+use crate::sim::{IdealSolution, PAPER_DOF, Session4, Settings, Setup, SimError, TrialRecord};
 
 /// The runner of the learning session.
 pub type LearningRunner = Runner<LearningEngine>;
@@ -45,7 +45,7 @@ pub enum Event {
     /// Settings accepted: the experiment and its ideal signal (or why there is none).
     Loaded {
         generation: u64,
-        experiment: Arc<Experiment<PAPER_DOF>>,
+        setup: Arc<Setup<PAPER_DOF>>,
         ideal: Result<Arc<IdealSolution<PAPER_DOF>>, SimError>,
     },
     /// Settings refused; the previous session is kept.
@@ -86,11 +86,11 @@ impl Engine for LearningEngine {
                 self.queued = 0;
                 match Session4::new(&settings) {
                     Ok(s) => {
-                        // The UI keeps the records it wants; the worker needs none.
+                        // The UI keeps the records it wants; the engine needs none.
                         let s = s.with_record_limit(2);
                         out(Event::Loaded {
                             generation: self.generation,
-                            experiment: s.experiment().clone(),
+                            setup: s.setup().clone(),
                             ideal: s.ideal().cloned().map_err(Clone::clone),
                         });
                         self.session = Some(s);

@@ -16,9 +16,12 @@ use serde_json::json;
 
 use super::cli::parse_pair;
 use super::{JobMode, Report, deg};
-use crate::sim::arm::Arm;
-use crate::sim::experiment::arm_and_start;
-use crate::sim::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
+use crate::sim::mechanics::arm::Arm;
+use crate::sim::paper::reach::{
+    DEFAULT_DAMPING_RATIO, DEFAULT_DURATION, DEFAULT_STIFFNESS_RISE, DEFAULT_TARGET, ReachProblem,
+    ReachResult, ReachSettings, ReachSummary,
+};
+use crate::sim::task::setup::arm_and_start;
 use crate::sim::{PAPER_DOF, Settings, SimError};
 
 /// The reaching experiment.
@@ -61,29 +64,48 @@ pub fn reach(settings: &Settings, rs: &ReachSettings) -> Result<ReachOutcome, Si
 
 /// Options of the reaching movement (shared by `reach` and `geodesic`).
 #[derive(Debug, Args, Clone, Default)]
-pub struct ReachOptions {
-    /// Target point x_d as X,Y [m] (default -0.025,0.25: 0.18 m down-left of x(q0)).
-    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+pub struct ReachCli {
+    // The defaults in the help are the constants the run uses.
+    #[arg(
+        long,
+        value_parser = parse_pair,
+        allow_hyphen_values = true,
+        help = format!(
+            "Target point x_d as X,Y [m] (default {},{}: 0.18 m down-left of x(q0))",
+            DEFAULT_TARGET[0], DEFAULT_TARGET[1]
+        )
+    )]
     pub target: Option<[f64; 2]>,
     /// κ [N/m] (default: the preset's stiffness, Table 2: 10).
     #[arg(long, allow_negative_numbers = true)]
     pub stiffness: Option<f64>,
-    /// ζ of eq. (13), damper ζ√κ [-] (default 1).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        help = format!("ζ of eq. (13), damper ζ√κ [-] (default {DEFAULT_DAMPING_RATIO})")
+    )]
     pub damping_ratio: Option<f64>,
     /// ζ0 of eq. (14), C0 = ζ0 diag(c) [-] (default: the preset's, 0.5).
     #[arg(long, allow_negative_numbers = true)]
     pub joint_damping_scale: Option<f64>,
-    /// Simulated time [s] (default 3).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        help = format!("Simulated time [s] (default {DEFAULT_DURATION})")
+    )]
     pub duration: Option<f64>,
-    /// Onset time of the spring [s]: κ rises smoothly over this time (not in the paper;
-    /// 0, the default, is eq. (13) as written).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        help = format!(
+            "Onset time of the spring [s]: κ rises smoothly over this time (not in the paper; \
+             {DEFAULT_STIFFNESS_RISE}, the default, is eq. (13) as written)"
+        )
+    )]
     pub rise: Option<f64>,
 }
 
-impl ReachOptions {
+impl ReachCli {
     /// The preset's reaching settings with the options given.
     pub fn settings(&self, s: &Settings) -> ReachSettings {
         let mut r = ReachSettings::from_settings(s);
@@ -166,7 +188,7 @@ pub fn summary_text(rs: &ReachSettings, sum: &ReachSummary) -> String {
 impl JobMode for Reach {
     type Params = ReachSettings;
     type Outcome = ReachOutcome;
-    type Cli = ReachOptions;
+    type Cli = ReachCli;
 
     const KEY: &'static str = "reach";
     const LABEL: &'static str = "Reaching";
@@ -180,7 +202,7 @@ impl JobMode for Reach {
         ReachSettings::from_settings(base)
     }
 
-    fn cli_params(&self, base: &Settings, cli: &ReachOptions) -> ReachSettings {
+    fn cli_params(&self, base: &Settings, cli: &ReachCli) -> ReachSettings {
         cli.settings(base)
     }
 

@@ -380,7 +380,7 @@ mod tests {
 
     #[test]
     fn parameters_set_the_fields_they_name() {
-        let mut s = crate::sim::presets::paper();
+        let mut s = crate::sim::task::presets::paper();
         for (i, p) in Param::ALL.into_iter().enumerate() {
             let v = 0.001 * (i + 1) as f64;
             p.set(&mut s, v);

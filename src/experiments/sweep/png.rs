@@ -11,7 +11,7 @@ use super::cell::Verdict;
 use super::colour::{self, FAILED, INK, Range, cell_colour, contour};
 use super::grid::{Axis, Scale};
 use super::run::SweepOutcome;
-use crate::sim::presets;
+use crate::sim::task::presets;
 
 const MARGIN: u32 = 24;
 /// Room for the y ticks' values on the left.

@@ -6,7 +6,7 @@
 use super::cell::{Cell, cell_settings, learn};
 use super::grid::{Axis, Shard};
 use crate::experiments::Steps;
-use crate::sim::ilc::check_trial_count;
+use crate::sim::paper::ilc::check_trial_count;
 use crate::sim::{Settings, SimError};
 
 /// The default threshold of "learnt": 0.1 mm RMS error [m].

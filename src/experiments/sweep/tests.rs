@@ -3,7 +3,7 @@ use super::doc::{SweepDoc, merge};
 use super::grid::{Axis, Param, Scale, Shard};
 use super::*;
 use crate::experiments::{Cancel, RunError, drive};
-use crate::sim::{Session4, presets};
+use crate::sim::{Session4, task::presets};
 
 /// A small, quick map: 3 × 2 cells of 3 trials around the paper's gains.
 fn small() -> SweepParams {

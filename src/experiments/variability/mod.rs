@@ -13,8 +13,8 @@ use clap::Args;
 use nalgebra::SVector;
 
 use super::{JobMode, Report, Steps};
-use crate::sim::arm::Arm;
-use crate::sim::variability::{
+use crate::sim::mechanics::arm::Arm;
+use crate::sim::paper::variability::{
     self, PerturbMode, VariabilityResult, VariabilityRun, VariabilitySettings,
 };
 use crate::sim::{PAPER_DOF, Settings, SimError};
@@ -259,7 +259,7 @@ impl JobMode for Variability {
 mod tests {
     use super::*;
     use crate::experiments::Cancel;
-    use crate::sim::presets;
+    use crate::sim::task::presets;
 
     #[test]
     fn the_sliced_run_equals_the_whole_run_and_reports_progress() {

@@ -26,7 +26,7 @@ use super::ideal::IdealSolution;
 use crate::sim::error::{SimError, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{State, half_step_index, rk4_step};
-use crate::sim::task::experiment::Experiment;
+use crate::sim::task::setup::Setup;
 use crate::sim::tools::checks::{at_time, check_state};
 use crate::sim::tools::manifold::pseudo_inverse;
 
@@ -111,7 +111,7 @@ fn rms_of(v: impl Iterator<Item = f64>) -> f64 {
 /// Runs the contrast: IK with `s.null_space`, then the arm under computed torque; compares
 /// with the ideal motion when given.
 pub fn run<const N: usize>(
-    exp: &Experiment<N>,
+    exp: &Setup<N>,
     ideal: Option<&IdealSolution<N>>,
     s: &ContrastSettings,
 ) -> Result<ContrastResult<N>, SimError> {
@@ -266,10 +266,10 @@ mod tests {
     use super::*;
     use crate::sim::task::presets;
 
-    fn exp() -> Experiment<4> {
+    fn exp() -> Setup<4> {
         let mut s = presets::paper();
         s.task.dt = 0.004;
-        Experiment::new(&s).unwrap()
+        Setup::new(&s).unwrap()
     }
 
     #[test]

@@ -13,7 +13,7 @@ use serde::Serialize;
 use super::ideal::{IdealSolution, ideal_signal};
 use crate::sim::error::SimError;
 use crate::sim::mechanics::gravity::{Compensation, GravitySettings};
-use crate::sim::task::experiment::Experiment;
+use crate::sim::task::setup::Setup;
 
 /// What gravity does to the ideal motion, against the same experiment in a horizontal
 /// plane (superscript (5): Section 5). RMS values over the samples t_i.
@@ -41,7 +41,7 @@ pub struct GravityReport {
 /// Compares the ideal motion of a vertical-plane experiment with that of the same
 /// experiment in a horizontal plane. `None` without gravity.
 pub fn report<const N: usize>(
-    exp: &Experiment<N>,
+    exp: &Setup<N>,
     ideal: &IdealSolution<N>,
 ) -> Result<Option<GravityReport>, SimError> {
     let Some(grav) = exp.gravity() else {
@@ -49,7 +49,7 @@ pub fn report<const N: usize>(
     };
     let mut flat = exp.settings.clone();
     flat.gravity = GravitySettings::default();
-    let flat = ideal_signal(&Experiment::<N>::new(&flat)?)?;
+    let flat = ideal_signal(&Setup::<N>::new(&flat)?)?;
     let arm = exp.arm();
     let n = ideal.q.len() as f64;
     let (mut g, mut g2, mut w, mut dv, mut dq) = (0.0, 0.0, 0.0, 0.0, 0.0);

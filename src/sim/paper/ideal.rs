@@ -18,7 +18,7 @@ use crate::sim::mechanics::control::kernel::Kernel;
 use crate::sim::mechanics::integrate::rk4_step_offsets;
 use crate::sim::mechanics::linalg::{l_inv, l_times};
 use crate::sim::mechanics::trig::TrigCarrier;
-use crate::sim::task::experiment::Experiment;
+use crate::sim::task::setup::Setup;
 
 /// The ideal motion sampled at t_i = i·dt.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -68,7 +68,7 @@ fn shifted(p: &CurvePoint, offset: Vector2<f64>) -> CurvePoint {
 }
 
 /// Computes the ideal signal of an experiment by RK4 on the constrained dynamics.
-pub fn ideal_signal<const N: usize>(exp: &Experiment<N>) -> Result<IdealSolution<N>, SimError> {
+pub fn ideal_signal<const N: usize>(exp: &Setup<N>) -> Result<IdealSolution<N>, SimError> {
     let mut out = IdealSolution {
         t: exp.times(),
         ..IdealSolution::default()
@@ -91,7 +91,7 @@ pub fn ideal_signal<const N: usize>(exp: &Experiment<N>) -> Result<IdealSolution
 
 /// The time loop of the ideal motion, for [`run_on_best_kernel`].
 struct IdealLoop<'a, const N: usize> {
-    exp: &'a Experiment<N>,
+    exp: &'a Setup<N>,
     out: &'a mut IdealSolution<N>,
 }
 
@@ -108,7 +108,7 @@ impl<const N: usize> KernelLoop<N> for IdealLoop<'_, N> {
 #[inline(always)]
 fn simulate_ideal<const N: usize, K: Kernel<N>>(
     k: &K,
-    exp: &Experiment<N>,
+    exp: &Setup<N>,
     out: &mut IdealSolution<N>,
 ) -> Result<(), SimError> {
     let n = exp.steps;
@@ -187,7 +187,7 @@ mod tests {
 
     #[test]
     fn four_link_kernel_computes_the_ideal_signal_of_the_generic_one() {
-        let exp = Experiment::<4>::new(&presets::paper()).unwrap();
+        let exp = Setup::<4>::new(&presets::paper()).unwrap();
         let empty = IdealSolution::<4>::default;
         let (mut a, mut b) = (empty(), empty());
         simulate_ideal(&exp.plant, &exp, &mut a).unwrap();

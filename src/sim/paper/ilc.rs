@@ -19,7 +19,7 @@ use crate::sim::mechanics::control::kernel::Kernel;
 use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
 use crate::sim::mechanics::linalg::{l_inv, l_times};
 use crate::sim::mechanics::trig::TrigCarrier;
-use crate::sim::task::experiment::Experiment;
+use crate::sim::task::setup::Setup;
 
 /// Most trials a session runs.
 pub const MAX_TRIALS: usize = 10_000;
@@ -106,7 +106,7 @@ fn dist2<const M: usize>(a: &[f64; M], b: &[f64; M]) -> f64 {
 /// Runs one trial of eq. (45) with feedforward samples `v` (length steps + 1) and learns
 /// the next signal. `trial` is the number given to the record.
 pub fn run_trial<const N: usize>(
-    exp: &Experiment<N>,
+    exp: &Setup<N>,
     ideal: Option<&IdealSolution<N>>,
     v: &[Vector2<f64>],
     trial: usize,
@@ -165,7 +165,7 @@ pub fn run_trial<const N: usize>(
 
 /// The time loop of a trial, for [`run_on_best_kernel`].
 struct TrialLoop<'a, const N: usize> {
-    exp: &'a Experiment<N>,
+    exp: &'a Setup<N>,
     v: &'a [Vector2<f64>],
     rec: &'a mut TrialRecord<N>,
 }
@@ -184,7 +184,7 @@ impl<const N: usize> KernelLoop<N> for TrialLoop<'_, N> {
 #[inline(always)]
 fn simulate_trial<const N: usize, K: Kernel<N>>(
     k: &K,
-    exp: &Experiment<N>,
+    exp: &Setup<N>,
     v: &[Vector2<f64>],
     rec: &mut TrialRecord<N>,
 ) -> Result<(f64, f64, f64), SimError> {
@@ -292,7 +292,7 @@ mod tests {
     #[test]
     fn four_link_kernel_runs_the_trials_of_the_generic_one() {
         // The same trial on both kernels, with a learned (non-zero) feedforward.
-        let exp = Experiment::<4>::new(&presets::paper()).unwrap();
+        let exp = Setup::<4>::new(&presets::paper()).unwrap();
         let n = exp.steps;
         let v: Vec<Vector2<f64>> = (0..=n)
             .map(|i| {

@@ -26,8 +26,8 @@ use crate::sim::error::{SimError, require_finite, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{STAGE_TIME, State, rk4_step};
 use crate::sim::task::curve::min_jerk;
-use crate::sim::task::experiment::arm_and_start;
-use crate::sim::task::experiment::{Settings, step_count};
+use crate::sim::task::settings::{Settings, step_count};
+use crate::sim::task::setup::arm_and_start;
 use crate::sim::tools::checks::{at_time, check_state, check_target};
 
 mod result;

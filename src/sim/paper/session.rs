@@ -8,13 +8,14 @@ use nalgebra::Vector2;
 use super::ideal::{IdealSolution, ideal_signal};
 use super::ilc::{MAX_TRIALS, TrialMetrics, TrialRecord, check_trial_count, run_trial};
 use crate::sim::error::SimError;
-use crate::sim::task::experiment::{Experiment, Settings};
+use crate::sim::task::settings::Settings;
+use crate::sim::task::setup::Setup;
 
 /// A learning session: the experiment, its ideal signal, the current learned signal
 /// and the history of trials.
 #[derive(Debug)]
 pub struct Session<const N: usize> {
-    exp: Arc<Experiment<N>>,
+    exp: Arc<Setup<N>>,
     ideal: Result<Arc<IdealSolution<N>>, SimError>,
     v: Vec<Vector2<f64>>,
     records: Vec<Arc<TrialRecord<N>>>,
@@ -26,10 +27,10 @@ impl<const N: usize> Session<N> {
     /// Validates the settings and computes the ideal signal. If the ideal signal cannot
     /// be computed (its own error is kept, see [`Session::ideal`]) learning still works.
     pub fn new(settings: &Settings) -> Result<Self, SimError> {
-        Ok(Self::from_experiment(Arc::new(Experiment::new(settings)?)))
+        Ok(Self::from_setup(Arc::new(Setup::new(settings)?)))
     }
 
-    pub fn from_experiment(exp: Arc<Experiment<N>>) -> Self {
+    pub fn from_setup(exp: Arc<Setup<N>>) -> Self {
         let ideal = ideal_signal(&exp).map(Arc::new);
         let v = vec![exp.initial_feedforward(); exp.steps + 1];
         Session {
@@ -49,7 +50,7 @@ impl<const N: usize> Session<N> {
         self
     }
 
-    pub fn experiment(&self) -> &Arc<Experiment<N>> {
+    pub fn setup(&self) -> &Arc<Setup<N>> {
         &self.exp
     }
 

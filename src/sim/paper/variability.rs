@@ -34,7 +34,8 @@ use super::ilc::check_trial_count;
 use super::session::Session;
 use crate::sim::error::{SimError, require_finite};
 use crate::sim::mechanics::arm::Arm;
-use crate::sim::task::experiment::{Anchor, Settings, arm_and_start};
+use crate::sim::task::settings::{Anchor, Settings};
+use crate::sim::task::setup::arm_and_start;
 use crate::sim::tools::manifold::{null_basis, project_to_fibre};
 
 use crate::sim::tools::random::XorShift;

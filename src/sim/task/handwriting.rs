@@ -16,7 +16,7 @@ use nalgebra::{Matrix3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use super::curve::Curve;
-use super::experiment::step_count;
+use super::settings::step_count;
 use super::spec::CurveSpec;
 use crate::sim::error::{SimError, require_finite, require_positive};
 use crate::sim::mechanics::gravity::{Compensation, InitialFeedforward};

@@ -1,6 +1,6 @@
 //! The built-in handwriting presets (`assets/presets/handwriting-*.toml`, embedded) and
 //! handwriting preset files. They are [`HandwritingSettings`], not the planar
-//! [`super::experiment::Settings`], so they have a list of their own.
+//! [`super::settings::Settings`], so they have a list of their own.
 
 use super::handwriting::HandwritingSettings;
 use super::presets;

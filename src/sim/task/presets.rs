@@ -1,6 +1,6 @@
 //! Built-in presets (`assets/presets/*.toml`, embedded in the binary) and preset files.
 
-use super::experiment::Settings;
+use super::settings::Settings;
 use crate::sim::error::SimError;
 
 /// (name, TOML source) of every built-in preset.

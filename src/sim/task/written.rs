@@ -2,6 +2,12 @@
 //! strokes, placed in the workspace (fitted into a box, or scaled and moved), resampled
 //! by arc length and rounded to a grid, and a duration that follows the length.
 
+use crate::sim::PAPER_DOF;
+use crate::sim::mechanics::arm::Arm;
+use crate::sim::task::settings::{Anchor, Settings};
+use crate::sim::task::setup::Setup;
+use crate::sim::tools::checks::posture_from_deg;
+use crate::sim::tools::manifold::project_to_fibre;
 use std::path::Path;
 
 use serde::Deserialize;
@@ -170,6 +176,53 @@ pub fn suggested_duration(strokes: &[Vec<[f64; 2]>]) -> Result<f64, SimError> {
 /// The preset curve of prepared strokes.
 pub fn strokes_spec(strokes: Vec<Vec<[f64; 2]>>) -> CurveSpec {
     CurveSpec::Strokes { strokes }
+}
+
+/// The settings with the curve `spec` and its duration T, checked by building their
+/// [`Setup`]; or why not, with the point where the curve leaves the reach if it does.
+/// `move_arm`: q(0) is moved along the arm so that the pen starts on the curve.
+pub fn with_curve(
+    settings: &Settings,
+    spec: CurveSpec,
+    duration: f64,
+    move_arm: bool,
+) -> Result<Settings, (String, Option<[f64; 2]>)> {
+    let mut s = settings.clone();
+    s.task.curve = spec;
+    s.task.duration = duration;
+    if move_arm {
+        move_arm_to_start(&mut s)?;
+    }
+    match Setup::<PAPER_DOF>::new(&s) {
+        Ok(_) => Ok(s),
+        Err(e @ SimError::OutsideWorkspace { x, y, .. }) => Err((e.to_string(), Some([x, y]))),
+        Err(e) => Err((e.to_string(), None)),
+    }
+}
+
+/// q(0) moved along the arm (the nearest posture, by Newton steps onto the fibre
+/// x(q) = x_d(0), eq. (17)) so that the pen starts where the curve does; the curve then
+/// stays where it was written (`anchor = "curve"`).
+fn move_arm_to_start(s: &mut Settings) -> Result<(), (String, Option<[f64; 2]>)> {
+    let start = s
+        .task
+        .curve
+        .build(s.task.duration)
+        .map_err(|e| (e.to_string(), None))?
+        .eval(0.0)
+        .x;
+    let arm = Arm::<PAPER_DOF>::new(&s.arm).map_err(|e| (e.to_string(), None))?;
+    let q0 = posture_from_deg::<PAPER_DOF>("task.initial_posture_deg", &s.task.initial_posture_deg)
+        .map_err(|e| (e.to_string(), None))?;
+    let q = project_to_fibre(&arm, &q0, start, 1e-12, 50).map_err(|e| {
+        (
+            format!("the arm cannot start on the stroke: {e}"),
+            Some([start.x, start.y]),
+        )
+    })?;
+    s.task.initial_posture_deg = q.iter().map(|v| v.to_degrees()).collect();
+    s.task.anchor = Anchor::Curve;
+    Ok(())
 }
 
 #[cfg(test)]

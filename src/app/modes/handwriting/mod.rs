@@ -20,7 +20,7 @@ use crate::experiments::handwriting::{
 };
 use crate::render::colour::TARGET;
 use crate::render::{Marker, Polyline, Scene};
-use crate::sim::gravity::Compensation;
+use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::task::handwriting::{LearningGain3, PressingForce};
 use crate::sim::tools::surface::SURFACE_NAMES;
 use crate::ui::modes::{grid, row};

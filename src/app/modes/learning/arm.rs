@@ -2,8 +2,10 @@
 //! duration T, time step dt, initial posture q(0), where the curve is anchored, and
 //! gravity (the vertical plane of Section 6).
 
-use crate::sim::gravity::{Compensation, InitialFeedforward, MAX_GRAVITY, STANDARD_GRAVITY};
-use crate::sim::{Anchor, Settings, presets};
+use crate::sim::mechanics::gravity::{
+    Compensation, InitialFeedforward, MAX_GRAVITY, STANDARD_GRAVITY,
+};
+use crate::sim::{Anchor, Settings, task::presets};
 
 use crate::ui::{ERROR, Param, fmt_num, param_slider, show_note};
 

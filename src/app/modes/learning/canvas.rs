@@ -59,7 +59,7 @@ pub fn show(
         return None;
     };
 
-    let exp = c.input.experiment;
+    let exp = c.input.setup;
     let camera = if st.drawing {
         // The drag is the pen's: no panning, and the view holds still under it.
         let vp = viewport_for_rect(rect, ppp);

@@ -1,7 +1,7 @@
 //! The gains panel: κ, ζ1, ζ0, Φ (scalar, or a 2 × 2 matrix in the advanced mode) and the
 //! joint damping coefficients c_i of C0 = ζ0 diag(c) (Table 2 (b) of the paper).
 
-use crate::sim::{LearningGain, Settings, presets};
+use crate::sim::{LearningGain, Settings, task::presets};
 
 use crate::ui::{Param, param_slider, show_note};
 

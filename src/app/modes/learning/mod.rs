@@ -11,6 +11,7 @@ pub mod arm;
 pub mod canvas;
 pub mod gains;
 pub mod history;
+pub mod open_file;
 pub mod plots;
 pub mod status;
 pub mod trials;
@@ -30,19 +31,19 @@ use crate::experiments::learning::engine::{Command, Event, LearningEngine, Learn
 use crate::experiments::learning::tour::{Tour, TourStep};
 use crate::figures::{self, Figure, FigureData};
 use crate::render::Scene;
-use crate::sim::{Experiment, IdealSolution, PAPER_DOF, Session4, Settings, SimError};
+use crate::sim::{IdealSolution, PAPER_DOF, Session4, Settings, Setup, SimError};
 use crate::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 use arm::ArmUi;
 use canvas::{CanvasContent, CanvasState};
 use gains::GainsUi;
 use history::TrialHistory;
 use plots::PlotsUi;
-use status::WorkerState;
+use status::RunnerState;
 use trials::{TrialsAction, TrialsInfo, TrialsUi};
 
 /// The session the shown trials belong to.
 struct Loaded {
-    experiment: Arc<Experiment<PAPER_DOF>>,
+    setup: Arc<Setup<PAPER_DOF>>,
     ideal: Result<Arc<IdealSolution<PAPER_DOF>>, SimError>,
 }
 
@@ -292,8 +293,8 @@ impl LearningView {
         self.queued += n;
     }
 
-    /// Handles the worker's events; those of replaced sessions are dropped.
-    pub fn poll_worker(&mut self) {
+    /// Handles the runner's events; those of replaced sessions are dropped.
+    pub fn poll_runner(&mut self) {
         for ev in self.runner.poll() {
             let generation = match &ev {
                 Event::Loaded { generation, .. }
@@ -307,9 +308,7 @@ impl LearningView {
                 continue;
             }
             match ev {
-                Event::Loaded {
-                    experiment, ideal, ..
-                } => {
+                Event::Loaded { setup, ideal, .. } => {
                     self.load_pending = false;
                     self.history.clear();
                     self.trials_ui.on_clear();
@@ -318,7 +317,7 @@ impl LearningView {
                     if let Err(e) = &ideal {
                         self.notes.push(format!("no ideal signal: {e}"));
                     }
-                    self.loaded = Some(Loaded { experiment, ideal });
+                    self.loaded = Some(Loaded { setup, ideal });
                     let n = std::mem::take(&mut self.run_after_load);
                     self.run(n);
                 }
@@ -361,13 +360,13 @@ impl LearningView {
         }
     }
 
-    pub(crate) fn worker_state(&self) -> WorkerState {
+    pub(crate) fn runner_state(&self) -> RunnerState {
         if self.load_pending {
-            WorkerState::Loading
+            RunnerState::Loading
         } else if self.queued > 0 {
-            WorkerState::Learning(self.queued)
+            RunnerState::Learning(self.queued)
         } else {
-            WorkerState::Idle
+            RunnerState::Idle
         }
     }
 
@@ -490,7 +489,7 @@ impl LearningView {
     pub(crate) fn duration(&self) -> f64 {
         self.loaded
             .as_ref()
-            .map_or(self.edited_duration, |l| l.experiment.duration())
+            .map_or(self.edited_duration, |l| l.setup.duration())
     }
 
     pub(crate) fn plots_panel(&mut self, ui: &mut egui::Ui) {
@@ -521,7 +520,7 @@ impl LearningView {
         let animated = self.history.record(sel).cloned();
         let content = CanvasContent {
             input: CanvasInput {
-                experiment: &loaded.experiment,
+                setup: &loaded.setup,
                 ideal: loaded.ideal.as_ref().ok().map(|a| a.as_ref()),
                 paths: &paths,
                 animated: animated.as_deref(),
@@ -547,7 +546,7 @@ impl LearningView {
             &status::StatusInfo {
                 trials: self.history.len(),
                 latest,
-                worker: self.worker_state(),
+                runner: self.runner_state(),
                 error: self.error.as_deref(),
                 notes: &self.notes,
             },
@@ -565,7 +564,7 @@ impl ModeView for LearningView {
     }
 
     fn poll(&mut self) {
-        self.poll_worker();
+        self.poll_runner();
     }
 
     fn begin_frame(&mut self, ctx: &egui::Context, dt: f64) {
@@ -622,18 +621,18 @@ impl ModeView for LearningView {
     fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String> {
         let mut session = Session4::new(base).map_err(|e| e.to_string())?;
         session.run(10).map_err(|e| e.to_string())?;
-        let experiment = session.experiment().clone();
+        let setup = session.setup().clone();
         let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
         let ideal = session.ideal().ok().cloned();
         let last = session.records().last().cloned();
         let input = CanvasInput {
-            experiment: &experiment,
+            setup: &setup,
             ideal: ideal.as_deref(),
             paths: &paths,
             animated: last.as_deref(),
-            time: experiment.duration(),
+            time: setup.duration(),
         };
-        let camera = fit_camera(&experiment, viewport);
+        let camera = fit_camera(&setup, viewport);
         Ok(canvas_scene(&input, camera, &ViewOptions::default()))
     }
 
@@ -676,11 +675,11 @@ impl ModeView for LearningView {
         let mut out = Vec::new();
         if file == IDEAL_FILE {
             let ideal = loaded.ideal.as_ref().ok()?;
-            write_ideal_csv(&mut out, &loaded.experiment, ideal).ok()?;
+            write_ideal_csv(&mut out, &loaded.setup, ideal).ok()?;
         } else {
             let k = trial_of_file(file)?;
             let record = self.history.record(k)?;
-            write_trial_csv(&mut out, &loaded.experiment, record).ok()?;
+            write_trial_csv(&mut out, &loaded.setup, record).ok()?;
         }
         String::from_utf8(out).ok()
     }
@@ -713,7 +712,7 @@ impl ModeView for LearningView {
         }
         let metrics = &self.history.metrics()[..sel.min(self.history.len())];
         let data = FigureData {
-            experiment: &loaded.experiment,
+            setup: &loaded.setup,
             ideal: loaded.ideal.as_ref().ok().map(|a| a.as_ref()),
             records: &records,
             metrics,
@@ -751,7 +750,7 @@ impl LearningView {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::presets;
+    use crate::sim::task::presets;
 
     #[test]
     fn the_paper_preset_loads_and_learns_inline() {

@@ -1,13 +1,13 @@
-//! The status bar: trial k, the last RMS and maximum endpoint errors, what the worker is
+//! The status bar: trial k, the last RMS and maximum endpoint errors, what the runner is
 //! doing, and simulation errors in words.
 
 use crate::sim::TrialMetrics;
 
 use crate::ui::{ERROR, WARN, mm};
 
-/// What the worker is doing, as far as the app knows.
+/// What the runner is doing, as far as the app knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WorkerState {
+pub enum RunnerState {
     Idle,
     /// A Load was sent; its answer has not arrived.
     Loading,
@@ -20,7 +20,7 @@ pub enum WorkerState {
 pub struct StatusInfo<'a> {
     pub trials: usize,
     pub latest: Option<&'a TrialMetrics>,
-    pub worker: WorkerState,
+    pub runner: RunnerState,
     /// The last simulation error (a failed trial or refused settings).
     pub error: Option<&'a str>,
     /// Notes of lesser weight (e.g. "no ideal signal").
@@ -47,10 +47,10 @@ pub fn show(ui: &mut egui::Ui, s: &StatusInfo<'_>) {
             }
         }
         ui.separator();
-        match s.worker {
-            WorkerState::Idle => ui.label("worker idle"),
-            WorkerState::Loading => ui.label("loading settings…"),
-            WorkerState::Learning(n) => ui.label(format!("learning: {n} queued")),
+        match s.runner {
+            RunnerState::Idle => ui.label("worker idle"),
+            RunnerState::Loading => ui.label("loading settings…"),
+            RunnerState::Learning(n) => ui.label(format!("learning: {n} queued")),
         };
         for n in s.notes {
             ui.separator();

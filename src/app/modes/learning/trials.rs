@@ -43,7 +43,7 @@ impl Default for TrialsUi {
 pub struct TrialsInfo {
     /// Trials received so far.
     pub trials: usize,
-    /// Trials still queued in the worker.
+    /// Trials still queued in the runner.
     pub queued: usize,
     /// T of the current experiment [s].
     pub duration: f64,

@@ -1,17 +1,19 @@
 //! "Write your own": the Draw tool of the learning canvas (press, drag, release draws a
 //! stroke; every stroke of the drawing is one curve, the pen lifted between strokes), a
 //! word in the single-stroke font, a dropped SVG/JSON/TOML file, undo and clear, and
-//! "Save as preset". A curve the arm cannot write is refused with a red marker where it
-//! leaves the workspace, and the previous curve is kept.
+//! "Save as preset" (`crate::app::export::save::save_preset`). A curve the arm cannot write
+//! is refused ([`written::with_curve`]) with a red marker where it leaves the workspace,
+//! and the previous curve is kept.
 
 use egui::{Color32, Pos2, Stroke};
 
 use super::canvas::Shown;
+use super::open_file;
 use crate::app::navigate::world_at;
-use crate::sim::letters::{DEFAULT_BOX, Font};
-use crate::sim::spec::CurveSpec;
-use crate::sim::written::{self, Placement};
-use crate::sim::{Anchor, Experiment, PAPER_DOF, Settings, SimError, TaskSettings};
+use crate::sim::task::letters::{DEFAULT_BOX, Font};
+use crate::sim::task::spec::CurveSpec;
+use crate::sim::task::written::{self, Placement};
+use crate::sim::{Settings, TaskSettings};
 
 /// The state of the panel and the pen.
 #[derive(Debug, Clone, Default)]
@@ -39,60 +41,7 @@ pub struct WriteUi {
     /// A curve asked for on the canvas, applied by the panel (which holds the settings).
     pending: Option<Proposal>,
     /// A dropped file read (in the browser, asynchronously): its name and text, or why not.
-    dropped: DroppedText,
-}
-
-/// The text of a dropped file once read.
-type DroppedText = std::sync::Arc<std::sync::Mutex<Option<Result<(String, String), String>>>>;
-
-/// The browser's file chooser (a hidden `<input type="file" id="curve-file">`, removed
-/// once a file is chosen): the chosen file's text arrives in `slot` in a later frame, as a
-/// dropped file's does.
-#[cfg(target_arch = "wasm32")]
-fn choose_file(slot: DroppedText, ctx: egui::Context) -> Result<(), String> {
-    use wasm_bindgen::JsCast;
-    use wasm_bindgen::closure::Closure;
-    let fail = |what: &str| format!("cannot open the file chooser: {what}");
-    let doc = web_sys::window()
-        .and_then(|w| w.document())
-        .ok_or_else(|| fail("no document"))?;
-    let body = doc.body().ok_or_else(|| fail("no body"))?;
-    if let Some(old) = doc.get_element_by_id("curve-file") {
-        old.remove();
-    }
-    let input: web_sys::HtmlInputElement = doc
-        .create_element("input")
-        .ok()
-        .and_then(|e| e.dyn_into().ok())
-        .ok_or_else(|| fail("no input element"))?;
-    input.set_type("file");
-    input.set_accept(".svg,.json,.toml");
-    input.set_id("curve-file");
-    let _ = input.set_attribute("style", "display:none");
-    body.append_child(&input)
-        .map_err(|_| fail("the page refused it"))?;
-    let chosen = input.clone();
-    let on_change = Closure::once(move || {
-        let file = chosen.files().and_then(|f| f.get(0));
-        chosen.remove();
-        let Some(file) = file else { return };
-        let name = file.name();
-        wasm_bindgen_futures::spawn_local(async move {
-            let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
-            if let Ok(mut s) = slot.lock() {
-                *s = Some(match text {
-                    Ok(t) => Ok((name, t.as_string().unwrap_or_default())),
-                    Err(e) => Err(format!("cannot read the file {name}: {e:?}")),
-                });
-            }
-            ctx.request_repaint();
-        });
-    });
-    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
-    // The input lives until a file is chosen (or the next chooser replaces it).
-    on_change.forget();
-    input.click();
-    Ok(())
+    dropped: open_file::DroppedText,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -105,56 +54,6 @@ pub struct Refused {
 enum Proposal {
     Drawing(Vec<Vec<[f64; 2]>>),
     File(String, String),
-}
-
-/// The settings with `spec` and T, or why not (and where the curve leaves the reach).
-pub fn propose(
-    settings: &Settings,
-    spec: CurveSpec,
-    duration: f64,
-    move_arm: bool,
-) -> Result<Settings, (String, Option<[f64; 2]>)> {
-    let mut s = settings.clone();
-    s.task.curve = spec;
-    s.task.duration = duration;
-    if move_arm {
-        move_arm_to_start(&mut s)?;
-    }
-    match Experiment::<PAPER_DOF>::new(&s) {
-        Ok(_) => Ok(s),
-        Err(e @ SimError::OutsideWorkspace { x, y, .. }) => Err((e.to_string(), Some([x, y]))),
-        Err(e) => Err((e.to_string(), None)),
-    }
-}
-
-/// q(0) moved along the arm (the nearest posture, by Newton steps onto the fibre
-/// x(q) = x_d(0), eq. (17)) so that the pen starts where the curve does; the curve then
-/// stays where it was written (`anchor = "curve"`).
-fn move_arm_to_start(s: &mut Settings) -> Result<(), (String, Option<[f64; 2]>)> {
-    let start = s
-        .task
-        .curve
-        .build(s.task.duration)
-        .map_err(|e| (e.to_string(), None))?
-        .eval(0.0)
-        .x;
-    let arm = crate::sim::Arm::<PAPER_DOF>::new(&s.arm).map_err(|e| (e.to_string(), None))?;
-    let q0 = crate::sim::tools::checks::posture_from_deg::<PAPER_DOF>(
-        "task.initial_posture_deg",
-        &s.task.initial_posture_deg,
-    )
-    .map_err(|e| (e.to_string(), None))?;
-    let q = crate::sim::tools::manifold::project_to_fibre(&arm, &q0, start, 1e-12, 50).map_err(
-        |e| {
-            (
-                format!("the arm cannot start on the stroke: {e}"),
-                Some([start.x, start.y]),
-            )
-        },
-    )?;
-    s.task.initial_posture_deg = q.iter().map(|v| v.to_degrees()).collect();
-    s.task.anchor = Anchor::Curve;
-    Ok(())
 }
 
 impl WriteUi {
@@ -174,7 +73,7 @@ impl WriteUi {
                 return false;
             }
         };
-        match propose(settings, spec, duration, self.move_arm) {
+        match written::with_curve(settings, spec, duration, self.move_arm) {
             Ok(s) => {
                 let old = settings.task.clone();
                 self.before.get_or_insert_with(|| old.clone());
@@ -354,15 +253,6 @@ impl WriteUi {
     }
 }
 
-/// Writes settings as preset TOML, atomically (`crate::output`: a temporary file beside
-/// it, renamed). Natively only: in the browser the Export menu's "Settings TOML"
-/// downloads the same text.
-#[cfg(not(target_arch = "wasm32"))]
-pub fn save_preset(settings: &Settings, path: &std::path::Path) -> Result<(), String> {
-    let text = crate::sim::presets::to_toml(settings).map_err(|e| e.to_string())?;
-    crate::output::write_text("Save as preset", path, &text).map_err(|e| e.to_string())
-}
-
 /// The panel; returns whether the settings changed (the caller reloads and learns).
 pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bool {
     let mut changed = false;
@@ -422,7 +312,7 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
         );
         crate::ui::probe::record(ui.ctx(), crate::ui::probe::OPEN_FILE_BUTTON, open.rect);
         if open.clicked()
-            && let Err(e) = choose_file(st.dropped.clone(), ui.ctx().clone())
+            && let Err(e) = open_file::choose_file(st.dropped.clone(), ui.ctx().clone())
         {
             st.message = Some(e);
         }
@@ -448,10 +338,12 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
             .clicked()
         {
             let path = std::path::PathBuf::from(&st.save_path);
-            st.message = Some(match save_preset(settings, &path) {
-                Ok(()) => format!("saved {}", path.display()),
-                Err(e) => e,
-            });
+            st.message = Some(
+                match crate::app::export::save::save_preset(settings, &path) {
+                    Ok(()) => format!("saved {}", path.display()),
+                    Err(e) => e,
+                },
+            );
         }
     });
     if let Some(m) = &st.message {
@@ -467,7 +359,8 @@ pub fn panel(ui: &mut egui::Ui, st: &mut WriteUi, settings: &mut Settings) -> bo
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::presets;
+    use crate::sim::task::presets;
+    use crate::sim::{Anchor, PAPER_DOF, Setup};
 
     #[test]
     fn a_saved_preset_reads_back_identically() {
@@ -480,7 +373,7 @@ mod tests {
         assert!(st.apply_drawing(&mut s, drawn));
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("mine.toml");
-        save_preset(&s, &path).unwrap();
+        crate::app::export::save::save_preset(&s, &path).unwrap();
         let back = presets::from_file(&path).unwrap();
         assert_eq!(back, s);
         assert!(!dir.path().join("mine.toml.tmp").exists());
@@ -510,7 +403,7 @@ mod tests {
         let drawn = vec![vec![[0.10, 0.35], [0.12, 0.36], [0.14, 0.35], [0.15, 0.33]]];
         assert!(st.apply_drawing(&mut s, drawn), "{:?}", st.message);
         assert_eq!(s.task.anchor, Anchor::Curve);
-        let exp = Experiment::<PAPER_DOF>::new(&s).unwrap();
+        let exp = Setup::<PAPER_DOF>::new(&s).unwrap();
         let pen = exp.arm().endpoint(&exp.q0);
         let start = s.task.curve.build(s.task.duration).unwrap().eval(0.0).x;
         assert!((pen - start).norm() < 1e-9, "the pen starts on the stroke");

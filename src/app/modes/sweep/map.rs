@@ -11,7 +11,7 @@ use crate::experiments::sweep::grid::Axis;
 use crate::experiments::sweep::png::{number as tick_label, tick_fractions};
 use crate::experiments::sweep::{Metric, SweepOutcome, SweepParams};
 use crate::render::{Marker, Polyline, Rgba, Scene};
-use crate::sim::presets;
+use crate::sim::task::presets;
 use crate::view::modes::empty_scene;
 
 /// The map's size on the canvas [m of the canvas's world]: W × H.

@@ -18,7 +18,7 @@ use crate::experiments::sweep::{
     Metric, Sweep, SweepOutcome, SweepParams, default_params, verdicts,
 };
 use crate::render::Scene;
-use crate::sim::{Settings, presets};
+use crate::sim::{Settings, task::presets};
 use crate::ui::mm;
 use crate::ui::modes::{grid, row};
 use crate::ui::{Param as UiParam, count_slider, param_slider};

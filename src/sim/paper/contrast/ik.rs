@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::sim::error::{SimError, require_finite};
 use crate::sim::mechanics::control::MIN_SIGMA_J;
 use crate::sim::task::curve::CurvePoint;
-use crate::sim::task::experiment::Experiment;
+use crate::sim::task::setup::Setup;
 use crate::sim::tools::manifold::pseudo_inverse;
 
 /// Default gain k of the joint-centring term [1/s].
@@ -106,7 +106,7 @@ pub struct IkPath<const N: usize> {
 
 /// The curve the arm is asked to follow, shifted (if `anchor = "curve"`) to start at
 /// x(q⁰), as the ideal signal is.
-fn target<const N: usize>(exp: &Experiment<N>, t: f64) -> CurvePoint {
+fn target<const N: usize>(exp: &Setup<N>, t: f64) -> CurvePoint {
     let offset = exp.arm().endpoint(&exp.q0) - exp.curve.eval(0.0).x;
     let p = exp.curve.eval(t);
     CurvePoint {
@@ -117,7 +117,7 @@ fn target<const N: usize>(exp: &Experiment<N>, t: f64) -> CurvePoint {
 
 /// The right-hand side of eq. (9) at time t.
 fn ik_rate<const N: usize>(
-    exp: &Experiment<N>,
+    exp: &Setup<N>,
     nu: &Nu<N>,
     t: f64,
     q: &SVector<f64, N>,
@@ -144,7 +144,7 @@ fn ik_rate<const N: usize>(
 
 /// Integrates eq. (9) by RK4 on the half-step grid of the experiment.
 pub fn resolved_rate_ik<const N: usize>(
-    exp: &Experiment<N>,
+    exp: &Setup<N>,
     term: &NullSpaceTerm,
 ) -> Result<IkPath<N>, SimError> {
     let nu = Nu::new(term, &exp.q0)?;
