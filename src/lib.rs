@@ -24,6 +24,7 @@
 pub mod experiments;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod output;
+pub mod palette;
 pub mod registry;
 pub mod sim;
 pub mod urlcurve;

@@ -10,7 +10,7 @@
 //! - the α: `a_CX,CY,AX,AY,R`.
 //!
 //! A link longer than [`MAX_CURVE_CHARS`] for its curve leaves the curve out (the app
-//! says so and offers "Save as preset", in the browser Export ▸ Settings TOML).
+//! says so and offers "Save as preset", in the browser Export › Settings TOML).
 
 use crate::sim::task::letters::Font;
 use crate::sim::task::spec::CurveSpec;

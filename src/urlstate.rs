@@ -73,7 +73,7 @@ fn curve_value(s: &Settings) -> Option<String> {
 pub fn curve_note(s: &Settings) -> Option<String> {
     // Where the curve can be kept: a preset file written (natively) or downloaded.
     let keep = if cfg!(target_arch = "wasm32") {
-        "Export ▸ Settings TOML"
+        "Export › Settings TOML"
     } else {
         "\"Save as preset\""
     };

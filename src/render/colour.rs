@@ -1,6 +1,9 @@
-//! Colours: the paper-figure palette, the trial colour ramp and sRGB helpers.
+//! Colours: the paper-figure palette, the trial colour ramp and sRGB helpers; the colour
+//! map is [`crate::palette::viridis`].
 //!
 //! All colours are [`Rgba`]: sRGB-encoded, straight alpha, 0..1 .
+
+pub use crate::palette::viridis;
 
 /// sRGB-encoded RGBA, 0..1, straight alpha.
 pub type Rgba = [f32; 4];
@@ -17,35 +20,6 @@ pub const ARM_JOINT: Rgba = [1.0, 1.0, 1.0, 1.0];
 pub const ARM_OUTLINE: Rgba = [0.16, 0.18, 0.22, 1.0];
 /// The current endpoint (pen tip).
 pub const ENDPOINT: Rgba = [0.86, 0.24, 0.16, 1.0];
-
-/// Viridis (matplotlib's perceptually uniform map), `t` in 0..1 (clamped; NaN → 0),
-/// as opaque sRGB: piecewise linear through its nine equally spaced stops.
-pub fn viridis(t: f32) -> Rgba {
-    const STOPS: [[u8; 3]; 9] = [
-        [0x44, 0x01, 0x54],
-        [0x47, 0x2d, 0x7b],
-        [0x3b, 0x52, 0x8b],
-        [0x2c, 0x72, 0x8e],
-        [0x21, 0x90, 0x8c],
-        [0x27, 0xad, 0x81],
-        [0x5d, 0xc8, 0x63],
-        [0xaa, 0xdc, 0x32],
-        [0xfd, 0xe7, 0x25],
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = t * (STOPS.len() - 1) as f32;
-    let i = (x as usize).min(STOPS.len() - 2);
-    let f = x - i as f32;
-    let ch = |c: usize| {
-        let (a, b) = (f32::from(STOPS[i][c]), f32::from(STOPS[i + 1][c]));
-        (a + (b - a) * f) / 255.0
-    };
-    [ch(0), ch(1), ch(2), 1.0]
-}
 
 /// Colour of trial `k` of `n` (k = 0 the first, k = n − 1 the latest).
 ///
@@ -89,15 +63,6 @@ pub(crate) fn pack_straight(c: Rgba) -> [u8; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn viridis_matches_table_ends() {
-        // matplotlib: viridis(0) = #440154, viridis(1) = #fde725.
-        let close = |a: Rgba, b: [u8; 3]| (0..3).all(|i| (a[i] * 255.0 - b[i] as f32).abs() < 3.0);
-        assert!(close(viridis(0.0), [0x44, 0x01, 0x54]));
-        assert!(close(viridis(1.0), [0xfd, 0xe7, 0x25]));
-        assert!(close(viridis(0.5), [0x21, 0x91, 0x8c]));
-    }
 
     #[test]
     fn latest_trial_is_opaque_and_earlier_ones_fade() {

@@ -44,6 +44,32 @@ pub fn plot(id: &str, x: &str, y: &str) -> Plot<'static> {
         .y_axis_min_width(48.0)
 }
 
+/// A plot with axis labels and no legend of its own (see [`caption`]: for plots too narrow
+/// for a legend inside them).
+pub fn plot_without_legend(id: &str, x: &str, y: &str) -> Plot<'static> {
+    Plot::new(id.to_string())
+        .x_axis_label(x.to_string())
+        .y_axis_label(y.to_string())
+        .y_axis_min_width(48.0)
+}
+
+/// One entry of a [`caption`]: the colour of the line, what it is, whether it is dashed.
+pub type CaptionItem<'a> = (Color32, &'a str, bool);
+
+/// The legend of a plot as a line of small text above it, outside the data: a line
+/// sample in each curve's colour (solid —, dashed - -) and its name.
+pub fn caption(ui: &mut egui::Ui, items: &[CaptionItem<'_>]) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 3.0;
+        for &(colour, name, dashed) in items {
+            let sample = if dashed { "- -" } else { "—" };
+            ui.label(egui::RichText::new(sample).small().strong().color(colour));
+            ui.label(egui::RichText::new(name).small());
+            ui.add_space(4.0);
+        }
+    });
+}
+
 /// The (t, y) points of a signal as plot `p` draws them: the polyline simplified
 /// (`simplify-polyline`: a radial-distance pass, then Douglas–Peucker, each to
 /// [`SIMPLIFY_PX`]) so that every sample stays within 2 × [`SIMPLIFY_PX`] of the drawn

@@ -7,5 +7,6 @@
 mod common;
 
 mod export;
+mod glyphs;
 mod snapshot;
 mod window;

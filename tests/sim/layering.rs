@@ -50,11 +50,12 @@ pub const GRAPHICS: Names = &[
 #[rustfmt::skip]
 pub const LAYERS: &[Layer] = &[
     //    name           modules           may import                forbidden crates
+    layer("palette",     &["palette"],     &["palette"],             GRAPHICS),
     layer("sim",         &["sim"],         &["sim"],                 GRAPHICS),
-    layer("experiments", &["experiments"], &["sim", "experiments"],  GRAPHICS),
-    layer("render",      &["render"],      &["sim", "render"],       &[]),
-    layer("ui",          &["ui"],          &["sim", "experiments", "render", "ui"], &[]),
-    layer("view",        &["view"],        &["sim", "render", "view"], &[]),
+    layer("experiments", &["experiments"], &["sim", "experiments", "palette"], GRAPHICS),
+    layer("render",      &["render"],      &["sim", "render", "palette"], &[]),
+    layer("ui",          &["ui"],          &["sim", "experiments", "render", "ui", "palette"], &[]),
+    layer("view",        &["view"],        &["sim", "render", "view", "palette"], &[]),
     layer("top",         &[""],            &["*"],                   &[]),
 ];
 

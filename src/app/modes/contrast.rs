@@ -10,8 +10,8 @@ use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::PAPER_DOF;
 use crate::ui::modes::{grid, list, row};
+use crate::ui::plot::{CaptionItem, INK, caption, plot_without_legend, side_by_side};
 use crate::ui::plot::{JOINT, series};
-use crate::ui::plot::{plot, side_by_side};
 use crate::ui::{Param, param_slider};
 use crate::view::modes::{IK_MOTION, LEARNT_MOTION, empty_scene, joints, path, tinted};
 use crate::view::to_vec2;
@@ -80,7 +80,12 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
     let t = &r.t;
     side_by_side(ui, 2, |ui, i| {
         if i == 0 {
-            plot("contrast_joints", "t [s]", "q [deg]").show(ui, |p| {
+            let mut items: Vec<CaptionItem<'_>> =
+                JOINT.iter().map(|&col| (col, "", false)).collect();
+            items[PAPER_DOF - 1].1 = "q1 … q4 learnt (q_d)";
+            items.push((INK, "IK q_ik (dashed, same colours)", true));
+            caption(ui, &items);
+            plot_without_legend("contrast_joints", "t [s]", "q [deg]").show(ui, |p| {
                 for (j, &col) in JOINT.iter().enumerate().take(PAPER_DOF) {
                     if let Some(id) = &c.ideal {
                         p.line(
@@ -104,7 +109,12 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
                 }
             });
         } else {
-            plot("contrast_torques", "t [s]", "u [N·m]").show(ui, |p| {
+            let mut items: Vec<CaptionItem<'_>> =
+                JOINT.iter().map(|&col| (col, "", false)).collect();
+            items[PAPER_DOF - 1].1 = "u1 … u4 learnt J^T v_d";
+            items.push((INK, "IK computed torque (dashed, same colours)", true));
+            caption(ui, &items);
+            plot_without_legend("contrast_torques", "t [s]", "u [N·m]").show(ui, |p| {
                 for (j, &col) in JOINT.iter().enumerate().take(PAPER_DOF) {
                     if let Some(id) = &c.ideal {
                         p.line(

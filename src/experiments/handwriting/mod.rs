@@ -247,7 +247,7 @@ pub fn json(p: &HandwritingParams, o: &HandwritingOutcome) -> serde_json::Value 
 }
 
 /// The per-trial table.
-pub fn table(p: &HandwritingParams, o: &HandwritingOutcome) -> String {
+pub fn summary_table(p: &HandwritingParams, o: &HandwritingOutcome) -> String {
     let mut out = String::new();
     let id = &o.run.ideal;
     let _ = writeln!(
@@ -381,7 +381,7 @@ impl JobMode for Handwriting {
                 "the arm is a proposed model: the paper gives no geometry for its handwriting robot"
                     .into(),
             ],
-            summary: table(p, o),
+            summary: summary_table(p, o),
             json: json(p, o),
         }
     }

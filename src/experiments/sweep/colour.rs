@@ -1,21 +1,10 @@
-//! The colours of a gain map, shared by the app and the `--png` figure: a viridis scale
+//! The colours of a gain map, shared by the app and the `--png` figure: the crate's
+//! viridis scale ([`crate::palette::viridis`])
 //! (log for errors and growth), failed cells in a colour of their own.
 
 use super::cell::Cell;
 use super::run::{Metric, SweepOutcome};
-
-/// Viridis, nine stops (sRGB).
-const VIRIDIS: [[f32; 3]; 9] = [
-    [0.267, 0.005, 0.329],
-    [0.283, 0.141, 0.458],
-    [0.254, 0.265, 0.530],
-    [0.207, 0.372, 0.553],
-    [0.164, 0.471, 0.558],
-    [0.128, 0.567, 0.551],
-    [0.135, 0.659, 0.518],
-    [0.267, 0.749, 0.441],
-    [0.993, 0.906, 0.144],
-];
+use crate::palette::viridis;
 
 /// A failed cell (diverged, singular Jacobian, refused settings).
 pub const FAILED: [f32; 3] = [0.62, 0.10, 0.12];
@@ -33,11 +22,8 @@ pub fn scale(f: f64) -> [f32; 3] {
     } else {
         0.0
     } as f32;
-    let x = f * (VIRIDIS.len() - 1) as f32;
-    let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
-    let t = x - i as f32;
-    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
-    std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
+    let c = viridis(f);
+    [c[0], c[1], c[2]]
 }
 
 /// The range of the colour scale of a map: the metric's extremes over its cells (for
@@ -182,10 +168,13 @@ mod tests {
 
     #[test]
     fn the_scale_runs_from_dark_to_light_and_ranges_are_whole_decades() {
-        assert_eq!(scale(0.0), VIRIDIS[0]);
-        let top = scale(1.0);
-        assert!((0..3).all(|k| (top[k] - VIRIDIS[8][k]).abs() < 1e-6));
-        assert_eq!(scale(f64::NAN), VIRIDIS[0]);
+        let (low, top) = (scale(0.0), scale(1.0));
+        assert!(
+            low.iter().sum::<f32>() < top.iter().sum::<f32>(),
+            "dark to light"
+        );
+        assert_eq!(scale(f64::NAN), low);
+        assert_eq!(scale(-1.0), low);
         let r = Range {
             lo: 1e-5,
             hi: 1e-2,

@@ -360,7 +360,7 @@ impl HandwritingTask {
                 "task.initial_posture_deg",
                 miss,
                 "the pen at q(0) is not at the curve's start x_d(0) on the surface (the value is the distance in m); \
-                 set `task.assemble = true` to move it there by q ← q − J⁺(x(q) − x_d(0))",
+                 set `task.assemble = true` to move it there (Newton steps through the pseudo-inverse of J)",
             ));
         }
         let sigma = arm.jacobian_sigma_min(&q0);

@@ -25,7 +25,7 @@ use crate::sim::task::handwriting::{LearningGain3, PressingForce};
 use crate::sim::tools::surface::SURFACE_NAMES;
 use crate::ui::modes::{grid, row};
 use crate::ui::plot::series;
-use crate::ui::plot::{INK, plot, side_by_side};
+use crate::ui::plot::{INK, JOINT, caption, plot_without_legend, side_by_side};
 use crate::ui::{Param, colour32, param_slider};
 use crate::view::modes::{case_colour, empty_scene};
 
@@ -210,7 +210,20 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
     let psi = run.task.force_gain;
     side_by_side(ui, 5, |ui, i| match i {
         0 => {
-            plot("hw_force", "t [s]", "f [N]").show(ui, |p| {
+            let (first, last_colour) = (
+                colour32(case_colour(0, k)),
+                colour32(case_colour(k.saturating_sub(1), k)),
+            );
+            let name = format!("f_1 … f_{k}");
+            caption(
+                ui,
+                &[
+                    (first, "", false),
+                    (last_colour, &name, false),
+                    (INK, "f_d", true),
+                ],
+            );
+            plot_without_legend("hw_force", "t [s]", "f [N]").show(ui, |p| {
                 for (j, tr) in run.trials.iter().enumerate() {
                     p.line(
                         Line::new(format!("f_{}", j + 1), series(p, &t, n, |i| tr.force[i]))
@@ -227,7 +240,9 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
             });
         }
         1 => {
-            plot("hw_sigma", "t [s]", "σ [N]").show(ui, |p| {
+            let c = colour32(case_colour(k.saturating_sub(1), k));
+            caption(ui, &[(c, "σ_k − n^T v_k", false), (INK, "σ_d", true)]);
+            plot_without_legend("hw_sigma", "t [s]", "σ [N]").show(ui, |p| {
                 if let Some(tr) = run.trials.last() {
                     p.line(
                         Line::new(
@@ -250,16 +265,35 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
             });
         }
         2 => {
-            plot("hw_errors", "trial k", "log10 error").show(ui, |p| {
-                let m = run.metrics();
-                let pts =
-                    |f: &dyn Fn(&crate::sim::paper::handwriting::HandwritingMetrics) -> f64| {
-                        m.iter()
-                            .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
-                            .collect::<Vec<_>>()
-                    };
-                p.line(Line::new("RMS Δx_t [mm]", pts(&|m| m.rms_tangential_err * 1e3)).width(2.0));
-                p.line(Line::new("max |f − f_d| [N]", pts(&|m| m.max_force_err)).width(2.0));
+            let m = run.metrics();
+            let pts = |f: &dyn Fn(&crate::sim::paper::handwriting::HandwritingMetrics) -> f64| {
+                m.iter()
+                    .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
+                    .collect::<Vec<_>>()
+            };
+            let curves = [
+                pts(&|m| m.rms_tangential_err * 1e3),
+                pts(&|m| m.max_force_err),
+            ];
+            caption(
+                ui,
+                &[
+                    (JOINT[0], "RMS Δx_t [mm]", false),
+                    (JOINT[1], "max |f − f_d| [N]", false),
+                    (INK, "(1 − ψ)^k · RMS Δf_1", true),
+                ],
+            );
+            plot_without_legend("hw_errors", "trial k", "log10 error").show(ui, |p| {
+                p.line(
+                    Line::new("RMS Δx_t [mm]", curves[0].clone())
+                        .color(JOINT[0])
+                        .width(2.0),
+                );
+                p.line(
+                    Line::new("max |f − f_d| [N]", curves[1].clone())
+                        .color(JOINT[1])
+                        .width(2.0),
+                );
                 if let Some(f) = m.first() {
                     let line: Vec<[f64; 2]> = m
                         .iter()
@@ -282,7 +316,16 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
         }
         3 => {
             // Fig. 6 in 3-D: the tangential part of the learned signal against v_d.
-            plot("hw_v", "t [s]", "P_t v [N]").show(ui, |p| {
+            caption(
+                ui,
+                &[
+                    (JOINT[0], "x", false),
+                    (JOINT[1], "y", false),
+                    (JOINT[2], "z: (P_t v_k)", false),
+                    (INK, "v_d", true),
+                ],
+            );
+            plot_without_legend("hw_v", "t [s]", "P_t v [N]").show(ui, |p| {
                 let axes = ["x", "y", "z"];
                 for (j, axis) in axes.iter().enumerate() {
                     p.line(
@@ -303,6 +346,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                                     (v - nn * nn.dot(&v))[j]
                                 }),
                             )
+                            .color(JOINT[j])
                             .width(1.6),
                         );
                     }
@@ -310,7 +354,17 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
             });
         }
         _ => {
-            plot("hw_q", "t [s]", "q [rad]").show(ui, |p| {
+            caption(
+                ui,
+                &[
+                    (JOINT[0], "q_1", false),
+                    (JOINT[1], "q_2", false),
+                    (JOINT[2], "q_3", false),
+                    (JOINT[3], "q_4", false),
+                    (INK, "q_d", true),
+                ],
+            );
+            plot_without_legend("hw_q", "t [s]", "q [rad]").show(ui, |p| {
                 for j in 0..4 {
                     p.line(
                         Line::new(
@@ -323,6 +377,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                     if let Some(tr) = run.trials.last() {
                         p.line(
                             Line::new(format!("q_{}", j + 1), series(p, &t, n, |i| tr.q[i][j]))
+                                .color(JOINT[j])
                                 .width(1.6),
                         );
                     }

@@ -89,7 +89,7 @@ pub struct LearningView {
 /// The hint shown while the greeting plays.
 pub const TOUR_HINT: &str = "The paper's first 10 trials play in turn, each closer to α. \
      Try next: drag κ or Φ on the left (it re-learns at once), or step back through the \
-     trials with Shift + ← / →.";
+     trials with Shift and the left or right arrow key.";
 
 /// Trials learned at once on a curve just drawn, typed or dropped.
 pub const WRITTEN_TRIALS: usize = 10;

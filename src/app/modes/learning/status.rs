@@ -48,7 +48,7 @@ pub fn show(ui: &mut egui::Ui, s: &StatusInfo<'_>) {
         }
         ui.separator();
         match s.runner {
-            RunnerState::Idle => ui.label("worker idle"),
+            RunnerState::Idle => ui.label("idle"),
             RunnerState::Loading => ui.label("loading settings…"),
             RunnerState::Learning(n) => ui.label(format!("learning: {n} queued")),
         };
