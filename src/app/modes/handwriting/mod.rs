@@ -365,7 +365,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                 ],
             );
             plot_without_legend("hw_q", "t [s]", "q [rad]").show(ui, |p| {
-                for j in 0..4 {
+                for (j, &colour) in JOINT.iter().enumerate() {
                     p.line(
                         Line::new(
                             format!("q_d{}", j + 1),
@@ -377,7 +377,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                     if let Some(tr) = run.trials.last() {
                         p.line(
                             Line::new(format!("q_{}", j + 1), series(p, &t, n, |i| tr.q[i][j]))
-                                .color(JOINT[j])
+                                .color(colour)
                                 .width(1.6),
                         );
                     }
