@@ -428,8 +428,11 @@ mod tests {
     fn a_mode_runs_once_per_change_and_a_bad_target_keeps_the_result() {
         let s = presets::paper();
         let mut m = JobView::new(&Reach, &s, false);
+        // No runner until the mode has work: a mode never opened costs no thread.
+        m.poll();
+        assert!(!m.has_runner() && !m.is_busy());
         m.update(&s, 0.0, false);
-        assert!(m.is_running());
+        assert!(m.has_runner() && m.is_running());
         m.poll();
         assert!(!m.is_running());
         let first = m.submitted();
