@@ -19,6 +19,8 @@ fn main() -> ExitCode {
             // One line, numbers in short form (`1e-300`, not 300 digits).
             let text = format!("{e:#}");
             let line = text.lines().next().unwrap_or("");
+            // A usage error made by clap reads "error: …" already.
+            let line = line.strip_prefix("error: ").unwrap_or(line);
             eprintln!("error: {}", bernstein::output::short_numbers(line));
             ExitCode::FAILURE
         }

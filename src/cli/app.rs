@@ -1,6 +1,7 @@
 //! `bernstein app` (the default command): the window, on the paper's preset unless told
 //! otherwise; unattended with `--exit-after-frames`, `--screenshot`, `--report`.
 
+use super::stdout;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
@@ -158,7 +159,7 @@ pub fn app(a: &AppArgs) -> Result<()> {
         .map_err(|_| anyhow!("the app panicked"))?
         .clone();
     for m in &outcome.messages {
-        println!("{m}");
+        stdout::println(m)?;
     }
     if let Some(e) = outcome.error {
         bail!(e);

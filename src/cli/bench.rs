@@ -1,6 +1,7 @@
 //! `bernstein bench`: wall time of the handwriting and the paper experiment and of a drawn
 //! stroke's first trial ([`bernstein::experiments::bench`]).
 
+use super::stdout;
 use std::time::Instant;
 
 use anyhow::Result;
@@ -32,21 +33,24 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
     let trials = a.trials;
     // The handwriting experiment first: the paper's median stays the last line.
     let hw = time(repeat, || handwriting_experiment(trials))?;
-    println!(
+    stdout::println(&format!(
         "handwriting experiment (table, ideal signal + {trials} trials, dt = 1 ms, RK4 with the contact force every stage), {repeat} runs: min {:.3} ms, max {:.3} ms",
         hw.min, hw.max
-    );
-    println!("median {:.3} ms per handwriting experiment", hw.median);
+    ))?;
+    stdout::println(&format!(
+        "median {:.3} ms per handwriting experiment",
+        hw.median
+    ))?;
     let st = time(repeat, stroke_to_first_trial)?;
-    println!(
+    stdout::println(&format!(
         "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {:.3} ms, min {:.3} ms, max {:.3} ms",
         st.median, st.min, st.max
-    );
+    ))?;
     let paper = time(repeat, || paper_experiment(trials))?;
-    println!(
+    stdout::println(&format!(
         "paper experiment (ideal signal + {trials} trials, dt = 1 ms, RK4), {repeat} runs: min {:.3} ms, max {:.3} ms",
         paper.min, paper.max
-    );
-    println!("median {:.3} ms per experiment", paper.median);
+    ))?;
+    stdout::println(&format!("median {:.3} ms per experiment", paper.median))?;
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! and the figure are checked before the work; the file is written atomically. Only the
 //! records of the chosen trials are kept.
 
+use super::stdout;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -86,6 +87,6 @@ pub fn figure(a: &FigureArgs) -> Result<()> {
     } else {
         output::write_text("--out", Path::new(&a.out), &svg)?;
     }
-    println!("wrote {}", a.out.display());
+    stdout::println(&format!("wrote {}", a.out.display()))?;
     Ok(())
 }

@@ -18,6 +18,7 @@ mod run;
 #[cfg(feature = "app")]
 mod screenshot;
 mod settings;
+mod stdout;
 mod sweep_merge;
 
 #[derive(Debug, Parser)]
@@ -63,7 +64,21 @@ pub fn command() -> clap::Command {
     for sub in modes::subcommands() {
         cmd = cmd.subcommand(sub);
     }
-    cmd
+    values_may_start_with_a_hyphen(cmd)
+}
+
+/// Every option that takes a value accepts one that starts with `-` (`--fit
+/// -0.16,0.25,0.16,0.37`, `--trials -1`, which is then refused for what it is), in every
+/// subcommand.
+fn values_may_start_with_a_hyphen(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if a.get_action().takes_values() && !a.is_positional() {
+            a.allow_hyphen_values(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(values_may_start_with_a_hyphen)
 }
 
 /// Runs the command line `matches` (of [`command`]).
@@ -93,7 +108,7 @@ pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
             for name in presets::names() {
                 let s = presets::builtin(name).context("built-in preset")?;
                 let first = s.description.split(". ").next().unwrap_or("");
-                println!("{name:16} {first}");
+                stdout::println(&format!("{name:16} {first}"))?;
             }
             Ok(())
         }

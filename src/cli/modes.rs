@@ -6,6 +6,7 @@
 //! bar runs on standard error; Ctrl-C stops the run between slices, and a mode with
 //! partial results (the gain map) still writes what had finished.
 
+use super::stdout;
 use std::path::Path;
 
 use anyhow::Result;
@@ -98,12 +99,12 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
     if to_stdout {
         eprint!("{}", report.summary);
     } else {
-        print!("{}", report.summary);
+        stdout::print(&report.summary)?;
     }
     if let Some(dest) = json {
         let text = serde_json::to_string_pretty(&report.json)?;
         if to_stdout {
-            println!("{text}");
+            stdout::println(&text)?;
         } else {
             output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
         }

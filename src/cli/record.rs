@@ -5,6 +5,7 @@
 //! same bytes; the path is checked before the work and the file written atomically; a
 //! progress bar shows on a terminal.
 
+use super::stdout;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
@@ -64,13 +65,13 @@ pub fn record(a: &RecordArgs) -> Result<()> {
     bar.finish_and_clear();
     let gif_bytes = rec.finish()?;
     output::write_file("--out", &a.out, |w| w.write_all(&gif_bytes))?;
-    println!(
+    stdout::println(&format!(
         "wrote {} ({}×{}, {} trials, {frames} frames at {} fps)",
         a.out.display(),
         a.width,
         a.height,
         a.trials,
         a.fps
-    );
+    ))?;
     Ok(())
 }

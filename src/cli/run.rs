@@ -5,6 +5,7 @@
 //! outputs are checked before the work starts and written atomically ([`output`]); Ctrl-C
 //! or SIGTERM stops after the trial in progress and writes what finished.
 
+use super::stdout;
 use std::fmt::Write as _;
 use std::io::{self, IsTerminal as _};
 use std::path::{Path, PathBuf};
@@ -241,7 +242,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
     if to_stdout {
         eprint!("{out}");
     } else {
-        print!("{out}");
+        stdout::print(&out)?;
     }
     let ideal = session.ideal().ok();
     if let Err(e) = session.ideal() {
@@ -265,7 +266,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         if to_stdout {
             eprint!("{text}");
         } else {
-            print!("{text}");
+            stdout::print(&text)?;
         }
     }
     let done = session.trial_count();
@@ -288,7 +289,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         });
         let text = serde_json::to_string_pretty(&doc)?;
         match json_path {
-            None => println!("{text}"),
+            None => stdout::println(&text)?,
             Some(p) => output::write_text("--json", p, &(text + "\n"))?,
         }
     }

@@ -4,6 +4,7 @@
 //! for no use here): any other extension is refused before the work, and the file is
 //! written atomically. The trials stream: only the paths the canvas draws are kept.
 
+use super::stdout;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -113,12 +114,12 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
             )
             .map_err(std::io::Error::other)
     })?;
-    println!(
+    stdout::println(&format!(
         "wrote {} ({}×{}, {} trials)",
         a.out.display(),
         a.width,
         a.height,
         session.trial_count()
-    );
+    ))?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `bernstein sweep-merge`: joins the JSON of the shards of one gain map
 //! (`bernstein sweep --shard K/N --json …`) into the whole map.
 
+use super::stdout;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
@@ -47,7 +48,7 @@ pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
     if to_stdout {
         eprint!("{text}");
     } else {
-        print!("{text}");
+        stdout::print(&text)?;
     }
     if !merged.complete {
         eprintln!(
@@ -59,7 +60,7 @@ pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
     if let Some(dest) = &a.json {
         let json = serde_json::to_string_pretty(&merged)? + "\n";
         if to_stdout {
-            print!("{json}");
+            stdout::print(&json)?;
         } else {
             output::write_text("--json", dest.as_ref(), &json)?;
         }

@@ -32,6 +32,37 @@ const CASES: &[Case] = &[
         &["--json", "results.txt", ".json"],
     ),
     (&["run", "--csv", "/proc/csv"], 1, &["--csv", "/proc/csv"]),
+    // Every option takes a value that starts with '-' (the default box of the help, a
+    // negative offset), and refuses it for what it is, naming the option.
+    (
+        &[
+            "run",
+            "--text",
+            "ab",
+            "--fit",
+            "-0.16,0.25,0.16,0.37",
+            "--trials",
+            "1",
+        ],
+        0,
+        &[],
+    ),
+    (&["variability", "--seed", "-1"], 2, &["'-1'", "--seed"]),
+    (
+        &[
+            "sweep",
+            "--threshold",
+            "-inf",
+            "--x",
+            "kappa=5:10:lin:2",
+            "--y",
+            "phi=5:10:lin:2",
+        ],
+        1,
+        &["--threshold", "-inf"],
+    ),
+    // A usage error found while the command line is read says "error:" once.
+    (&["handwriting", "--preset", "nope"], 1, &["preset", "nope"]),
     // A setting that does nothing is said, and the run goes on.
     (
         &["run", "--trials", "1", "--compensation", "full"],
@@ -85,7 +116,8 @@ fn every_bad_input_names_its_option_in_one_short_line() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         let line = stderr.lines().next().unwrap_or("");
         let missing: Vec<&&str> = words.iter().filter(|w| !line.contains(**w)).collect();
-        if out.status.code() != Some(*code) || !missing.is_empty() || line.len() > 300 {
+        let twice = line.starts_with("error: error:");
+        if out.status.code() != Some(*code) || !missing.is_empty() || line.len() > 300 || twice {
             failures.push(format!(
                 "{args:?}: exit {:?} (want {code}), first line {line:?}, missing {missing:?}",
                 out.status.code()

@@ -12,4 +12,5 @@ mod modes;
 mod no_adapter;
 mod output;
 mod record;
+mod stdout;
 mod sweep;
