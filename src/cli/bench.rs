@@ -11,6 +11,10 @@ use bernstein::experiments::bench::{
     Timing, handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
 };
 use bernstein::sim::SimError;
+use bernstein::sim::paper::ilc::check_trial_count;
+
+/// Most runs `bench` times (a thousand paper experiments take a few seconds).
+const MAX_REPEAT: usize = 1000;
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -29,8 +33,13 @@ fn time(repeat: usize, f: impl FnMut() -> Result<f64, SimError>) -> Result<Timin
 }
 
 pub fn bench(a: &BenchArgs) -> Result<()> {
-    let repeat = a.repeat.clamp(1, 100_000);
-    let trials = a.trials;
+    if !(1..=MAX_REPEAT).contains(&a.repeat) {
+        anyhow::bail!(
+            "invalid option `--repeat` = {}: must be between 1 and {MAX_REPEAT}",
+            a.repeat
+        );
+    }
+    let (repeat, trials) = (a.repeat, check_trial_count(a.trials)?);
     // The handwriting experiment first: the paper's median stays the last line.
     let hw = time(repeat, || handwriting_experiment(trials))?;
     stdout::println(&format!(

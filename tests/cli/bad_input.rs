@@ -61,6 +61,14 @@ const CASES: &[Case] = &[
         1,
         &["--threshold", "-inf"],
     ),
+    // bench keeps the limits of run, and of its own repeats.
+    (&["bench", "--trials", "100000"], 1, &["trials", "100000"]),
+    (
+        &["bench", "--repeat", "100000000"],
+        1,
+        &["--repeat", "100000000"],
+    ),
+    (&["bench", "--repeat", "0"], 1, &["--repeat", "0"]),
     // A usage error found while the command line is read says "error:" once.
     (&["handwriting", "--preset", "nope"], 1, &["preset", "nope"]),
     // A setting that does nothing is said, and the run goes on.

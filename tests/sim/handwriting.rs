@@ -178,3 +178,26 @@ fn csv_writes_the_ideal_and_each_trial_and_never_mixes_two_runs() {
     assert!(!out.join("trial-002.csv").exists());
     assert!(out.join("trial-001.csv").exists());
 }
+
+#[test]
+fn the_common_compensation_option_is_applied_not_ignored() {
+    for (option, json) in [
+        ("none", "none"),
+        ("null-space", "null-space"),
+        ("full", "full"),
+    ] {
+        let out = bin()
+            .args(["handwriting", "--trials", "1", "--compensation", option])
+            .args(["--json", "-"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let found = doc.pointer("/params/gravity/compensation");
+        assert_eq!(found.and_then(|v| v.as_str()), Some(json), "{doc:#}");
+    }
+}

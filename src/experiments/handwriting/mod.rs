@@ -26,6 +26,7 @@ use super::{JobMode, OutputFile, OutputPath, Report, Steps};
 
 pub mod csv;
 use crate::sim::error::SimError;
+use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::paper::handwriting::{HandwritingRun, MAX_HANDWRITING_TRIALS};
 use crate::sim::task::handwriting::HandwritingSettings;
 use crate::sim::task::handwriting_presets as hw_presets;
@@ -133,6 +134,24 @@ impl FromArgMatches for HandwritingCli {
         }
         if let Some(g) = common::<f64>(m, "gravity") {
             s.gravity.acceleration = g;
+        }
+        // The common `--compensation` (its value as typed: the enum is the command line's).
+        if let Some(c) = m
+            .try_get_raw("compensation")
+            .ok()
+            .flatten()
+            .and_then(|mut v| v.next())
+        {
+            s.gravity.compensation = match c.to_str() {
+                Some("none") => Compensation::None,
+                Some("null-space") => Compensation::NullSpace,
+                Some("full") => Compensation::Full,
+                other => {
+                    return Err(usage(format!(
+                        "--compensation {other:?}: expected none, null-space or full"
+                    )));
+                }
+            };
         }
         if let Some(f) = opts.pressing_force {
             s.task.pressing_force = crate::sim::task::handwriting::PressingForce::Constant(f);
