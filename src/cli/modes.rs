@@ -45,12 +45,20 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
         output::check_file("--json", Path::new(dest), &["json"])?;
     }
-    // A mode's files (`--csv FILE`, `--png FILE`) and directory (`--csv DIR`), too.
+    // A mode's files (`--csv FILE`, `--png FILE`) and directory (`--csv DIR`), too, and
+    // no two of them the same file.
+    let mut files: Vec<(String, &Path)> = Vec::new();
+    if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
+        files.push(("--json".into(), Path::new(dest)));
+    }
     for (id, ext) in [("csv", "csv"), ("png", "png")] {
         if let Some(p) = m.try_get_one::<std::path::PathBuf>(id).ok().flatten() {
             output::check_file(&format!("--{id}"), p, &[ext])?;
+            files.push((format!("--{id}"), p));
         }
     }
+    let named: Vec<(&str, &Path)> = files.iter().map(|(o, p)| (o.as_str(), *p)).collect();
+    output::check_distinct(&named)?;
     let mut csv_dir = match m
         .try_get_one::<std::path::PathBuf>("csv_dir")
         .ok()

@@ -2,7 +2,7 @@
 //! (`bernstein sweep --shard K/N --json …`) into the whole map.
 
 use super::stdout;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -28,6 +28,18 @@ pub struct SweepMergeArgs {
 }
 
 pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
+    // Every output is checked before any is written: its directory, its extension, and
+    // that no two name the same file.
+    let mut files: Vec<(&str, &Path)> = Vec::new();
+    if let Some(dest) = a.json.as_deref().filter(|d| *d != "-") {
+        files.push(("--json", Path::new(dest)));
+    }
+    files.extend(a.csv.as_deref().map(|p| ("--csv", p)));
+    files.extend(a.png.as_deref().map(|p| ("--png", p)));
+    for &(option, path) in &files {
+        output::check_file(option, path, &[&option[2..]])?;
+    }
+    output::check_distinct(&files)?;
     let docs = a
         .shards
         .iter()

@@ -49,6 +49,12 @@ pub enum OutputError {
         count: usize,
         example: String,
     },
+    #[error("{option} and {other} both name {}: give each output a file of its own", .path.display())]
+    SameFile {
+        option: String,
+        other: String,
+        path: PathBuf,
+    },
     #[error("{option}: cannot write {}: {cause}", .path.display())]
     Write {
         option: String,
@@ -154,6 +160,35 @@ fn resolve(path: &Path) -> PathBuf {
     }
 }
 
+/// A path as the file system will see it: absolute, with its directory's links and `..`
+/// resolved where the directory exists, and the file's own link followed.
+fn identity(path: &Path) -> PathBuf {
+    let path = resolve(path);
+    let dir = parent_dir(&path);
+    let dir = fs::canonicalize(&dir)
+        .unwrap_or_else(|_| std::env::current_dir().unwrap_or_default().join(&dir));
+    match path.file_name() {
+        Some(name) => dir.join(name),
+        None => dir,
+    }
+}
+
+/// Checks that no two of a command's outputs (option, path) are the same file, before any
+/// is written: `--json x --csv x` would leave only one of them.
+pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), OutputError> {
+    let ids: Vec<PathBuf> = outputs.iter().map(|(_, p)| identity(p)).collect();
+    for (i, a) in ids.iter().enumerate() {
+        if let Some(j) = ids[..i].iter().position(|b| b == a) {
+            return Err(OutputError::SameFile {
+                option: outputs[j].0.to_string(),
+                other: outputs[i].0.to_string(),
+                path: outputs[i].1.to_path_buf(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The permissions the new file gets: those of the file it replaces, otherwise read and
 /// write for all less the umask (what creating the file directly would give).
 #[cfg(unix)]
@@ -220,6 +255,19 @@ mod tests {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .filter(|n| n.ends_with(".tmp") || n.starts_with(".bernstein-check"))
             .collect()
+    }
+
+    #[test]
+    fn two_outputs_naming_one_file_are_refused_before_any_is_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.json");
+        let same = dir.path().join(".").join("a.json");
+        let b = dir.path().join("b.csv");
+        assert!(check_distinct(&[("--json", &a), ("--csv", &b)]).is_ok());
+        let e = check_distinct(&[("--json", &a), ("--csv", &b), ("--png", &same)]).unwrap_err();
+        assert!(matches!(e, OutputError::SameFile { .. }), "{e}");
+        let text = e.to_string();
+        assert!(text.contains("--json") && text.contains("--png"), "{text}");
     }
 
     #[test]

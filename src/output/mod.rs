@@ -17,5 +17,5 @@ mod file;
 mod numbers;
 
 pub use csv_dir::CsvDir;
-pub use file::{OutputError, check_file, write_file, write_text};
+pub use file::{OutputError, check_distinct, check_file, write_file, write_text};
 pub use numbers::short_numbers;

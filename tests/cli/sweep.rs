@@ -122,6 +122,35 @@ fn shards_merge_to_the_whole_map() {
     // A missing shard: merged, with a note.
     let out = ok(&["sweep-merge", &path("shard1.json"), "--json", "-"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing"));
+    // Every output is checked before any is written: an existing file survives a bad
+    // other output, wrong extensions and one file named twice are refused naming them.
+    let keep = path("keep.json");
+    std::fs::write(&keep, "keep").unwrap();
+    let shard = path("shard1.json");
+    let (csv_elsewhere, same_csv) = (path("nope/x.csv"), path("merged.csv"));
+    for (args, words) in [
+        (
+            vec!["--json", keep.as_str(), "--csv", csv_elsewhere.as_str()],
+            vec!["--csv", "does not exist"],
+        ),
+        (
+            vec!["--json", keep.as_str(), "--png", "m.jpg"],
+            vec!["--png", ".jpg"],
+        ),
+        (vec!["--json", "m.txt"], vec!["--json", ".txt"]),
+        (
+            vec!["--csv", same_csv.as_str(), "--csv", same_csv.as_str()],
+            vec!["--csv"],
+        ),
+    ] {
+        let mut all = vec!["sweep-merge", shard.as_str()];
+        all.extend(&args);
+        let out = bernstein(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{all:?}");
+        assert!(words.iter().all(|w| err.contains(w)), "{all:?}: {err}");
+        assert_eq!(std::fs::read_to_string(&keep).unwrap(), "keep", "{all:?}");
+    }
 }
 
 #[test]
