@@ -185,3 +185,39 @@ fn bad_axes_are_refused_with_the_option_named() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--y"));
 }
+
+#[test]
+fn a_damaged_shard_is_refused_naming_the_field_before_anything_is_allocated() {
+    let dir = tempfile::tempdir().unwrap();
+    let shard = dir.path().join("shard.json");
+    let shard_s = shard.to_str().unwrap().to_string();
+    ok(&[
+        "sweep", "--x", X, "--y", Y, "--trials", "1", "--shard", "1/2", "--json", &shard_s,
+    ]);
+    let good: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&shard).unwrap()).unwrap();
+    let damaged: [(&str, &dyn Fn(&mut serde_json::Value)); 5] = [
+        ("cells_total", &|d| {
+            d["cells_total"] = 1_000_000_000_000u64.into()
+        }),
+        ("cells_total", &|d| d["cells_total"] = u64::MAX.into()),
+        ("axes.x", &|d| d["axes"]["x"]["count"] = 100_000.into()),
+        ("rms_per_trial", &|d| {
+            d["cells"][0]["rms_per_trial"] = serde_json::json!([])
+        }),
+        ("not the axes'", &|d| d["cells"][0]["x"] = 123.0.into()),
+    ];
+    for (field, damage) in damaged {
+        let mut d = good.clone();
+        damage(&mut d);
+        let p = dir.path().join("damaged.json");
+        std::fs::write(&p, d.to_string()).unwrap();
+        let out = bernstein(&["sweep-merge", p.to_str().unwrap(), "--json", "-"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{field}: {err}");
+        assert!(
+            err.contains(field) && !err.contains("panicked"),
+            "{field}: {err}"
+        );
+    }
+}

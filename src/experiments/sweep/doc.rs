@@ -119,12 +119,83 @@ impl SweepDoc {
     }
 }
 
+impl SweepDoc {
+    /// Checks what a document says of itself against its axes before anything is
+    /// allocated from it (a hand-edited or damaged shard): each axis usable, its values
+    /// those of its range, `cells_total` the product of the counts, the trials within
+    /// the limits of a run, and every cell on the grid, at its axes' values, with one RMS
+    /// per trial it ran. The message names the field.
+    pub fn check(&self) -> Result<(), String> {
+        for (name, a) in [("axes.x", &self.axes.x), ("axes.y", &self.axes.y)] {
+            let axis = a.axis();
+            axis.check()
+                .map_err(|(reason, v)| format!("{name}: {reason} (bad value {v})"))?;
+            let on_axis = axis.values();
+            let same = a.values.len() == on_axis.len()
+                && a.values
+                    .iter()
+                    .zip(&on_axis)
+                    .all(|(v, w)| (v - w).abs() <= 1e-9 * w.abs().max(1e-300));
+            if !same {
+                return Err(format!(
+                    "{name}.values: {} values that are not those of {}..{} ({:?}, {} values)",
+                    a.values.len(),
+                    a.min,
+                    a.max,
+                    a.scale,
+                    a.count
+                ));
+            }
+        }
+        let (nx, ny) = (self.axes.x.count, self.axes.y.count);
+        if self.cells_total != nx * ny {
+            return Err(format!(
+                "cells_total: {} is not {nx} × {ny}, the product of the axes' counts",
+                self.cells_total
+            ));
+        }
+        crate::sim::paper::ilc::check_trial_count(self.trials).map_err(|e| e.to_string())?;
+        if self.cells.len() > self.cells_total {
+            return Err(format!(
+                "cells: {} cells for a grid of {}",
+                self.cells.len(),
+                self.cells_total
+            ));
+        }
+        for c in &self.cells {
+            let at = format!("cell ({}, {})", c.ix, c.iy);
+            if c.ix >= nx || c.iy >= ny {
+                return Err(format!("{at}: outside the {nx} × {ny} grid"));
+            }
+            let (x, y) = (self.axes.x.values[c.ix], self.axes.y.values[c.iy]);
+            if c.x != x || c.y != y {
+                return Err(format!(
+                    "{at}: its values ({}, {}) are not the axes' ({x}, {y})",
+                    c.x, c.y
+                ));
+            }
+            let runs = c.rms_per_trial.len();
+            if runs > self.trials || (c.error.is_none() && runs != self.trials) {
+                return Err(format!(
+                    "{at}: rms_per_trial has {runs} values for {} trials",
+                    self.trials
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Joins the shards of one map: the same axes, trials, threshold and settings, no cell
 /// twice. The result is the whole map (`shard` 1/1), `complete` when no cell is missing.
+/// Each shard is checked first ([`SweepDoc::check`]).
 pub fn merge(docs: &[SweepDoc]) -> Result<SweepDoc, String> {
     let Some(first) = docs.first() else {
         return Err("no maps to merge".into());
     };
+    for (i, d) in docs.iter().enumerate() {
+        d.check().map_err(|e| format!("map {}: {e}", i + 1))?;
+    }
     let mut cells: Vec<Option<Cell>> = vec![None; first.cells_total];
     let mut seconds = 0.0;
     for (i, d) in docs.iter().enumerate() {
