@@ -196,7 +196,8 @@ fn a_damaged_shard_is_refused_naming_the_field_before_anything_is_allocated() {
     ]);
     let good: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&shard).unwrap()).unwrap();
-    let damaged: [(&str, &dyn Fn(&mut serde_json::Value)); 5] = [
+    type Damage<'a> = (&'a str, &'a dyn Fn(&mut serde_json::Value));
+    let damaged: [Damage; 5] = [
         ("cells_total", &|d| {
             d["cells_total"] = 1_000_000_000_000u64.into()
         }),
