@@ -133,11 +133,70 @@ fn length(s: &[[f64; 2]]) -> f64 {
         .sum()
 }
 
+/// How far from the shoulder a point of a curve may lie before it is resampled [m]: ten
+/// times the reach of any arm of the presets, so that coordinates in the wrong unit (µm
+/// given as metres, an SVG scaled by 10⁶) are refused at once instead of being resampled
+/// every [`SPACING`] into gigabytes; the reach of the arm itself is checked later.
+pub const MAX_EXTENT: f64 = 10.0;
+
+/// A number for a message: as it is, or in exponent form when very large or small.
+fn num(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+/// The longest curve that is resampled [m]: 50 000 samples of [`SPACING`].
+pub const MAX_PATH: f64 = 100.0;
+
+/// Every point finite and within [`MAX_EXTENT`] of the shoulder, or the first that is
+/// not, named by its stroke and number (from 1); and the whole path at most [`MAX_PATH`].
+fn check_extent(strokes: &[Vec<[f64; 2]>]) -> Result<(), SimError> {
+    for (i, s) in strokes.iter().enumerate() {
+        for (j, p) in s.iter().enumerate() {
+            let at = if strokes.len() > 1 {
+                format!("curve point {} of stroke {}", j + 1, i + 1)
+            } else {
+                format!("curve point {}", j + 1)
+            };
+            if !(p[0].is_finite() && p[1].is_finite()) {
+                return Err(SimError::InvalidCurve(format!(
+                    "{at} ({}, {}) is not a finite number",
+                    num(p[0]),
+                    num(p[1])
+                )));
+            }
+            let d = p[0].hypot(p[1]);
+            if d > MAX_EXTENT {
+                return Err(SimError::InvalidCurve(format!(
+                    "{at} ({}, {}) m is {} m from the shoulder; an arm reaches about a metre \
+                     — are the coordinates in metres (or the scale too large)?",
+                    num(p[0]),
+                    num(p[1]),
+                    num(d)
+                )));
+            }
+        }
+    }
+    let total: f64 = strokes.iter().map(|s| length(s)).sum();
+    if total > MAX_PATH {
+        return Err(SimError::InvalidCurve(format!(
+            "the curve is {} m long; at most {MAX_PATH} m is written (a sample every {} mm)",
+            num(total),
+            SPACING * 1e3
+        )));
+    }
+    Ok(())
+}
+
 /// Strokes [m] made ready to write: strokes shorter than [`MIN_STROKE`] dropped, each
 /// resampled every [`SPACING`] and rounded to the grid of [`GRID_PER_METRE`]. `drawn`: a hand-drawn stroke
 /// (resampled first, then cut at its corners, so that the jitter of the pointer makes no
 /// corners); otherwise cut at the corners first (kept exact).
 pub fn prepare(strokes: &[Vec<[f64; 2]>], drawn: bool) -> Result<Vec<Vec<[f64; 2]>>, SimError> {
+    check_extent(strokes)?;
     let mut out = Vec::new();
     for s in strokes.iter().filter(|s| length(s) >= MIN_STROKE) {
         if drawn {
@@ -276,5 +335,54 @@ mod tests {
         .unwrap();
         assert!(long > short, "{short} {long}");
         assert!(prepare(&[vec![[0.0, 0.0], [0.0, 0.001]]], false).is_err());
+    }
+
+    /// A coordinate as a hostile file may give it: small, huge, or not a number.
+    fn coordinate() -> impl proptest::strategy::Strategy<Value = f64> {
+        use proptest::prelude::*;
+        prop_oneof![
+            6 => -0.5f64..0.5,
+            1 => (-300i32..300).prop_map(|e| 10f64.powi(e)),
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+            1 => Just(f64::NEG_INFINITY),
+        ]
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+        /// Whatever the points, the scale and the count, a curve file gives strokes of a
+        /// bounded number of samples or one error, at once.
+        #[test]
+        fn any_curve_file_gives_bounded_strokes_or_one_error(
+            strokes in proptest::collection::vec(
+                proptest::collection::vec((coordinate(), coordinate()), 0..40), 0..4),
+            scale_exp in -300i32..300,
+            fit in proptest::bool::ANY,
+        ) {
+            let strokes: Strokes = strokes
+                .into_iter()
+                .map(|s| s.into_iter().map(|(x, y)| [x, y]).collect())
+                .collect();
+            let placement = if fit {
+                Placement::Fit(letters::DEFAULT_BOX)
+            } else {
+                Placement::ScaleOffset { scale: 10f64.powi(scale_exp), offset: [0.0, 0.3] }
+            };
+            let started = std::time::Instant::now();
+            match place(&strokes, placement).and_then(|s| prepare(&s, false)) {
+                Ok(out) => {
+                    let samples: usize = out.iter().map(Vec::len).sum();
+                    let bound = (MAX_PATH / SPACING) as usize + 4 * 40 * 4;
+                    proptest::prop_assert!(samples <= bound, "{samples} samples");
+                    proptest::prop_assert!(out.iter().flatten().all(|p| p[0].is_finite() && p[1].is_finite()));
+                }
+                Err(e) => {
+                    let text = e.to_string();
+                    proptest::prop_assert!(!text.contains('\n') && text.len() < 400, "{text}");
+                }
+            }
+            proptest::prop_assert!(started.elapsed().as_secs_f64() < 5.0);
+        }
     }
 }
