@@ -97,15 +97,20 @@ pub fn note_settings(args: &SettingsArgs, settings: &Settings) {
     }
 }
 
-/// Set by Ctrl-C (SIGINT), SIGTERM or SIGHUP; a second signal ends the program at once.
+/// Set by Ctrl-C (SIGINT), SIGTERM or SIGHUP: the run stops between slices and writes
+/// what finished. Only a second Ctrl-C, from a person, ends the program at once (exit
+/// 130, without writing): `timeout` and batch systems signal the process and its group,
+/// so two SIGTERMs arrive together, and both must still leave the results.
 pub fn interrupt_flag() -> Arc<AtomicBool> {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     let flag = Arc::new(AtomicBool::new(false));
-    let seen = flag.clone();
-    let installed = ctrlc::set_handler(move || {
-        if seen.swap(true, Ordering::SeqCst) {
-            std::process::exit(130);
-        }
-    });
+    // The conditional exit first: it sees the flag as the earlier signals left it.
+    let installed = signal_hook::flag::register_conditional_shutdown(SIGINT, 130, flag.clone())
+        .and_then(|_| {
+            [SIGINT, SIGTERM, SIGHUP]
+                .iter()
+                .try_for_each(|&s| signal_hook::flag::register(s, flag.clone()).map(|_| ()))
+        });
     if let Err(e) = installed {
         eprintln!("note: Ctrl-C will end the run without writing its results ({e})");
     }

@@ -162,7 +162,7 @@ fn a_csv_directory_of_an_earlier_run_is_refused_unless_forced() {
 
 #[cfg(unix)]
 #[test]
-fn sigterm_mid_run_writes_the_finished_trials() {
+fn a_repeated_sigterm_mid_run_writes_the_finished_trials() {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("out.json");
     let csv = dir.path().join("csv");
@@ -187,8 +187,11 @@ fn sigterm_mid_run_writes_the_finished_trials() {
         }
         std::thread::sleep(Duration::from_millis(20));
     }
+    // Twice at once, as `timeout` does (to the process and to its group): a repeated
+    // SIGTERM still writes what finished.
+    let pid = child.id().to_string();
     let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args(["-TERM", &pid, &pid])
         .status()
         .unwrap();
     assert!(killed.success());
