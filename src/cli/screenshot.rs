@@ -79,6 +79,12 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
         ..ViewOptions::default()
     };
     let exp = experiment_within_memory(&settings, drawing_memory(&opts))?;
+    if let Some(t) = a.time.filter(|t| *t > exp.duration()) {
+        bail!(
+            "--time {t} s is after the end of a trial (T = {} s)",
+            exp.duration()
+        );
+    }
     let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
     // The canvas draws the latest `max_paths` trials: keep those paths, not the records.
     let keep = opts.max_paths.max(1);

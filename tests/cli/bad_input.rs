@@ -97,6 +97,11 @@ const APP_CASES: &[Case] = &[
         &["--time", "-inf"],
     ),
     (
+        &["screenshot", "--time", "1e9", "--out", "a.png"],
+        1,
+        &["--time", "after the end", "T ="],
+    ),
+    (
         &["screenshot", "--width", "-5", "--out", "a.png"],
         2,
         &["--width"],
