@@ -61,6 +61,25 @@ fn bad_inputs_are_refused_with_the_field_named() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("surface.radius"), "{e}");
+    // A preset's force profile with a key of no meaning, or a word for a force, is
+    // refused naming the field and the shapes it takes (not a type of the program).
+    let table = include_str!("../../assets/presets/handwriting-table.toml");
+    let line = table
+        .lines()
+        .find(|l| l.starts_with("pressing_force"))
+        .unwrap();
+    for bad in [
+        "pressing_force = { times = [0.0, 1.0], values = [1.0, 1.0], extra = 1 }",
+        "pressing_force = \"big\"",
+    ] {
+        let e = hw::parse("bad", &table.replace(line, bad))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("task.pressing_force") && e.contains("a profile") && !e.contains("enum"),
+            "{e}"
+        );
+    }
 }
 
 #[test]

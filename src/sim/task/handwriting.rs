@@ -31,7 +31,10 @@ pub const MIN_START_SIGMA: f64 = 0.02;
 
 /// Φ as a scalar multiple of the 3 × 3 identity or a full 3 × 3 matrix (rows).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected a number φ (Φ = φ I) or a 3 × 3 matrix [[…], […], […]]"
+)]
 pub enum LearningGain3 {
     Scalar(f64),
     Matrix([[f64; 3]; 3]),
@@ -48,7 +51,11 @@ impl LearningGain3 {
 
 /// The desired pressing force f_d(t): a constant or a piecewise-linear profile.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    deny_unknown_fields,
+    expecting = "expected a force [N] (a number) or a profile { times = [..], values = [..] } with no other keys"
+)]
 pub enum PressingForce {
     Constant(f64),
     Profile {

@@ -52,7 +52,7 @@ struct PointTable {
 
 /// A JSON point list: a table as above, a bare list of points or a bare list of strokes.
 #[derive(Debug, Deserialize)]
-#[serde(untagged)]
+#[serde(untagged, expecting = "expected one of these")]
 enum PointJson {
     Points(Vec<[f64; 2]>),
     Strokes(Vec<Vec<[f64; 2]>>),
