@@ -19,10 +19,10 @@ const MAX_REPEAT: usize = 1000;
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// How many times to run the experiment (after one warm-up run).
-    #[arg(long, default_value_t = 30, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 30)]
     pub repeat: usize,
     /// Trials per experiment.
-    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 10)]
     pub trials: usize,
 }
 

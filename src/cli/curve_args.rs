@@ -35,7 +35,6 @@ pub struct CurveArgs {
         value_name = "X0,Y0,X1,Y1",
         value_delimiter = ',',
         num_args = 1,
-        allow_negative_numbers = true,
         conflicts_with_all = ["scale", "offset"]
     )]
     pub fit: Option<Vec<f64>>,
@@ -43,12 +42,7 @@ pub struct CurveArgs {
     #[arg(long, value_name = "S")]
     pub scale: Option<f64>,
     /// Then move them by X,Y [m].
-    #[arg(
-        long,
-        value_name = "X,Y",
-        value_delimiter = ',',
-        allow_negative_numbers = true
-    )]
+    #[arg(long, value_name = "X,Y", value_delimiter = ',')]
     pub offset: Option<Vec<f64>>,
     /// The duration T [s] of a curve given by --curve or --text (default: as fast as the
     /// paper's α is written, from its length).

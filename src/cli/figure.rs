@@ -27,10 +27,10 @@ pub struct FigureArgs {
     pub fig: Figure,
     /// The trials shown, comma-separated (the last one is also the one of Fig. 6 and of
     /// the postures; the error figure shows every trial up to it).
-    #[arg(long, value_parser = parse_number_list, default_value = "1,3,5,10", allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_number_list, default_value = "1,3,5,10")]
     pub trials: NumberList,
     /// Resolution of a PNG [dots per inch]; the figure is 160 × 110 mm.
-    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 300.0)]
     pub dpi: f64,
     /// The file to write: FILE.svg or FILE.png.
     #[arg(long)]

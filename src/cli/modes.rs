@@ -47,18 +47,17 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
     }
     // A mode's files (`--csv FILE`, `--png FILE`) and directory (`--csv DIR`), too, and
     // no two of them the same file.
-    let mut files: Vec<(String, &Path)> = Vec::new();
+    let mut files: Vec<(&str, &Path)> = Vec::new();
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
-        files.push(("--json".into(), Path::new(dest)));
+        files.push(("--json", Path::new(dest)));
     }
-    for (id, ext) in [("csv", "csv"), ("png", "png")] {
+    for (id, option) in [("csv", "--csv"), ("png", "--png")] {
         if let Some(p) = m.try_get_one::<std::path::PathBuf>(id).ok().flatten() {
-            output::check_file(&format!("--{id}"), p, &[ext])?;
-            files.push((format!("--{id}"), p));
+            output::check_file(option, p, &[id])?;
+            files.push((option, p));
         }
     }
-    let named: Vec<(&str, &Path)> = files.iter().map(|(o, p)| (o.as_str(), *p)).collect();
-    output::check_distinct(&named)?;
+    output::check_distinct(&files)?;
     let mut csv_dir = match m
         .try_get_one::<std::path::PathBuf>("csv_dir")
         .ok()

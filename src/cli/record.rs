@@ -23,17 +23,17 @@ pub struct RecordArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     /// Trials to learn and show (1 ..= 200).
-    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 10)]
     pub trials: usize,
     /// Frames per second of the recording (1 ..= 60).
-    #[arg(long, default_value_t = 30, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 30)]
     pub fps: u32,
     /// How much faster than real time each trial plays (1 = real time).
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 2.0)]
     pub speed: f64,
-    #[arg(long, default_value_t = 640, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 640)]
     pub width: u32,
-    #[arg(long, default_value_t = 400, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 400)]
     pub height: u32,
     /// The GIF to write (.gif).
     #[arg(long)]

@@ -36,7 +36,7 @@ pub struct RunArgs {
     #[command(flatten)]
     pub curve: Box<CurveArgs>,
     /// Number of learning trials (1 ..= 10 000).
-    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 10)]
     pub trials: usize,
     /// Write the results as JSON to a file (.json), or `-` for standard output.
     #[arg(long)]

@@ -28,14 +28,14 @@ pub struct ScreenshotArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     /// Learning trials to run before rendering (0 shows the arm at rest).
-    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 10)]
     pub trials: usize,
-    #[arg(long, default_value_t = 1280, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1280)]
     pub width: u32,
-    #[arg(long, default_value_t = 720, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 720)]
     pub height: u32,
     /// Time of the drawn posture within the last trial [s] (default: the end, T).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long)]
     pub time: Option<f64>,
     /// Also draw the ideal endpoint path x(q_d).
     #[arg(long)]

@@ -19,10 +19,10 @@ pub struct SettingsArgs {
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Override the integration step [s].
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long)]
     pub dt: Option<f64>,
     /// Put the arm in a vertical plane with this g [m/s²] (Section 6; 0 = horizontal).
-    #[arg(long, allow_hyphen_values = true, value_name = "G")]
+    #[arg(long, value_name = "G")]
     pub gravity: Option<f64>,
     /// What the joints feed forward against gravity: none, null-space (g2) or full.
     #[arg(long, value_enum)]

@@ -30,15 +30,16 @@ pub struct SweepMergeArgs {
 pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
     // Every output is checked before any is written: its directory, its extension, and
     // that no two name the same file.
-    let mut files: Vec<(&str, &Path)> = Vec::new();
-    if let Some(dest) = a.json.as_deref().filter(|d| *d != "-") {
-        files.push(("--json", Path::new(dest)));
-    }
-    files.extend(a.csv.as_deref().map(|p| ("--csv", p)));
-    files.extend(a.png.as_deref().map(|p| ("--png", p)));
-    for &(option, path) in &files {
-        output::check_file(option, path, &[&option[2..]])?;
-    }
+    let json = a.json.as_deref().filter(|d| *d != "-").map(Path::new);
+    let files: Vec<(&str, &Path)> = [
+        ("--json", json, "json"),
+        ("--csv", a.csv.as_deref(), "csv"),
+        ("--png", a.png.as_deref(), "png"),
+    ]
+    .into_iter()
+    .filter_map(|(option, path, ext)| Some((option, path?, ext)))
+    .map(|(option, path, ext)| output::check_file(option, path, &[ext]).map(|()| (option, path)))
+    .collect::<Result<_, _>>()?;
     output::check_distinct(&files)?;
     let docs = a
         .shards

@@ -64,8 +64,11 @@ pub fn caption(ui: &mut egui::Ui, items: &[CaptionItem<'_>]) {
         for &(colour, name, dashed) in items {
             let sample = if dashed { "- -" } else { "—" };
             ui.label(egui::RichText::new(sample).small().strong().color(colour));
-            ui.label(egui::RichText::new(name).small());
-            ui.add_space(4.0);
+            // An item without a name shares the next one's (one name for a colour ramp).
+            if !name.is_empty() {
+                ui.label(egui::RichText::new(name).small());
+                ui.add_space(4.0);
+            }
         }
     });
 }

@@ -149,13 +149,13 @@ pub struct ContrastCli {
     #[arg(long, value_enum, default_value_t = NullSpace::None)]
     pub null_space: NullSpace,
     /// Gain k of the centring term [1/s].
-    #[arg(long, default_value_t = contrast::DEFAULT_CENTRE_GAIN, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = contrast::DEFAULT_CENTRE_GAIN)]
     pub centre_gain: f64,
     /// Centre posture q_c as a comma-separated list [deg] (default: q(0)).
-    #[arg(long, value_parser = parse_number_list, allow_hyphen_values = true)]
+    #[arg(long, value_parser = parse_number_list)]
     pub centre_deg: Option<NumberList>,
     /// Bandwidth ω of the computed-torque loop, K_p = ω², K_d = 2ω [rad/s].
-    #[arg(long, default_value_t = contrast::DEFAULT_BANDWIDTH, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = contrast::DEFAULT_BANDWIDTH)]
     pub bandwidth: f64,
 }
 

@@ -133,7 +133,7 @@ pub struct GeodesicCli {
     #[arg(long, default_value_t = geodesic::DEFAULT_STEPS)]
     pub steps: usize,
     /// Shooting tolerance on ‖x(q(s*)) − x_d‖ [m].
-    #[arg(long, default_value_t = geodesic::DEFAULT_TOLERANCE, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = geodesic::DEFAULT_TOLERANCE)]
     pub tolerance: f64,
     /// Shooting iterations at most.
     #[arg(long, default_value_t = geodesic::DEFAULT_MAX_ITERATIONS)]

@@ -82,10 +82,10 @@ pub struct HandwritingOptions {
     #[arg(long, default_value_t = DEFAULT_TRIALS)]
     pub trials: usize,
     /// The pressing force f_d [N] (constant).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long)]
     pub pressing_force: Option<f64>,
     /// ψ of eq. (77), in (0, 1).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long)]
     pub force_gain: Option<f64>,
     /// Write `ideal.csv` and one `trial-<k>.csv` per trial (SI units) into this
     /// directory, as `run --csv` does.
@@ -142,16 +142,14 @@ impl FromArgMatches for HandwritingCli {
             .flatten()
             .and_then(|mut v| v.next())
         {
-            s.gravity.compensation = match c.to_str() {
-                Some("none") => Compensation::None,
-                Some("null-space") => Compensation::NullSpace,
-                Some("full") => Compensation::Full,
-                other => {
-                    return Err(usage(format!(
-                        "--compensation {other:?}: expected none, null-space or full"
-                    )));
-                }
-            };
+            s.gravity.compensation = Compensation::ALL
+                .into_iter()
+                .find(|k| c.to_str() == Some(k.name()))
+                .ok_or_else(|| {
+                    usage(format!(
+                        "--compensation {c:?}: expected none, null-space or full"
+                    ))
+                })?;
         }
         if let Some(f) = opts.pressing_force {
             s.task.pressing_force = crate::sim::task::handwriting::PressingForce::Constant(f);

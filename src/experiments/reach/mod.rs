@@ -69,7 +69,6 @@ pub struct ReachCli {
     #[arg(
         long,
         value_parser = parse_pair,
-        allow_hyphen_values = true,
         help = format!(
             "Target point x_d as X,Y [m] (default {},{}: 0.18 m down-left of x(q0))",
             DEFAULT_TARGET[0], DEFAULT_TARGET[1]
@@ -77,26 +76,23 @@ pub struct ReachCli {
     )]
     pub target: Option<[f64; 2]>,
     /// κ [N/m] (default: the preset's stiffness, Table 2: 10).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long)]
     pub stiffness: Option<f64>,
     #[arg(
         long,
-        allow_negative_numbers = true,
         help = format!("ζ of eq. (13), damper ζ√κ [-] (default {DEFAULT_DAMPING_RATIO})")
     )]
     pub damping_ratio: Option<f64>,
     /// ζ0 of eq. (14), C0 = ζ0 diag(c) [-] (default: the preset's, 0.5).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long)]
     pub joint_damping_scale: Option<f64>,
     #[arg(
         long,
-        allow_negative_numbers = true,
         help = format!("Simulated time [s] (default {DEFAULT_DURATION})")
     )]
     pub duration: Option<f64>,
     #[arg(
         long,
-        allow_negative_numbers = true,
         help = format!(
             "Onset time of the spring [s]: κ rises smoothly over this time (not in the paper; \
              {DEFAULT_STIFFNESS_RISE}, the default, is eq. (13) as written)"

@@ -214,9 +214,8 @@ pub fn merge(docs: &[SweepDoc]) -> Result<SweepDoc, String> {
         let nx = d.axes.x.count;
         for c in &d.cells {
             let at = c.iy * nx + c.ix;
-            let slot = cells.get_mut(at).ok_or_else(|| {
-                format!("map {}: cell ({}, {}) outside the grid", i + 1, c.ix, c.iy)
-            })?;
+            // On the grid: checked above.
+            let slot = &mut cells[at];
             if slot.as_ref().is_some_and(|old| old != c) {
                 return Err(format!(
                     "cell ({}, {}) is in two maps with different results",

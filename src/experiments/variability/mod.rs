@@ -150,7 +150,7 @@ pub struct VariabilityCli {
     #[arg(long, default_value_t = variability::DEFAULT_SEED)]
     pub seed: u64,
     /// Size of each perturbation [deg].
-    #[arg(long, default_value_t = variability::DEFAULT_SPREAD_DEG, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = variability::DEFAULT_SPREAD_DEG)]
     pub spread: f64,
     /// How q0 is perturbed: dq (q0 + δq, random direction; the curve follows the
     /// endpoint) or null (a move along N_P: the same endpoint, the same curve).

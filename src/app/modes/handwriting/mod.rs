@@ -252,7 +252,7 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                                 tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
                             }),
                         )
-                        .color(colour32(case_colour(k.saturating_sub(1), k)))
+                        .color(c)
                         .width(1.8),
                     );
                 }
@@ -271,10 +271,6 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
                     .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
                     .collect::<Vec<_>>()
             };
-            let curves = [
-                pts(&|m| m.rms_tangential_err * 1e3),
-                pts(&|m| m.max_force_err),
-            ];
             caption(
                 ui,
                 &[
@@ -285,12 +281,12 @@ fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
             );
             plot_without_legend("hw_errors", "trial k", "log10 error").show(ui, |p| {
                 p.line(
-                    Line::new("RMS Δx_t [mm]", curves[0].clone())
+                    Line::new("RMS Δx_t [mm]", pts(&|m| m.rms_tangential_err * 1e3))
                         .color(JOINT[0])
                         .width(2.0),
                 );
                 p.line(
-                    Line::new("max |f − f_d| [N]", curves[1].clone())
+                    Line::new("max |f − f_d| [N]", pts(&|m| m.max_force_err))
                         .color(JOINT[1])
                         .width(2.0),
                 );
