@@ -13,7 +13,7 @@
 use crate::sim::mechanics::gravity::{Compensation, InitialFeedforward};
 use crate::sim::task::settings::LearningGain;
 use crate::sim::{PAPER_DOF, Settings, Setup, task::presets};
-use crate::urlcurve::{self, percent_decode};
+use crate::urlcurve::{self, percent_decode, percent_encode};
 
 fn fmt(v: f64) -> String {
     // Shortest representation that round-trips.
@@ -60,7 +60,46 @@ pub fn to_fragment(s: &Settings) -> String {
     if let Some(c) = curve_value(s).filter(|c| c.len() <= urlcurve::MAX_CURVE_CHARS) {
         parts.push(format!("curve={c}"));
     }
+    world_parts(s, &mut parts);
     parts.join("&")
+}
+
+/// The world outside the paper's, only where it differs (the paper's link is unchanged):
+/// `plant=` (the model-error spec) and `pseed=`, `nx=`, `nxd=`, `nseed=`, `dist=` (the
+/// disturbance spec) and `dseed=`, `forget=`, `qf=`.
+fn world_parts(s: &Settings, parts: &mut Vec<String>) {
+    if !s.plant.is_exact() {
+        parts.push(format!(
+            "plant={}",
+            percent_encode(&s.plant.error.to_string())
+        ));
+        if s.plant.error.random != 0.0 {
+            parts.push(format!("pseed={}", s.plant.seed));
+        }
+    }
+    let n = &s.noise;
+    if n.x != 0.0 {
+        parts.push(format!("nx={}", fmt(n.x)));
+    }
+    if n.x_dot != 0.0 {
+        parts.push(format!("nxd={}", fmt(n.x_dot)));
+    }
+    if !n.is_off() {
+        parts.push(format!("nseed={}", n.seed));
+    }
+    let d = &s.disturbance;
+    if !d.is_off() {
+        parts.push(format!("dist={}", percent_encode(&d.spec())));
+        if d.random != 0.0 {
+            parts.push(format!("dseed={}", d.seed));
+        }
+    }
+    if s.learning.forgetting != 0.0 {
+        parts.push(format!("forget={}", fmt(s.learning.forgetting)));
+    }
+    if let Some(hz) = s.learning.q_filter_hz {
+        parts.push(format!("qf={}", fmt(hz)));
+    }
 }
 
 /// The link value of the settings' curve; `None` when it is the preset's own.
@@ -200,6 +239,15 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
                 }
                 .map(|h| s.gravity.initial_feedforward = h),
                 "curve" => urlcurve::decode(value).map(|c| s.task.curve = c),
+                "plant" => value.parse().ok().map(|e| s.plant.error = e),
+                "pseed" => value.parse().ok().map(|n| s.plant.seed = n),
+                "nx" => parse_num(value).map(|v| s.noise.x = v),
+                "nxd" => parse_num(value).map(|v| s.noise.x_dot = v),
+                "nseed" => value.parse().ok().map(|n| s.noise.seed = n),
+                "dist" => s.disturbance.parse_spec(value).ok(),
+                "dseed" => value.parse().ok().map(|n| s.disturbance.seed = n),
+                "forget" => parse_num(value).map(|v| s.learning.forgetting = v),
+                "qf" => parse_num(value).map(|v| s.learning.q_filter_hz = Some(v)),
                 _ => {
                     notes.push(format!("ignored unknown link setting `{key}`"));
                     continue;
@@ -215,6 +263,8 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
         if applied.is_none() {
             let why = if key == "curve" {
                 "not a curve (damaged or cut short)"
+            } else if key == "plant" || key == "dist" {
+                "not a spec such as mass=+20% or const=1,0"
             } else {
                 "not a number (or list) of the right size"
             };
@@ -251,6 +301,38 @@ mod tests {
         assert!(notes.is_empty(), "{notes:?}");
         // The curve anchoring and description come from the preset, the rest from the link.
         assert_eq!(back, s);
+    }
+
+    #[test]
+    fn the_world_rides_in_the_link_and_the_papers_link_does_not_change() {
+        let paper = to_fragment(&presets::paper());
+        assert!(
+            !paper.contains("plant=") && !paper.contains("nx="),
+            "{paper}"
+        );
+        let mut s = presets::paper();
+        s.plant.error = "mass=+20%,length=[+1%,0,0,-1%],random=0.1".parse().unwrap();
+        s.plant.seed = 4;
+        s.noise.x = 1e-4;
+        s.noise.x_dot = 2e-3;
+        s.noise.seed = 9;
+        s.disturbance
+            .parse_spec("const=1,-0.5;curl=10;random=0.2")
+            .unwrap();
+        s.disturbance.seed = 3;
+        s.learning.forgetting = 0.01;
+        s.learning.q_filter_hz = Some(20.0);
+        let (back, notes) = from_fragment(&to_fragment(&s));
+        assert!(notes.is_empty(), "{notes:?}");
+        assert_eq!(back, s);
+        // Typed by hand, with a bad spec noted and the rest kept.
+        let (s, notes) = from_fragment("plant=mass=%2B20%25&nx=-1&dist=wind=3");
+        assert_eq!(s.plant.error.uniform("mass"), 0.2);
+        assert_eq!(notes.len(), 2, "{notes:?}");
+        assert!(
+            notes[0].contains("noise.x") && notes[1].contains("dist"),
+            "{notes:?}"
+        );
     }
 
     #[test]

@@ -143,15 +143,21 @@ fn opt(v: Option<f64>, scale: f64) -> String {
     v.map_or("-".into(), |v| format!("{:.6}", v * scale))
 }
 
+/// The trials' table; with noise on x, a last column gives the error the sensor saw.
 pub fn table(metrics: &[TrialMetrics]) -> String {
+    let measured = metrics.iter().any(|m| m.rms_pos_err_measured.is_some());
     let mut s = String::new();
-    let _ = writeln!(
+    let _ = write!(
         s,
         "{:>5}  {:>13}  {:>13}  {:>15}  {:>16}",
         "trial", "rms|dx| [mm]", "max|dx| [mm]", "rms|v-v_d| [N]", "rms|q-q_d| [rad]"
     );
+    if measured {
+        let _ = write!(s, "  {:>15}", "measured [mm]");
+    }
+    s.push('\n');
     for m in metrics {
-        let _ = writeln!(
+        let _ = write!(
             s,
             "{:>5}  {:>13.6}  {:>13.6}  {:>15}  {:>16}",
             m.trial,
@@ -160,8 +166,60 @@ pub fn table(metrics: &[TrialMetrics]) -> String {
             opt(m.rms_v_err, 1.0),
             opt(m.rms_q_err, 1.0)
         );
+        if measured {
+            let _ = write!(s, "  {:>15}", opt(m.rms_pos_err_measured, 1e3));
+        }
+        s.push('\n');
     }
     s
+}
+
+/// What the JSON of a run adds outside the paper's world: the true arm's parameters, the
+/// noise, the disturbance, the learning law and the model's ideal signal beside the true
+/// one (`None` in the paper's world, whose JSON stays as it was).
+pub fn world_json(session: &Session4) -> Option<serde_json::Value> {
+    let exp = session.setup();
+    let s = &exp.settings;
+    if s.is_paper_world() {
+        return None;
+    }
+    let arm = exp.true_arm();
+    let model = session.model_ideal().map(|r| match (r, session.ideal()) {
+        (Ok(m), Ok(t)) => json!({
+            "v_max": m.v_max,
+            "rms_diff_from_true": rms_diff(&m.v, &t.v),
+        }),
+        (Ok(m), Err(_)) => json!({ "v_max": m.v_max }),
+        (Err(e), _) => json!({ "error": e.to_string() }),
+    });
+    Some(json!({
+        "plant": {
+            "error": s.plant.error.to_string(),
+            "seed": s.plant.seed,
+            "exact": s.plant.is_exact(),
+            "true_arm": {
+                "lengths": arm.lengths,
+                "masses": arm.masses,
+                "com": arm.com,
+                "inertias": arm.inertias,
+                "joint_damping": arm.joint_damping,
+            },
+        },
+        "noise": s.noise,
+        "disturbance": s.disturbance,
+        "learning": s.learning,
+        "model_ideal": model,
+    }))
+}
+
+/// RMS over time of the distance between two signals.
+fn rms_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    let sum: f64 = a
+        .iter()
+        .zip(b)
+        .map(|(p, q)| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2))
+        .sum();
+    (sum / a.len().max(1) as f64).sqrt()
 }
 
 /// What gravity does to the ideal motion (Section 6), one line per number.
@@ -281,7 +339,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         Stop::Output(e) => e.to_string(),
     });
     if a.json.is_some() {
-        let doc = json!({
+        let mut doc = json!({
             "params": &exp.settings,
             "dt": exp.dt,
             "duration": exp.duration(),
@@ -292,6 +350,11 @@ fn run_checked(a: &RunArgs) -> Result<()> {
             "gravity": gravity,
             "error": stop_text,
         });
+        if let (Some(world), Some(map)) = (world_json(&session), doc.as_object_mut()) {
+            for (k, v) in world.as_object().into_iter().flatten() {
+                map.insert(k.clone(), v.clone());
+            }
+        }
         let text = serde_json::to_string_pretty(&doc)?;
         match json_path {
             None => stdout::println(&text)?,

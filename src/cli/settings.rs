@@ -7,6 +7,7 @@ use anyhow::Result;
 use clap::Args;
 
 use bernstein::sim::mechanics::gravity::Compensation;
+use bernstein::sim::task::reality::PlantError;
 use bernstein::sim::{Settings, task::presets};
 
 /// Where the settings come from.
@@ -27,6 +28,86 @@ pub struct SettingsArgs {
     /// What the joints feed forward against gravity: none, null-space (g2) or full.
     #[arg(long, value_enum)]
     pub compensation: Option<CompensationArg>,
+    #[command(flatten)]
+    pub reality: RealityArgs,
+}
+
+/// The true arm and its imperfections: the preset's `[plant]`, `[noise]`,
+/// `[disturbance]` and `[learning]` tables from the command line.
+#[derive(Debug, Args, Clone, Default)]
+#[command(next_help_heading = "The world is not the model")]
+pub struct RealityArgs {
+    /// How the true arm differs from the model, e.g. `mass=+20%,com=-5%,length=+1%`,
+    /// `mass=[+20%,0,0,-10%]` or `random=0.2` (kinds: mass, com, inertia, damping,
+    /// length; `none`: exact).
+    #[arg(long, value_name = "SPEC", value_parser = parse_plant_error)]
+    pub plant_error: Option<PlantError>,
+    /// The seed of `random=` in --plant-error.
+    #[arg(long, value_name = "N")]
+    pub plant_seed: Option<u64>,
+    /// σ of the noise on the measured endpoint position, per axis [m].
+    #[arg(long, value_name = "M")]
+    pub noise_x: Option<f64>,
+    /// σ of the noise on the measured endpoint velocity, per axis [m/s].
+    #[arg(long, value_name = "M_PER_S")]
+    pub noise_xdot: Option<f64>,
+    /// The seed of the sensor noise (fresh each trial, the same for the same seed).
+    #[arg(long, value_name = "N")]
+    pub noise_seed: Option<u64>,
+    /// A force on the endpoint: `const=FX,FY` [N], `curl=B` [N·s/m] (F = B (ẏ, −ẋ)),
+    /// `random=SIGMA` [N] (a new constant force each trial), several joined by `;`, or
+    /// `none`.
+    #[arg(long, value_name = "SPEC")]
+    pub disturbance: Option<String>,
+    /// The seed of `random=` in --disturbance.
+    #[arg(long, value_name = "N")]
+    pub disturbance_seed: Option<u64>,
+    /// γ, the forgetting factor of learning: v ← (1 − γ) v − Φ Δẋ (0 ≤ γ < 1).
+    #[arg(long, value_name = "GAMMA")]
+    pub forget: Option<f64>,
+    /// A zero-phase low-pass Q-filter on the learned signal, cut-off [Hz].
+    #[arg(long, value_name = "HZ")]
+    pub q_filter: Option<f64>,
+}
+
+fn parse_plant_error(s: &str) -> Result<PlantError, String> {
+    s.parse()
+}
+
+impl RealityArgs {
+    /// Writes the options given into `s`.
+    pub fn apply(&self, s: &mut Settings) -> Result<()> {
+        if let Some(e) = &self.plant_error {
+            s.plant.error = e.clone();
+        }
+        if let Some(n) = self.plant_seed {
+            s.plant.seed = n;
+        }
+        if let Some(v) = self.noise_x {
+            s.noise.x = v;
+        }
+        if let Some(v) = self.noise_xdot {
+            s.noise.x_dot = v;
+        }
+        if let Some(n) = self.noise_seed {
+            s.noise.seed = n;
+        }
+        if let Some(n) = self.disturbance_seed {
+            s.disturbance.seed = n;
+        }
+        if let Some(d) = &self.disturbance {
+            s.disturbance
+                .parse_spec(d)
+                .map_err(|e| anyhow::anyhow!("invalid value '{d}' for '--disturbance': {e}"))?;
+        }
+        if let Some(g) = self.forget {
+            s.learning.forgetting = g;
+        }
+        if let Some(hz) = self.q_filter {
+            s.learning.q_filter_hz = Some(hz);
+        }
+        Ok(())
+    }
 }
 
 /// [`Compensation`] on the command line.
@@ -63,6 +144,7 @@ impl SettingsArgs {
         if let Some(c) = self.compensation {
             s.gravity.compensation = c.into();
         }
+        self.reality.apply(&mut s)?;
         Ok(s)
     }
 }

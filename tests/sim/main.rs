@@ -13,3 +13,4 @@ mod layering;
 mod learning_engine;
 mod mechanics;
 mod preset_fuzz;
+mod reality;

@@ -36,14 +36,23 @@ fn opt(v: Option<f64>) -> String {
     v.map_or_else(String::new, |v| v.to_string())
 }
 
+/// The column [`metrics_csv`] adds with noise on the measured position.
+pub const MEASURED_COLUMN: &str = "rms_pos_err_measured_m";
+
 /// One row per trial: its number and errors (an empty field where there is none, e.g.
-/// without an ideal signal).
+/// without an ideal signal). With noise on the measured position, a last column
+/// [`MEASURED_COLUMN`] gives the error the sensor saw beside the true one.
 pub fn metrics_csv(metrics: &[TrialMetrics]) -> String {
+    let measured = metrics.iter().any(|m| m.rms_pos_err_measured.is_some());
     let mut s = String::from(METRICS_HEADER);
+    if measured {
+        s.push(',');
+        s.push_str(MEASURED_COLUMN);
+    }
     s.push('\n');
     for m in metrics {
         s.push_str(&format!(
-            "{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{}",
             m.trial,
             m.rms_pos_err,
             m.max_pos_err,
@@ -53,6 +62,11 @@ pub fn metrics_csv(metrics: &[TrialMetrics]) -> String {
             opt(m.rms_v_applied_err),
             opt(m.rms_q_err)
         ));
+        if measured {
+            s.push(',');
+            s.push_str(&opt(m.rms_pos_err_measured));
+        }
+        s.push('\n');
     }
     s
 }

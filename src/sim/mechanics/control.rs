@@ -31,6 +31,7 @@ pub mod checks;
 pub(crate) mod dispatch;
 pub(crate) mod four_link;
 pub mod kernel;
+pub(crate) mod truth;
 pub use checks::{MAX_JOINT_SPEED, MIN_SIGMA_J};
 
 /// x_d, ẋ_d and ẍ_d at one instant: the point the task-space controller tracks (the
@@ -171,7 +172,7 @@ impl<const N: usize> Plant<N> {
     /// −h(θ, θ̇) − L⁻ᵀ C0 q̇ with q̇ = L⁻¹ θ̇ (the velocity terms of eq. (1) and the joint
     /// damping of eq. (14)), and what gravity leaves after its compensation (eq. (46)).
     #[inline(always)]
-    fn passive_force(&self, p: &Posture<N>, w: &[f64; N]) -> [f64; N] {
+    pub(crate) fn passive_force(&self, p: &Posture<N>, w: &[f64; N]) -> [f64; N] {
         let qd: [f64; N] = std::array::from_fn(|i| if i == 0 { w[0] } else { w[i] - w[i - 1] });
         let w2: [f64; N] = std::array::from_fn(|i| w[i] * w[i]);
         let mut tau: [f64; N] = std::array::from_fn(|j| {

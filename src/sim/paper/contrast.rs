@@ -23,6 +23,7 @@ use nalgebra::{SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
 use super::ideal::IdealSolution;
+use super::world::TrialWorld;
 use crate::sim::error::{SimError, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{State, half_step_index, rk4_step};
@@ -162,17 +163,30 @@ pub fn run<const N: usize>(
             ideal_torque_rms: None,
         },
     };
+    // The torque is computed with the model; the arm that moves is the true one, with the
+    // force from outside on its endpoint (the first trial's draw of a random one). The
+    // joint angles it measures carry no noise: the sensor noise is on x and ẋ.
+    let real = exp.true_arm();
+    let outside = TrialWorld::draw(exp, 1).map(|w| (w.force, exp.settings.disturbance.curl));
+    let outside_torque = |q: &SVector<f64, N>, qd: &SVector<f64, N>| match outside {
+        Some((f0, curl)) => {
+            let j = real.jacobian(q);
+            let xd = j * qd;
+            Some(j.transpose() * (f0 + Vector2::new(xd.y, -xd.x) * curl))
+        }
+        None => None,
+    };
     let mut st = State::at_rest(exp.q0);
     for i in 0..=n {
         let t = i as f64 * h;
-        check_state(arm, t, &st.q, &st.qd)?;
+        check_state(real, t, &st.q, &st.qd)?;
         let u = torque_at(2 * i, &st.q, &st.qd);
         r.t.push(t);
         r.q_ik.push(ik.q[2 * i].into());
         r.q_dot_ik.push(ik.q_dot[2 * i].into());
         r.x_ik.push(arm.endpoint(&ik.q[2 * i]).into());
         r.q_arm.push(st.q.into());
-        r.x_arm.push(arm.endpoint(&st.q).into());
+        r.x_arm.push(real.endpoint(&st.q).into());
         r.torque.push(u.into());
         r.x_d.push(ik.x_d[2 * i].into());
         if i == n {
@@ -182,7 +196,11 @@ pub fn run<const N: usize>(
         // velocity terms, so the damping is subtracted from u.
         st = rk4_step(&st, h, |stage, q, qd| {
             let u = torque_at(half_step_index(i, stage), q, qd);
-            arm.forward_dynamics(q, qd, &(u - arm.damping_torque(zeta0, qd)))
+            let tau = u - real.damping_torque(zeta0, qd);
+            match outside_torque(q, qd) {
+                Some(f) => real.forward_dynamics(q, qd, &(tau + f)),
+                None => real.forward_dynamics(q, qd, &tau),
+            }
         })
         .map_err(|e| at_time(e, t))?;
     }

@@ -10,11 +10,12 @@
 
 use nalgebra::Vector2;
 
+use super::world::ideal_kernel;
 use crate::sim::error::SimError;
-use crate::sim::mechanics::control::CurvePoint;
 use crate::sim::mechanics::control::checks::{MIN_SIGMA_J, check_state};
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
 use crate::sim::mechanics::control::kernel::Kernel;
+use crate::sim::mechanics::control::{CurvePoint, Plant};
 use crate::sim::mechanics::integrate::rk4_step_offsets;
 use crate::sim::mechanics::linalg::{l_inv, l_times};
 use crate::sim::mechanics::trig::TrigCarrier;
@@ -67,16 +68,60 @@ fn shifted(p: &CurvePoint, offset: Vector2<f64>) -> CurvePoint {
     }
 }
 
-/// Computes the ideal signal of an experiment by RK4 on the constrained dynamics.
+/// Computes the ideal signal of an experiment by RK4 on the constrained dynamics: that of
+/// the arm that moves (the true arm, with the disturbances that repeat every trial), which
+/// is what learning must find.
 pub fn ideal_signal<const N: usize>(exp: &Setup<N>) -> Result<IdealSolution<N>, SimError> {
     let mut out = IdealSolution {
         t: exp.times(),
         ..IdealSolution::default()
     };
-    // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
-    run_on_best_kernel(&exp.plant, IdealLoop { exp, out: &mut out })?;
-    if let Some(g) = exp.gravity() {
-        let arm = exp.arm();
+    let job = IdealLoop {
+        exp,
+        offset: exp.ideal_curve_offset,
+        out: &mut out,
+    };
+    match ideal_kernel(exp) {
+        Some(k) => job.run(&k)?,
+        // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
+        None => run_on_best_kernel(exp.simulated(), job)?,
+    }
+    with_gravity_force(exp.simulated(), out)
+}
+
+/// The ideal signal the model predicts, without the disturbances (for the curve shifted
+/// onto the model's endpoint at q(0)); `None` when the world is the model's, where it is
+/// [`ideal_signal`].
+pub fn model_ideal_signal<const N: usize>(
+    exp: &Setup<N>,
+) -> Option<Result<IdealSolution<N>, SimError>> {
+    if !exp.has_truth()
+        && exp.settings.disturbance.constant == [0.0; 2]
+        && exp.settings.disturbance.curl == 0.0
+    {
+        return None;
+    }
+    let mut out = IdealSolution {
+        t: exp.times(),
+        ..IdealSolution::default()
+    };
+    let offset =
+        exp.ideal_curve_offset + exp.arm().endpoint(&exp.q0) - exp.true_arm().endpoint(&exp.q0);
+    let job = IdealLoop {
+        exp,
+        offset,
+        out: &mut out,
+    };
+    Some(run_on_best_kernel(&exp.plant, job).and_then(|()| with_gravity_force(&exp.plant, out)))
+}
+
+/// In a vertical plane, the part of v_d that stands for gravity.
+fn with_gravity_force<const N: usize>(
+    plant: &Plant<N>,
+    mut out: IdealSolution<N>,
+) -> Result<IdealSolution<N>, SimError> {
+    let arm = &plant.arm;
+    if let Some(g) = &plant.gravity {
         out.gravity_force = out
             .q
             .iter()
@@ -92,6 +137,8 @@ pub fn ideal_signal<const N: usize>(exp: &Setup<N>) -> Result<IdealSolution<N>, 
 /// The time loop of the ideal motion, for [`run_on_best_kernel`].
 struct IdealLoop<'a, const N: usize> {
     exp: &'a Setup<N>,
+    /// Where the curve is moved so that it starts at the arm's endpoint.
+    offset: Vector2<f64>,
     out: &'a mut IdealSolution<N>,
 }
 
@@ -100,7 +147,7 @@ impl<const N: usize> KernelLoop<N> for IdealLoop<'_, N> {
 
     #[inline(always)]
     fn run<K: Kernel<N>>(self, k: &K) -> Self::Output {
-        simulate_ideal(k, self.exp, self.out)
+        simulate_ideal(k, self.exp, self.offset, self.out)
     }
 }
 
@@ -109,10 +156,10 @@ impl<const N: usize> KernelLoop<N> for IdealLoop<'_, N> {
 fn simulate_ideal<const N: usize, K: Kernel<N>>(
     k: &K,
     exp: &Setup<N>,
+    offset: Vector2<f64>,
     out: &mut IdealSolution<N>,
 ) -> Result<(), SimError> {
     let n = exp.steps;
-    let offset = exp.ideal_curve_offset;
     // Written in place, as in ilc::run_trial.
     out.q.resize(n + 1, [0.0; N]);
     out.q_dot.resize(n + 1, [0.0; N]);
@@ -136,7 +183,7 @@ fn simulate_ideal<const N: usize, K: Kernel<N>>(
         let qd = l_inv(&omega);
         let cp = k.constrained_posture(&trig.base);
         if !K::state_ok(K::base(&cp), &q, &qd) {
-            check_state(exp.arm(), t, &trig.base_link_trig(), &q, &qd)?;
+            check_state(exp.true_arm(), t, &trig.base_link_trig(), &q, &qd)?;
         }
         if !K::solvable(&cp) {
             return Err(singular(t));
@@ -190,8 +237,14 @@ mod tests {
         let exp = Setup::<4>::new(&presets::paper()).unwrap();
         let empty = IdealSolution::<4>::default;
         let (mut a, mut b) = (empty(), empty());
-        simulate_ideal(&exp.plant, &exp, &mut a).unwrap();
-        simulate_ideal(&Plant4::new(&exp.plant).unwrap(), &exp, &mut b).unwrap();
+        simulate_ideal(&exp.plant, &exp, Vector2::zeros(), &mut a).unwrap();
+        simulate_ideal(
+            &Plant4::new(&exp.plant).unwrap(),
+            &exp,
+            Vector2::zeros(),
+            &mut b,
+        )
+        .unwrap();
         assert_eq!(a.q.len(), exp.steps + 1);
         for i in 0..=exp.steps {
             for j in 0..4 {
@@ -211,6 +264,7 @@ mod tests {
             let mut c = empty();
             let job = IdealLoop {
                 exp: &exp,
+                offset: Vector2::zeros(),
                 out: &mut c,
             };
             // SAFETY: AVX2 is present, checked above.

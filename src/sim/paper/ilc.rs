@@ -12,6 +12,7 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 use super::ideal::IdealSolution;
+use super::world::TrialWorld;
 use crate::sim::error::SimError;
 use crate::sim::mechanics::control::checks::check_state;
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
@@ -20,6 +21,7 @@ use crate::sim::mechanics::integrate::{half_step_index, rk4_step_offsets};
 use crate::sim::mechanics::linalg::{l_inv, l_times};
 use crate::sim::mechanics::trig::TrigCarrier;
 use crate::sim::task::setup::Setup;
+use crate::sim::tools::filter::LowPass;
 
 /// Most trials a session runs.
 pub const MAX_TRIALS: usize = 10_000;
@@ -37,6 +39,10 @@ pub struct TrialMetrics {
     /// out) [m]; absent for a curve without pen-up moves (it equals `rms_pos_err`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rms_pos_err_inked: Option<f64>,
+    /// RMS over time of ‖x̃_k(t) − x_d(t)‖ for the endpoint as the noisy sensor measured
+    /// it [m]; absent without noise on x (it equals `rms_pos_err`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rms_pos_err_measured: Option<f64>,
     /// RMS over time of ‖ẋ_k(t) − ẋ_d(t)‖ [m/s].
     pub rms_vel_err: f64,
     /// RMS over time of ‖v_k(t) − v_d(t)‖ for the signal v_k learned from this trial
@@ -104,12 +110,24 @@ fn dist2<const M: usize>(a: &[f64; M], b: &[f64; M]) -> f64 {
 }
 
 /// Runs one trial of eq. (45) with feedforward samples `v` (length steps + 1) and learns
-/// the next signal. `trial` is the number given to the record.
+/// the next signal. `trial` is the number given to the record (and, with noise or a
+/// random disturbance, the index of the trial's draws).
 pub fn run_trial<const N: usize>(
     exp: &Setup<N>,
     ideal: Option<&IdealSolution<N>>,
     v: &[Vector2<f64>],
     trial: usize,
+) -> Result<TrialRecord<N>, SimError> {
+    run_trial_in(exp, ideal, v, trial, TrialWorld::draw(exp, trial))
+}
+
+/// [`run_trial`] in a given world (`None`: the paper's).
+fn run_trial_in<const N: usize>(
+    exp: &Setup<N>,
+    ideal: Option<&IdealSolution<N>>,
+    v: &[Vector2<f64>],
+    trial: usize,
+    world: Option<TrialWorld>,
 ) -> Result<TrialRecord<N>, SimError> {
     let n = exp.steps;
     assert_eq!(
@@ -127,20 +145,43 @@ pub fn run_trial<const N: usize>(
         },
         ..TrialRecord::default()
     };
-    // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
-    let (sum_pos, sum_vel, max_pos) = run_on_best_kernel(
-        &exp.plant,
-        TrialLoop {
-            exp,
-            v,
-            rec: &mut rec,
-        },
-    )?;
+    let (sum_pos, sum_vel, max_pos) = match &world {
+        // The paper's four links run on the lane-pair kernel, any other arm on the generic one.
+        None => run_on_best_kernel(
+            &exp.plant,
+            TrialLoop {
+                exp,
+                v,
+                rec: &mut rec,
+            },
+        )?,
+        Some(w) => {
+            let applied = w.applied(exp, v);
+            let job = TrialLoop {
+                exp,
+                v: &applied,
+                rec: &mut rec,
+            };
+            match w.true_kernel(exp) {
+                Some(k) => job.run(&k)?,
+                None => run_on_best_kernel(exp.simulated(), job)?,
+            }
+        }
+    };
+    if let Some(w) = &world {
+        learn(exp, v, w, &mut rec);
+    }
     let count = (n + 1) as f64;
     let m = &mut rec.metrics;
     m.rms_pos_err = (sum_pos / count).sqrt();
     m.rms_vel_err = (sum_vel / count).sqrt();
     m.max_pos_err = max_pos;
+    if let Some(w) = world.as_ref().filter(|w| !w.noise_x.is_empty()) {
+        m.rms_pos_err_measured =
+            Some(rms_of_squares(rec.x.iter().enumerate().map(|(i, x)| {
+                (Vector2::from(*x) + w.x_noise(i) - exp.target_at(i).x).norm_squared()
+            })));
+    }
     if let Some(mask) = &exp.inked {
         m.rms_pos_err_inked = Some(rms_of_squares(
             rec.x
@@ -161,6 +202,26 @@ pub fn run_trial<const N: usize>(
         ));
     }
     Ok(rec)
+}
+
+/// The learning law outside the paper's world, from what the sensors measured:
+/// v_{k+1} = Q[(1 − γ) v_k − Φ (Δẋ_k + n_ẋ)].
+fn learn<const N: usize>(
+    exp: &Setup<N>,
+    v: &[Vector2<f64>],
+    w: &TrialWorld,
+    rec: &mut TrialRecord<N>,
+) {
+    let l = &exp.settings.learning;
+    let keep = 1.0 - l.forgetting;
+    let phi = exp.learning_gain;
+    for (i, out) in rec.v_next.iter_mut().enumerate() {
+        let dxd = Vector2::from(rec.x_dot[i]) - exp.target_at(i).xd + w.x_dot_noise(i);
+        *out = (v[i] * keep - phi * dxd).into();
+    }
+    if let Some(hz) = l.q_filter_hz {
+        LowPass::new(hz, exp.dt).zero_phase_points(&mut rec.v_next);
+    }
 }
 
 /// The time loop of a trial, for [`run_on_best_kernel`].
@@ -214,7 +275,7 @@ fn simulate_trial<const N: usize, K: Kernel<N>>(
         let qd = l_inv(&omega);
         let p = k.posture(&trig.base);
         if !K::state_ok(&p, &q, &qd) {
-            check_state(exp.arm(), t, &trig.base_link_trig(), &q, &qd)?;
+            check_state(exp.true_arm(), t, &trig.base_link_trig(), &q, &qd)?;
         }
         if !K::factored(&p) {
             return Err(not_positive_definite(t));
@@ -329,6 +390,63 @@ mod tests {
             let sc = unsafe { run_avx2(&k4, job) }.unwrap();
             assert_eq!(sb, sc);
             assert_eq!(b, c);
+        }
+    }
+}
+
+#[cfg(test)]
+mod world_tests {
+    use super::*;
+    use crate::sim::mechanics::control::truth::TrueKernel;
+    use crate::sim::task::presets;
+
+    fn learned_signal(exp: &Setup<4>) -> Vec<Vector2<f64>> {
+        let n = exp.steps;
+        (0..=n)
+            .map(|i| {
+                let s = i as f64 / n as f64;
+                Vector2::new((6.0 * s).sin(), (4.0 * s).cos() - 1.0)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_quiet_world_runs_the_papers_trial_bit_for_bit() {
+        // The world's path (its feedforward, its kernel choice, its learning law) with
+        // nothing in it is the paper's path, to the last bit.
+        let exp = Setup::<4>::new(&presets::paper()).unwrap();
+        let v = learned_signal(&exp);
+        let paper = run_trial_in(&exp, None, &v, 1, None).unwrap();
+        let quiet = run_trial_in(&exp, None, &v, 1, Some(TrialWorld::default())).unwrap();
+        assert_eq!(paper, quiet);
+    }
+
+    #[test]
+    fn the_true_arms_kernel_without_differences_is_the_generic_kernel() {
+        let exp = Setup::<4>::new(&presets::paper()).unwrap();
+        let v = learned_signal(&exp);
+        let tk = TrueKernel {
+            plant: &exp.plant,
+            control_lengths: None,
+            force: Vector2::zeros(),
+            curl: 0.0,
+        };
+        let (mut a, mut b) = (TrialRecord::<4>::default(), TrialRecord::<4>::default());
+        let sa = simulate_trial(&exp.plant, &exp, &v, &mut a).unwrap();
+        let sb = simulate_trial(&tk, &exp, &v, &mut b).unwrap();
+        assert_eq!(sa, sb);
+        assert_eq!(a, b);
+        // A constant force through the kernel is the same force through the feedforward.
+        let f = Vector2::new(0.7, -0.3);
+        let with_force = TrueKernel { force: f, ..tk };
+        let shifted: Vec<_> = v.iter().map(|v| v + f).collect();
+        let (mut c, mut d) = (TrialRecord::<4>::default(), TrialRecord::<4>::default());
+        simulate_trial(&with_force, &exp, &v, &mut c).unwrap();
+        simulate_trial(&exp.plant, &exp, &shifted, &mut d).unwrap();
+        for i in 0..=exp.steps {
+            for j in 0..4 {
+                assert!((c.q[i][j] - d.q[i][j]).abs() < 1e-12, "q at {i}");
+            }
         }
     }
 }

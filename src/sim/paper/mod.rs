@@ -6,6 +6,7 @@
 //! |---|---|
 //! | [`ideal`] | v_d(t), q_d(t) of Section 4 (eqs. (28)–(30)) |
 //! | [`ilc`] | the learning update (eq. (41)) and the record of one trial |
+//! | [`world`] | one trial's world outside the paper's: sensor noise, forces from outside, the true arm's kernel |
 //! | [`session`] | a learning session: trials one after another, their history |
 //! | [`gravity_report`] | Section 6: what gravity (eqs. (46)–(47), (53), (55)) does to the ideal motion |
 //! | [`handwriting`] | handwriting on a surface with pressing-force learning, Sections 7–8 (eqs. (58)–(77)) |
@@ -23,3 +24,4 @@ pub mod ilc;
 pub mod reach;
 pub mod session;
 pub mod variability;
+pub mod world;

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector2;
 
-use super::ideal::{IdealSolution, ideal_signal};
+use super::ideal::{IdealSolution, ideal_signal, model_ideal_signal};
 use super::ilc::{MAX_TRIALS, TrialMetrics, TrialRecord, check_trial_count, run_trial};
 use crate::sim::error::SimError;
 use crate::sim::task::settings::Settings;
@@ -17,6 +17,8 @@ use crate::sim::task::setup::Setup;
 pub struct Session<const N: usize> {
     exp: Arc<Setup<N>>,
     ideal: Result<Arc<IdealSolution<N>>, SimError>,
+    /// The model's ideal signal when the world is not the model's.
+    model_ideal: Option<Result<Arc<IdealSolution<N>>, SimError>>,
     v: Vec<Vector2<f64>>,
     records: Vec<Arc<TrialRecord<N>>>,
     metrics: Vec<TrialMetrics>,
@@ -32,10 +34,12 @@ impl<const N: usize> Session<N> {
 
     pub fn from_setup(exp: Arc<Setup<N>>) -> Self {
         let ideal = ideal_signal(&exp).map(Arc::new);
+        let model_ideal = model_ideal_signal(&exp).map(|r| r.map(Arc::new));
         let v = vec![exp.initial_feedforward(); exp.steps + 1];
         Session {
             exp,
             ideal,
+            model_ideal,
             v,
             records: Vec::new(),
             metrics: Vec::new(),
@@ -54,8 +58,16 @@ impl<const N: usize> Session<N> {
         &self.exp
     }
 
+    /// The ideal signal of the arm that moves (the true arm, with the disturbances that
+    /// repeat): what learning must find.
     pub fn ideal(&self) -> Result<&Arc<IdealSolution<N>>, &SimError> {
         self.ideal.as_ref()
+    }
+
+    /// The ideal signal the model predicts, when the world is not the model's (`None`:
+    /// it is [`Session::ideal`]).
+    pub fn model_ideal(&self) -> Option<Result<&Arc<IdealSolution<N>>, &SimError>> {
+        self.model_ideal.as_ref().map(|r| r.as_ref())
     }
 
     /// The number of trials run so far.

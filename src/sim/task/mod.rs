@@ -9,7 +9,9 @@
 //! | [`svg`] | the path data of an SVG file as strokes |
 //! | [`spec`] | how a preset writes its curve, and building it |
 //! | [`written`] | curve files (SVG, JSON, TOML) placed in the workspace, drawn strokes prepared, T from the length |
-//! | [`experiment`] | settings (presets) and their validation into an [`experiment::Setup`]: the plant of eq. (45), Φ of eq. (41), x_d sampled for RK4 |
+//! | [`settings`] | the settings of a preset |
+//! | [`setup`] | settings validated into a [`setup::Setup`]: the plant of eq. (45), Φ of eq. (41), x_d sampled for RK4, the true arm |
+//! | [`reality`] | the true arm ≠ the model, sensor noise, disturbances, the robust options of learning |
 //! | [`handwriting`] | the handwriting task of Sections 7–8: settings, validation, the curve laid out on a surface |
 //! | [`handwriting_presets`] | the built-in `handwriting-*` presets and handwriting preset files |
 //! | [`presets`] | the built-in presets (Table 2, Section 6) and preset files |
@@ -19,6 +21,7 @@ pub mod handwriting;
 pub mod handwriting_presets;
 pub mod letters;
 pub mod presets;
+pub mod reality;
 pub mod settings;
 pub mod setup;
 pub mod spec;

@@ -6,6 +6,7 @@ use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
 use super::curve::Curve;
+use super::reality::{DisturbanceSettings, LearningSettings, NoiseSettings, PlantSettings};
 use super::spec::CurveSpec;
 use crate::sim::error::{SimError, require_positive};
 use crate::sim::mechanics::arm::ArmParams;
@@ -27,6 +28,29 @@ pub struct Settings {
     /// The vertical plane of Section 6; absent: horizontal (Sections 4–5).
     #[serde(default, skip_serializing_if = "GravitySettings::is_off")]
     pub gravity: GravitySettings,
+    /// The true arm, when it is not the model (`arm`); absent: it is.
+    #[serde(default, skip_serializing_if = "PlantSettings::is_exact")]
+    pub plant: PlantSettings,
+    /// Noise on the measured endpoint; absent: perfect sensors.
+    #[serde(default, skip_serializing_if = "NoiseSettings::is_off")]
+    pub noise: NoiseSettings,
+    /// Forces on the endpoint from outside; absent: none.
+    #[serde(default, skip_serializing_if = "DisturbanceSettings::is_off")]
+    pub disturbance: DisturbanceSettings,
+    /// The robust options of the learning law; absent: the paper's eq. (41).
+    #[serde(default, skip_serializing_if = "LearningSettings::is_paper")]
+    pub learning: LearningSettings,
+}
+
+impl Settings {
+    /// The arm is the model, the sensors perfect, no force from outside and the paper's
+    /// learning law: the paper's world.
+    pub fn is_paper_world(&self) -> bool {
+        self.plant.is_exact()
+            && self.noise.is_off()
+            && self.disturbance.is_off()
+            && self.learning.is_paper()
+    }
 }
 
 /// Controller and learning gains (Table 2 (b) of the paper).

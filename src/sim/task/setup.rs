@@ -15,11 +15,24 @@ use super::settings::{
     Anchor, LearningGain, MAX_START_OFFSET, Settings, check_curve_geometry, step_count,
 };
 
+/// The arm the simulation integrates when it is not the model.
+#[derive(Debug, Clone)]
+pub(crate) struct Truth<const N: usize> {
+    /// The true arm's dynamics (the same ζ0 and gravity settings as the model).
+    pub plant: Plant<N>,
+    /// The model's link lengths, which the controller's Jacobian uses, when they differ
+    /// from the true ones.
+    pub control_lengths: Option<[f64; N]>,
+}
+
 /// A validated experiment: the plant, the gains, the target sampled on the half-step grid.
 #[derive(Debug)]
 pub struct Setup<const N: usize> {
     pub settings: Settings,
+    /// The model: what the controllers know (and, without [`Setup::truth`], the arm).
     pub(crate) plant: Plant<N>,
+    /// The true arm when it is not the model (`None`: it is).
+    pub(crate) truth: Option<Truth<N>>,
     pub pd: TaskPd,
     pub learning_gain: Matrix2<f64>,
     pub q0: SVector<f64, N>,
@@ -78,7 +91,23 @@ impl<const N: usize> Setup<N> {
         for (i, d) in task.initial_posture_deg.iter().enumerate() {
             q0[i] = require_finite(&format!("task.initial_posture_deg[{i}]"), *d)?.to_radians();
         }
-        let start = arm.endpoint(&q0);
+        settings.noise.check()?;
+        settings.disturbance.check()?;
+        settings.learning.check(task.dt)?;
+        let true_arm = if settings.plant.is_exact() {
+            None
+        } else {
+            let p = settings
+                .plant
+                .error
+                .true_params(&settings.arm, settings.plant.seed)?;
+            Some(Arm::<N>::new(&p).map_err(|e| SimError::Preset {
+                name: "plant.error".into(),
+                message: format!("the true arm is not an arm: {e}"),
+            })?)
+        };
+        // The curve is anchored where the arm's endpoint is: measured, so the true arm's.
+        let start = true_arm.as_ref().unwrap_or(&arm).endpoint(&q0);
         let raw = task.curve.build(duration)?;
         check_curve_geometry(raw.as_ref(), arm.reach())?;
         let x0 = raw.eval(0.0).x;
@@ -121,9 +150,21 @@ impl<const N: usize> Setup<N> {
             .has_pen_ups()
             .then(|| (0..=steps).map(|i| curve.inked(i as f64 * dt)).collect());
         let gravity = Gravity::new(&arm, &settings.gravity)?;
+        let truth = match true_arm {
+            Some(t) => {
+                let control_lengths = (t.lengths != arm.lengths).then_some(arm.lengths);
+                let g = Gravity::new(&t, &settings.gravity)?;
+                Some(Truth {
+                    plant: Plant::new(t, zeta0).with_gravity(g),
+                    control_lengths,
+                })
+            }
+            None => None,
+        };
         Ok(Setup {
             settings: settings.clone(),
             plant: Plant::new(arm, zeta0).with_gravity(gravity),
+            truth,
             pd,
             learning_gain: phi,
             q0,
@@ -136,8 +177,24 @@ impl<const N: usize> Setup<N> {
         })
     }
 
+    /// The model's arm: what the controllers know.
     pub fn arm(&self) -> &Arm<N> {
         &self.plant.arm
+    }
+
+    /// The arm that moves: the true arm, or the model when they are the same.
+    pub fn true_arm(&self) -> &Arm<N> {
+        &self.simulated().arm
+    }
+
+    /// The true arm differs from the model.
+    pub fn has_truth(&self) -> bool {
+        self.truth.is_some()
+    }
+
+    /// The plant the simulation integrates.
+    pub(crate) fn simulated(&self) -> &Plant<N> {
+        self.truth.as_ref().map_or(&self.plant, |t| &t.plant)
     }
 
     /// The gravity model, `None` in the horizontal plane.

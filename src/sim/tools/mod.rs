@@ -6,9 +6,11 @@
 //! | [`paths`] | endpoint paths: length, straightness, resampling by arclength, comparison, peaks of profiles |
 //! | [`random`] | seeded xorshift64*: uniform, normal, unit vectors |
 //! | [`surface`] | writing surfaces φ(x) = 0 (plane, sphere, cylinder): φ, ∇φ, Hessian, a chart (u, v) ↦ X with its derivatives (Section 7) |
+//! | [`filter`] | a zero-phase low-pass (Butterworth, forwards and backwards): the Q-filter of learning |
 //! | [`checks`] | a posture in degrees, a target inside the workspace, a state at time t |
 
 pub mod checks;
+pub mod filter;
 pub mod manifold;
 pub mod paths;
 pub mod random;

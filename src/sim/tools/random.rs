@@ -18,6 +18,18 @@ impl XorShift {
         })
     }
 
+    /// A generator for draw `index` of the stream `salt` of a seed (the noise of trial k,
+    /// the random force of trial k, the true arm): the same three, the same numbers, and
+    /// neighbouring seeds or indices give unrelated streams (splitmix64 of the three).
+    pub fn stream(seed: u64, salt: u64, index: u64) -> Self {
+        let mut z = seed
+            .wrapping_add(salt.wrapping_mul(0x9E37_79B9_7F4A_7C15))
+            .wrapping_add(index.wrapping_mul(0xD1B5_4A32_D192_ED03));
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        XorShift::new(z ^ (z >> 31))
+    }
+
     pub fn next_u64(&mut self) -> u64 {
         let mut x = self.0;
         x ^= x >> 12;

@@ -228,6 +228,7 @@ mod tests {
                 rms_pos_err: 1.0 / k as f64,
                 max_pos_err: 2.0 / k as f64,
                 rms_pos_err_inked: None,
+                rms_pos_err_measured: None,
                 rms_vel_err: 0.0,
                 rms_v_err: None,
                 rms_v_applied_err: None,
