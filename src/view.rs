@@ -47,6 +47,9 @@ impl TrialPath {
     }
 }
 
+/// The colour of the path the true arm writes with the model's ideal signal.
+pub const MODEL_PATH: [f32; 4] = [0.45, 0.25, 0.65, 0.85];
+
 /// What the canvas shows besides the data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewOptions {
@@ -72,6 +75,9 @@ impl Default for ViewOptions {
 pub struct CanvasInput<'a> {
     pub setup: &'a Setup<PAPER_DOF>,
     pub ideal: Option<&'a IdealSolution<PAPER_DOF>>,
+    /// Outside the model's world: the path the true arm writes with the model's ideal
+    /// signal (drawn when given).
+    pub model_path: Option<&'a [[f64; 2]]>,
     /// Endpoint paths, oldest first.
     pub paths: &'a [TrialPath],
     /// The trial whose motion is animated (`None`: the arm rests at q(0)).
@@ -84,9 +90,10 @@ pub fn to_vec2(p: [f64; 2]) -> Vec2 {
     Vec2::new(p[0] as f32, p[1] as f32)
 }
 
-/// Joint positions of the arm at posture q.
+/// Joint positions of the arm at posture q (the arm that moves: the true one when it is
+/// not the model).
 pub fn arm_joints(exp: &Setup<PAPER_DOF>, q: &[f64; PAPER_DOF]) -> Vec<Vec2> {
-    exp.arm()
+    exp.true_arm()
         .joint_positions(&SVector::from(*q))
         .iter()
         .map(|p| Vec2::new(p.x as f32, p.y as f32))
@@ -168,6 +175,12 @@ pub fn canvas_scene(input: &CanvasInput<'_>, camera: Camera2d, opts: &ViewOption
             width,
         ));
     }
+    if let Some(path) = input.model_path {
+        let pts = path.iter().map(|p| to_vec2(*p)).collect();
+        scene
+            .polylines
+            .push(Polyline::new(pts, MODEL_PATH, 1.6).dashed(5.0, 3.0));
+    }
     if let (true, Some(id)) = (opts.show_ideal, input.ideal) {
         let pts = id.x.iter().map(|p| to_vec2(*p)).collect();
         scene
@@ -246,6 +259,7 @@ mod tests {
         let input = CanvasInput {
             setup: &exp,
             ideal: s.ideal().ok().map(|a| a.as_ref()),
+            model_path: None,
             paths: &paths,
             animated: Some(&rec),
             time: 1.0,

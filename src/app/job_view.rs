@@ -17,7 +17,7 @@ use crate::app::mode_view::{CsvText, ModeRequest, ModeView};
 use crate::app::navigate::{navigate, world_at};
 use crate::app::throttle::{LOAD_THROTTLE, Throttle};
 use crate::experiments::runner::{JobCommand, JobEngine, JobEvent, JobRunner, Runner};
-use crate::experiments::{DynMode, gravity_note};
+use crate::experiments::{DynMode, gravity_note, world_note};
 use crate::render::colour::PAPER;
 use crate::render::space::SpaceScene;
 use crate::render::{Camera2d, CanvasCallback, Scene, viewport_for_rect};
@@ -218,6 +218,15 @@ impl<M: JobModeView> ModeView for JobView<M> {
                 }
             });
         ui.add_space(6.0);
+        if let Some(note) = world_note(M::RUNS_THE_WORLD, base) {
+            ui.label(
+                egui::RichText::new(format!(
+                    "The learning settings' world is not the model; {note}."
+                ))
+                .small()
+                .color(ui::WARN),
+            );
+        }
         if let Some(note) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
             ui.label(
                 egui::RichText::new(format!(

@@ -98,9 +98,11 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
     }
     let exp = session.setup().clone();
     let last = session.records().last().cloned();
+    let model_path = session.model_signal_path().and_then(Result::ok);
     let input = CanvasInput {
         setup: &exp,
         ideal: session.ideal().ok().map(|a| a.as_ref()),
+        model_path: model_path.as_deref(),
         paths: paths.make_contiguous(),
         animated: last.as_deref(),
         time: a.time.unwrap_or(exp.duration()),

@@ -120,6 +120,10 @@ pub trait JobMode: Send + Sync + 'static {
     /// `--config` name its presets, not the planar learning settings, which are then the
     /// default ones.
     const OWN_SETTINGS: bool = false;
+    /// The experiment runs the world of the learning settings (the true arm, sensor
+    /// noise, disturbances, the learning law's options); `false`: it runs the model's arm
+    /// and leaves them out (with a note).
+    const RUNS_THE_WORLD: bool = false;
 
     /// The paper's defaults for the learning settings `base`.
     fn default_params(&self, base: &Settings) -> Self::Params;
@@ -245,6 +249,16 @@ pub fn gravity_note(leaves_gravity_out: bool, base: &Settings) -> Option<String>
     })
 }
 
+/// The note of an experiment that runs the model's arm when the learning settings
+/// describe another world.
+pub fn world_note(runs_the_world: bool, base: &Settings) -> Option<String> {
+    (!runs_the_world && !base.is_paper_world()).then(|| {
+        "this experiment runs the model's arm, as in the paper; the true arm, sensor noise, \
+         disturbances and learning options of the learning settings are left out"
+            .to_string()
+    })
+}
+
 /// What the registry knows of every experiment, whatever its kind (object safe).
 pub trait DynMode: Send + Sync + 'static {
     fn key(&self) -> &'static str;
@@ -321,6 +335,9 @@ impl<M: JobMode> DynMode for M {
         let (outcome, interrupted) = drive(steps, progress, cancel, true)?;
         let mut report = self.report(&params, &outcome);
         if let Some(n) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
+            report.notes.insert(0, n);
+        }
+        if let Some(n) = world_note(M::RUNS_THE_WORLD, base) {
             report.notes.insert(0, n);
         }
         if interrupted {

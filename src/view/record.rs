@@ -93,6 +93,8 @@ struct Current {
 /// A recording in progress (see the module doc).
 pub struct Recording {
     session: Session4,
+    /// The path the true arm writes with the model's ideal signal (outside its world).
+    model_path: Option<Vec<[f64; 2]>>,
     setup: Arc<Setup<PAPER_DOF>>,
     spec: RecordSpec,
     per_trial: u64,
@@ -124,7 +126,9 @@ impl Recording {
         let (w, h) = gif_size(spec.size);
         let mut encoder = gif::Encoder::new(Vec::new(), w, h, &[])?;
         encoder.set_repeat(gif::Repeat::Infinite)?;
+        let model_path = session.model_signal_path().and_then(Result::ok);
         Ok(Self {
+            model_path,
             camera: fit_camera(&setup, spec.size),
             session,
             setup,
@@ -186,6 +190,7 @@ impl Recording {
         let input = CanvasInput {
             setup: exp,
             ideal: self.session.ideal().ok().map(|a| a.as_ref()),
+            model_path: self.model_path.as_deref(),
             paths: &paths,
             animated: Some(current.record.as_ref()),
             time: t,

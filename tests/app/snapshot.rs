@@ -628,3 +628,60 @@ fn handwriting_opens_in_3d_orbits_and_relearns_when_a_slider_moves() {
     settle_mode(&mut h, 60);
     assert_eq!(handwriting_view(&h).outcome().unwrap().run.trials.len(), 1);
 }
+
+/// The paper's preset in another world: a true arm 20 % heavier with 3 % longer links, in
+/// a curl field.
+fn another_world() -> Settings {
+    let mut s = presets::paper();
+    s.plant.error = "mass=+20%,length=+3%".parse().unwrap();
+    s.disturbance.curl = 10.0;
+    s
+}
+
+#[test]
+fn the_reality_panel_and_the_models_signal_on_the_true_arm_match_the_reference() {
+    let mut h = harness(another_world(), 5);
+    settle(&mut h, 100);
+    assert_eq!(h.state().trial_count(), 5);
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    // The Gains and Trials panels folded, so that the whole Reality panel shows.
+    h.get_by_label("Gains").click();
+    settle(&mut h, 5);
+    h.get_by_label("Trials").click();
+    h.state_mut().pause_at(2.0);
+    settle(&mut h, 10);
+    let image = h.render().expect("kittest wgpu render");
+    let reference = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/snapshots/ui_reality_5_trials.png"
+    );
+    if let Err(e) = compare_or_update(reference, &image) {
+        panic!("{e}");
+    }
+}
+
+#[test]
+fn a_reality_slider_changes_the_world_and_relearns() {
+    let mut h = harness(presets::paper(), 2);
+    settle(&mut h, 50);
+    assert_eq!(h.state().loads_sent(), 1);
+    // Folded Gains and Trials panels make room for the whole Reality panel.
+    h.get_by_label("Gains").click();
+    settle(&mut h, 5);
+    h.get_by_label("Trials").click();
+    settle(&mut h, 5);
+    h.get_by_label("Reality").click();
+    settle(&mut h, 5);
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "masses error")
+        .set_value_accesskit(20.0);
+    settle(&mut h, 50);
+    let s = h.state().settings().clone();
+    assert_eq!(s.plant.error.uniform("mass"), 0.2);
+    assert_eq!(h.state().loads_sent(), 2);
+    assert_eq!(h.state().trial_count(), 2);
+    // Back to the paper's world in one click.
+    h.get_by_label("The paper's world").click();
+    settle(&mut h, 50);
+    assert!(h.state().settings().is_paper_world());
+    assert_eq!(h.state().loads_sent(), 3);
+}

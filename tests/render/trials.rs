@@ -24,6 +24,7 @@ fn render_at_mid_trial(
     let input = CanvasInput {
         setup: exp,
         ideal: session.ideal().ok().map(|a| a.as_ref()),
+        model_path: None,
         paths: &paths,
         animated: Some(&last),
         time: 1.0,

@@ -165,6 +165,7 @@ impl JobMode for Contrast {
     type Cli = ContrastCli;
 
     const KEY: &'static str = "contrast";
+    const RUNS_THE_WORLD: bool = true;
     const LABEL: &'static str = "Contrast";
     const BLURB: &'static str = "Eqs. (9)–(10): pseudo-inverse IK with a performance index + computed \
          torque, against the motion learnt without any index (q_d).";

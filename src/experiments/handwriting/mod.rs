@@ -151,6 +151,30 @@ impl FromArgMatches for HandwritingCli {
                     ))
                 })?;
         }
+        // The world options of the planar learning settings: the handwriting task has a
+        // model of its own and no true arm beside it.
+        for id in [
+            "plant_error",
+            "plant_seed",
+            "noise_x",
+            "noise_xdot",
+            "noise_seed",
+            "disturbance",
+            "disturbance_seed",
+            "forget",
+            "q_filter",
+        ] {
+            if m.try_contains_id(id).unwrap_or(false)
+                && m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
+            {
+                return Err(usage(format!(
+                    "--{}: handwriting runs its own model of the arm on the surface; the true \
+                     arm, noise and disturbance options are for the planar experiments (run, \
+                     sweep, contrast, variability)",
+                    id.replace('_', "-")
+                )));
+            }
+        }
         if let Some(f) = opts.pressing_force {
             s.task.pressing_force = crate::sim::task::handwriting::PressingForce::Constant(f);
         }

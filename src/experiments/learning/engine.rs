@@ -47,6 +47,9 @@ pub enum Event {
         generation: u64,
         setup: Arc<Setup<PAPER_DOF>>,
         ideal: Result<Arc<IdealSolution<PAPER_DOF>>, SimError>,
+        /// Outside the model's world: the path the true arm writes with the model's
+        /// ideal signal ([`crate::sim::Session::model_signal_path`]).
+        model_path: Option<Arc<Vec<[f64; 2]>>>,
     },
     /// Settings refused; the previous session is kept.
     LoadFailed { generation: u64, error: SimError },
@@ -92,6 +95,7 @@ impl Engine for LearningEngine {
                             generation: self.generation,
                             setup: s.setup().clone(),
                             ideal: s.ideal().cloned().map_err(Clone::clone),
+                            model_path: s.model_signal_path().and_then(Result::ok).map(Arc::new),
                         });
                         self.session = Some(s);
                     }

@@ -156,6 +156,7 @@ impl JobMode for Sweep {
     type Cli = SweepCli;
 
     const KEY: &'static str = "sweep";
+    const RUNS_THE_WORLD: bool = true;
     const LABEL: &'static str = "Gain map";
     const BLURB: &'static str = "Where does the learning of eq. (41) converge, how fast, and \
          where does it fail? Every cell is a whole learning experiment (ideal signal and N \

@@ -167,6 +167,7 @@ impl JobMode for Variability {
     type Cli = VariabilityCli;
 
     const KEY: &'static str = "variability";
+    const RUNS_THE_WORLD: bool = true;
     const LABEL: &'static str = "Variability";
     const BLURB: &'static str = "Section 8: perturbed initial postures, each learnt: the joint motions \
          differ, the endpoint paths do not.";

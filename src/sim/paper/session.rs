@@ -70,6 +70,15 @@ impl<const N: usize> Session<N> {
         self.model_ideal.as_ref().map(|r| r.as_ref())
     }
 
+    /// The endpoint path the true arm writes when it is given the model's ideal signal
+    /// (what a feedforward computed from the model does), when the world is not the
+    /// model's; `None` in the model's world or without the model's ideal signal.
+    pub fn model_signal_path(&self) -> Option<Result<Vec<[f64; 2]>, SimError>> {
+        let model = self.model_ideal.as_ref()?.as_ref().ok()?;
+        let v: Vec<Vector2<f64>> = model.v.iter().map(|p| Vector2::from(*p)).collect();
+        Some(run_trial(&self.exp, None, &v, 0).map(|r| r.x))
+    }
+
     /// The number of trials run so far.
     pub fn trial_count(&self) -> usize {
         self.metrics.len()

@@ -78,7 +78,11 @@ pub fn show(
         Arc::clone(&scene),
     ));
 
-    legend(ui, rect, c.input.paths, c.trials, st.view.show_ideal);
+    let rows = LegendRows {
+        ideal: st.view.show_ideal,
+        model_path: c.input.model_path.is_some(),
+    };
+    legend(ui, rect, c.input.paths, c.trials, rows);
     crate::ui::probe::record(ui.ctx(), crate::ui::probe::LEARNING_CANVAS, rect);
     overlay_controls(ui, rect, st);
     Some(Shown {
@@ -89,17 +93,27 @@ pub fn show(
     })
 }
 
+/// The optional rows of the legend.
+#[derive(Debug, Clone, Copy)]
+struct LegendRows {
+    /// The ideal path x(q_d(t)).
+    ideal: bool,
+    /// The path the true arm writes with the model's ideal signal.
+    model_path: bool,
+}
+
 /// The colour bar "trial 1 … k" and the line styles, top left.
-fn legend(ui: &mut egui::Ui, rect: Rect, paths: &[TrialPath], trials: usize, ideal: bool) {
+fn legend(ui: &mut egui::Ui, rect: Rect, paths: &[TrialPath], trials: usize, opt: LegendRows) {
     let painter = ui.painter_at(rect);
     let font = FontId::proportional(12.0);
     let ink = Color32::from_gray(40);
     let origin = rect.min + Vec2::new(10.0, 10.0);
     let bar = Rect::from_min_size(origin + Vec2::new(8.0, 22.0), Vec2::new(170.0, 10.0));
-    let rows = 2 + usize::from(ideal);
+    let rows = 2 + usize::from(opt.ideal) + usize::from(opt.model_path);
+    let width = if opt.model_path { 226.0 } else { 186.0 };
     legend_box(
         &painter,
-        Rect::from_min_size(origin, Vec2::new(186.0, 48.0 + 16.0 * rows as f32)),
+        Rect::from_min_size(origin, Vec2::new(width, 48.0 + 16.0 * rows as f32)),
     );
     let n = paths.len();
     let title = match (n, trials) {
@@ -154,8 +168,13 @@ fn legend(ui: &mut egui::Ui, rect: Rect, paths: &[TrialPath], trials: usize, ide
     painter.circle_filled(Pos2::new(x + 14.0, y + 6.0), 3.5, colour32(ENDPOINT));
     legend_text(&painter, x, y, "pen tip x(q(t))");
     y += 16.0;
-    if ideal {
+    if opt.ideal {
         dashed_row(&painter, x, y, "ideal x(q_d(t))", ideal_colour, 2.0);
+        y += 16.0;
+    }
+    if opt.model_path {
+        let c = colour32(crate::view::MODEL_PATH);
+        dashed_row(&painter, x, y, "the model's v_d on the true arm", c, 5.0);
     }
 }
 

@@ -23,6 +23,7 @@ pub mod history;
 pub mod open_file;
 mod panels;
 pub mod plots;
+pub mod reality;
 mod session;
 pub mod status;
 mod tour;
@@ -54,6 +55,7 @@ use canvas::{CanvasContent, CanvasState};
 use gains::GainsUi;
 use history::TrialHistory;
 use plots::PlotsUi;
+use reality::RealityUi;
 use status::RunnerState;
 use trials::{TrialsAction, TrialsInfo, TrialsUi};
 
@@ -61,6 +63,8 @@ use trials::{TrialsAction, TrialsInfo, TrialsUi};
 struct Loaded {
     setup: Arc<Setup<PAPER_DOF>>,
     ideal: Result<Arc<IdealSolution<PAPER_DOF>>, SimError>,
+    /// The path the true arm writes with the model's ideal signal (outside the model's world).
+    model_path: Option<Arc<Vec<[f64; 2]>>>,
 }
 
 /// The app's state of the learning experiment.
@@ -88,6 +92,7 @@ pub struct LearningView {
     /// Notes for the status bar (e.g. about settings that could not be read).
     pub notes: Vec<String>,
     gains_ui: GainsUi,
+    reality_ui: RealityUi,
     arm_ui: ArmUi,
     trials_ui: TrialsUi,
     plots_ui: PlotsUi,
@@ -151,6 +156,7 @@ impl LearningView {
                 advanced,
                 note: None,
             },
+            reality_ui: RealityUi::default(),
             arm_ui: ArmUi::default(),
             trials_ui: TrialsUi::default(),
             plots_ui: PlotsUi::default(),

@@ -86,6 +86,12 @@ impl LearningView {
             .show(ui, |ui| {
                 changed |= gains::show(ui, settings, &mut self.gains_ui);
             });
+        egui::CollapsingHeader::new("Reality")
+            .id_salt("reality_panel")
+            .default_open(!settings.is_paper_world())
+            .show(ui, |ui| {
+                changed |= reality::show(ui, settings, &mut self.reality_ui);
+            });
         egui::CollapsingHeader::new("Arm and task")
             .id_salt("arm_panel")
             .default_open(true)
@@ -143,6 +149,7 @@ impl LearningView {
             input: CanvasInput {
                 setup: &loaded.setup,
                 ideal: loaded.ideal.as_ref().ok().map(|a| a.as_ref()),
+                model_path: loaded.model_path.as_deref().map(|p| p.as_slice()),
                 paths: &paths,
                 animated: animated.as_deref(),
                 time: self.trials_ui.time,

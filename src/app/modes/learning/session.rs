@@ -63,7 +63,12 @@ impl LearningView {
                 continue;
             }
             match ev {
-                Event::Loaded { setup, ideal, .. } => {
+                Event::Loaded {
+                    setup,
+                    ideal,
+                    model_path,
+                    ..
+                } => {
                     self.load_pending = false;
                     self.history.clear();
                     self.trials_ui.on_clear();
@@ -72,7 +77,11 @@ impl LearningView {
                     if let Err(e) = &ideal {
                         self.notes.push(format!("no ideal signal: {e}"));
                     }
-                    self.loaded = Some(Loaded { setup, ideal });
+                    self.loaded = Some(Loaded {
+                        setup,
+                        ideal,
+                        model_path,
+                    });
                     let n = std::mem::take(&mut self.run_after_load);
                     self.run(n);
                 }

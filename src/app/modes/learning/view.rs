@@ -72,10 +72,12 @@ impl ModeView for LearningView {
         let setup = session.setup().clone();
         let paths: Vec<TrialPath> = session.records().iter().map(|r| TrialPath::of(r)).collect();
         let ideal = session.ideal().ok().cloned();
+        let model_path = session.model_signal_path().and_then(Result::ok);
         let last = session.records().last().cloned();
         let input = CanvasInput {
             setup: &setup,
             ideal: ideal.as_deref(),
+            model_path: model_path.as_deref(),
             paths: &paths,
             animated: last.as_deref(),
             time: setup.duration(),
