@@ -363,6 +363,22 @@ try {
   s = await waitFor("the drawn curve from its link", (s) => s.frames >= 2 && s.curve === "strokes", 60000);
   if (s.hash !== drawnHash) fail(`the link did not reopen the same curve:\n${drawnHash}\n${s.hash}`);
 
+  // A link into another world: a true arm 20 % heavier than the model and noisy sensors.
+  // The link's settings are taken, trials learn, and the link carries them on.
+  const worldHash = "#preset=paper-alpha&plant=mass%3D%2B20%25&nx=0.0001&nseed=3";
+  await page.goto(`${base}?backend=webgl&notour&world${worldHash}`, { waitUntil: "load" });
+  s = await waitFor("the true arm from its link", (s) => s.frames >= 2 && s.step_button && !s.busy, 60000);
+  if (s.plant !== "mass=+20%") fail(`the link's plant error was not taken: ${JSON.stringify(s.plant)}`);
+  {
+    const [x, y] = centre(s.step_button);
+    await page.mouse.click(x, y);
+    s = await waitFor("a trial of the true arm", (s) => s.trials >= 1 && !s.busy, 60000);
+    if (s.error) fail("the true arm's trial failed: " + s.error);
+    if (!s.hash.includes("plant=mass%3D%2B20%25") || !s.hash.includes("nx=0.0001")) {
+      fail("the URL does not carry the world: " + s.hash);
+    }
+  }
+
   // A plain first open greets the visitor: the paper's 10 trials are learnt in the
   // background and played in turn, trial 1 first.
   const g0 = Date.now();

@@ -8,7 +8,8 @@ use anyhow::Result;
 use clap::Args;
 
 use bernstein::experiments::bench::{
-    Timing, handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
+    Timing, WORLDS, handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
+    world_experiment,
 };
 use bernstein::sim::SimError;
 use bernstein::sim::paper::ilc::check_trial_count;
@@ -55,6 +56,14 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
         "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {:.3} ms, min {:.3} ms, max {:.3} ms",
         st.median, st.min, st.max
     ))?;
+    // What the worlds outside the paper's cost, before the paper's own line.
+    for (label, key) in WORLDS {
+        let w = time(repeat, || world_experiment(key, trials))?;
+        stdout::println(&format!(
+            "paper experiment, {label}: median {:.3} ms, min {:.3} ms",
+            w.median, w.min
+        ))?;
+    }
     let paper = time(repeat, || paper_experiment(trials))?;
     stdout::println(&format!(
         "paper experiment (ideal signal + {trials} trials, dt = 1 ms, RK4), {repeat} runs: min {:.3} ms, max {:.3} ms",

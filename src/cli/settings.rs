@@ -32,41 +32,43 @@ pub struct SettingsArgs {
     pub reality: RealityArgs,
 }
 
+/// The help heading of the world's options.
+const WORLD: &str = "The world is not the model";
+
 /// The true arm and its imperfections: the preset's `[plant]`, `[noise]`,
 /// `[disturbance]` and `[learning]` tables from the command line.
 #[derive(Debug, Args, Clone, Default)]
-#[command(next_help_heading = "The world is not the model")]
 pub struct RealityArgs {
     /// How the true arm differs from the model, e.g. `mass=+20%,com=-5%,length=+1%`,
     /// `mass=[+20%,0,0,-10%]` or `random=0.2` (kinds: mass, com, inertia, damping,
     /// length; `none`: exact).
-    #[arg(long, value_name = "SPEC", value_parser = parse_plant_error)]
+    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = parse_plant_error)]
     pub plant_error: Option<PlantError>,
     /// The seed of `random=` in --plant-error.
-    #[arg(long, value_name = "N")]
+    #[arg(long, help_heading = WORLD, value_name = "N")]
     pub plant_seed: Option<u64>,
     /// σ of the noise on the measured endpoint position, per axis [m].
-    #[arg(long, value_name = "M")]
+    #[arg(long, help_heading = WORLD, value_name = "M")]
     pub noise_x: Option<f64>,
     /// σ of the noise on the measured endpoint velocity, per axis [m/s].
-    #[arg(long, value_name = "M_PER_S")]
+    #[arg(long, help_heading = WORLD, value_name = "M_PER_S")]
     pub noise_xdot: Option<f64>,
     /// The seed of the sensor noise (fresh each trial, the same for the same seed).
-    #[arg(long, value_name = "N")]
+    #[arg(long, help_heading = WORLD, value_name = "N")]
     pub noise_seed: Option<u64>,
     /// A force on the endpoint: `const=FX,FY` [N], `curl=B` [N·s/m] (F = B (ẏ, −ẋ)),
     /// `random=SIGMA` [N] (a new constant force each trial), several joined by `;`, or
     /// `none`.
-    #[arg(long, value_name = "SPEC")]
+    #[arg(long, help_heading = WORLD, value_name = "SPEC")]
     pub disturbance: Option<String>,
     /// The seed of `random=` in --disturbance.
-    #[arg(long, value_name = "N")]
+    #[arg(long, help_heading = WORLD, value_name = "N")]
     pub disturbance_seed: Option<u64>,
     /// γ, the forgetting factor of learning: v ← (1 − γ) v − Φ Δẋ (0 ≤ γ < 1).
-    #[arg(long, value_name = "GAMMA")]
+    #[arg(long, help_heading = WORLD, value_name = "GAMMA")]
     pub forget: Option<f64>,
     /// A zero-phase low-pass Q-filter on the learned signal, cut-off [Hz].
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, help_heading = WORLD, value_name = "HZ")]
     pub q_filter: Option<f64>,
 }
 

@@ -2,6 +2,7 @@
 
 use crate::sim::paper::handwriting::HandwritingRun;
 use crate::sim::task::handwriting_presets;
+use crate::sim::task::reality::PlantError;
 use crate::sim::task::spec::CurveSpec;
 use crate::sim::task::written;
 use crate::sim::{Session4, SimError, task::presets};
@@ -39,6 +40,35 @@ pub fn time_runs<T, E>(
 /// Ideal signal + `trials` trials of the paper preset; returns the final RMS error [m].
 pub fn paper_experiment(trials: usize) -> Result<f64, SimError> {
     let mut s = Session4::new(&presets::paper())?;
+    s.run(trials)?;
+    Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
+}
+
+/// The worlds `bench` times the paper experiment in besides the paper's: what noise,
+/// disturbances and a true arm that is not the model cost.
+pub const WORLDS: [(&str, &str); 5] = [
+    ("noise σ_x = 0.1 mm, σ_v = 1 mm/s", "noise"),
+    ("constant force 1 N", "const"),
+    ("true arm mass +20 %", "mass"),
+    ("true arm lengths +1 % (the true arm's kernel)", "length"),
+    ("curl field 10 N·s/m (the true arm's kernel)", "curl"),
+];
+
+/// The paper experiment ([`paper_experiment`]) in world `key` of [`WORLDS`].
+pub fn world_experiment(key: &str, trials: usize) -> Result<f64, SimError> {
+    let mut settings = presets::paper();
+    match key {
+        "noise" => {
+            settings.noise.x = 1e-4;
+            settings.noise.x_dot = 1e-3;
+        }
+        "const" => settings.disturbance.constant = [1.0, 0.0],
+        "mass" => settings.plant.error = PlantError::of("mass", 0.2),
+        "length" => settings.plant.error = PlantError::of("length", 0.01),
+        "curl" => settings.disturbance.curl = 10.0,
+        _ => {}
+    }
+    let mut s = Session4::new(&settings)?;
     s.run(trials)?;
     Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
 }

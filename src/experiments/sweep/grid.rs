@@ -1,4 +1,5 @@
-//! The grid of a gain map: two axes, each one of κ, ζ1, ζ0, Φ, T or dt over a range,
+//! The grid of a gain map: two axes, each one of κ, ζ1, ζ0, Φ, T, dt or a parameter of the
+//! world (the mass error, the sensor noise, γ) over a range,
 //! linear or logarithmic, with a number of values; the rest of the settings stay.
 
 use std::fmt;
@@ -28,16 +29,32 @@ pub enum Param {
     Duration,
     /// `task.dt` [s].
     Dt,
+    /// The true arm's mass error, `plant.error` `mass=…` (a fraction: 0.2 is +20 %) [–].
+    #[serde(rename = "mass_error")]
+    MassError,
+    /// σ of the noise on the measured x, `noise.x` [m].
+    #[serde(rename = "noise_x")]
+    NoiseX,
+    /// σ of the noise on the measured ẋ, `noise.x_dot` [m/s].
+    #[serde(rename = "noise_xdot")]
+    NoiseXDot,
+    /// γ, the forgetting factor, `learning.forgetting` [–].
+    #[serde(rename = "forget")]
+    Forget,
 }
 
 impl Param {
-    pub const ALL: [Param; 6] = [
+    pub const ALL: [Param; 10] = [
         Param::Kappa,
         Param::Zeta1,
         Param::Zeta0,
         Param::Phi,
         Param::Duration,
         Param::Dt,
+        Param::MassError,
+        Param::NoiseX,
+        Param::NoiseXDot,
+        Param::Forget,
     ];
 
     /// The name on the command line and in the JSON.
@@ -49,6 +66,10 @@ impl Param {
             Param::Phi => "phi",
             Param::Duration => "T",
             Param::Dt => "dt",
+            Param::MassError => "mass_error",
+            Param::NoiseX => "noise_x",
+            Param::NoiseXDot => "noise_xdot",
+            Param::Forget => "forget",
         }
     }
 
@@ -61,6 +82,10 @@ impl Param {
             Param::Phi => "Φ",
             Param::Duration => "T",
             Param::Dt => "dt",
+            Param::MassError => "Δm/m",
+            Param::NoiseX => "σ_x",
+            Param::NoiseXDot => "σ_v",
+            Param::Forget => "γ",
         }
     }
 
@@ -68,9 +93,11 @@ impl Param {
     pub fn unit(self) -> &'static str {
         match self {
             Param::Kappa => "N/m",
-            Param::Zeta1 | Param::Zeta0 => "",
+            Param::Zeta1 | Param::Zeta0 | Param::MassError | Param::Forget => "",
             Param::Phi => "N·s/m",
             Param::Duration | Param::Dt => "s",
+            Param::NoiseX => "m",
+            Param::NoiseXDot => "m/s",
         }
     }
 
@@ -83,6 +110,10 @@ impl Param {
             Param::Phi => "gains.learning_gain",
             Param::Duration => "task.duration",
             Param::Dt => "task.dt",
+            Param::MassError => "plant.error",
+            Param::NoiseX => "noise.x",
+            Param::NoiseXDot => "noise.x_dot",
+            Param::Forget => "learning.forgetting",
         }
     }
 
@@ -98,6 +129,10 @@ impl Param {
             },
             Param::Duration => s.task.duration,
             Param::Dt => s.task.dt,
+            Param::MassError => s.plant.error.uniform("mass"),
+            Param::NoiseX => s.noise.x,
+            Param::NoiseXDot => s.noise.x_dot,
+            Param::Forget => s.learning.forgetting,
         }
     }
 
@@ -110,6 +145,29 @@ impl Param {
             Param::Phi => s.gains.learning_gain = LearningGain::Scalar(v),
             Param::Duration => s.task.duration = v,
             Param::Dt => s.task.dt = v,
+            Param::MassError => {
+                s.plant.error.scales[0] = Some(crate::sim::task::reality::Scale::All(v))
+            }
+            Param::NoiseX => s.noise.x = v,
+            Param::NoiseXDot => s.noise.x_dot = v,
+            Param::Forget => s.learning.forgetting = v,
+        }
+    }
+
+    /// The values the parameter can take, and what the check says of one outside:
+    /// (lowest, highest, whether the lowest itself is excluded, reason).
+    pub fn domain(self) -> (f64, f64, bool, &'static str) {
+        match self {
+            Param::Kappa
+            | Param::Zeta1
+            | Param::Zeta0
+            | Param::Phi
+            | Param::Duration
+            | Param::Dt => (0.0, f64::INFINITY, true, "the parameter must be positive"),
+            Param::MassError => (-0.9, 0.9, false, "a mass error lies within ±0.9 (±90 %)"),
+            Param::NoiseX => (0.0, 0.1, false, "σ_x lies between 0 and 0.1 m"),
+            Param::NoiseXDot => (0.0, 10.0, false, "σ_v lies between 0 and 10 m/s"),
+            Param::Forget => (0.0, 0.99, false, "γ lies between 0 and 0.99"),
         }
     }
 
@@ -139,9 +197,14 @@ impl FromStr for Param {
             "phi" | "Φ" | "learning_gain" | "learning-gain" => Param::Phi,
             "T" | "duration" => Param::Duration,
             "dt" => Param::Dt,
+            "mass_error" | "mass-error" => Param::MassError,
+            "noise_x" | "noise-x" => Param::NoiseX,
+            "noise_xdot" | "noise-xdot" => Param::NoiseXDot,
+            "forget" | "gamma" | "γ" => Param::Forget,
             other => {
                 return Err(format!(
-                    "unknown parameter `{other}`: expected one of kappa, zeta1, zeta0, phi, T, dt"
+                    "unknown parameter `{other}`: expected one of kappa, zeta1, zeta0, phi, T, dt, \
+                     mass_error, noise_x, noise_xdot, forget"
                 ));
             }
         };
@@ -200,6 +263,13 @@ impl Axis {
         }
         if self.scale == Scale::Log && self.min <= 0.0 {
             return Err(("a log axis needs a positive range (min > 0)", self.min));
+        }
+        let (lo, hi, open, reason) = self.param.domain();
+        if self.min < lo || (open && self.min <= lo) {
+            return Err((reason, self.min));
+        }
+        if self.max > hi {
+            return Err((reason, self.max));
         }
         if self.count == 0 || self.count > MAX_COUNT {
             return Err(("the count must be between 1 and 256", self.count as f64));

@@ -39,7 +39,8 @@ pub const DEFAULT_Y: &str = "phi=0.5:50:log:16";
 #[derive(Debug, Args, Clone)]
 pub struct SweepCli {
     /// The x axis: NAME=MIN:MAX:lin|log:COUNT, NAME one of kappa (κ, N/m), zeta1 (ζ1),
-    /// zeta0 (ζ0), phi (Φ, N·s/m), T (s), dt (s); COUNT 1 ..= 256.
+    /// zeta0 (ζ0), phi (Φ, N·s/m), T (s), dt (s), mass_error (the true arm's, 0.2 = +20 %),
+    /// noise_x (σ on x, m), noise_xdot (σ on dx/dt, m/s), forget (γ); COUNT 1 ..= 256.
     #[arg(long, value_parser = parse_axis, default_value = DEFAULT_X)]
     pub x: Axis,
     /// The y axis, as --x.
@@ -161,8 +162,7 @@ impl JobMode for Sweep {
     const BLURB: &'static str = "Where does the learning of eq. (41) converge, how fast, and \
          where does it fail? Every cell is a whole learning experiment (ideal signal and N \
          trials) with its gains.";
-    const ABOUT: &'static str =
-        "The gain map: a grid of learning experiments over two of κ, ζ1, ζ0, Φ, T, dt.";
+    const ABOUT: &'static str = "The gain map: a grid of learning experiments over two of κ, ζ1, ζ0, Φ, T, dt, the mass error, the sensor noise and γ.";
     /// Every cell learns with the learning settings, gravity included.
     const LEAVES_GRAVITY_OUT: bool = false;
 

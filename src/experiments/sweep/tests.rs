@@ -244,3 +244,31 @@ fn the_report_and_files_say_what_the_map_shows() {
     let img = image::load_from_memory(&png).unwrap();
     assert!(img.width() > 100 && img.height() > 100);
 }
+
+#[test]
+fn the_world_can_be_an_axis_and_its_domain_is_checked() {
+    use crate::experiments::sweep::grid::parse_axis;
+    let a: Axis = parse_axis("mass_error=-0.2:0.2:lin:3").unwrap();
+    let mut s = presets::paper();
+    a.param.set(&mut s, 0.2);
+    assert_eq!(s.plant.error.uniform("mass"), 0.2);
+    assert_eq!(a.param.get(&s), 0.2);
+    for p in ["noise_x", "noise_xdot", "forget"] {
+        let a = parse_axis(&format!("{p}=0:0.01:lin:2")).unwrap();
+        a.param.set(&mut s, 0.01);
+        assert_eq!(a.param.get(&s), 0.01, "{p}");
+    }
+    for (bad, says) in [
+        ("mass_error=-2:0.5:lin:3", "±0.9"),
+        ("noise_x=-1e-3:1e-3:lin:3", "σ_x"),
+        ("forget=0:1.5:lin:3", "γ"),
+        ("kappa=-5:5:lin:3", "positive"),
+        ("zeta1=0:5:lin:3", "positive"),
+    ] {
+        let e = parse_axis(bad)
+            .map(|a| a.validate("--x"))
+            .unwrap_or_else(Err);
+        let e = e.unwrap_err();
+        assert!(e.contains(says), "{bad}: {e}");
+    }
+}

@@ -65,12 +65,17 @@ fn axis_ui(ui: &mut egui::Ui, name: &str, a: &mut Axis, note: &mut Option<String
                     if ui.selectable_value(&mut a.param, p, p.label()).changed() {
                         // A new parameter: its paper value ÷ 10 … × 10 (T and dt narrower).
                         let v = p.get(&presets::paper());
-                        (a.min, a.max) = match p {
-                            Param::Duration => (0.5 * v, 2.0 * v),
-                            Param::Dt => (0.5 * v, 10.0 * v),
-                            _ => (0.1 * v, 10.0 * v),
+                        // The world's parameters are zero in the paper: a linear range
+                        // from there.
+                        (a.min, a.max, a.scale) = match p {
+                            Param::Duration => (0.5 * v, 2.0 * v, Scale::Log),
+                            Param::Dt => (0.5 * v, 10.0 * v, Scale::Log),
+                            Param::MassError => (-0.5, 0.5, Scale::Linear),
+                            Param::NoiseX => (0.0, 1e-3, Scale::Linear),
+                            Param::NoiseXDot => (0.0, 0.02, Scale::Linear),
+                            Param::Forget => (0.0, 0.2, Scale::Linear),
+                            _ => (0.1 * v, 10.0 * v, Scale::Log),
                         };
-                        a.scale = Scale::Log;
                         changed = true;
                     }
                 }
