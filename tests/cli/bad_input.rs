@@ -77,6 +77,64 @@ const CASES: &[Case] = &[
         0,
         &["note", "--compensation full", "gravity"],
     ),
+    // The world outside the paper's: specs and sizes named.
+    (
+        &["run", "--plant-error", "mass=+20"],
+        2,
+        &["--plant-error", "percentage"],
+    ),
+    (
+        &["run", "--plant-error", "length=-100%"],
+        2,
+        &["--plant-error", "±90"],
+    ),
+    (
+        &["run", "--plant-error", "weight=+5%"],
+        2,
+        &["--plant-error", "unknown kind"],
+    ),
+    (
+        &["run", "--plant-error", "mass=NaN%"],
+        2,
+        &["--plant-error"],
+    ),
+    (
+        &["run", "--plant-error", "mass=[+1%,0]"],
+        1,
+        &["plant.error", "2 entries"],
+    ),
+    (&["run", "--noise-x", "-1e-3"], 1, &["noise.x", "negative"]),
+    (&["run", "--noise-xdot", "NaN"], 1, &["noise.x_dot", "NaN"]),
+    (
+        &["run", "--disturbance", "wind=3"],
+        1,
+        &["--disturbance", "unknown disturbance"],
+    ),
+    (
+        &["run", "--disturbance", "const=1e9,0"],
+        1,
+        &["--disturbance", "100 N"],
+    ),
+    (
+        &["run", "--forget", "1"],
+        1,
+        &["learning.forgetting", "[0, 1)"],
+    ),
+    (
+        &["run", "--q-filter", "1e6"],
+        1,
+        &["learning.q_filter_hz", "Nyquist"],
+    ),
+    (
+        &["sweep", "--x", "mass_error=-2:0.5:lin:3"],
+        2,
+        &["--x", "±0.9"],
+    ),
+    (
+        &["handwriting", "--noise-x", "1e-4"],
+        1,
+        &["--noise-x", "handwriting"],
+    ),
 ];
 
 #[cfg(feature = "app")]

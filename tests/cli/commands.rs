@@ -215,3 +215,61 @@ fn gravity_flags_put_any_preset_in_a_vertical_plane() {
         text(&bad.stderr)
     );
 }
+
+#[test]
+fn run_in_another_world_writes_the_true_arm_and_the_measured_error() {
+    let out = bernstein(&[
+        "run",
+        "--trials",
+        "3",
+        "--plant-error",
+        "mass=+20%,length=[+1%,0,0,0]",
+        "--noise-x",
+        "1e-4",
+        "--noise-seed",
+        "5",
+        "--disturbance",
+        "curl=5",
+        "--json",
+        "-",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let masses = v["plant"]["true_arm"]["masses"].as_array().unwrap();
+    let model = v["params"]["arm"]["masses"].as_array().unwrap();
+    for (t, m) in masses.iter().zip(model) {
+        assert_eq!(t.as_f64().unwrap(), m.as_f64().unwrap() * 1.2);
+    }
+    assert_eq!(
+        v["params"]["plant"]["error"],
+        "mass=+20%,length=[+1%,+0%,+0%,+0%]"
+    );
+    assert_eq!(v["noise"]["x"], 1e-4);
+    assert_eq!(v["disturbance"]["curl"], 5.0);
+    assert!(v["model_ideal"]["rms_diff_from_true"].as_f64().unwrap() > 0.0);
+    for t in v["trials"].as_array().unwrap() {
+        assert!(t["rms_pos_err_measured"].as_f64().unwrap() > 0.0);
+    }
+    // The table has the measured column; the paper's world has neither.
+    assert!(text(&out.stderr).contains("measured [mm]"));
+    let paper = bernstein(&["run", "--trials", "1", "--json", "-"]);
+    let p: serde_json::Value = serde_json::from_slice(&paper.stdout).unwrap();
+    for key in ["plant", "noise", "disturbance", "learning", "model_ideal"] {
+        assert!(p.get(key).is_none(), "{key} in the paper's JSON");
+    }
+    assert!(p["trials"][0].get("rms_pos_err_measured").is_none());
+    assert!(p["params"].get("plant").is_none());
+}
+
+#[test]
+fn the_model_based_modes_note_that_they_leave_the_world_out() {
+    let out = bernstein(&["reach", "--plant-error", "mass=+20%"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("runs the model's arm"),
+        "{}",
+        text(&out.stderr)
+    );
+    let out = bernstein(&["contrast", "--plant-error", "mass=+20%"]);
+    assert!(!text(&out.stderr).contains("runs the model's arm"));
+}

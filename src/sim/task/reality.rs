@@ -550,7 +550,14 @@ mod tests {
 
     #[test]
     fn the_true_arm_scales_each_kind_and_the_seed_draws_the_same_arm() {
-        let nominal = crate::sim::task::presets::paper().arm;
+        // An arm of four links (the numbers of the paper's preset).
+        let nominal = ArmParams {
+            lengths: vec![0.28, 0.28, 0.095, 0.09],
+            masses: vec![1.96, 1.12, 0.395, 0.025],
+            com: vec![0.122, 0.120, 0.048, 0.041],
+            inertias: vec![0.0159, 0.0081, 3.1e-4, 1.7e-5],
+            joint_damping: vec![0.862, 0.569, 0.129, 0.0356],
+        };
         let e: PlantError = "mass=+20%,length=[+1%,0,0,-1%]".parse().unwrap();
         let t = e.true_params(&nominal, 0).unwrap();
         for j in 0..4 {
