@@ -49,8 +49,10 @@ impl TrialWorld {
             w.noise_x.reserve(n);
             w.noise_x_dot.reserve(n);
             for _ in 0..n {
-                let x = Vector2::new(rng.normal(), rng.normal()) * sx;
-                let v = Vector2::new(rng.normal(), rng.normal()) * sv;
+                let (a, b) = rng.normal_pair();
+                let (c, d) = rng.normal_pair();
+                let x = Vector2::new(a, b) * sx;
+                let v = Vector2::new(c, d) * sv;
                 w.noise_x.push(x);
                 w.noise_x_dot.push(v);
             }

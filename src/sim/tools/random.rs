@@ -51,6 +51,15 @@ impl XorShift {
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
 
+    /// Two independent standard normals from one Box–Muller draw (its cosine and sine).
+    pub fn normal_pair(&mut self) -> (f64, f64) {
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+        (r * c, r * s)
+    }
+
     /// A random unit vector in R^n (uniform on the sphere).
     pub fn unit_vector<const N: usize>(&mut self) -> SVector<f64, N> {
         // A draw of norm ≈ 0 has probability ≈ 0; the bound keeps the loop finite anyway.
@@ -83,5 +92,17 @@ mod tests {
             "{mean} {var}"
         );
         assert_ne!(XorShift::new(0).next_u64(), 0);
+        // The pairs: both halves standard normal and uncorrelated.
+        let mut c = XorShift::new(9);
+        let pairs: Vec<(f64, f64)> = (0..20_000).map(|_| c.normal_pair()).collect();
+        let n = pairs.len() as f64;
+        for half in [0, 1] {
+            let v: Vec<f64> = pairs.iter().map(|p| if half == 0 { p.0 } else { p.1 }).collect();
+            let mean = v.iter().sum::<f64>() / n;
+            let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n;
+            assert!(mean.abs() < 0.03 && (var - 1.0).abs() < 0.05, "{mean} {var}");
+        }
+        let cov = pairs.iter().map(|p| p.0 * p.1).sum::<f64>() / n;
+        assert!(cov.abs() < 0.03, "{cov}");
     }
 }
