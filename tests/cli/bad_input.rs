@@ -131,9 +131,19 @@ const CASES: &[Case] = &[
         &["--x", "±0.9"],
     ),
     (
-        &["handwriting", "--noise-x", "1e-4"],
+        &["handwriting", "--forget", "0.1"],
         1,
-        &["--noise-x", "handwriting"],
+        &["--forget", "handwriting"],
+    ),
+    (
+        &["handwriting", "--plant-error", "length=+1%"],
+        1,
+        &["plant.error", "lengths"],
+    ),
+    (
+        &["handwriting", "--noise-force", "-1"],
+        1,
+        &["noise.force", "negative"],
     ),
 ];
 

@@ -275,3 +275,50 @@ fn bad_worlds_are_refused_naming_the_field() {
         assert!(e.contains(says), "{table}: {e}");
     }
 }
+
+#[test]
+fn handwriting_learns_on_a_heavier_arm_and_its_noise_is_seeded() {
+    use bernstein::sim::paper::handwriting::HandwritingRun;
+    use bernstein::sim::task::handwriting_presets;
+    let base = handwriting_presets::default_settings();
+    let mut heavy = base.clone();
+    heavy.plant.error = "mass=+20%".parse().unwrap();
+    let mut a = HandwritingRun::new(&base).unwrap();
+    let mut b = HandwritingRun::new(&heavy).unwrap();
+    // The true arm's ideal signal is another (gravity and inertia are 20 % larger).
+    let gap = rms_diff3(&a.ideal.v, &b.ideal.v);
+    assert!(gap > 1e-3, "{gap}");
+    a.run(10).unwrap();
+    b.run(10).unwrap();
+    let (ma, mb) = (a.metrics(), b.metrics());
+    assert!(
+        mb[9].rms_tangential_err < 0.01 * mb[0].rms_tangential_err,
+        "{mb:?}"
+    );
+    assert!(mb[9].rms_v_err < 0.2 * mb[0].rms_v_err);
+    assert_ne!(ma[9], mb[9]);
+    // Noise on the force sensor: seeded and fresh every trial; learning still works.
+    let mut noisy = base.clone();
+    noisy.noise.force = 0.05;
+    noisy.noise.x_dot = 1e-3;
+    noisy.noise.seed = 2;
+    let run = |s: &bernstein::sim::task::handwriting::HandwritingSettings| {
+        let mut r = HandwritingRun::new(s).unwrap();
+        r.run(5).unwrap();
+        r.metrics()
+    };
+    let (n1, n2) = (run(&noisy), run(&noisy));
+    assert_eq!(n1, n2);
+    noisy.noise.seed = 3;
+    assert_ne!(run(&noisy), n1);
+    assert!(n1[4].rms_tangential_err < 0.1 * n1[0].rms_tangential_err);
+}
+
+fn rms_diff3(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    let s: f64 = a
+        .iter()
+        .zip(b)
+        .map(|(p, q)| (0..3).map(|i| (p[i] - q[i]).powi(2)).sum::<f64>())
+        .sum();
+    (s / a.len() as f64).sqrt()
+}

@@ -87,6 +87,9 @@ pub struct HandwritingOptions {
     /// ψ of eq. (77), in (0, 1).
     #[arg(long)]
     pub force_gain: Option<f64>,
+    /// σ of the noise on the measured pressing force [N] (what σ_k learns from).
+    #[arg(long, value_name = "N")]
+    pub noise_force: Option<f64>,
     /// Write `ideal.csv` and one `trial-<k>.csv` per trial (SI units) into this
     /// directory, as `run --csv` does.
     #[arg(long = "csv", id = "csv_dir", value_name = "DIR")]
@@ -151,29 +154,39 @@ impl FromArgMatches for HandwritingCli {
                     ))
                 })?;
         }
-        // The world options of the planar learning settings: the handwriting task has a
-        // model of its own and no true arm beside it.
-        for id in [
-            "plant_error",
-            "plant_seed",
-            "noise_x",
-            "noise_xdot",
-            "noise_seed",
-            "disturbance",
-            "disturbance_seed",
-            "forget",
-            "q_filter",
-        ] {
-            if m.try_contains_id(id).unwrap_or(false)
+        // The world: the true arm (its masses, centres of mass, inertias, damping) and
+        // the sensors' noise; the planar disturbances and learning options have no
+        // meaning here.
+        let given = |id: &str| {
+            m.try_contains_id(id).unwrap_or(false)
                 && m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
-            {
+        };
+        for id in ["disturbance", "disturbance_seed", "forget", "q_filter"] {
+            if given(id) {
                 return Err(usage(format!(
-                    "--{}: handwriting runs its own model of the arm on the surface; the true \
-                     arm, noise and disturbance options are for the planar experiments (run, \
-                     sweep, contrast, variability)",
+                    "--{}: not in handwriting (its world is the true arm, --plant-error, and \
+                     the sensor noise, --noise-x, --noise-xdot, --noise-force)",
                     id.replace('_', "-")
                 )));
             }
+        }
+        if let Some(e) = common::<crate::sim::task::reality::PlantError>(m, "plant_error") {
+            s.plant.error = e;
+        }
+        if let Some(n) = common::<u64>(m, "plant_seed") {
+            s.plant.seed = n;
+        }
+        if let Some(v) = common::<f64>(m, "noise_x") {
+            s.noise.x = v;
+        }
+        if let Some(v) = common::<f64>(m, "noise_xdot") {
+            s.noise.x_dot = v;
+        }
+        if let Some(n) = common::<u64>(m, "noise_seed") {
+            s.noise.seed = n;
+        }
+        if let Some(v) = opts.noise_force {
+            s.noise.force = v;
         }
         if let Some(f) = opts.pressing_force {
             s.task.pressing_force = crate::sim::task::handwriting::PressingForce::Constant(f);

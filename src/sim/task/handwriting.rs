@@ -16,6 +16,7 @@ use nalgebra::{Matrix3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 use super::curve::Curve;
+use super::reality::{NoiseSettings, PlantSettings};
 use super::settings::step_count;
 use super::spec::CurveSpec;
 use crate::sim::error::{SimError, require_finite, require_positive};
@@ -186,6 +187,13 @@ pub struct HandwritingSettings {
     pub task: HandwritingTaskSettings,
     #[serde(default)]
     pub gravity: GravitySettings,
+    /// The true arm, when it is not the model (`arm`): its masses, centres of mass,
+    /// inertias and damping; absent: it is.
+    #[serde(default, skip_serializing_if = "PlantSettings::is_exact")]
+    pub plant: PlantSettings,
+    /// Noise on the measured x, ẋ and pressing force; absent: perfect sensors.
+    #[serde(default, skip_serializing_if = "NoiseSettings::is_off")]
+    pub noise: NoiseSettings,
 }
 
 /// x_d, ẋ_d, ẍ_d in E³.
@@ -289,7 +297,19 @@ impl HandwritingTask {
     /// Validates `settings` (every error names its field) and samples the target.
     pub fn new(settings: &HandwritingSettings) -> Result<Self, SimError> {
         let s = settings;
-        let arm = SpatialArm::new(&s.arm)?;
+        s.noise.check()?;
+        // The task integrates the true arm: the controller needs of it only J (the
+        // lengths, which a model error here leaves alone) and its gravity compensation,
+        // computed for the arm that moves.
+        let arm = if s.plant.is_exact() {
+            SpatialArm::new(&s.arm)?
+        } else {
+            let p = s.plant.error.true_spatial_params(&s.arm, s.plant.seed)?;
+            SpatialArm::new(&p).map_err(|e| SimError::Preset {
+                name: "plant.error".into(),
+                message: format!("the true arm is not an arm: {e}"),
+            })?
+        };
         let surface: Arc<dyn Surface> = Arc::from(s.surface.build()?);
         let g = &s.gains;
         let stiffness = require_positive("gains.stiffness", g.stiffness)?;
@@ -447,6 +467,8 @@ impl HandwritingSettings {
                 compensation: Compensation::Full,
                 initial_feedforward: InitialFeedforward::Hold,
             },
+            plant: PlantSettings::default(),
+            noise: NoiseSettings::default(),
         }
     }
 }

@@ -15,6 +15,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::sim::error::{SimError, require_finite};
 use crate::sim::mechanics::arm::ArmParams;
+use crate::sim::mechanics::spatial::SpatialArmParams;
 use crate::sim::tools::random::XorShift;
 
 /// The kinds of arm parameter a model error can scale, in spec order.
@@ -121,6 +122,60 @@ impl PlantError {
             }
         }
         // The centre of mass stays on its link when both change.
+        for (c, l) in out.com.iter_mut().zip(&out.lengths) {
+            *c = c.min(*l);
+        }
+        Ok(out)
+    }
+}
+
+impl PlantError {
+    /// The true handwriting arm's parameters from the model's: masses, centres of mass,
+    /// inertias (transverse and axial) and damping as [`PlantError::true_params`]; a
+    /// length error is refused (the handwriting loop maps the force through the arm's own
+    /// Jacobian).
+    pub fn true_spatial_params(
+        &self,
+        nominal: &SpatialArmParams,
+        seed: u64,
+    ) -> Result<SpatialArmParams, SimError> {
+        if self.scales[4].as_ref().is_some_and(|s| !s.is_zero()) {
+            return Err(SimError::Preset {
+                name: "plant.error".into(),
+                message: "handwriting models errors of mass, com, inertia and damping; \
+                          not of the link lengths"
+                    .into(),
+            });
+        }
+        let mut rng = XorShift::stream(seed, TRUE_ARM_STREAM, 0);
+        let mut out = nominal.clone();
+        let lists: [(usize, &mut Vec<f64>); 5] = [
+            (0, &mut out.masses),
+            (1, &mut out.com),
+            (2, &mut out.inertias),
+            (2, &mut out.axial_inertias),
+            (3, &mut out.joint_damping),
+        ];
+        for (k, list) in lists {
+            if let Some(Scale::PerJoint(v)) = &self.scales[k]
+                && v.len() != list.len()
+            {
+                return Err(SimError::WrongLength {
+                    field: format!("plant.error ({})", ERROR_KINDS[k]),
+                    got: v.len(),
+                    expected: list.len(),
+                });
+            }
+            for (j, p) in list.iter_mut().enumerate() {
+                let e = self.scales[k].as_ref().map_or(0.0, |s| s.at(j));
+                let r = if self.random > 0.0 {
+                    self.random * (2.0 * rng.uniform() - 1.0)
+                } else {
+                    0.0
+                };
+                *p *= (1.0 + e) * (1.0 + r);
+            }
+        }
         for (c, l) in out.com.iter_mut().zip(&out.lengths) {
             *c = c.min(*l);
         }

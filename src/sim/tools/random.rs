@@ -97,10 +97,16 @@ mod tests {
         let pairs: Vec<(f64, f64)> = (0..20_000).map(|_| c.normal_pair()).collect();
         let n = pairs.len() as f64;
         for half in [0, 1] {
-            let v: Vec<f64> = pairs.iter().map(|p| if half == 0 { p.0 } else { p.1 }).collect();
+            let v: Vec<f64> = pairs
+                .iter()
+                .map(|p| if half == 0 { p.0 } else { p.1 })
+                .collect();
             let mean = v.iter().sum::<f64>() / n;
             let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n;
-            assert!(mean.abs() < 0.03 && (var - 1.0).abs() < 0.05, "{mean} {var}");
+            assert!(
+                mean.abs() < 0.03 && (var - 1.0).abs() < 0.05,
+                "{mean} {var}"
+            );
         }
         let cov = pairs.iter().map(|p| p.0 * p.1).sum::<f64>() / n;
         assert!(cov.abs() < 0.03, "{cov}");

@@ -12,6 +12,7 @@ use crate::sim::error::SimError;
 use crate::sim::mechanics::fused::Madd;
 use crate::sim::mechanics::spatial::abs_to_relative;
 use crate::sim::task::handwriting::HandwritingTask;
+use crate::sim::tools::random::XorShift;
 use crate::sim::tools::surface::Surface;
 
 /// The numbers of one trial (SI units).
@@ -95,31 +96,94 @@ pub fn run_trial(
         sigma_next: Vec::with_capacity(n + 1),
         ..HandwritingTrial::default()
     };
+    let noise = SensorNoise::draw(task, trial);
+    // Noise on the measured x and ẋ enters the PD loop as a change of the feedforward,
+    // as in the planar loop (`paper::world`).
+    let applied: Vec<Vector3<f64>>;
+    let v_loop = match &noise {
+        Some(n) => {
+            let kd = task.damping_ratio * task.stiffness.sqrt();
+            applied = (0..=task.steps)
+                .map(|i| v[i] - n.x[i] * task.stiffness - n.x_dot[i] * kd)
+                .collect();
+            &applied[..]
+        }
+        None => v,
+    };
     on_surface(
         task,
         TrialLoop {
-            v,
+            v: v_loop,
             sigma,
             rec: &mut rec,
         },
     )?;
-    // Learning, eq. (77).
+    // Learning, eq. (77), from what the sensors measured.
     let phi_gain = task.learning_gain;
     let psi = task.force_gain;
-    let samples = task.target.iter().step_by(2).zip(&rec.x_dot).zip(v);
-    rec.v_next.extend(
-        samples.map(|((p, xd), v)| -> [f64; 3] {
-            (v - phi_gain * (Vector3::from(*xd) - p.xd)).into()
-        }),
-    );
-    let forces = task.pressing_force.iter().zip(&rec.force).zip(sigma);
-    rec.sigma_next
-        .extend(forces.map(|((fd, f), s)| s + psi * (fd - f)));
+    match &noise {
+        None => {
+            let samples = task.target.iter().step_by(2).zip(&rec.x_dot).zip(v);
+            rec.v_next.extend(samples.map(|((p, xd), v)| -> [f64; 3] {
+                (v - phi_gain * (Vector3::from(*xd) - p.xd)).into()
+            }));
+            let forces = task.pressing_force.iter().zip(&rec.force).zip(sigma);
+            rec.sigma_next
+                .extend(forces.map(|((fd, f), s)| s + psi * (fd - f)));
+        }
+        Some(n) => {
+            for i in 0..=task.steps {
+                let dxd = Vector3::from(rec.x_dot[i]) + n.x_dot[i] - task.target[2 * i].xd;
+                rec.v_next.push((v[i] - phi_gain * dxd).into());
+                let f = rec.force[i] + n.force[i];
+                rec.sigma_next
+                    .push(sigma[i] + psi * (task.pressing_force[i] - f));
+            }
+        }
+    }
     rec.v = v.iter().map(|p| (*p).into()).collect();
     rec.sigma = sigma.to_vec();
     rec.metrics = metrics(task, ideal, &rec, trial);
     Ok(rec)
 }
+
+/// The noise of one trial's sensors at each sample: on x [m], ẋ [m/s] and the pressing
+/// force [N], fresh every trial, from the noise seed and the trial's number.
+struct SensorNoise {
+    x: Vec<Vector3<f64>>,
+    x_dot: Vec<Vector3<f64>>,
+    force: Vec<f64>,
+}
+
+impl SensorNoise {
+    /// `None` without noise.
+    fn draw(task: &HandwritingTask, trial: usize) -> Option<Self> {
+        let s = &task.settings.noise;
+        if s.is_off() {
+            return None;
+        }
+        let mut rng = XorShift::stream(s.seed, HANDWRITING_NOISE, trial as u64);
+        let n = task.steps + 1;
+        let mut out = SensorNoise {
+            x: Vec::with_capacity(n),
+            x_dot: Vec::with_capacity(n),
+            force: Vec::with_capacity(n),
+        };
+        for _ in 0..n {
+            let (a, b) = rng.normal_pair();
+            let (c, d) = rng.normal_pair();
+            let (e, f) = rng.normal_pair();
+            let (g, _) = rng.normal_pair();
+            out.x.push(Vector3::new(a, b, c) * s.x);
+            out.x_dot.push(Vector3::new(d, e, f) * s.x_dot);
+            out.force.push(g * s.force);
+        }
+        Some(out)
+    }
+}
+
+/// The stream of [`XorShift::stream`] handwriting's sensor noise is drawn from.
+const HANDWRITING_NOISE: u64 = 4;
 
 fn rms(sum_sq: f64, n: usize) -> f64 {
     (sum_sq / n.max(1) as f64).sqrt()
