@@ -218,23 +218,15 @@ impl<M: JobModeView> ModeView for JobView<M> {
                 }
             });
         ui.add_space(6.0);
-        if let Some(note) = world_note(M::RUNS_THE_WORLD, base) {
-            ui.label(
-                egui::RichText::new(format!(
-                    "The learning settings' world is not the model; {note}."
-                ))
-                .small()
-                .color(ui::WARN),
-            );
-        }
-        if let Some(note) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
-            ui.label(
-                egui::RichText::new(format!(
-                    "The learning settings put the arm in a vertical plane; {note}."
-                ))
-                .small()
-                .color(ui::WARN),
-            );
+        // What the learning settings hold that this experiment leaves out.
+        let notes = [
+            world_note(M::RUNS_THE_WORLD, base)
+                .map(|n| format!("The learning settings' world is not the model; {n}.")),
+            gravity_note(M::LEAVES_GRAVITY_OUT, base)
+                .map(|n| format!("The learning settings put the arm in a vertical plane; {n}.")),
+        ];
+        for note in notes.into_iter().flatten() {
+            ui.label(egui::RichText::new(note).small().color(ui::WARN));
         }
         ui.label(
             egui::RichText::new(

@@ -113,6 +113,20 @@ pub(crate) struct ConstrainedPosture<const N: usize> {
     pub ok: bool,
 }
 
+/// The inverse of a 2 × 2 matrix (rows) and whether it exists: a determinant that is
+/// finite and not below 1e-300 in magnitude.
+#[inline(always)]
+pub(crate) fn inverse_2x2(m: &[[f64; 2]; 2]) -> ([[f64; 2]; 2], bool) {
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    let r = 1.0 / det;
+    // |det| > 1e-300 rejects NaN and a singular matrix, r ≠ 0 an infinite det.
+    let ok = (det.abs() > 1e-300) & (r.abs() > 0.0);
+    (
+        [[m[1][1] * r, -m[0][1] * r], [-m[1][0] * r, m[0][0] * r]],
+        ok,
+    )
+}
+
 impl<const N: usize> Plant<N> {
     pub fn new(arm: Arm<N>, zeta0: f64) -> Self {
         let c0 = std::array::from_fn(|i| zeta0 * arm.joint_damping[i]);
@@ -240,11 +254,8 @@ impl<const N: usize> Plant<N> {
             m[1][0] += p.jy[i] * yx[i];
             m[1][1] += p.jy[i] * yy[i];
         }
-        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        let r = 1.0 / det;
-        // |det| > 1e-300 rejects NaN and a singular matrix, r ≠ 0 an infinite det.
-        let ok = p.ok & (det.abs() > 1e-300) & (r.abs() > 0.0);
-        let m_inv = [[m[1][1] * r, -m[0][1] * r], [-m[1][0] * r, m[0][0] * r]];
+        let (m_inv, invertible) = inverse_2x2(&m);
+        let ok = p.ok & invertible;
         ConstrainedPosture {
             p,
             yx,

@@ -92,35 +92,17 @@ impl PlantError {
     /// The true arm's parameters from the model's: each scaled by its error and, with
     /// `random`, by a draw from `seed` (the same seed, the same arm).
     pub fn true_params(&self, nominal: &ArmParams, seed: u64) -> Result<ArmParams, SimError> {
-        let mut rng = XorShift::stream(seed, TRUE_ARM_STREAM, 0);
         let mut out = nominal.clone();
-        let lists: [&mut Vec<f64>; 5] = [
-            &mut out.masses,
-            &mut out.com,
-            &mut out.inertias,
-            &mut out.joint_damping,
-            &mut out.lengths,
-        ];
-        for (k, list) in lists.into_iter().enumerate() {
-            if let Some(Scale::PerJoint(v)) = &self.scales[k]
-                && v.len() != list.len()
-            {
-                return Err(SimError::WrongLength {
-                    field: format!("plant.error ({})", ERROR_KINDS[k]),
-                    got: v.len(),
-                    expected: list.len(),
-                });
-            }
-            for (j, p) in list.iter_mut().enumerate() {
-                let e = self.scales[k].as_ref().map_or(0.0, |s| s.at(j));
-                let r = if self.random > 0.0 {
-                    self.random * (2.0 * rng.uniform() - 1.0)
-                } else {
-                    0.0
-                };
-                *p *= (1.0 + e) * (1.0 + r);
-            }
-        }
+        self.scale(
+            seed,
+            [
+                (0, &mut out.masses),
+                (1, &mut out.com),
+                (2, &mut out.inertias),
+                (3, &mut out.joint_damping),
+                (4, &mut out.lengths),
+            ],
+        )?;
         // The centre of mass stays on its link when both change.
         for (c, l) in out.com.iter_mut().zip(&out.lengths) {
             *c = c.min(*l);
@@ -147,15 +129,33 @@ impl PlantError {
                     .into(),
             });
         }
-        let mut rng = XorShift::stream(seed, TRUE_ARM_STREAM, 0);
         let mut out = nominal.clone();
-        let lists: [(usize, &mut Vec<f64>); 5] = [
-            (0, &mut out.masses),
-            (1, &mut out.com),
-            (2, &mut out.inertias),
-            (2, &mut out.axial_inertias),
-            (3, &mut out.joint_damping),
-        ];
+        self.scale(
+            seed,
+            [
+                (0, &mut out.masses),
+                (1, &mut out.com),
+                (2, &mut out.inertias),
+                (2, &mut out.axial_inertias),
+                (3, &mut out.joint_damping),
+            ],
+        )?;
+        for (c, l) in out.com.iter_mut().zip(&out.lengths) {
+            *c = c.min(*l);
+        }
+        Ok(out)
+    }
+}
+
+impl PlantError {
+    /// Scales each list of parameters by the error of its kind (an index of
+    /// [`ERROR_KINDS`]) and the random part, drawn from `seed` in the lists' order.
+    fn scale<const L: usize>(
+        &self,
+        seed: u64,
+        lists: [(usize, &mut Vec<f64>); L],
+    ) -> Result<(), SimError> {
+        let mut rng = XorShift::stream(seed, TRUE_ARM_STREAM, 0);
         for (k, list) in lists {
             if let Some(Scale::PerJoint(v)) = &self.scales[k]
                 && v.len() != list.len()
@@ -176,10 +176,7 @@ impl PlantError {
                 *p *= (1.0 + e) * (1.0 + r);
             }
         }
-        for (c, l) in out.com.iter_mut().zip(&out.lengths) {
-            *c = c.min(*l);
-        }
-        Ok(out)
+        Ok(())
     }
 }
 

@@ -16,7 +16,7 @@ use nalgebra::Vector2;
 use super::super::trig::LinkTrig;
 use super::checks::state_ok;
 use super::kernel::Kernel;
-use super::{CurvePoint, Plant, Posture, TaskPd};
+use super::{CurvePoint, Plant, Posture, TaskPd, inverse_2x2};
 
 /// A true arm with the controller's Jacobian and an endpoint force field, on the generic
 /// kernel.
@@ -130,16 +130,13 @@ impl<const N: usize> Kernel<N> for TrueKernel<'_, N> {
             m[1][0] += p.jy[i] * yx[i];
             m[1][1] += p.jy[i] * yy[i];
         }
-        let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-        let r = 1.0 / det;
-        // As in Plant::constrained_posture.
-        let ok = p.ok & (det.abs() > 1e-300) & (r.abs() > 0.0);
+        let (m_inv, invertible) = inverse_2x2(&m);
         TrueConstrained {
+            ok: p.ok & invertible,
             p: tp,
             yx,
             yy,
-            m_inv: [[m[1][1] * r, -m[0][1] * r], [-m[1][0] * r, m[0][0] * r]],
-            ok,
+            m_inv,
         }
     }
 
