@@ -29,7 +29,7 @@ pub struct SettingsArgs {
     #[arg(long, value_enum)]
     pub compensation: Option<CompensationArg>,
     #[command(flatten)]
-    pub reality: RealityArgs,
+    pub reality: Box<RealityArgs>,
 }
 
 /// The help heading of the world's options.
