@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use clap::Args;
+use indicatif::ProgressBar;
 
 use bernstein::experiments::bench::{
     Timing, WORLDS, handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
@@ -27,10 +28,22 @@ pub struct BenchArgs {
     pub trials: usize,
 }
 
-/// [`time_runs`] on this process's monotonic clock.
-fn time(repeat: usize, f: impl FnMut() -> Result<f64, SimError>) -> Result<Timing, SimError> {
+/// [`time_runs`] on this process's monotonic clock, each run a step of `bar`.
+fn time(
+    bar: &ProgressBar,
+    repeat: usize,
+    mut f: impl FnMut() -> Result<f64, SimError>,
+) -> Result<Timing, SimError> {
     let start = Instant::now();
-    time_runs(repeat, || start.elapsed().as_secs_f64() * 1e3, f)
+    time_runs(
+        repeat,
+        || start.elapsed().as_secs_f64() * 1e3,
+        || {
+            let r = f();
+            bar.inc(1);
+            r
+        },
+    )
 }
 
 pub fn bench(a: &BenchArgs) -> Result<()> {
@@ -41,8 +54,19 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
         );
     }
     let (repeat, trials) = (a.repeat, check_trial_count(a.trials)?);
+    // Every timed run and its warm-up: handwriting, the stroke, the worlds, the paper's.
+    let runs = (repeat as u64 + 1) * (3 + WORLDS.len() as u64);
+    let bar = super::run::progress_bar(runs, "{bar:30} {pos}/{len} runs  eta {eta}");
+    let result = timings(&bar, repeat, trials);
+    bar.finish_and_clear();
+    result
+}
+
+/// The lines of `bench`, printed as they are measured.
+fn timings(bar: &ProgressBar, repeat: usize, trials: usize) -> Result<()> {
+    let time = |f: &mut dyn FnMut() -> Result<f64, SimError>| time(bar, repeat, f);
     // The handwriting experiment first: the paper's median stays the last line.
-    let hw = time(repeat, || handwriting_experiment(trials))?;
+    let hw = time(&mut || handwriting_experiment(trials))?;
     stdout::println(&format!(
         "handwriting experiment (table, ideal signal + {trials} trials, dt = 1 ms, RK4 with the contact force every stage), {repeat} runs: min {:.3} ms, max {:.3} ms",
         hw.min, hw.max
@@ -51,20 +75,20 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
         "median {:.3} ms per handwriting experiment",
         hw.median
     ))?;
-    let st = time(repeat, stroke_to_first_trial)?;
+    let st = time(&mut stroke_to_first_trial)?;
     stdout::println(&format!(
         "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {:.3} ms, min {:.3} ms, max {:.3} ms",
         st.median, st.min, st.max
     ))?;
     // What the worlds outside the paper's cost, before the paper's own line.
     for (label, key) in WORLDS {
-        let w = time(repeat, || world_experiment(key, trials))?;
+        let w = time(&mut || world_experiment(key, trials))?;
         stdout::println(&format!(
             "paper experiment, {label}: median {:.3} ms, min {:.3} ms",
             w.median, w.min
         ))?;
     }
-    let paper = time(repeat, || paper_experiment(trials))?;
+    let paper = time(&mut || paper_experiment(trials))?;
     stdout::println(&format!(
         "paper experiment (ideal signal + {trials} trials, dt = 1 ms, RK4), {repeat} runs: min {:.3} ms, max {:.3} ms",
         paper.min, paper.max

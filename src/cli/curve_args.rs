@@ -29,7 +29,7 @@ pub struct CurveArgs {
     #[arg(long, value_enum, default_value_t = FontArg::Roman)]
     pub font: FontArg,
     /// Fit the curve into this box [m], aspect kept, centred (an SVG's and a word's
-    /// default: −0.16,0.25,0.16,0.37, around the α's place).
+    /// default: -0.16,0.25,0.16,0.37, around the α's place).
     #[arg(
         long,
         value_name = "X0,Y0,X1,Y1",
@@ -72,7 +72,16 @@ impl CurveArgs {
     pub fn apply(&self, mut settings: Settings) -> Result<Settings> {
         let fit = match self.fit.as_deref() {
             None => None,
-            Some(&[x0, y0, x1, y1]) => Some([x0, y0, x1, y1]),
+            Some(&[x0, y0, x1, y1]) => {
+                let finite = [x0, y0, x1, y1].iter().all(|v| v.is_finite());
+                if !finite || x1 <= x0 || y1 <= y0 {
+                    bail!(
+                        "--fit {x0},{y0},{x1},{y1}: the box X0,Y0,X1,Y1 [m] needs finite corners \
+                         with X1 > X0 and Y1 > Y0"
+                    );
+                }
+                Some([x0, y0, x1, y1])
+            }
             Some(v) => bail!("--fit needs four numbers X0,Y0,X1,Y1, got {}", v.len()),
         };
         let offset = match self.offset.as_deref() {

@@ -144,5 +144,8 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
         // Ctrl-C: what finished is written, and the exit status says it was cut short.
         std::process::exit(130);
     }
+    if let Some(f) = &run.failure {
+        anyhow::bail!("{}: {f} (what had finished is written)", entry.mode.key());
+    }
     Ok(())
 }

@@ -308,9 +308,6 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         stdout::print(&out)?;
     }
     let ideal = session.ideal().ok();
-    if let Err(e) = session.ideal() {
-        eprintln!("note: no ideal signal: {e}");
-    }
     if let Some(mut c) = csv.take() {
         let written = match (&stop, ideal) {
             (Some(Stop::Output(_)), _) | (_, None) => Ok(()),
@@ -371,7 +368,17 @@ fn run_checked(a: &RunArgs) -> Result<()> {
             done + 1
         ),
         Some(Stop::Output(e)) => Err(e).context(format!("stopped after {done} trials")),
-        None => Ok(()),
+        None => match session.ideal() {
+            Err(e) => bail!(
+                "no ideal signal, so no error against it ({e}); {} written",
+                if done == 1 {
+                    "the 1 trial is".to_string()
+                } else {
+                    format!("the {done} trials are")
+                }
+            ),
+            Ok(_) => Ok(()),
+        },
     }
 }
 

@@ -125,6 +125,12 @@ pub trait JobMode: Send + Sync + 'static {
     /// and leaves them out (with a note).
     const RUNS_THE_WORLD: bool = false;
 
+    /// Why a finished outcome is a failed run (the simulation stopped it), for the
+    /// command line's exit status; `None`: it succeeded.
+    fn failure(&self, _outcome: &Self::Outcome) -> Option<String> {
+        None
+    }
+
     /// The paper's defaults for the learning settings `base`.
     fn default_params(&self, base: &Settings) -> Self::Params;
 
@@ -236,6 +242,9 @@ pub struct CliRun {
     pub files: Vec<OutputFile>,
     /// Cancelled (Ctrl-C) with the results that had finished kept.
     pub interrupted: bool,
+    /// The run failed after some work (its outputs are still written): the exit status
+    /// is not zero, with this line.
+    pub failure: Option<String>,
 }
 
 /// The note of an experiment that leaves gravity out, when the learning settings have it.
@@ -334,6 +343,7 @@ impl<M: JobMode> DynMode for M {
         let steps = self.start(base.clone(), params.clone());
         let (outcome, interrupted) = drive(steps, progress, cancel, true)?;
         let mut report = self.report(&params, &outcome);
+        let failure = self.failure(&outcome);
         if let Some(n) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
             report.notes.insert(0, n);
         }
@@ -352,6 +362,7 @@ impl<M: JobMode> DynMode for M {
             report,
             files,
             interrupted,
+            failure,
         })
     }
 }

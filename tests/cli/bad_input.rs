@@ -145,6 +145,24 @@ const CASES: &[Case] = &[
         1,
         &["noise.force", "negative"],
     ),
+    (
+        &["run", "--text", "hi", "--fit", "0,0,0,0"],
+        1,
+        &["--fit", "X1 > X0"],
+    ),
+    (
+        &[
+            "run",
+            "--text",
+            "hi",
+            "--fit",
+            "-0.16,0.25,0.16,0.37",
+            "--trials",
+            "x",
+        ],
+        2,
+        &["--trials"],
+    ),
 ];
 
 #[cfg(feature = "app")]

@@ -273,3 +273,92 @@ fn the_model_based_modes_note_that_they_leave_the_world_out() {
     let out = bernstein(&["contrast", "--plant-error", "mass=+20%"]);
     assert!(!text(&out.stderr).contains("runs the model's arm"));
 }
+
+#[test]
+fn runs_that_failed_exit_non_zero_and_still_write_what_finished() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = |name: &str| {
+        std::fs::read_to_string(format!(
+            "{}/assets/presets/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    };
+    let write = |name: &str, text: String| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let last_line = |o: &std::process::Output| {
+        text(&o.stderr)
+            .lines()
+            .last()
+            .unwrap_or_default()
+            .to_string()
+    };
+    // The α in 0.1 s: trial 1 runs, the ideal signal's joints spin past their limit.
+    let fast = write(
+        "fast.toml",
+        preset("paper-alpha").replace("duration = 2.0", "duration = 0.1"),
+    );
+    let json = dir.path().join("fast.json");
+    let out = bernstein(&["run", "--config", &fast, "--trials", "1", "--json"])
+        .status
+        .code();
+    assert_eq!(out, Some(2), "--json needs its value");
+    let out = bernstein(&[
+        "run",
+        "--config",
+        &fast,
+        "--trials",
+        "1",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        last_line(&out).contains("no ideal signal"),
+        "{}",
+        last_line(&out)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["trials"].as_array().unwrap().len(), 1);
+    assert!(v["ideal_error"].is_string());
+    // Handwriting whose learning gain blows trial 2 up.
+    let wild = write(
+        "wild.toml",
+        preset("handwriting-table").replace("learning_gain = 10.0", "learning_gain = 1e300"),
+    );
+    let hw = dir.path().join("hw.json");
+    let out = bernstein(&[
+        "handwriting",
+        "--config",
+        &wild,
+        "--trials",
+        "3",
+        "--json",
+        hw.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        last_line(&out).contains("stopped after 1 trial:"),
+        "{}",
+        last_line(&out)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&hw).unwrap()).unwrap();
+    assert!(v["error"].is_string());
+    // A sphere too small for the α wrapped round it.
+    let small = write(
+        "small.toml",
+        preset("handwriting-sphere").replace("radius = 0.20", "radius = 0.002"),
+    );
+    let out = bernstein(&["handwriting", "--config", &small]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        last_line(&out).contains("surface.radius"),
+        "{}",
+        last_line(&out)
+    );
+}

@@ -272,3 +272,43 @@ fn malformed_presets_name_the_problem() {
         .to_string();
     assert!(e.contains("/nonexistent/x.toml"), "{e}");
 }
+
+#[test]
+fn malformed_tables_say_which_shapes_they_take() {
+    use bernstein::sim::task::handwriting::HandwritingSettings;
+    use bernstein::sim::task::written::parse_curve_file;
+    // A surface or a curve that is not a table names what a table holds.
+    let mut hw: toml::Table = presets::toml_of("t", &HandwritingSettings::proposed_table())
+        .unwrap()
+        .parse()
+        .unwrap();
+    hw.insert("surface".into(), toml::Value::Integer(5));
+    let e = presets::parse_as::<HandwritingSettings>("t", &hw.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("surface table") && !e.contains("SurfaceSpec"),
+        "{e}"
+    );
+    let mut planar: toml::Table = presets::toml_of("p", &presets::paper())
+        .unwrap()
+        .parse()
+        .unwrap();
+    planar["task"]
+        .as_table_mut()
+        .unwrap()
+        .insert("curve".into(), toml::Value::String("big".into()));
+    let e = presets::parse("p", &planar.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("curve table") && !e.contains("CurveSpec"), "{e}");
+    // A TOML curve file keeps the parser's reason, on one line.
+    let e = parse_curve_file("c.toml", "points = [[0, 0.3], [0.1 0.3]]")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 1") && !e.contains('\n'), "{e}");
+    assert!(
+        e.len() > "TOML parse error at line 1, column 10".len() + 20,
+        "{e}"
+    );
+}

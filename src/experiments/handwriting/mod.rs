@@ -429,6 +429,14 @@ impl JobMode for Handwriting {
         Ok(files)
     }
 
+    fn failure(&self, o: &HandwritingOutcome) -> Option<String> {
+        let n = o.run.trials.len();
+        let trials = if n == 1 { "trial" } else { "trials" };
+        o.error
+            .as_ref()
+            .map(|e| format!("stopped after {n} {trials}: {e}"))
+    }
+
     fn report(&self, p: &HandwritingParams, o: &HandwritingOutcome) -> Report {
         Report {
             notes: vec![

@@ -55,6 +55,9 @@ pub struct Axes {
 
 /// The JSON of a gain map.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(
+    expecting = "a gain map as `sweep --json` writes it: an object with axes, trials, cells, …"
+)]
 pub struct SweepDoc {
     pub axes: Axes,
     pub trials: usize,

@@ -258,6 +258,32 @@ pub struct HandwritingTask {
     pub initial_feedforward: InitialFeedforward,
 }
 
+/// A curved surface must hold the curve: laid out from the chart's origin, it may go a
+/// quarter of the way round (π R / 2) — on the sphere from the top, on the cylinder
+/// around its axis — and no farther (beyond, the pen would write on the underside).
+fn check_room(
+    surface: &SurfaceSpec,
+    curve: &dyn crate::sim::task::curve::Curve,
+) -> Result<(), SimError> {
+    let (radius, around): (f64, fn(nalgebra::Vector2<f64>) -> f64) = match surface {
+        SurfaceSpec::Sphere { radius, .. } => (*radius, |p| p.norm()),
+        SurfaceSpec::Cylinder { radius, .. } => (*radius, |p| p.y.abs()),
+        SurfaceSpec::Plane { .. } => return Ok(()),
+    };
+    let n = 512;
+    let far = (0..=n)
+        .map(|i| around(curve.eval(curve.duration() * i as f64 / n as f64).x))
+        .fold(0.0, f64::max);
+    if far > std::f64::consts::FRAC_PI_2 * radius {
+        return Err(SimError::invalid(
+            "surface.radius",
+            radius,
+            "too small for the curve: laid out on it, the curve goes more than a quarter of the way round (π R / 2) from the chart's origin",
+        ));
+    }
+    Ok(())
+}
+
 /// Moves q onto the tip position `x`: q ← q − J⁺(x(q) − x) (Newton on the fibre).
 pub fn assemble(
     arm: &SpatialArm,
@@ -286,7 +312,9 @@ pub fn assemble(
         return Ok(q);
     }
     Err(SimError::NoConvergence {
-        what: "the assembly of q(0) onto x_d(0)".into(),
+        what: "the assembly of q(0) (`task.initial_posture_deg`) onto the curve's start x_d(0), \
+               which may be beyond the arm's reach,"
+            .into(),
         iterations: 50,
         residual: res,
         tolerance: 1e-12,
@@ -366,8 +394,10 @@ impl HandwritingTask {
                 "must be between 0 and 50 m/s²",
             ));
         }
+        let planar: Arc<dyn crate::sim::task::curve::Curve> = Arc::from(t.curve.build(t.duration)?);
+        check_room(&s.surface, planar.as_ref())?;
         let curve = SurfaceCurve {
-            curve: Arc::from(t.curve.build(t.duration)?),
+            curve: planar,
             surface: surface.clone(),
         };
         let target: Vec<SpacePoint> = (0..=2 * steps)

@@ -92,7 +92,7 @@ const MAX_MESSAGE: usize = 240;
 
 /// One line for a TOML error: "line L, column C: what", in our words where the parser's
 /// are about our types, cut to [`MAX_MESSAGE`] characters (never echoing a long line).
-fn parse_message(source: &str, e: &toml::de::Error) -> String {
+pub(crate) fn parse_message(source: &str, e: &toml::de::Error) -> String {
     let raw = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
     let what = if raw.contains("untagged enum LearningGain") {
         "`gains.learning_gain` must be a number φ (Φ = φ I) or a 2 × 2 matrix [[a, b], [c, d]]"

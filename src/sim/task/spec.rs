@@ -11,7 +11,12 @@ use crate::sim::error::{SimError, require_finite, require_positive};
 
 /// How a curve is written in a preset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "kebab-case",
+    deny_unknown_fields,
+    expecting = "a curve table with its kind (alpha, polyline, strokes, text, …) and that kind's keys"
+)]
 pub enum CurveSpec {
     /// The α of eq. (43).
     Alpha {

@@ -92,7 +92,8 @@ pub fn parse_curve_file(name: &str, text: &str) -> Result<(Strokes, bool), SimEr
             }
         }
         Some("toml") => {
-            let t: PointTable = toml::from_str(text).map_err(|e| bad(e.to_string()))?;
+            let t: PointTable =
+                toml::from_str(text).map_err(|e| bad(super::presets::parse_message(text, &e)))?;
             Ok((from_table(name, t)?, false))
         }
         _ => Err(bad("the curve file must end in .svg, .json or .toml".into())),

@@ -342,7 +342,12 @@ impl Surface for Cylinder {
 
 /// How a surface is written in a preset (`[surface]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "kebab-case",
+    deny_unknown_fields,
+    expecting = "a surface table: kind = \"plane\" (origin, normal), \"sphere\" (center, radius) or \"cylinder\" (axis_point, radius)"
+)]
 pub enum SurfaceSpec {
     /// A plane through `origin` (the chart's origin) with normal `normal` (any length).
     Plane { origin: [f64; 3], normal: [f64; 3] },
