@@ -157,7 +157,11 @@ impl BernsteinApp {
     }
 
     /// The app without any graphics context (the caller registers the renderer).
-    pub fn from_init(init: AppInit) -> Self {
+    pub fn from_init(mut init: AppInit) -> Self {
+        // Settings from outside (a link, a preset file) within what the panels accept:
+        // a gain of 1e308 would not be learnt and would stretch the panel.
+        let clamped = crate::app::modes::learning::gains::accept_all(&mut init.settings);
+        init.notes.extend(clamped);
         let views: Vec<Box<dyn ModeView>> = registry::modes()
             .map(|e| (e.view)(&init.settings, init.threaded))
             .collect();

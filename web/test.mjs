@@ -379,6 +379,11 @@ try {
     }
   }
 
+  // Editing the fragment in the address bar opens it (the page follows "hashchange").
+  await page.evaluate(() => { location.hash = "#preset=paper-alpha&kappa=20"; });
+  s = await waitFor("the edited fragment, opened", (s) => s.frames >= 2 && s.kappa === 20 && !s.busy, 60000);
+  if (s.plant !== "none") fail(`the edited fragment kept the old world: ${JSON.stringify(s.plant)}`);
+
   // A plain first open greets the visitor: the paper's 10 trials are learnt in the
   // background and played in turn, trial 1 first.
   const g0 = Date.now();

@@ -414,7 +414,19 @@ impl<M: JobModeView> ModeView for JobView<M> {
                 self.params = p;
                 true
             }
-            None => false,
+            None => {
+                // Said where it shows: in the mode the link opened.
+                let cut: String = if link.chars().count() > 40 {
+                    link.chars().take(40).chain("…".chars()).collect()
+                } else {
+                    link.to_string()
+                };
+                self.note = Some(format!(
+                    "the link's parameters `{cut}` for this mode were not understood; \
+                     its defaults are shown"
+                ));
+                false
+            }
         }
     }
 }
@@ -424,6 +436,20 @@ mod tests {
     use super::*;
     use crate::experiments::reach::Reach;
     use crate::sim::task::presets;
+
+    #[test]
+    fn a_link_the_mode_cannot_read_is_noted_in_the_mode() {
+        let s = presets::paper();
+        let mut m = JobView::new(&Reach, &s, false);
+        let before = m.params.clone();
+        assert!(!ModeView::set_link_params(&mut m, "nonsense,1,2"));
+        assert_eq!(m.params, before);
+        assert!(
+            m.note
+                .as_deref()
+                .is_some_and(|n| n.contains("not understood"))
+        );
+    }
 
     #[test]
     fn a_mode_runs_once_per_change_and_a_bad_target_keeps_the_result() {

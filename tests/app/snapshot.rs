@@ -685,3 +685,24 @@ fn a_reality_slider_changes_the_world_and_relearns() {
     assert!(h.state().settings().is_paper_world());
     assert_eq!(h.state().loads_sent(), 3);
 }
+
+#[test]
+fn fast_key_presses_each_run_a_trial() {
+    let mut h = harness(presets::paper(), 0);
+    settle(&mut h, 20);
+    for _ in 0..5 {
+        h.key_press(egui::Key::Space);
+    }
+    settle(&mut h, 50);
+    assert_eq!(h.state().trial_count(), 5);
+}
+
+#[test]
+fn a_gain_from_outside_beyond_its_slider_is_clamped_with_a_note() {
+    let mut s = presets::paper();
+    s.gains.stiffness = 1e308;
+    let mut h = harness(s, 0);
+    settle(&mut h, 20);
+    assert_eq!(h.state().settings().gains.stiffness, 1e5);
+    h.get_by_label_contains("is outside");
+}

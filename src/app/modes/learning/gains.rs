@@ -68,6 +68,29 @@ pub fn joint_damping(i: usize) -> Param {
     }
 }
 
+/// Clamps every gain of `s` into the range its slider accepts, as typing it would;
+/// returns a note per value moved.
+pub fn accept_all(s: &mut Settings) -> Vec<String> {
+    let g = &mut s.gains;
+    let mut notes: Vec<Option<String>> = vec![
+        STIFFNESS.accept(&mut g.stiffness),
+        DAMPING_RATIO.accept(&mut g.damping_ratio),
+        JOINT_DAMPING_SCALE.accept(&mut g.joint_damping_scale),
+    ];
+    match &mut g.learning_gain {
+        LearningGain::Scalar(p) => notes.push(LEARNING_GAIN.accept(p)),
+        LearningGain::Matrix(m) => {
+            for v in m.iter_mut().flatten() {
+                notes.push(PHI_ENTRY.accept(v));
+            }
+        }
+    }
+    for (i, c) in s.arm.joint_damping.iter_mut().enumerate() {
+        notes.push(joint_damping(i).accept(c));
+    }
+    notes.into_iter().flatten().collect()
+}
+
 /// View state of the gains panel.
 #[derive(Debug, Default)]
 pub struct GainsUi {

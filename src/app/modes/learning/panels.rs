@@ -13,8 +13,9 @@ impl LearningView {
                 | i.consume_key(Modifiers::COMMAND, Key::ArrowLeft);
             let next = i.consume_key(Modifiers::SHIFT, Key::ArrowRight)
                 | i.consume_key(Modifiers::COMMAND, Key::ArrowRight);
-            let step = i.consume_key(Modifiers::NONE, Key::Space)
-                | i.consume_key(Modifiers::NONE, Key::ArrowRight);
+            // Every press counts: fast presses within one frame each run a trial.
+            let step = i.count_and_consume_key(Modifiers::NONE, Key::Space)
+                + i.count_and_consume_key(Modifiers::NONE, Key::ArrowRight);
             let reset = i.consume_key(Modifiers::NONE, Key::R);
             let play = i.consume_key(Modifiers::NONE, Key::P);
             (prev, next, step, reset, play)
@@ -29,8 +30,8 @@ impl LearningView {
             self.trials_ui.select(k, n);
         }
         let can_run = self.loaded.is_some();
-        if step && can_run {
-            self.apply(TrialsAction::Run(1));
+        if step > 0 && can_run {
+            self.apply(TrialsAction::Run(step));
         }
         if reset && can_run {
             self.apply(TrialsAction::Reset);
