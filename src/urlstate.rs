@@ -162,7 +162,9 @@ fn value_of(fragment: &str, key: &str) -> Option<String> {
         .trim_start_matches(['#', '?'])
         .split('&')
         .filter_map(|p| p.split_once('='))
-        .find(|(k, _)| percent_decode(k) == key)
+        .filter(|(k, _)| percent_decode(k) == key)
+        // The last one, as for every key given twice.
+        .last()
         .map(|(_, v)| percent_decode(v))
 }
 
@@ -189,8 +191,20 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
             None => (percent_decode(p), String::new()),
         })
         .collect();
+    // A key given twice: the last one is taken, and the note says so.
+    for (i, (key, _)) in pairs.iter().enumerate() {
+        let later = pairs[i + 1..].iter().filter(|(k, _)| k == key).count();
+        let earlier = pairs[..i].iter().any(|(k, _)| k == key);
+        if later > 0 && !earlier {
+            let cut: String = key.chars().take(24).collect();
+            notes.push(format!(
+                "`{cut}` is given {} times in the link; the last one is used",
+                later + 1
+            ));
+        }
+    }
     let mut settings = presets::paper();
-    if let Some((_, name)) = pairs.iter().find(|(k, _)| k == "preset") {
+    if let Some((_, name)) = pairs.iter().rev().find(|(k, _)| k == "preset") {
         match presets::builtin(name) {
             Ok(s) => settings = s,
             Err(_) => notes.push(format!(
@@ -331,6 +345,21 @@ mod tests {
         assert_eq!(notes.len(), 2, "{notes:?}");
         assert!(
             notes[0].contains("noise.x") && notes[1].contains("dist"),
+            "{notes:?}"
+        );
+    }
+
+    #[test]
+    fn a_key_given_twice_says_the_last_one_is_used() {
+        let (s, notes) = from_fragment("kappa=5&mode=reach&kappa=7&mode=sweep&kappa=9");
+        assert_eq!(s.gains.stiffness, 9.0);
+        assert_eq!(
+            mode_key("kappa=5&mode=reach&mode=sweep").as_deref(),
+            Some("sweep")
+        );
+        assert!(
+            notes.iter().any(|n| n.contains("`kappa` is given 3 times"))
+                && notes.iter().any(|n| n.contains("`mode` is given 2 times")),
             "{notes:?}"
         );
     }

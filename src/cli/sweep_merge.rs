@@ -47,8 +47,15 @@ pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
         .map(|p| {
             let text = std::fs::read_to_string(p)
                 .with_context(|| format!("cannot read {}", p.display()))?;
-            serde_json::from_str::<doc::SweepDoc>(&text)
-                .with_context(|| format!("{} is not the JSON of a gain map", p.display()))
+            let de = &mut serde_json::Deserializer::from_str(&text);
+            serde_path_to_error::deserialize::<_, doc::SweepDoc>(de).map_err(|e| {
+                anyhow::anyhow!(
+                    "{} is not the JSON of a gain map: at `{}`: {}",
+                    p.display(),
+                    e.path(),
+                    e.inner()
+                )
+            })
         })
         .collect::<Result<Vec<_>>>()?;
     let merged = match doc::merge(&docs) {

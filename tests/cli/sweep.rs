@@ -197,7 +197,15 @@ fn a_damaged_shard_is_refused_naming_the_field_before_anything_is_allocated() {
     let good: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&shard).unwrap()).unwrap();
     type Damage<'a> = (&'a str, &'a dyn Fn(&mut serde_json::Value));
-    let damaged: [Damage; 5] = [
+    let damaged: [Damage; 7] = [
+        // A value of the wrong type is named by its path.
+        ("cells[0].rms_per_trial[0]", &|d| {
+            d["cells"][0]["rms_per_trial"][0] = "big".into()
+        }),
+        (
+            "at `axes[0]`: invalid type: integer `1`, expected an axis",
+            &|d| d["axes"] = serde_json::json!([1]),
+        ),
         ("cells_total", &|d| {
             d["cells_total"] = 1_000_000_000_000u64.into()
         }),

@@ -8,6 +8,7 @@ use crate::sim::{Session4, Settings, SimError};
 
 /// Why a cell has no (complete) learning curve.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(expecting = "a cell's error: an object with kind, trial, t, message")]
 pub struct CellFailure {
     /// `diverged`, `singular-jacobian`, `invalid` (the settings were refused) or `other`.
     pub kind: String,
@@ -39,6 +40,9 @@ impl CellFailure {
 
 /// The metrics of one cell (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(
+    expecting = "a cell: an object with ix, iy, x, y, rms_per_trial, … as `sweep --json` writes it"
+)]
 pub struct Cell {
     pub ix: usize,
     pub iy: usize,

@@ -19,6 +19,7 @@ use crate::sim::Settings;
 
 /// One axis in the JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(expecting = "an axis: an object with name, unit, scale, min, max, count, values")]
 pub struct AxisDoc {
     pub name: Param,
     pub unit: String,
@@ -48,6 +49,7 @@ impl AxisDoc {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(expecting = "the axes: an object with x and y")]
 pub struct Axes {
     pub x: AxisDoc,
     pub y: AxisDoc,
