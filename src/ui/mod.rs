@@ -71,6 +71,22 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
+/// A number as a widget shows it: egui's own digits, but short ([`fmt_num`]) where they
+/// would be many (|v| ≥ 10⁶ or below 10⁻⁴): a value of 1e308 stays "1e308", and the panel
+/// keeps its width.
+pub fn widget_number(v: f64, decimals: std::ops::RangeInclusive<usize>) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        fmt_num(v)
+    } else {
+        egui::emath::format_with_decimals_in_range(v, decimals)
+    }
+}
+
+/// A drag value for a number of any size, shown by [`widget_number`].
+pub fn number_drag(value: &mut f64) -> egui::DragValue<'_> {
+    egui::DragValue::new(value).custom_formatter(widget_number)
+}
+
 /// A slider for `value` (typed-in values allowed beyond the slider, within `p.accepted`).
 /// Returns whether the value changed; a clamping note goes to `note`.
 pub fn param_slider(
@@ -109,6 +125,7 @@ fn slider_of(
 ) -> bool {
     let before = *value;
     let mut slider = egui::Slider::new(value, p.slider.clone())
+        .custom_formatter(widget_number)
         .logarithmic(p.logarithmic)
         .clamping(SliderClamping::Never)
         .update_while_editing(false)
@@ -172,7 +189,21 @@ pub fn mm(metres: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{fmt_num, mm};
+
+    #[test]
+    fn huge_and_tiny_numbers_stay_short_in_widgets() {
+        assert_eq!(widget_number(1e308, 0..=6), "1e308");
+        assert!(widget_number(-1e300, 0..=6).len() < 10);
+        assert!(widget_number(1e-9, 0..=6).len() < 10);
+        for v in [0.0, 0.5, 10.0, 123.25, 99_999.0] {
+            assert_eq!(
+                widget_number(v, 0..=6),
+                egui::emath::format_with_decimals_in_range(v, 0..=6)
+            );
+        }
+    }
+
+    use super::{fmt_num, mm, widget_number};
 
     #[test]
     fn short_numbers() {

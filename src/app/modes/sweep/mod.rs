@@ -91,7 +91,7 @@ fn axis_ui(ui: &mut egui::Ui, name: &str, a: &mut Axis, note: &mut Option<String
         let speed = (a.max - a.min).abs() * 0.005;
         changed |= ui
             .add(
-                egui::DragValue::new(&mut a.min)
+                crate::ui::number_drag(&mut a.min)
                     .speed(speed)
                     .update_while_editing(false),
             )
@@ -99,7 +99,7 @@ fn axis_ui(ui: &mut egui::Ui, name: &str, a: &mut Axis, note: &mut Option<String
         ui.label("to");
         changed |= ui
             .add(
-                egui::DragValue::new(&mut a.max)
+                crate::ui::number_drag(&mut a.max)
                     .speed(speed)
                     .update_while_editing(false),
             )
