@@ -161,10 +161,10 @@ fn value_of(fragment: &str, key: &str) -> Option<String> {
     fragment
         .trim_start_matches(['#', '?'])
         .split('&')
+        .rev()
         .filter_map(|p| p.split_once('='))
-        .filter(|(k, _)| percent_decode(k) == key)
         // The last one, as for every key given twice.
-        .last()
+        .find(|(k, _)| percent_decode(k) == key)
         .map(|(_, v)| percent_decode(v))
 }
 
