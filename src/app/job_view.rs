@@ -313,13 +313,21 @@ impl<M: JobModeView> ModeView for JobView<M> {
         self.mode
             .overlay(&ui.painter_at(rect), &to_screen, &outcome, &self.params);
         paint_rows(ui, full, &self.mode.legend(&outcome));
-        ui.painter_at(full).text(
-            Pos2::new(full.min.x + 10.0, full.max.y - 8.0),
-            Align2::LEFT_BOTTOM,
-            self.mode.canvas_hint(),
+        // The hint on a pale ground, so that no part of the scene (the 3-D arm's post)
+        // hides it.
+        let painter = ui.painter_at(full);
+        let galley = painter.layout_no_wrap(
+            self.mode.canvas_hint().to_string(),
             FontId::proportional(11.0),
             Color32::from_gray(110),
         );
+        let at = Pos2::new(full.min.x + 10.0, full.max.y - 8.0 - galley.size().y);
+        painter.rect_filled(
+            egui::Rect::from_min_size(at, galley.size()).expand(2.0),
+            2.0,
+            Color32::from_rgba_unmultiplied(255, 255, 255, 200),
+        );
+        painter.galley(at, galley, Color32::from_gray(110));
     }
 
     fn status(&self, ui: &mut egui::Ui) {
