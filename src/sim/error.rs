@@ -57,6 +57,9 @@ pub enum SimError {
     /// A curve definition is unusable.
     #[error("invalid curve: {0}")]
     InvalidCurve(String),
+    /// An axis of a gain map on which the settings cannot be built.
+    #[error("{option}: {message}")]
+    InvalidAxis { option: String, message: String },
     /// A preset or configuration file could not be read or parsed.
     #[error("preset `{name}`: {message}")]
     Preset { name: String, message: String },

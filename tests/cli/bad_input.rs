@@ -163,6 +163,16 @@ const CASES: &[Case] = &[
         2,
         &["--trials"],
     ),
+    (
+        &["sweep", "--x", "T=1:1e6:log:3"],
+        1,
+        &["--x", "T = 1000000", "task.duration"],
+    ),
+    (
+        &["sweep", "--y", "dt=1e-9:1e-3:log:3"],
+        1,
+        &["--y", "dt = 0.000000001", "task.dt"],
+    ),
 ];
 
 #[cfg(feature = "app")]

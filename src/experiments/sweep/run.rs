@@ -131,6 +131,46 @@ impl SweepParams {
         Ok(())
     }
 
+    /// The axes against the settings they change: the grid's four corners must be
+    /// settings at all (T at most 3600 s, dt ≤ T and at most 2 000 000 steps, …), or every
+    /// cell would fail; the first corner refused is named with its axis. Cells that fail
+    /// inside a valid range (a diverging run) stay data.
+    pub fn validate_on(&self, base: &Settings) -> Result<(), SimError> {
+        let (x, y) = (&self.x, &self.y);
+        for (vx, vy) in [
+            (x.min, y.min),
+            (x.max, y.min),
+            (x.min, y.max),
+            (x.max, y.max),
+        ] {
+            let s = cell_settings(base, (x.param, vx), (y.param, vy));
+            if let Err(SimError::InvalidParameter {
+                field,
+                value,
+                reason,
+            }) = crate::sim::Setup::<{ crate::sim::PAPER_DOF }>::new(&s)
+            {
+                let (option, axis, v) = if field.starts_with(x.param.field()) {
+                    ("--x", x, vx)
+                } else if field.starts_with(y.param.field()) {
+                    ("--y", y, vy)
+                } else {
+                    continue;
+                };
+                return Err(SimError::InvalidAxis {
+                    option: option.into(),
+                    message: format!(
+                        "{} = {v} (an end of the range {}..{}) is refused: `{field}` = {value}: {reason}",
+                        axis.param.name(),
+                        axis.min,
+                        axis.max
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// The number of cells of the whole grid.
     pub fn cell_count(&self) -> usize {
         self.x.count * self.y.count
@@ -256,7 +296,10 @@ fn threads() -> usize {
 
 impl SweepRun {
     pub fn new(base: Settings, params: SweepParams, batch: usize) -> Self {
-        let refused = params.validate().err();
+        let refused = params
+            .validate()
+            .and_then(|()| params.validate_on(&base))
+            .err();
         let todo = if refused.is_some() {
             Vec::new()
         } else {
