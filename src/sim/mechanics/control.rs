@@ -113,6 +113,25 @@ pub(crate) struct ConstrainedPosture<const N: usize> {
     pub ok: bool,
 }
 
+/// J Y for the rows (jx, jy) of J and the columns (yx, yy) of Y: the 2 × 2 matrix
+/// J H⁻¹ J_cᵀ of the constrained motion (rows).
+#[inline(always)]
+pub(crate) fn j_times_columns<const N: usize>(
+    jx: &[f64; N],
+    jy: &[f64; N],
+    yx: &[f64; N],
+    yy: &[f64; N],
+) -> [[f64; 2]; 2] {
+    let mut m = [[0.0; 2]; 2];
+    for i in 0..N {
+        m[0][0] += jx[i] * yx[i];
+        m[0][1] += jx[i] * yy[i];
+        m[1][0] += jy[i] * yx[i];
+        m[1][1] += jy[i] * yy[i];
+    }
+    m
+}
+
 /// The inverse of a 2 × 2 matrix (rows) and whether it exists: a determinant that is
 /// finite and not below 1e-300 in magnitude.
 #[inline(always)]
@@ -247,14 +266,7 @@ impl<const N: usize> Plant<N> {
         let p = self.posture(t);
         let yx = p.chol.solve(p.jx);
         let yy = p.chol.solve(p.jy);
-        let mut m = [[0.0; 2]; 2];
-        for i in 0..N {
-            m[0][0] += p.jx[i] * yx[i];
-            m[0][1] += p.jx[i] * yy[i];
-            m[1][0] += p.jy[i] * yx[i];
-            m[1][1] += p.jy[i] * yy[i];
-        }
-        let (m_inv, invertible) = inverse_2x2(&m);
+        let (m_inv, invertible) = inverse_2x2(&j_times_columns(&p.jx, &p.jy, &yx, &yy));
         let ok = p.ok & invertible;
         ConstrainedPosture {
             p,

@@ -16,7 +16,7 @@ use nalgebra::Vector2;
 use super::super::trig::LinkTrig;
 use super::checks::state_ok;
 use super::kernel::Kernel;
-use super::{CurvePoint, Plant, Posture, TaskPd, inverse_2x2};
+use super::{CurvePoint, Plant, Posture, TaskPd, inverse_2x2, j_times_columns};
 
 /// A true arm with the controller's Jacobian and an endpoint force field, on the generic
 /// kernel.
@@ -123,14 +123,7 @@ impl<const N: usize> Kernel<N> for TrueKernel<'_, N> {
         let p = &tp.p;
         let yx = p.chol.solve(tp.cjx);
         let yy = p.chol.solve(tp.cjy);
-        let mut m = [[0.0; 2]; 2];
-        for i in 0..N {
-            m[0][0] += p.jx[i] * yx[i];
-            m[0][1] += p.jx[i] * yy[i];
-            m[1][0] += p.jy[i] * yx[i];
-            m[1][1] += p.jy[i] * yy[i];
-        }
-        let (m_inv, invertible) = inverse_2x2(&m);
+        let (m_inv, invertible) = inverse_2x2(&j_times_columns(&p.jx, &p.jy, &yx, &yy));
         TrueConstrained {
             ok: p.ok & invertible,
             p: tp,
