@@ -247,3 +247,36 @@ fn screenshot_refuses_a_format_it_cannot_write_and_keeps_the_file() {
         assert_eq!(std::fs::read(&path).unwrap(), b"precious");
     }
 }
+
+#[test]
+fn an_existing_file_survives_every_writing_command_that_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    // Each command writes the file it is given; `--dt -1` makes each fail.
+    let cases: &[(&str, &[&str])] = &[
+        ("run.json", &["run", "--json"]),
+        ("fig.svg", &["figure", "--fig", "5", "--out"]),
+        ("shot.png", &["screenshot", "--out"]),
+        ("rec.gif", &["record", "--out"]),
+        ("reach.json", &["reach", "--json"]),
+        ("map.json", &["sweep", "--trials", "1", "--json"]),
+        ("hw.json", &["handwriting", "--json"]),
+    ];
+    for (name, args) in cases {
+        let path = dir.path().join(name);
+        std::fs::write(&path, b"keep").unwrap();
+        let mut argv: Vec<&str> = args.to_vec();
+        let p = path.to_str().unwrap();
+        argv.extend([p, "--dt", "-1"]);
+        let out = bernstein(&argv);
+        assert_ne!(out.status.code(), Some(0), "{argv:?}");
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            b"keep",
+            "{argv:?}: {}",
+            text(&out.stderr)
+        );
+    }
+    // Nothing beside the files: no temporary left behind.
+    let left: Vec<String> = names(dir.path());
+    assert_eq!(left.len(), cases.len(), "{left:?}");
+}

@@ -11,6 +11,9 @@ const PRINTING: &[&[&str]] = &[
     &["run", "--trials", "2"],
     &["run", "--trials", "2", "--json", "-"],
     &["reach", "--json", "-"],
+    &["geodesic", "--json", "-"],
+    &["contrast", "--json", "-"],
+    &["handwriting", "--trials", "1", "--json", "-"],
     &["variability", "--cases", "2", "--json", "-"],
     &[
         "sweep",

@@ -133,7 +133,8 @@ impl SweepParams {
 
     /// The axes against the settings they change: the grid's four corners must be
     /// settings at all (T at most 3600 s, dt ≤ T and at most 2 000 000 steps, …), or every
-    /// cell would fail; the first corner refused is named with its axis. Cells that fail
+    /// cell would fail; the first corner refused is named with its axis (a setting no axis
+    /// changes, refused in every cell alike, is named as it is). Cells that fail
     /// inside a valid range (a diverging run) stay data.
     pub fn validate_on(&self, base: &Settings) -> Result<(), SimError> {
         let (x, y) = (&self.x, &self.y);
@@ -155,7 +156,12 @@ impl SweepParams {
                 } else if field.starts_with(y.param.field()) {
                     ("--y", y, vy)
                 } else {
-                    continue;
+                    // A setting no axis changes: refused in every cell alike.
+                    return Err(SimError::InvalidParameter {
+                        field,
+                        value,
+                        reason,
+                    });
                 };
                 return Err(SimError::InvalidAxis {
                     option: option.into(),
