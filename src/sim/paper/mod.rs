@@ -13,6 +13,7 @@
 //! | [`reach`] | reaching by the virtual spring-damper, eqs. (13)–(15) |
 //! | [`geodesic`] | geodesics of the inertia metric to N_P', eqs. (6), (18)–(19) |
 //! | [`variability`] | perturbed initial postures, Section 8 |
+//! | [`reward`] | learning from a reward beside ILC: a feedforward basis, PI^BB and PI², the basis's floor |
 //! | [`contrast`] | pseudo-inverse IK + computed torque, eqs. (9)–(10) |
 
 pub mod contrast;
@@ -22,6 +23,7 @@ pub mod handwriting;
 pub mod ideal;
 pub mod ilc;
 pub mod reach;
+pub mod reward;
 pub mod session;
 pub mod variability;
 pub mod world;
