@@ -21,6 +21,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub mod automation;
 pub mod export;
+pub mod frame_work;
 pub mod job_mode_view;
 pub mod job_view;
 pub mod legend;

@@ -87,7 +87,7 @@ impl<M: JobModeView> JobView<M> {
             if threaded {
                 Runner::spawn(engine, &format!("bernstein-{}", M::KEY))
             } else {
-                Runner::inline(engine, 1)
+                crate::app::frame_work::inline_runner(engine)
             }
         })
     }

@@ -49,6 +49,9 @@ enum Place<E: Engine> {
         engine: Box<E>,
         pending: VecDeque<E::Command>,
         slices_per_poll: usize,
+        /// Slices go on, past `slices_per_poll`, while this much time has not passed since
+        /// the poll began: (budget [ms], the clock [ms]).
+        budget: Option<(f64, fn() -> f64)>,
         more: bool,
     },
 }
@@ -118,12 +121,23 @@ impl<E: Engine> Runner<E> {
         Self::inline_boxed(Box::new(engine), slices_per_poll)
     }
 
+    /// The engine inside [`Runner::poll`], as many slices a call as fit in `budget_ms` of
+    /// `clock` (at least one): a frame does as much work as it can afford, then paints.
+    pub fn inline_timed(engine: E, budget_ms: f64, clock: fn() -> f64) -> Self {
+        let mut r = Self::inline_boxed(Box::new(engine), 1);
+        if let Place::Inline { budget, .. } = &mut r.place {
+            *budget = Some((budget_ms, clock));
+        }
+        r
+    }
+
     fn inline_boxed(engine: Box<E>, slices_per_poll: usize) -> Self {
         Runner {
             place: Place::Inline {
                 engine,
                 pending: VecDeque::new(),
                 slices_per_poll: slices_per_poll.max(1),
+                budget: None,
                 more: false,
             },
             sent: 0,
@@ -176,16 +190,24 @@ impl<E: Engine> Runner<E> {
                 engine,
                 pending,
                 slices_per_poll,
+                budget,
                 more,
             } => {
+                let start = budget.map(|(_, clock)| clock());
                 let mut push = |e| out.push(e);
                 while let Some(cmd) = pending.pop_front() {
                     engine.handle(cmd, &mut push);
                     *more = true;
                 }
-                for _ in 0..*slices_per_poll {
+                let mut slices = 0;
+                loop {
                     *more = engine.work(&mut push);
-                    if !*more {
+                    slices += 1;
+                    let time_left = match (*budget, start) {
+                        (Some((ms, clock)), Some(t0)) => clock() - t0 < ms,
+                        _ => false,
+                    };
+                    if !*more || (slices >= *slices_per_poll && !time_left) {
                         break;
                     }
                 }
@@ -347,6 +369,30 @@ mod tests {
     use crate::experiments::reach::Reach;
     use crate::sim::task::presets;
 
+    /// An engine that does `n` slices of nothing for the command `n`, one event each.
+    #[derive(Default)]
+    struct Counter {
+        left: usize,
+    }
+
+    impl Engine for Counter {
+        type Command = usize;
+        type Event = usize;
+
+        fn handle(&mut self, n: usize, _out: &mut dyn FnMut(usize)) {
+            self.left = n;
+        }
+
+        fn work(&mut self, out: &mut dyn FnMut(usize)) -> bool {
+            if self.left == 0 {
+                return false;
+            }
+            self.left -= 1;
+            out(self.left);
+            self.left > 0
+        }
+    }
+
     fn wait<E: Engine>(r: &mut Runner<E>) -> Vec<E::Event> {
         let mut out = Vec::new();
         for _ in 0..4000 {
@@ -436,6 +482,26 @@ mod tests {
         });
         let events = wait(&mut r);
         assert!(!events.iter().any(|e| matches!(e, JobEvent::Partial { .. })));
+    }
+
+    #[test]
+    fn a_timed_inline_runner_works_until_its_budget_is_spent() {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        // A clock that advances 1 ms each time it is read.
+        static NOW: AtomicU64 = AtomicU64::new(0);
+        fn clock() -> f64 {
+            NOW.fetch_add(1, Ordering::SeqCst) as f64
+        }
+        let mut r = Runner::inline_timed(Counter::default(), 5.0, clock);
+        r.send(100);
+        let n = r.poll().len();
+        // Read once at the start and once per slice: five slices fit in 5 ms.
+        assert!((4..=6).contains(&n), "{n} slices");
+        // Work that ends early stops at once.
+        let mut r = Runner::inline_timed(Counter::default(), 1e9, clock);
+        r.send(3);
+        assert_eq!(r.poll().len(), 3);
+        assert!(!r.is_busy());
     }
 
     #[test]

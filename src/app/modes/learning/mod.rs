@@ -132,7 +132,7 @@ impl LearningView {
         let runner = if threaded {
             LearningEngine::spawn()
         } else {
-            LearningEngine::inline(1)
+            crate::app::frame_work::inline_runner(LearningEngine::default())
         };
         let advanced = matches!(
             settings.gains.learning_gain,
