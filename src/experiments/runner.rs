@@ -124,20 +124,24 @@ impl<E: Engine> Runner<E> {
     /// The engine inside [`Runner::poll`], as many slices a call as fit in `budget_ms` of
     /// `clock` (at least one): a frame does as much work as it can afford, then paints.
     pub fn inline_timed(engine: E, budget_ms: f64, clock: fn() -> f64) -> Self {
-        let mut r = Self::inline_boxed(Box::new(engine), 1);
-        if let Place::Inline { budget, .. } = &mut r.place {
-            *budget = Some((budget_ms, clock));
-        }
-        r
+        Self::inline_with(Box::new(engine), 1, Some((budget_ms, clock)))
     }
 
     fn inline_boxed(engine: Box<E>, slices_per_poll: usize) -> Self {
+        Self::inline_with(engine, slices_per_poll, None)
+    }
+
+    fn inline_with(
+        engine: Box<E>,
+        slices_per_poll: usize,
+        budget: Option<(f64, fn() -> f64)>,
+    ) -> Self {
         Runner {
             place: Place::Inline {
                 engine,
                 pending: VecDeque::new(),
                 slices_per_poll: slices_per_poll.max(1),
-                budget: None,
+                budget,
                 more: false,
             },
             sent: 0,
