@@ -29,7 +29,7 @@ pub struct BenchArgs {
 }
 
 /// [`time_runs`] on this process's monotonic clock, each run a step of `bar`.
-fn time(
+fn time_on(
     bar: &ProgressBar,
     repeat: usize,
     mut f: impl FnMut() -> Result<f64, SimError>,
@@ -64,7 +64,7 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
 
 /// The lines of `bench`, printed as they are measured.
 fn timings(bar: &ProgressBar, repeat: usize, trials: usize) -> Result<()> {
-    let time = |f: &mut dyn FnMut() -> Result<f64, SimError>| time(bar, repeat, f);
+    let time = |f: &mut dyn FnMut() -> Result<f64, SimError>| time_on(bar, repeat, f);
     // The handwriting experiment first: the paper's median stays the last line.
     let hw = time(&mut || handwriting_experiment(trials))?;
     stdout::println(&format!(
@@ -81,8 +81,8 @@ fn timings(bar: &ProgressBar, repeat: usize, trials: usize) -> Result<()> {
         st.median, st.min, st.max
     ))?;
     // What the worlds outside the paper's cost, before the paper's own line.
-    for (label, key) in WORLDS {
-        let w = time(&mut || world_experiment(key, trials))?;
+    for (label, world) in WORLDS {
+        let w = time(&mut || world_experiment(world, trials))?;
         stdout::println(&format!(
             "paper experiment, {label}: median {:.3} ms, min {:.3} ms",
             w.median, w.min

@@ -24,6 +24,7 @@ use bernstein::output::{self, CsvDir, short_numbers};
 use bernstein::sim::mechanics::gravity;
 use bernstein::sim::paper::gravity_report::{self, GravityReport};
 use bernstein::sim::paper::ilc::check_trial_count;
+use bernstein::sim::tools::paths::rms_distance;
 use bernstein::sim::{PAPER_DOF, Session4, Settings, Setup, SimError, TrialMetrics};
 
 use super::curve_args::CurveArgs;
@@ -187,7 +188,7 @@ pub fn world_json(session: &Session4) -> Option<serde_json::Value> {
     let model = session.model_ideal().map(|r| match (r, session.ideal()) {
         (Ok(m), Ok(t)) => json!({
             "v_max": m.v_max,
-            "rms_diff_from_true": rms_diff(&m.v, &t.v),
+            "rms_diff_from_true": rms_distance(&m.v, &t.v),
         }),
         (Ok(m), Err(_)) => json!({ "v_max": m.v_max }),
         (Err(e), _) => json!({ "error": e.to_string() }),
@@ -210,16 +211,6 @@ pub fn world_json(session: &Session4) -> Option<serde_json::Value> {
         "learning": s.learning,
         "model_ideal": model,
     }))
-}
-
-/// RMS over time of the distance between two signals.
-fn rms_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    let sum: f64 = a
-        .iter()
-        .zip(b)
-        .map(|(p, q)| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2))
-        .sum();
-    (sum / a.len().max(1) as f64).sqrt()
 }
 
 /// What gravity does to the ideal motion (Section 6), one line per number.

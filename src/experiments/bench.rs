@@ -5,7 +5,7 @@ use crate::sim::task::handwriting_presets;
 use crate::sim::task::reality::PlantError;
 use crate::sim::task::spec::CurveSpec;
 use crate::sim::task::written;
-use crate::sim::{Session4, SimError, task::presets};
+use crate::sim::{Session4, Settings, SimError, task::presets};
 
 /// Median, min and max wall time [ms] of some runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,30 +44,35 @@ pub fn paper_experiment(trials: usize) -> Result<f64, SimError> {
     Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
 }
 
+/// What a world of [`WORLDS`] changes in the paper's settings.
+pub type World = fn(&mut Settings);
+
 /// The worlds `bench` times the paper experiment in besides the paper's: what noise,
-/// disturbances and a true arm that is not the model cost.
-pub const WORLDS: [(&str, &str); 5] = [
-    ("noise σ_x = 0.1 mm, σ_v = 1 mm/s", "noise"),
-    ("constant force 1 N", "const"),
-    ("true arm mass +20 %", "mass"),
-    ("true arm lengths +1 % (the true arm's kernel)", "length"),
-    ("curl field 10 N·s/m (the true arm's kernel)", "curl"),
+/// disturbances and a true arm that is not the model cost. Each is its label and what it
+/// changes in the paper's settings.
+pub const WORLDS: [(&str, World); 5] = [
+    ("noise σ_x = 0.1 mm, σ_v = 1 mm/s", |s| {
+        s.noise.x = 1e-4;
+        s.noise.x_dot = 1e-3;
+    }),
+    ("constant force 1 N", |s| {
+        s.disturbance.constant = [1.0, 0.0]
+    }),
+    ("true arm mass +20 %", |s| {
+        s.plant.error = PlantError::of("mass", 0.2)
+    }),
+    ("true arm lengths +1 % (the true arm's kernel)", |s| {
+        s.plant.error = PlantError::of("length", 0.01)
+    }),
+    ("curl field 10 N·s/m (the true arm's kernel)", |s| {
+        s.disturbance.curl = 10.0
+    }),
 ];
 
-/// The paper experiment ([`paper_experiment`]) in world `key` of [`WORLDS`].
-pub fn world_experiment(key: &str, trials: usize) -> Result<f64, SimError> {
+/// The paper experiment ([`paper_experiment`]) in a world of [`WORLDS`].
+pub fn world_experiment(world: World, trials: usize) -> Result<f64, SimError> {
     let mut settings = presets::paper();
-    match key {
-        "noise" => {
-            settings.noise.x = 1e-4;
-            settings.noise.x_dot = 1e-3;
-        }
-        "const" => settings.disturbance.constant = [1.0, 0.0],
-        "mass" => settings.plant.error = PlantError::of("mass", 0.2),
-        "length" => settings.plant.error = PlantError::of("length", 0.01),
-        "curl" => settings.disturbance.curl = 10.0,
-        _ => {}
-    }
+    world(&mut settings);
     let mut s = Session4::new(&settings)?;
     s.run(trials)?;
     Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))

@@ -145,9 +145,7 @@ impl Param {
             Param::Phi => s.gains.learning_gain = LearningGain::Scalar(v),
             Param::Duration => s.task.duration = v,
             Param::Dt => s.task.dt = v,
-            Param::MassError => {
-                s.plant.error.scales[0] = Some(crate::sim::task::reality::Scale::All(v))
-            }
+            Param::MassError => s.plant.error.set_uniform("mass", v),
             Param::NoiseX => s.noise.x = v,
             Param::NoiseXDot => s.noise.x_dot = v,
             Param::Forget => s.learning.forgetting = v,

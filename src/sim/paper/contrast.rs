@@ -23,7 +23,7 @@ use nalgebra::{SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
 use super::ideal::IdealSolution;
-use super::world::TrialWorld;
+use super::world::force_of;
 use crate::sim::error::{SimError, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{State, half_step_index, rk4_step};
@@ -167,7 +167,8 @@ pub fn run<const N: usize>(
     // force from outside on its endpoint (the first trial's draw of a random one). The
     // joint angles it measures carry no noise: the sensor noise is on x and ẋ.
     let real = exp.true_arm();
-    let outside = TrialWorld::draw(exp, 1).map(|w| (w.force, exp.settings.disturbance.curl));
+    let outside =
+        (!exp.settings.is_paper_world()).then(|| (force_of(exp, 1), exp.settings.disturbance.curl));
     let outside_torque = |q: &SVector<f64, N>, qd: &SVector<f64, N>| match outside {
         Some((f0, curl)) => {
             let j = real.jacobian(q);

@@ -95,10 +95,8 @@ pub fn ideal_signal<const N: usize>(exp: &Setup<N>) -> Result<IdealSolution<N>, 
 pub fn model_ideal_signal<const N: usize>(
     exp: &Setup<N>,
 ) -> Option<Result<IdealSolution<N>, SimError>> {
-    if !exp.has_truth()
-        && exp.settings.disturbance.constant == [0.0; 2]
-        && exp.settings.disturbance.curl == 0.0
-    {
+    // The model's arm, and nothing repeating that the ideal signal takes in: the same.
+    if !exp.has_truth() && ideal_kernel(exp).is_none() {
         return None;
     }
     let mut out = IdealSolution {

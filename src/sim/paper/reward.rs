@@ -5,11 +5,11 @@
 //! * [`Basis`]: ψ_b = g_b / Σ_j g_j, g_b(t) = exp(−(t − c_b)² / (2 s²)), centres evenly over
 //!   [0, T] and the width s tied to their spacing; the least-squares fit of a signal (the
 //!   *floor*: the true arm's v_d in the basis, the best any learner of this form can reach).
-//! * [`PiBB`]: black-box path-integral policy improvement (Stulp & Sigaud 2012, 2013): K
+//! * [`PolicySearch`] with [`Reward::PerRollout`], PI^BB: black-box path-integral policy improvement (Stulp & Sigaud 2012, 2013): K
 //!   perturbed rollouts θ + ε_k, costs J_k = mean |x − x_d|², weights
 //!   P_k ∝ exp(−h (J_k − min J) / (max J − min J)), θ ← θ + Σ P_k ε_k, and the exploration
 //!   decayed (σ ← λ σ) or adapted to the weighted ε (with a floor).
-//! * [`Pi2`]: PI² (Theodorou, Buchli & Schaal 2010): the same rollouts, but the cost per
+//! * [`PolicySearch`] with [`Reward::PerStep`], PI² (Theodorou, Buchli & Schaal 2010): the same rollouts, but the cost per
 //!   time step and its cost-to-go S_k(t) weigh each time step's perturbation, projected on
 //!   the basis active then, and each weight's update is the time average of those, weighted
 //!   by (N − i) ψ_b(t_i).
@@ -190,35 +190,27 @@ pub struct PolicySearch {
     /// The exploration of each weight [N].
     pub sigma: Vec<f64>,
     rng: XorShift,
-    updates: usize,
 }
 
-/// PI^BB: the reward per rollout.
-pub type PiBB = PolicySearch;
-/// PI²: the reward per time step.
-pub type Pi2 = PolicySearch;
-
 /// exp(−h (c − min) / (max − min)) over `costs`, normalised to sum 1 (equal weights when
-/// every cost is the same).
-fn path_weights(costs: &[f64], h: f64) -> Vec<f64> {
+/// every cost is the same), written into `out` (no allocation once it has the length).
+fn path_weights(costs: &[f64], h: f64, out: &mut Vec<f64>) {
     let (lo, hi) = costs
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
             (a.min(*c), b.max(*c))
         });
     let range = hi - lo;
-    let p: Vec<f64> = costs
-        .iter()
-        .map(|c| {
-            if range > 0.0 {
-                (-h * (c - lo) / range).exp()
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    let sum: f64 = p.iter().sum();
-    p.iter().map(|p| p / sum).collect()
+    out.clear();
+    out.extend(costs.iter().map(|c| {
+        if range > 0.0 {
+            (-h * (c - lo) / range).exp()
+        } else {
+            1.0
+        }
+    }));
+    let sum: f64 = out.iter().sum();
+    out.iter_mut().for_each(|p| *p /= sum);
 }
 
 impl PolicySearch {
@@ -244,7 +236,6 @@ impl PolicySearch {
             theta: vec![0.0; n],
             sigma: vec![settings.sigma0; n],
             rng: XorShift::stream(settings.seed, 5, reward as u64),
-            updates: 0,
         })
     }
 
@@ -273,7 +264,8 @@ impl PolicySearch {
         match self.reward {
             Reward::PerRollout => {
                 let total: Vec<f64> = costs.iter().map(|c| c.iter().sum()).collect();
-                let p = path_weights(&total, h);
+                let mut p = Vec::with_capacity(k);
+                path_weights(&total, h, &mut p);
                 for (pk, e) in p.iter().zip(&eps) {
                     for j in 0..n {
                         self.theta[j] += pk * e[j];
@@ -284,7 +276,7 @@ impl PolicySearch {
             Reward::PerStep => {
                 let steps = costs[0].len();
                 // S_k(i) = Σ_{j ≥ i} r_k(j), from the end.
-                let mut to_go: Vec<Vec<f64>> = costs.clone();
+                let mut to_go = costs;
                 for s in &mut to_go {
                     for i in (0..steps.saturating_sub(1)).rev() {
                         s[i] += s[i + 1];
@@ -292,14 +284,17 @@ impl PolicySearch {
                 }
                 let mut num = vec![0.0; n];
                 let mut den = vec![0.0; n];
-                let mut sk = vec![0.0; k];
+                // The buffers of a time step, filled anew at each.
+                let (mut sk, mut p, mut psi) = (vec![0.0; k], Vec::with_capacity(k), vec![0.0; b]);
                 for i in 0..steps {
                     for (kk, s) in to_go.iter().enumerate() {
                         sk[kk] = s[i];
                     }
-                    let p = path_weights(&sk, h);
+                    path_weights(&sk, h, &mut p);
                     // M_i ε: the perturbation projected on the basis active at t_i.
-                    let psi: Vec<f64> = (0..b).map(|j| basis.at(i, j)).collect();
+                    for (j, v) in psi.iter_mut().enumerate() {
+                        *v = basis.at(i, j);
+                    }
                     let norm2: f64 = psi.iter().map(|v| v * v).sum();
                     let time_weight = (steps - i) as f64;
                     for axis in 0..2 {
@@ -336,13 +331,7 @@ impl PolicySearch {
                 }
             }
         }
-        self.updates += 1;
         Ok(())
-    }
-
-    /// The updates so far.
-    pub fn updates(&self) -> usize {
-        self.updates
     }
 
     /// The mean policy's rollout (counted): its RMS endpoint error [m].

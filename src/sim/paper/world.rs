@@ -38,7 +38,7 @@ impl TrialWorld {
             return None;
         }
         let mut w = TrialWorld {
-            force: Vector2::from(s.disturbance.constant),
+            force: force_of(exp, trial),
             ..TrialWorld::default()
         };
         let noise = &s.noise;
@@ -56,11 +56,6 @@ impl TrialWorld {
                 w.noise_x.push(x);
                 w.noise_x_dot.push(v);
             }
-        }
-        let sigma = s.disturbance.random;
-        if sigma > 0.0 {
-            let mut rng = XorShift::stream(s.disturbance.seed, FORCE, trial as u64);
-            w.force += Vector2::new(rng.normal(), rng.normal()) * sigma;
         }
         Some(w)
     }
@@ -93,7 +88,7 @@ impl TrialWorld {
     pub fn applied<const N: usize>(&self, exp: &Setup<N>, v: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
         let kappa = exp.pd.stiffness;
         let kd = exp.pd.damping_gain();
-        let force = if self.true_kernel(exp).is_some() {
+        let force = if repeating_kernel(exp).is_some() {
             Vector2::zeros()
         } else {
             self.force
@@ -105,13 +100,28 @@ impl TrialWorld {
     }
 }
 
-/// The kernel of the true arm with the repeating disturbances (its ideal signal), when the
-/// ordinary kernels cannot carry them: lengths that differ from the model's, a curl field,
-/// or a constant force (which the ideal signal must take in).
-pub(crate) fn repeating_kernel<const N: usize>(exp: &Setup<N>) -> Option<TrueKernel<'_, N>> {
+/// The constant force on the endpoint in trial `trial` (from 1): the repeating one plus the
+/// trial's random draw [N]. [`TrialWorld::draw`]'s force, without drawing its noise.
+pub fn force_of<const N: usize>(exp: &Setup<N>, trial: usize) -> Vector2<f64> {
+    let d = &exp.settings.disturbance;
+    let mut force = Vector2::from(d.constant);
+    if d.random > 0.0 {
+        let mut rng = XorShift::stream(d.seed, FORCE, trial as u64);
+        force += Vector2::new(rng.normal(), rng.normal()) * d.random;
+    }
+    force
+}
+
+/// The true arm's kernel with the disturbances that repeat every trial, when the ordinary
+/// kernels cannot carry them: lengths that differ from the model's, or a curl field. With
+/// `constant_alone`, a constant force is reason enough (the ideal signal must take it in,
+/// where a trial carries it in its feedforward).
+fn kernel_for<const N: usize>(exp: &Setup<N>, constant_alone: bool) -> Option<TrueKernel<'_, N>> {
     let d = &exp.settings.disturbance;
     let control_lengths = exp.truth.as_ref().and_then(|t| t.control_lengths);
-    (control_lengths.is_some() || d.curl != 0.0).then(|| TrueKernel {
+    let needed =
+        control_lengths.is_some() || d.curl != 0.0 || (constant_alone && d.constant != [0.0; 2]);
+    needed.then(|| TrueKernel {
         plant: exp.simulated(),
         control_lengths,
         force: Vector2::from(d.constant),
@@ -119,16 +129,13 @@ pub(crate) fn repeating_kernel<const N: usize>(exp: &Setup<N>) -> Option<TrueKer
     })
 }
 
-/// The kernel of the true arm's ideal signal: [`repeating_kernel`], or the generic one
-/// with the constant force when that is the only repeating disturbance.
+/// The kernel of a trial of the true arm (see [`kernel_for`]); `None`: the ordinary ones.
+pub(crate) fn repeating_kernel<const N: usize>(exp: &Setup<N>) -> Option<TrueKernel<'_, N>> {
+    kernel_for(exp, false)
+}
+
+/// The kernel of the true arm's ideal signal (see [`kernel_for`]); `None`: the ordinary
+/// ones on [`Setup::simulated`].
 pub(crate) fn ideal_kernel<const N: usize>(exp: &Setup<N>) -> Option<TrueKernel<'_, N>> {
-    let d = &exp.settings.disturbance;
-    repeating_kernel(exp).or_else(|| {
-        (d.constant != [0.0; 2]).then(|| TrueKernel {
-            plant: exp.simulated(),
-            control_lengths: None,
-            force: Vector2::from(d.constant),
-            curl: 0.0,
-        })
-    })
+    kernel_for(exp, true)
 }

@@ -20,6 +20,12 @@ use crate::sim::tools::random::XorShift;
 
 /// The kinds of arm parameter a model error can scale, in spec order.
 pub const ERROR_KINDS: [&str; 5] = ["mass", "com", "inertia", "damping", "length"];
+/// Their places in [`ERROR_KINDS`] and [`PlantError::scales`].
+const MASS: usize = 0;
+const COM: usize = 1;
+const INERTIA: usize = 2;
+const DAMPING: usize = 3;
+const LENGTH: usize = 4;
 
 /// The stream of [`XorShift::stream`] the true arm is drawn from.
 const TRUE_ARM_STREAM: u64 = 3;
@@ -66,10 +72,16 @@ impl PlantError {
     /// An error of one kind (one of [`ERROR_KINDS`]) on every joint.
     pub fn of(kind: &str, fraction: f64) -> Self {
         let mut e = PlantError::default();
-        if let Some(k) = ERROR_KINDS.iter().position(|n| *n == kind) {
-            e.scales[k] = Some(Scale::All(fraction));
-        }
+        e.set_uniform(kind, fraction);
         e
+    }
+
+    /// Sets the error of one kind (one of [`ERROR_KINDS`]; any other is ignored) to the
+    /// same fraction on every joint.
+    pub fn set_uniform(&mut self, kind: &str, fraction: f64) {
+        if let Some(k) = ERROR_KINDS.iter().position(|n| *n == kind) {
+            self.scales[k] = Some(Scale::All(fraction));
+        }
     }
 
     /// No error: the true arm is the model.
@@ -96,22 +108,17 @@ impl PlantError {
         self.scale(
             seed,
             [
-                (0, &mut out.masses),
-                (1, &mut out.com),
-                (2, &mut out.inertias),
-                (3, &mut out.joint_damping),
-                (4, &mut out.lengths),
+                (MASS, &mut out.masses),
+                (COM, &mut out.com),
+                (INERTIA, &mut out.inertias),
+                (DAMPING, &mut out.joint_damping),
+                (LENGTH, &mut out.lengths),
             ],
         )?;
-        // The centre of mass stays on its link when both change.
-        for (c, l) in out.com.iter_mut().zip(&out.lengths) {
-            *c = c.min(*l);
-        }
+        com_on_links(&mut out.com, &out.lengths);
         Ok(out)
     }
-}
 
-impl PlantError {
     /// The true handwriting arm's parameters from the model's: masses, centres of mass,
     /// inertias (transverse and axial) and damping as [`PlantError::true_params`]; a
     /// length error is refused (the handwriting loop maps the force through the arm's own
@@ -121,7 +128,7 @@ impl PlantError {
         nominal: &SpatialArmParams,
         seed: u64,
     ) -> Result<SpatialArmParams, SimError> {
-        if self.scales[4].as_ref().is_some_and(|s| !s.is_zero()) {
+        if self.scales[LENGTH].as_ref().is_some_and(|s| !s.is_zero()) {
             return Err(SimError::Preset {
                 name: "plant.error".into(),
                 message: "handwriting models errors of mass, com, inertia and damping; \
@@ -133,21 +140,17 @@ impl PlantError {
         self.scale(
             seed,
             [
-                (0, &mut out.masses),
-                (1, &mut out.com),
-                (2, &mut out.inertias),
-                (2, &mut out.axial_inertias),
-                (3, &mut out.joint_damping),
+                (MASS, &mut out.masses),
+                (COM, &mut out.com),
+                (INERTIA, &mut out.inertias),
+                (INERTIA, &mut out.axial_inertias),
+                (DAMPING, &mut out.joint_damping),
             ],
         )?;
-        for (c, l) in out.com.iter_mut().zip(&out.lengths) {
-            *c = c.min(*l);
-        }
+        com_on_links(&mut out.com, &out.lengths);
         Ok(out)
     }
-}
 
-impl PlantError {
     /// Scales each list of parameters by the error of its kind (an index of
     /// [`ERROR_KINDS`]) and the random part, drawn from `seed` in the lists' order.
     fn scale<const L: usize>(
@@ -180,9 +183,16 @@ impl PlantError {
     }
 }
 
+/// The centre of mass stays on its link when the error moves it past the link's end.
+fn com_on_links(com: &mut [f64], lengths: &[f64]) {
+    for (c, l) in com.iter_mut().zip(lengths) {
+        *c = c.min(*l);
+    }
+}
+
 fn percent(v: f64) -> String {
     let p = v * 100.0;
-    // Round-trips: the shortest digits of the percentage.
+    // The percentage as f64 prints it (shortest digits that read back to it).
     if p >= 0.0 {
         format!("+{p}%")
     } else {

@@ -4,6 +4,16 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+/// RMS over the samples of the distance between two series of points (paths, postures,
+/// signals), sample by sample.
+pub fn rms_distance<const M: usize>(a: &[[f64; M]], b: &[[f64; M]]) -> f64 {
+    let (sum, n) = a.iter().zip(b).fold((0.0, 0usize), |(s, n), (p, q)| {
+        let d2: f64 = p.iter().zip(q).map(|(x, y)| (x - y) * (x - y)).sum();
+        (s + d2, n + 1)
+    });
+    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+}
+
 /// Length of a polyline [m].
 pub fn path_length(path: &[[f64; 2]]) -> f64 {
     path.windows(2)
