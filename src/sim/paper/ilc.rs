@@ -122,7 +122,7 @@ pub fn run_trial<const N: usize>(
 }
 
 /// [`run_trial`] in a given world (`None`: the paper's).
-fn run_trial_in<const N: usize>(
+pub(super) fn run_trial_in<const N: usize>(
     exp: &Setup<N>,
     ideal: Option<&IdealSolution<N>>,
     v: &[Vector2<f64>],

@@ -20,7 +20,8 @@
 
 use nalgebra::{DMatrix, DVector, Vector2};
 
-use super::ilc::run_trial;
+use super::ilc::run_trial_in;
+use super::world::TrialWorld;
 use crate::sim::error::SimError;
 use crate::sim::task::setup::Setup;
 use crate::sim::tools::random::XorShift;
@@ -28,17 +29,31 @@ use crate::sim::tools::random::XorShift;
 /// Fewest and most basis functions per axis.
 pub const MIN_BASIS: usize = 5;
 pub const MAX_BASIS: usize = 100;
+/// Most rollouts per update.
+pub const MAX_ROLLOUTS_PER_UPDATE: usize = 1000;
 
-/// B normalised Gaussians over [0, T], sampled at the experiment's time steps.
+/// B normalised Gaussians over [0, T], sampled at the experiment's time steps, added to
+/// the feedforward of ILC's first trial (zero in the horizontal plane).
 #[derive(Debug, Clone)]
 pub struct Basis {
     /// ψ_b(t_i), row i, column b.
     psi: DMatrix<f64>,
+    /// v_0, the feedforward at θ = 0 [N].
+    offset: Vector2<f64>,
 }
 
 impl Basis {
-    /// `count` functions (5 ..= 100) sampled at t_i = i dt, i = 0..=steps.
+    /// `count` functions (5 ..= 100) sampled at t_i = i dt, i = 0..=steps, over the
+    /// first trial's feedforward.
     pub fn new<const N: usize>(exp: &Setup<N>, count: usize) -> Result<Self, SimError> {
+        let mut b = Self::over(exp.steps + 1, exp.duration(), count)?;
+        b.offset = exp.initial_feedforward();
+        Ok(b)
+    }
+
+    /// `count` functions (5 ..= 100) over [0, `duration`], at `samples` evenly spaced
+    /// times, with no offset.
+    pub fn over(samples: usize, duration: f64, count: usize) -> Result<Self, SimError> {
         if !(MIN_BASIS..=MAX_BASIS).contains(&count) {
             return Err(SimError::invalid(
                 "basis",
@@ -46,26 +61,27 @@ impl Basis {
                 "the number of basis functions must be between 5 and 100",
             ));
         }
-        let t_end = exp.duration();
-        let spacing = t_end / (count - 1) as f64;
+        let spacing = duration / (count - 1) as f64;
+        let dt = duration / samples.saturating_sub(1).max(1) as f64;
         // Neighbours overlap at about 0.6 of their peak.
         let s = 0.55 * spacing;
-        let n = exp.steps + 1;
-        let mut psi = DMatrix::zeros(n, count);
-        for i in 0..n {
-            let t = i as f64 * exp.dt;
-            let g: Vec<f64> = (0..count)
-                .map(|b| {
-                    let d = (t - b as f64 * spacing) / s;
-                    (-0.5 * d * d).exp()
-                })
-                .collect();
+        let mut psi = DMatrix::zeros(samples, count);
+        let mut g = vec![0.0; count];
+        for i in 0..samples {
+            let t = i as f64 * dt;
+            for (b, g) in g.iter_mut().enumerate() {
+                let d = (t - b as f64 * spacing) / s;
+                *g = (-0.5 * d * d).exp();
+            }
             let sum: f64 = g.iter().sum();
             for (b, g) in g.iter().enumerate() {
                 psi[(i, b)] = g / sum;
             }
         }
-        Ok(Basis { psi })
+        Ok(Basis {
+            psi,
+            offset: Vector2::zeros(),
+        })
     }
 
     /// B, the functions per axis (2B weights in all).
@@ -73,12 +89,17 @@ impl Basis {
         self.psi.ncols()
     }
 
+    /// The number of samples.
+    pub fn samples(&self) -> usize {
+        self.psi.nrows()
+    }
+
     /// ψ_b(t_i).
     pub fn at(&self, i: usize, b: usize) -> f64 {
         self.psi[(i, b)]
     }
 
-    /// v(t_i) = Σ_b w_b ψ_b(t_i) per axis, the weights as [x axis B, y axis B].
+    /// v(t_i) = v_0 + Σ_b w_b ψ_b(t_i) per axis, the weights as [x axis B, y axis B].
     pub fn signal(&self, w: &[f64]) -> Vec<Vector2<f64>> {
         let b = self.count();
         let wx = DVector::from_column_slice(&w[..b]);
@@ -86,7 +107,7 @@ impl Basis {
         let (vx, vy) = (&self.psi * wx, &self.psi * wy);
         vx.iter()
             .zip(vy.iter())
-            .map(|(x, y)| Vector2::new(*x, *y))
+            .map(|(x, y)| Vector2::new(*x, *y) + self.offset)
             .collect()
     }
 
@@ -102,7 +123,8 @@ impl Basis {
         })?;
         let mut w = Vec::with_capacity(2 * self.count());
         for axis in 0..2 {
-            let target = DVector::from_iterator(v.len(), v.iter().map(|p| p[axis]));
+            let target =
+                DVector::from_iterator(v.len(), v.iter().map(|p| p[axis] - self.offset[axis]));
             w.extend(chol.solve(&(self.psi.transpose() * target)).iter());
         }
         Ok(w)
@@ -113,22 +135,53 @@ impl Basis {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Rollouts(pub usize);
 
-/// One rollout of feedforward `v`: the cost of each time step, |x(t_i) − x_d(t_i)|² [m²]
-/// (the true error of the arm). `index` numbers its world's draws (noise, random force).
+/// What one rollout gives: the reward the learner sees and what the arm really did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rollout {
+    /// The cost of each time step as the sensors measured it, |x̃(t_i) − x_d(t_i)|² [m²]
+    /// (the true error without noise on x).
+    pub costs: Vec<f64>,
+    /// The true RMS endpoint error [m].
+    pub rms: f64,
+    /// The true endpoint path [m].
+    pub x: Vec<[f64; 2]>,
+}
+
+/// One rollout of feedforward `v` through the trial's closed loop, counted in `count`.
+/// `index` numbers its world's draws (noise, random force).
 pub fn rollout<const N: usize>(
     exp: &Setup<N>,
     v: &[Vector2<f64>],
     index: usize,
     count: &mut Rollouts,
-) -> Result<Vec<f64>, SimError> {
-    let rec = run_trial(exp, None, v, index)?;
+) -> Result<Rollout, SimError> {
+    let r = uncounted_rollout(exp, v, index)?;
     count.0 += 1;
-    Ok(rec
+    Ok(r)
+}
+
+fn uncounted_rollout<const N: usize>(
+    exp: &Setup<N>,
+    v: &[Vector2<f64>],
+    index: usize,
+) -> Result<Rollout, SimError> {
+    let world = TrialWorld::draw(exp, index);
+    let noise = world.as_ref().map(|w| w.noise_x.clone()).unwrap_or_default();
+    let rec = run_trial_in(exp, None, v, index, world)?;
+    let costs = rec
         .x
         .iter()
         .enumerate()
-        .map(|(i, x)| (Vector2::from(*x) - exp.target_at(i).x).norm_squared())
-        .collect())
+        .map(|(i, x)| {
+            let n = noise.get(i).copied().unwrap_or_default();
+            (Vector2::from(*x) + n - exp.target_at(i).x).norm_squared()
+        })
+        .collect();
+    Ok(Rollout {
+        costs,
+        rms: rec.metrics.rms_pos_err,
+        x: rec.x,
+    })
 }
 
 /// The RMS endpoint error of per-step costs [m].
@@ -171,6 +224,36 @@ impl Default for SearchSettings {
     }
 }
 
+impl SearchSettings {
+    /// One line naming the first setting out of range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let k = self.rollouts_per_update;
+        if !(2..=MAX_ROLLOUTS_PER_UPDATE).contains(&k) {
+            return Err(SimError::invalid(
+                "rollouts_per_update",
+                k as f64,
+                "K must be between 2 and 1000",
+            ));
+        }
+        for (field, v) in [("sigma0", self.sigma0), ("eliteness", self.eliteness)] {
+            crate::sim::error::require_positive(field, v)?;
+        }
+        match self.schedule {
+            Schedule::Decay(l) if !(l > 0.0 && l <= 1.0) => Err(SimError::invalid(
+                "decay",
+                l,
+                "the decay factor λ must be in (0, 1]",
+            )),
+            Schedule::Adapt { floor } if !(floor > 0.0 && floor <= 1.0) => Err(SimError::invalid(
+                "adapt_floor",
+                floor,
+                "the floor of the adapted exploration must be in (0, 1] (times σ0)",
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
 /// Which reward a learner sees.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Reward {
@@ -194,7 +277,7 @@ pub struct PolicySearch {
 
 /// exp(−h (c − min) / (max − min)) over `costs`, normalised to sum 1 (equal weights when
 /// every cost is the same), written into `out` (no allocation once it has the length).
-fn path_weights(costs: &[f64], h: f64, out: &mut Vec<f64>) {
+pub fn path_weights(costs: &[f64], h: f64, out: &mut Vec<f64>) {
     let (lo, hi) = costs
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
@@ -213,22 +296,23 @@ fn path_weights(costs: &[f64], h: f64, out: &mut Vec<f64>) {
     out.iter_mut().for_each(|p| *p /= sum);
 }
 
+/// `f` over `items`, on all cores natively (rayon), in order in the browser.
+fn map_all<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        items.par_iter().map(f).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        items.iter().map(f).collect()
+    }
+}
+
 impl PolicySearch {
-    /// A learner starting from θ = 0 (v = 0, as ILC's first trial) with 2B weights.
+    /// A learner starting from θ = 0 (v = v_0, as ILC's first trial) with 2B weights.
     pub fn new(reward: Reward, basis: &Basis, settings: SearchSettings) -> Result<Self, SimError> {
-        if settings.rollouts_per_update < 2 || settings.rollouts_per_update > 1000 {
-            return Err(SimError::invalid(
-                "rollouts_per_update",
-                settings.rollouts_per_update as f64,
-                "K must be between 2 and 1000",
-            ));
-        }
-        for (field, v) in [
-            ("sigma0", settings.sigma0),
-            ("eliteness", settings.eliteness),
-        ] {
-            crate::sim::error::require_positive(field, v)?;
-        }
+        settings.validate()?;
         let n = 2 * basis.count();
         Ok(PolicySearch {
             reward,
@@ -239,26 +323,52 @@ impl PolicySearch {
         })
     }
 
-    /// One update: K perturbed rollouts (counted in `count`) and the new mean and
-    /// exploration.
+    /// The K perturbations ε_k of the next update, drawn from N(0, σ²) per weight.
+    pub fn sample(&mut self) -> Vec<Vec<f64>> {
+        (0..self.settings.rollouts_per_update)
+            .map(|_| self.sigma.iter().map(|s| s * self.rng.normal()).collect())
+            .collect()
+    }
+
+    /// The weights θ + ε of a perturbation.
+    pub fn perturbed(&self, eps: &[f64]) -> Vec<f64> {
+        self.theta.iter().zip(eps).map(|(t, e)| t + e).collect()
+    }
+
+    /// One update: K perturbed rollouts (in parallel natively, counted in `count`) and
+    /// the new mean and exploration.
     pub fn update<const N: usize>(
         &mut self,
         exp: &Setup<N>,
         basis: &Basis,
         count: &mut Rollouts,
     ) -> Result<(), SimError> {
-        let k = self.settings.rollouts_per_update;
+        let eps = self.sample();
+        let first = 1 + count.0;
+        let jobs: Vec<(usize, Vec<f64>)> = eps
+            .iter()
+            .enumerate()
+            .map(|(k, e)| (first + k, self.perturbed(e)))
+            .collect();
+        let runs = map_all(&jobs, |(index, w)| {
+            uncounted_rollout(exp, &basis.signal(w), *index)
+        });
+        count.0 += runs.len();
+        let costs = runs
+            .into_iter()
+            .map(|r| r.map(|r| r.costs))
+            .collect::<Result<Vec<_>, _>>()?;
+        self.improve(basis, &eps, &costs);
+        Ok(())
+    }
+
+    /// The new mean and exploration from the perturbations `eps` and the costs of each
+    /// one's time steps (`costs[k][i]`, the reward the learner sees). PI^BB uses only the
+    /// sum over the time steps of each rollout.
+    pub fn improve(&mut self, basis: &Basis, eps: &[Vec<f64>], costs: &[Vec<f64>]) {
+        let k = eps.len();
         let n = self.theta.len();
         let b = basis.count();
-        let mut eps = Vec::with_capacity(k);
-        let mut costs = Vec::with_capacity(k);
-        for _ in 0..k {
-            let e: Vec<f64> = self.sigma.iter().map(|s| s * self.rng.normal()).collect();
-            let w: Vec<f64> = self.theta.iter().zip(&e).map(|(t, e)| t + e).collect();
-            let index = 1 + count.0;
-            costs.push(rollout(exp, &basis.signal(&w), index, count)?);
-            eps.push(e);
-        }
         let h = self.settings.eliteness;
         let mut weighted_sq = vec![0.0; n];
         match self.reward {
@@ -266,7 +376,7 @@ impl PolicySearch {
                 let total: Vec<f64> = costs.iter().map(|c| c.iter().sum()).collect();
                 let mut p = Vec::with_capacity(k);
                 path_weights(&total, h, &mut p);
-                for (pk, e) in p.iter().zip(&eps) {
+                for (pk, e) in p.iter().zip(eps) {
                     for j in 0..n {
                         self.theta[j] += pk * e[j];
                         weighted_sq[j] += pk * e[j] * e[j];
@@ -276,7 +386,7 @@ impl PolicySearch {
             Reward::PerStep => {
                 let steps = costs[0].len();
                 // S_k(i) = Σ_{j ≥ i} r_k(j), from the end.
-                let mut to_go = costs;
+                let mut to_go = costs.to_vec();
                 for s in &mut to_go {
                     for i in (0..steps.saturating_sub(1)).rev() {
                         s[i] += s[i + 1];
@@ -299,7 +409,7 @@ impl PolicySearch {
                     let time_weight = (steps - i) as f64;
                     for axis in 0..2 {
                         let mut delta = 0.0;
-                        for (pk, e) in p.iter().zip(&eps) {
+                        for (pk, e) in p.iter().zip(eps) {
                             let dot: f64 = (0..b).map(|j| psi[j] * e[axis * b + j]).sum();
                             delta += pk * dot;
                         }
@@ -309,7 +419,7 @@ impl PolicySearch {
                             den[axis * b + j] += g;
                         }
                     }
-                    for (pk, e) in p.iter().zip(&eps) {
+                    for (pk, e) in p.iter().zip(eps) {
                         for j in 0..n {
                             weighted_sq[j] += pk * e[j] * e[j] / steps as f64;
                         }
@@ -331,47 +441,36 @@ impl PolicySearch {
                 }
             }
         }
-        Ok(())
     }
 
-    /// The mean policy's rollout (counted): its RMS endpoint error [m].
+    /// The mean policy's rollout (counted).
     pub fn evaluate<const N: usize>(
         &self,
         exp: &Setup<N>,
         basis: &Basis,
         count: &mut Rollouts,
-    ) -> Result<f64, SimError> {
+    ) -> Result<Rollout, SimError> {
         let index = 1 + count.0;
-        Ok(rms_of_costs(&rollout(
-            exp,
-            &basis.signal(&self.theta),
-            index,
-            count,
-        )?))
+        rollout(exp, &basis.signal(&self.theta), index, count)
     }
 }
 
 /// The floor of a basis: the true arm's ideal signal fitted in it and rolled out (not
-/// counted: no learner executes it). Its RMS endpoint error [m].
+/// counted: no learner executes it).
 pub fn floor<const N: usize>(
     exp: &Setup<N>,
     ideal_v: &[[f64; 2]],
     basis: &Basis,
-) -> Result<f64, SimError> {
+) -> Result<Rollout, SimError> {
     let w = basis.fit(ideal_v)?;
-    let mut uncounted = Rollouts::default();
-    Ok(rms_of_costs(&rollout(
-        exp,
-        &basis.signal(&w),
-        0,
-        &mut uncounted,
-    )?))
+    uncounted_rollout(exp, &basis.signal(&w), 0)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::sim::paper::ideal::ideal_signal;
+    use crate::sim::paper::ilc::run_trial;
     use crate::sim::task::presets;
 
     fn paper() -> Setup<4> {
@@ -396,12 +495,91 @@ mod tests {
     }
 
     #[test]
-    fn the_floor_falls_as_the_basis_grows() {
+    fn the_path_weights_are_exponentials_of_the_normalised_cost_and_sum_to_one() {
+        let costs = [3.0, 1.0, 2.0, 5.0];
+        let mut p = Vec::new();
+        path_weights(&costs, 10.0, &mut p);
+        let raw: Vec<f64> = costs
+            .iter()
+            .map(|c| (-10.0 * (c - 1.0) / 4.0).exp())
+            .collect();
+        let sum: f64 = raw.iter().sum();
+        for (a, b) in p.iter().zip(&raw) {
+            assert!((a - b / sum).abs() < 1e-15);
+        }
+        assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        // The cheapest rollout weighs most; equal costs weigh equally.
+        assert!(p[1] > p[2] && p[2] > p[0] && p[0] > p[3]);
+        path_weights(&[2.0; 5], 10.0, &mut p);
+        assert!(p.iter().all(|v| (v - 0.2).abs() < 1e-15));
+    }
+
+    /// The linear-Gaussian toy: the cost of time step i is |v(t_i) − y(t_i)|², with y a
+    /// signal of the basis (weights `w_star`); its optimum is θ = w_star.
+    fn toy_costs(basis: &Basis, w: &[f64], y: &[Vector2<f64>]) -> Vec<f64> {
+        basis
+            .signal(w)
+            .iter()
+            .zip(y)
+            .map(|(v, y)| (v - y).norm_squared())
+            .collect()
+    }
+
+    #[test]
+    fn both_learners_converge_to_the_optimum_of_a_quadratic_cost() {
+        let basis = Basis::over(60, 1.0, 6).unwrap();
+        let w_star: Vec<f64> = (0..12).map(|j| ((j * 5) % 7) as f64 * 0.3 - 0.9).collect();
+        let y = basis.signal(&w_star);
+        let dist = |t: &[f64]| {
+            t.iter()
+                .zip(&w_star)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let start = dist(&[0.0; 12]);
+        for reward in [Reward::PerRollout, Reward::PerStep] {
+            let settings = SearchSettings {
+                sigma0: 0.5,
+                schedule: Schedule::Decay(0.97),
+                ..SearchSettings::default()
+            };
+            let mut l = PolicySearch::new(reward, &basis, settings).unwrap();
+            for _ in 0..300 {
+                let eps = l.sample();
+                let costs: Vec<Vec<f64>> = eps
+                    .iter()
+                    .map(|e| toy_costs(&basis, &l.perturbed(e), &y))
+                    .collect();
+                l.improve(&basis, &eps, &costs);
+            }
+            let end = dist(&l.theta);
+            assert!(end < 0.02 * start, "{reward:?}: {start} → {end}");
+        }
+    }
+
+    #[test]
+    fn the_floor_is_the_least_squares_projection_rolled_out_and_falls_as_the_basis_grows() {
         let exp = paper();
         let id = ideal_signal(&exp).unwrap();
+        let basis = Basis::new(&exp, 20).unwrap();
+        // The fit's residual is orthogonal to every basis function.
+        let w = basis.fit(&id.v).unwrap();
+        let v = basis.signal(&w);
+        for axis in 0..2 {
+            for b in 0..20 {
+                let dot: f64 = (0..v.len())
+                    .map(|i| basis.at(i, b) * (id.v[i][axis] - v[i][axis]))
+                    .sum();
+                assert!(dot.abs() < 1e-9, "axis {axis}, ψ_{b}: {dot}");
+            }
+        }
+        // The floor is that signal on the arm, not counted.
+        let f = floor(&exp, &id.v, &basis).unwrap();
+        assert_eq!(f.rms, run_trial(&exp, None, &v, 0).unwrap().metrics.rms_pos_err);
         let f: Vec<f64> = [10, 20, 50]
             .iter()
-            .map(|&b| floor(&exp, &id.v, &Basis::new(&exp, b).unwrap()).unwrap())
+            .map(|&b| floor(&exp, &id.v, &Basis::new(&exp, b).unwrap()).unwrap().rms)
             .collect();
         assert!(f[0] > f[1] && f[1] > f[2], "{f:?}");
         // And stays above what ILC reaches: the exact v_d has all frequencies.
@@ -415,13 +593,44 @@ mod tests {
         for reward in [Reward::PerRollout, Reward::PerStep] {
             let mut count = Rollouts::default();
             let mut l = PolicySearch::new(reward, &basis, SearchSettings::default()).unwrap();
-            let start = l.evaluate(&exp, &basis, &mut count).unwrap();
+            let start = l.evaluate(&exp, &basis, &mut count).unwrap().rms;
             for _ in 0..8 {
                 l.update(&exp, &basis, &mut count).unwrap();
             }
-            let end = l.evaluate(&exp, &basis, &mut count).unwrap();
+            let end = l.evaluate(&exp, &basis, &mut count).unwrap().rms;
             assert_eq!(count.0, 2 + 8 * 10);
             assert!(end < 0.7 * start, "{reward:?}: {start} → {end}");
+        }
+    }
+
+    #[test]
+    fn settings_out_of_range_are_refused_by_name() {
+        let basis = Basis::over(20, 1.0, 5).unwrap();
+        for (s, field) in [
+            (
+                SearchSettings {
+                    rollouts_per_update: 1,
+                    ..SearchSettings::default()
+                },
+                "rollouts_per_update",
+            ),
+            (
+                SearchSettings {
+                    sigma0: f64::NAN,
+                    ..SearchSettings::default()
+                },
+                "sigma0",
+            ),
+            (
+                SearchSettings {
+                    schedule: Schedule::Decay(1.5),
+                    ..SearchSettings::default()
+                },
+                "decay",
+            ),
+        ] {
+            let e = PolicySearch::new(Reward::PerStep, &basis, s).unwrap_err();
+            assert!(e.to_string().contains(field), "{e}");
         }
     }
 }
