@@ -31,6 +31,18 @@ pub fn viridis(t: f32) -> [f32; 4] {
     [ch(0), ch(1), ch(2), 1.0]
 }
 
+/// The colour of each learner of the comparison (ILC, PI², PI^BB, model-based), as
+/// opaque sRGB, the same in the app and the figures.
+pub const LEARNER_COLOURS: [[f32; 4]; 4] = [
+    [0.12, 0.44, 0.71, 1.0],
+    [0.85, 0.35, 0.09, 1.0],
+    [0.20, 0.60, 0.25, 1.0],
+    [0.35, 0.35, 0.38, 1.0],
+];
+
+/// The colour of the floor of the reward learners' basis.
+pub const FLOOR_COLOUR: [f32; 4] = [0.55, 0.30, 0.62, 1.0];
+
 #[cfg(test)]
 mod tests {
     use super::*;

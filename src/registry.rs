@@ -47,6 +47,11 @@ pub static MODES: &[ModeEntry] = &[
         view: crate::app::job_view::new_view::<experiments::contrast::Contrast>,
     },
     ModeEntry {
+        mode: &experiments::compare::Compare,
+        #[cfg(feature = "app")]
+        view: crate::app::job_view::new_view::<experiments::compare::Compare>,
+    },
+    ModeEntry {
         mode: &experiments::handwriting::Handwriting,
         #[cfg(feature = "app")]
         view: crate::app::job_view::new_view::<experiments::handwriting::Handwriting>,

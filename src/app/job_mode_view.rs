@@ -30,6 +30,18 @@ pub trait JobModeView: JobMode + Sized {
         self.default_params(base)
     }
 
+    /// The parameters of the mode's reference image (`tests/snapshots/mode_<key>.png`):
+    /// a run an unoptimised test build finishes in seconds (default: the app's).
+    fn snapshot_params(&self, base: &Settings) -> Self::Params {
+        self.initial_params(base)
+    }
+
+    /// Whether the panel shows the learning settings' Reality panel (the true arm, noise,
+    /// disturbances), for a mode whose point is the world (default: no).
+    fn shows_reality(&self) -> bool {
+        false
+    }
+
     /// The parameter widgets; returns whether one changed. `note` shows a clamped input.
     fn params_ui(
         &self,

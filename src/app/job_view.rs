@@ -56,6 +56,8 @@ pub struct JobView<M: JobModeView> {
     shown: Option<Arc<Scene>>,
     /// The 3-D scene of the mode's own canvas as last drawn, if it has one.
     shown_space: Option<Arc<SpaceScene>>,
+    /// The Reality panel's state (modes that show it, [`JobModeView::shows_reality`]).
+    reality: crate::app::modes::learning::reality::RealityUi,
 }
 
 impl<M: JobModeView> JobView<M> {
@@ -76,6 +78,7 @@ impl<M: JobModeView> JobView<M> {
             request: None,
             shown: None,
             shown_space: None,
+            reality: Default::default(),
         }
     }
 
@@ -192,6 +195,13 @@ impl<M: JobModeView> ModeView for JobView<M> {
                 }
                 ui::show_note(ui, &self.note);
             });
+        if self.mode.shows_reality() {
+            egui::CollapsingHeader::new("Reality: the true arm, noise, disturbances")
+                .id_salt(("mode_reality", key))
+                .show(ui, |ui| {
+                    crate::app::modes::learning::reality::show(ui, base, &mut self.reality);
+                });
+        }
         egui::CollapsingHeader::new("Results")
             .id_salt(("mode_results", key))
             .default_open(true)
@@ -379,7 +389,7 @@ impl<M: JobModeView> ModeView for JobView<M> {
     }
 
     fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String> {
-        let params = self.mode.initial_params(base);
+        let params = self.mode.snapshot_params(base);
         let outcome = self
             .mode
             .compute(base, &params)

@@ -10,7 +10,9 @@ use std::sync::Arc;
 use anyhow::{Result, bail};
 use clap::Args;
 
+use bernstein::experiments::JobMode;
 use bernstein::experiments::cli::{NumberList, parse_number_list};
+use bernstein::experiments::compare::Compare;
 use bernstein::figures::{self, Figure, FigureData};
 use bernstein::output;
 use bernstein::sim::{MAX_TRIALS, Session4};
@@ -22,9 +24,11 @@ pub struct FigureArgs {
     #[command(flatten)]
     pub settings: SettingsArgs,
     /// Which figure: 5 (endpoint paths and postures), 6 (v_k vs v_d), 7 (v_x over the
-    /// trials) or error (the endpoint error per trial).
+    /// trials), error (the endpoint error per trial) or compare (the error against
+    /// rollouts of ILC, PI², PI^BB and computed torque, with `bernstein compare`'s
+    /// defaults; that command draws it with any of its options: `--png`, `--svg`).
     #[arg(long, value_enum)]
-    pub fig: Figure,
+    pub fig: FigureArg,
     /// The trials shown, comma-separated (the last one is also the one of Fig. 6 and of
     /// the postures; the error figure shows every trial up to it).
     #[arg(long, value_parser = parse_number_list, default_value = "1,3,5,10")]
@@ -35,6 +39,34 @@ pub struct FigureArgs {
     /// The file to write: FILE.svg or FILE.png.
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// The figures of `--fig`: a learning run's, or the comparison's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FigureArg {
+    #[value(name = "5")]
+    Paths,
+    #[value(name = "6")]
+    Signal,
+    #[value(name = "7")]
+    SignalOverTrials,
+    #[value(name = "error")]
+    Error,
+    #[value(name = "compare")]
+    Compare,
+}
+
+impl FigureArg {
+    /// The learning run's figure; `None` for the comparison.
+    fn of_session(self) -> Option<Figure> {
+        match self {
+            FigureArg::Paths => Some(Figure::Paths),
+            FigureArg::Signal => Some(Figure::Signal),
+            FigureArg::SignalOverTrials => Some(Figure::SignalOverTrials),
+            FigureArg::Error => Some(Figure::Error),
+            FigureArg::Compare => None,
+        }
+    }
 }
 
 /// The chosen trials, sorted, each a whole number in 1 ..= MAX_TRIALS.
@@ -63,9 +95,15 @@ pub fn figure(a: &FigureArgs) -> Result<()> {
     if png && !(a.dpi.is_finite() && (10.0..=2400.0).contains(&a.dpi)) {
         bail!("--dpi: {} is outside 10 ..= 2400", a.dpi);
     }
+    let settings = a.settings.load()?;
+    let Some(fig) = a.fig.of_session() else {
+        let o = Compare
+            .compute(&settings, &Compare.default_params(&settings))
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        return write_figure(a, png, &figures::compare_svg(&o));
+    };
     let chosen = trials(&a.trials)?;
     let last = *chosen.last().unwrap_or(&1);
-    let settings = a.settings.load()?;
     let mut session = Session4::new(&settings)?.with_record_limit(2);
     let mut records = Vec::with_capacity(chosen.len());
     for k in 1..=last {
@@ -80,12 +118,16 @@ pub fn figure(a: &FigureArgs) -> Result<()> {
         records: &records,
         metrics: session.metrics(),
     };
-    let svg = figures::svg(a.fig, &data);
+    write_figure(a, png, &figures::svg(fig, &data))
+}
+
+/// Writes the figure `svg` to `--out`, rasterised when it is a PNG.
+fn write_figure(a: &FigureArgs, png: bool, svg: &str) -> Result<()> {
     if png {
-        let bytes = figures::png(&svg, a.dpi)?;
+        let bytes = figures::png(svg, a.dpi)?;
         output::write_file("--out", &a.out, |w| w.write_all(&bytes))?;
     } else {
-        output::write_text("--out", Path::new(&a.out), &svg)?;
+        output::write_text("--out", Path::new(&a.out), svg)?;
     }
     stdout::println(&format!("wrote {}", a.out.display()))?;
     Ok(())

@@ -48,7 +48,7 @@ pub enum Command {
     /// Render the canvas after N learned trials to a PNG, without a window.
     #[cfg(feature = "app")]
     Screenshot(screenshot::ScreenshotArgs),
-    /// Write one of the paper's figures (5, 6, 7 or the error per trial) as SVG or PNG.
+    /// Write one of the paper's figures (5, 6, 7, the error per trial) or the comparison's as SVG or PNG.
     #[cfg(feature = "app")]
     Figure(figure::FigureArgs),
     /// Record the learning as an animated GIF: the arm writing trial 1, 2, … N.

@@ -7,9 +7,11 @@
 //! * Fig. 6 — v_k(t) against the ideal v_d(t) for the last chosen trial;
 //! * Fig. 7 — v_x(t) over the chosen trials, converging to v_dx(t);
 //! * error — the RMS and maximum endpoint error per trial (log scale);
+//! * compare — the comparison's error against rollouts, log–log ([`compare_svg`]);
 //!
 //! and any canvas [`crate::render::Scene`] as SVG ([`scene_svg`]).
 
+mod compare;
 mod plot;
 mod scene_svg;
 
@@ -23,6 +25,7 @@ use crate::render::colour::{ARM_LINK, ARM_OUTLINE, ENDPOINT, TARGET};
 use crate::render::{Rgba, trial_colour};
 use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialMetrics, TrialRecord};
 use plot::{Axis, Plot, hex, text};
+pub use compare::{compare_svg, learner_colour};
 pub use scene_svg::scene_svg;
 
 /// Which figure.

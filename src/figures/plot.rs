@@ -177,6 +177,29 @@ impl Plot {
         }
     }
 
+    /// A filled band between `lower` and `upper` (data space, same x), translucent.
+    pub fn band(&mut self, lower: &[(f64, f64)], upper: &[(f64, f64)], colour: Rgba, opacity: f64) {
+        let ok = |(x, y): &&(f64, f64)| x.is_finite() && y.is_finite() && (!self.y.log || *y > 0.0);
+        let pts: Vec<String> = lower
+            .iter()
+            .filter(ok)
+            .chain(upper.iter().rev().filter(ok))
+            .map(|(x, y)| {
+                let (px, py) = self.at(*x, *y);
+                format!("{px:.3},{py:.3}")
+            })
+            .collect();
+        if pts.len() < 3 {
+            return;
+        }
+        let poly = svg::node::element::Polygon::new()
+            .set("points", pts.join(" "))
+            .set("fill", hex(colour))
+            .set("fill-opacity", opacity)
+            .set("stroke", "none");
+        self.group = std::mem::take(&mut self.group).add(poly);
+    }
+
     /// The plot as an SVG group: frame, ticks, labels, curves (clipped), legend.
     pub fn finish(self, clip_id: &str) -> Group {
         let [l, t, w, h] = self.frame;

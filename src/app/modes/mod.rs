@@ -2,6 +2,7 @@
 //! its `JobModeView` (panel, summary, plots, scene, legend, what a canvas click means) or,
 //! for Learning (α), its whole view.
 
+pub mod compare;
 pub mod contrast;
 #[cfg(test)]
 pub mod dummy;

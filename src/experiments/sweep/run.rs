@@ -6,6 +6,7 @@
 use super::cell::{Cell, cell_settings, learn};
 use super::grid::{Axis, Shard};
 use crate::experiments::Steps;
+use crate::experiments::clock::Clock;
 use crate::sim::paper::ilc::check_trial_count;
 use crate::sim::{Settings, SimError};
 
@@ -237,32 +238,6 @@ pub fn compute_cell(base: &Settings, params: &SweepParams, (ix, iy): (usize, usi
     let (x, y) = (params.x.value(ix), params.y.value(iy));
     let s = cell_settings(base, (params.x.param, x), (params.y.param, y));
     learn(&s, params.trials, params.threshold, (ix, iy), (x, y))
-}
-
-/// A clock where one is at hand (not in the browser's std).
-struct Clock {
-    #[cfg(not(target_arch = "wasm32"))]
-    start: std::time::Instant,
-}
-
-impl Clock {
-    fn start() -> Self {
-        Clock {
-            #[cfg(not(target_arch = "wasm32"))]
-            start: std::time::Instant::now(),
-        }
-    }
-
-    fn seconds(&self) -> f64 {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            self.start.elapsed().as_secs_f64()
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            0.0
-        }
-    }
 }
 
 /// A sweep in progress, `batch` cells a slice.

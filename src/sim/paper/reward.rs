@@ -56,7 +56,7 @@ impl Basis {
     pub fn over(samples: usize, duration: f64, count: usize) -> Result<Self, SimError> {
         if !(MIN_BASIS..=MAX_BASIS).contains(&count) {
             return Err(SimError::invalid(
-                "basis",
+                "basis (--basis)",
                 count as f64,
                 "the number of basis functions must be between 5 and 100",
             ));
@@ -217,8 +217,9 @@ impl Default for SearchSettings {
         SearchSettings {
             rollouts_per_update: 10,
             eliteness: 10.0,
+            // The best of the tuning grid on the paper's task (README, "Without reward").
             sigma0: 0.5,
-            schedule: Schedule::Decay(0.95),
+            schedule: Schedule::Decay(0.98),
             seed: 1,
         }
     }
@@ -230,22 +231,25 @@ impl SearchSettings {
         let k = self.rollouts_per_update;
         if !(2..=MAX_ROLLOUTS_PER_UPDATE).contains(&k) {
             return Err(SimError::invalid(
-                "rollouts_per_update",
+                "rollouts_per_update (--rollouts-per-update)",
                 k as f64,
                 "K must be between 2 and 1000",
             ));
         }
-        for (field, v) in [("sigma0", self.sigma0), ("eliteness", self.eliteness)] {
+        for (field, v) in [
+            ("sigma0 (--sigma0)", self.sigma0),
+            ("eliteness (--eliteness)", self.eliteness),
+        ] {
             crate::sim::error::require_positive(field, v)?;
         }
         match self.schedule {
             Schedule::Decay(l) if !(l > 0.0 && l <= 1.0) => Err(SimError::invalid(
-                "decay",
+                "decay (--decay)",
                 l,
                 "the decay factor λ must be in (0, 1]",
             )),
             Schedule::Adapt { floor } if !(floor > 0.0 && floor <= 1.0) => Err(SimError::invalid(
-                "adapt_floor",
+                "adapt floor (--decay)",
                 floor,
                 "the floor of the adapted exploration must be in (0, 1] (times σ0)",
             )),
@@ -394,6 +398,7 @@ impl PolicySearch {
                 }
                 let mut num = vec![0.0; n];
                 let mut den = vec![0.0; n];
+                let mut weight_sum = vec![0.0; k];
                 // The buffers of a time step, filled anew at each.
                 let (mut sk, mut p, mut psi) = (vec![0.0; k], Vec::with_capacity(k), vec![0.0; b]);
                 for i in 0..steps {
@@ -419,10 +424,14 @@ impl PolicySearch {
                             den[axis * b + j] += g;
                         }
                     }
-                    for (pk, e) in p.iter().zip(eps) {
-                        for j in 0..n {
-                            weighted_sq[j] += pk * e[j] * e[j] / steps as f64;
-                        }
+                    for (total, pk) in weight_sum.iter_mut().zip(&p) {
+                        *total += pk;
+                    }
+                }
+                // The time average of the weighted ε², Σ_k (Σ_i P_k(i) / N) ε_k².
+                for (total, e) in weight_sum.iter().zip(eps) {
+                    for j in 0..n {
+                        weighted_sq[j] += total / steps as f64 * e[j] * e[j];
                     }
                 }
                 for j in 0..n {

@@ -1,0 +1,434 @@
+//! The app side of "Without reward": the learners and their settings, the table of
+//! rollouts to 1 mm and 0.1 mm, the error against rollouts (log–log, the seeds'
+//! interquartile range as a band, the model-based line and the basis's floor), and on the
+//! canvas every learner's endpoint path after the same number of rollouts (a slider).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use egui::Color32;
+use egui_plot::{HLine, HoverPosition, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
+
+use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
+use crate::experiments::compare::{self, Compare, CompareOutcome};
+use crate::figures::learner_colour;
+use crate::palette::FLOOR_COLOUR;
+use crate::render::colour::TARGET;
+use crate::render::{ArmPose, Marker, Polyline, Scene};
+use crate::sim::Settings;
+use crate::sim::paper::compare::{CompareSettings, Learner, MAX_SEEDS, THRESHOLDS};
+use crate::sim::paper::reward::{MAX_BASIS, MIN_BASIS, Schedule};
+use crate::ui::plot::caption;
+use crate::ui::{Param, colour32, count_slider, mm, param_slider};
+use crate::view::modes::{empty_scene, joints, path};
+use crate::view::to_vec2;
+
+/// The rollouts after which the canvas shows each learner's path; 0: after the last.
+static SHOWN: AtomicUsize = AtomicUsize::new(0);
+
+const BUDGET: Param = Param {
+    label: "budget",
+    unit: " rollouts",
+    slider: 20.0..=3000.0,
+    accepted: 1.0..=10_000.0,
+    logarithmic: true,
+    hover: "Rollouts each learner may execute on the arm, per seed.",
+};
+const SEEDS: Param = Param {
+    label: "seeds",
+    unit: "",
+    slider: 1.0..=16.0,
+    accepted: 1.0..=MAX_SEEDS as f64,
+    logarithmic: false,
+    hover: "The curves are the median over the seeds, the bands their interquartile range.",
+};
+const BASIS: Param = Param {
+    label: "B basis functions",
+    unit: "",
+    slider: MIN_BASIS as f64..=60.0,
+    accepted: MIN_BASIS as f64..=MAX_BASIS as f64,
+    logarithmic: false,
+    hover: "Normalised Gaussians per task axis: the reward learners' feedforward is Σ w_b ψ_b(t).",
+};
+const K: Param = Param {
+    label: "K rollouts per update",
+    unit: "",
+    slider: 2.0..=50.0,
+    accepted: 2.0..=1000.0,
+    logarithmic: false,
+    hover: "Perturbed rollouts of each update of PI² and PI^BB (plus one of the new mean).",
+};
+const SIGMA0: Param = Param {
+    label: "σ0 exploration",
+    unit: " N",
+    slider: 0.01..=10.0,
+    accepted: 1e-6..=1e3,
+    logarithmic: true,
+    hover: "The initial spread of every basis weight's perturbation.",
+};
+const DECAY: Param = Param {
+    label: "λ",
+    unit: "",
+    slider: 0.8..=1.0,
+    accepted: 1e-3..=1.0,
+    logarithmic: false,
+    hover: "Decay: σ ← λ σ per update. Adapt: the adapted σ stays above λ σ0.",
+};
+
+/// The rollouts shown on the canvas for an outcome.
+fn shown(o: &CompareOutcome) -> usize {
+    let budget = o.result.settings.budget;
+    match SHOWN.load(Ordering::Relaxed) {
+        0 => budget,
+        n => n.min(budget),
+    }
+}
+
+/// The learners' checkboxes; returns whether one changed.
+fn learners_ui(ui: &mut egui::Ui, p: &mut CompareSettings) -> bool {
+    let mut changed = false;
+    ui.horizontal_wrapped(|ui| {
+        for l in Learner::ALL {
+            let mut on = p.learners.contains(&l);
+            let name = match l {
+                Learner::Ilc => "ILC",
+                Learner::Pi2 => "PI²",
+                Learner::Pibb => "PI^BB",
+                Learner::Model => "model-based",
+            };
+            let r = ui
+                .checkbox(
+                    &mut on,
+                    egui::RichText::new(name).color(colour32(learner_colour(l))),
+                )
+                .on_hover_text(l.label());
+            // At least one learner stays.
+            if r.changed() && (on || p.learners.len() > 1) {
+                if on {
+                    p.learners.push(l);
+                    p.learners
+                        .sort_by_key(|k| Learner::ALL.iter().position(|a| a == k));
+                } else {
+                    p.learners.retain(|k| *k != l);
+                }
+                changed = true;
+            }
+        }
+    });
+    changed
+}
+
+fn count(v: Option<usize>, budget: usize) -> String {
+    v.map_or_else(|| format!("> {budget}"), |n| n.to_string())
+}
+
+fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
+    let r = &o.result;
+    let budget = r.settings.budget;
+    egui::Grid::new("compare_table")
+        .striped(true)
+        .num_columns(5)
+        .show(ui, |ui| {
+            for h in ["learner", "to 1 mm", "to 0.1 mm", "final", "seeds"] {
+                ui.strong(h);
+            }
+            ui.end_row();
+            for l in &r.learners {
+                ui.label(
+                    egui::RichText::new(l.learner.label()).color(colour32(learner_colour(l.learner))),
+                );
+                ui.label(count(l.rollouts_to[0], budget));
+                ui.label(count(l.rollouts_to[1], budget));
+                ui.label(mm(l.final_rms));
+                ui.label(l.seeds.to_string());
+                ui.end_row();
+                if let Some(f) = &l.failed {
+                    ui.colored_label(crate::ui::ERROR, format!("stopped: {f}"));
+                    ui.end_row();
+                }
+            }
+            if let Some((f, _)) = &r.floor {
+                ui.label(
+                    egui::RichText::new(format!("floor of the basis (B = {})", r.settings.basis))
+                        .color(colour32(FLOOR_COLOUR)),
+                );
+                ui.label("");
+                ui.label("");
+                ui.label(mm(*f));
+                ui.end_row();
+            }
+        });
+    ui.weak("rollouts to a threshold: the first point of the median curve at or below it");
+    if o.partial {
+        ui.weak("still learning: the curves grow as rollouts finish");
+    } else if o.seconds > 0.0 {
+        ui.weak(format!("{:.2} s", o.seconds));
+    }
+    ui.add_space(4.0);
+    let mut n = shown(o);
+    let r = ui.add(
+        egui::Slider::new(&mut n, 1..=budget.max(1))
+            .logarithmic(true)
+            .text("paths after rollouts"),
+    );
+    if r.changed() {
+        SHOWN.store(if n >= budget { 0 } else { n }, Ordering::Relaxed);
+    }
+}
+
+/// log10 of an error in mm (tiny errors at 1e-9 mm).
+fn log_mm(v: f64) -> f64 {
+    (v * 1e3).max(1e-9).log10()
+}
+
+fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
+    let r = &o.result;
+    let budget = r.settings.budget.max(2) as f64;
+    let mut items: Vec<(Color32, &str, bool)> = r
+        .learners
+        .iter()
+        .map(|l| {
+            (
+                colour32(learner_colour(l.learner)),
+                l.learner.label(),
+                l.learner == Learner::Model,
+            )
+        })
+        .collect();
+    if r.floor.is_some() {
+        items.push((colour32(FLOOR_COLOUR), "floor of the basis", true));
+    }
+    caption(ui, &items);
+    let grey = Color32::from_gray(150);
+    Plot::new("compare_curves")
+        .x_axis_label("rollouts executed")
+        .y_axis_label("RMS endpoint error")
+        .x_axis_formatter(|m, _| {
+            let v = 10f64.powf(m.value);
+            if (m.value - m.value.round()).abs() < 1e-6 && m.value >= -1e-9 {
+                format!("{v:.0}")
+            } else {
+                String::new()
+            }
+        })
+        .y_axis_formatter(|m, _| {
+            if (m.value - m.value.round()).abs() < 1e-6 {
+                crate::app::modes::learning::plots::mm_label(m.value)
+            } else {
+                String::new()
+            }
+        })
+        .y_axis_min_width(56.0)
+        .include_x(0.0)
+        .include_x(budget.log10())
+        .label_formatter(|pos| {
+            let (name, p) = match pos {
+                HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => (*plot_name, *position),
+                HoverPosition::Elsewhere { position } => ("", *position),
+            };
+            Some(format!(
+                "{name}\n{:.0} rollouts: {}",
+                10f64.powf(p.x),
+                mm(10f64.powf(p.y) * 1e-3)
+            ))
+        })
+        .show(ui, |p| {
+            for (th, name) in THRESHOLDS.iter().zip(["1 mm", "0.1 mm"]) {
+                p.hline(
+                    HLine::new(name, log_mm(*th))
+                        .color(grey)
+                        .style(LineStyle::dashed_loose())
+                        .width(0.8),
+                );
+            }
+            for l in &r.learners {
+                let c = colour32(learner_colour(l.learner));
+                if l.learner == Learner::Model {
+                    p.hline(
+                        HLine::new(l.learner.label(), log_mm(l.final_rms))
+                            .color(c)
+                            .style(LineStyle::dashed_dense())
+                            .width(1.6),
+                    );
+                    continue;
+                }
+                let x = |n: usize| (n as f64).log10();
+                if l.seeds > 1 && l.curve.len() > 1 {
+                    let band: Vec<[f64; 2]> = l
+                        .curve
+                        .iter()
+                        .map(|q| [x(q.rollouts), log_mm(q.rms_q25)])
+                        .chain(
+                            l.curve
+                                .iter()
+                                .rev()
+                                .map(|q| [x(q.rollouts), log_mm(q.rms_q75)]),
+                        )
+                        .collect();
+                    p.polygon(
+                        Polygon::new(format!("{} IQR", l.learner.label()), PlotPoints::from(band))
+                            .fill_color(c.gamma_multiply(0.18))
+                            .stroke(egui::Stroke::NONE),
+                    );
+                }
+                let median: PlotPoints = l
+                    .curve
+                    .iter()
+                    .map(|q| [x(q.rollouts), log_mm(q.rms_median)])
+                    .collect();
+                p.line(Line::new(l.learner.label(), median).color(c).width(2.0));
+            }
+            if let Some((f, _)) = &r.floor {
+                p.hline(
+                    HLine::new("floor of the basis", log_mm(*f))
+                        .color(colour32(FLOOR_COLOUR))
+                        .style(LineStyle::dotted_dense())
+                        .width(1.4),
+                );
+            }
+            p.vline(VLine::new("", (shown(o) as f64).log10()).color(Color32::from_gray(120)));
+        });
+}
+
+/// The canvas: the target, the floor's path, every learner's path after the shown number
+/// of rollouts and the arm at q(0).
+pub fn compare_scene(o: &CompareOutcome) -> Scene {
+    let mut scene = empty_scene();
+    let r = &o.result;
+    scene
+        .polylines
+        .push(Polyline::new(path(&r.target), TARGET, 1.4).dashed(7.0, 4.0));
+    if let Some((_, x)) = &r.floor {
+        let mut c = FLOOR_COLOUR;
+        c[3] = 0.6;
+        scene.polylines.push(Polyline::new(path(x), c, 1.2).dashed(3.0, 3.0));
+    }
+    scene.arms.push(ArmPose::new(joints(&o.arm, &o.q0)).ghost(0.3));
+    let n = shown(o);
+    for l in &r.learners {
+        if let Some(p) = l.path_at(n) {
+            let c = learner_colour(l.learner);
+            let width = if l.learner == Learner::Ilc { 2.4 } else { 1.6 };
+            scene.polylines.push(Polyline::new(path(&p.x), c, width));
+            if let Some(end) = p.x.last() {
+                scene.markers.push(Marker::disc(to_vec2(*end), 3.0, c));
+            }
+        }
+    }
+    scene
+}
+
+impl JobModeView for Compare {
+    fn instance() -> &'static Self {
+        &Compare
+    }
+
+    fn table_csv(&self) -> Option<TableCsv<Self>> {
+        Some(|_, o| o.csv())
+    }
+
+    /// Two seeds and 60 rollouts: the test build is unoptimised.
+    fn snapshot_params(&self, base: &Settings) -> CompareSettings {
+        CompareSettings {
+            budget: 60,
+            seeds: 2,
+            ..self.initial_params(base)
+        }
+    }
+
+    fn shows_reality(&self) -> bool {
+        true
+    }
+
+    fn params_ui(
+        &self,
+        ui: &mut egui::Ui,
+        p: &mut CompareSettings,
+        note: &mut Option<String>,
+    ) -> bool {
+        let mut changed = learners_ui(ui, p);
+        changed |= count_slider(ui, &BUDGET, &mut p.budget, note);
+        changed |= count_slider(ui, &SEEDS, &mut p.seeds, note);
+        ui.label("PI² and PI^BB");
+        changed |= count_slider(ui, &BASIS, &mut p.basis, note);
+        changed |= count_slider(ui, &K, &mut p.search.rollouts_per_update, note);
+        changed |= param_slider(ui, &SIGMA0, &mut p.search.sigma0, note);
+        let (mut adapt, mut lambda) = match p.search.schedule {
+            Schedule::Decay(l) => (false, l),
+            Schedule::Adapt { floor } => (true, floor),
+        };
+        let mut schedule_changed = false;
+        ui.horizontal(|ui| {
+            ui.label("exploration");
+            schedule_changed |= ui.radio_value(&mut adapt, false, "decays").changed();
+            schedule_changed |= ui.radio_value(&mut adapt, true, "adapts").changed();
+        });
+        schedule_changed |= param_slider(ui, &DECAY, &mut lambda, note);
+        if schedule_changed {
+            p.search.schedule = if adapt {
+                Schedule::Adapt { floor: lambda }
+            } else {
+                Schedule::Decay(lambda)
+            };
+            changed = true;
+        }
+        // A budget smaller than one update of the reward learners: the smallest that is.
+        let least = p.search.rollouts_per_update + 2;
+        if p.learners.iter().any(|l| l.reward().is_some()) && p.budget < least {
+            p.budget = least;
+            *note = Some(format!(
+                "budget raised to {least}: one update of the reward learners is K + 2 rollouts"
+            ));
+        }
+        changed
+    }
+
+    fn summary_ui(&self, ui: &mut egui::Ui, o: &CompareOutcome) {
+        summary(ui, o);
+    }
+
+    fn plots_ui(&self, ui: &mut egui::Ui, o: &CompareOutcome) {
+        plots(ui, o);
+    }
+
+    fn scene(&self, o: &CompareOutcome, _p: &CompareSettings, _refused: bool) -> Scene {
+        compare_scene(o)
+    }
+
+    fn legend(&self, o: &CompareOutcome) -> Vec<LegendRow> {
+        let n = shown(o);
+        let mut rows: Vec<LegendRow> = o
+            .result
+            .learners
+            .iter()
+            .map(|l| {
+                let at = if l.learner == Learner::Model {
+                    "no trials".to_string()
+                } else {
+                    format!("after {n} rollouts")
+                };
+                (
+                    format!("{}, {at}", l.learner.label()),
+                    learner_colour(l.learner),
+                    false,
+                )
+            })
+            .collect();
+        rows.push(("target x_d".into(), TARGET, true));
+        if o.result.floor.is_some() {
+            rows.push(("floor of the basis".into(), FLOOR_COLOUR, true));
+        }
+        rows
+    }
+
+    fn params_link(&self, p: &CompareSettings) -> Option<String> {
+        Some(compare::link(p))
+    }
+
+    fn params_from_link(&self, link: &str) -> Option<CompareSettings> {
+        compare::from_link(link)
+    }
+}

@@ -1,0 +1,697 @@
+//! Learning without a reward beside learning from one, on the same arm and the same task:
+//! the paper's ILC (eq. (41)), PI² and PI^BB (see [`super::reward`]) and the model-based
+//! contrast (eqs. (9)–(10)), each counted in rollouts executed on the arm.
+//!
+//! * ILC: trial k is rollout k; its error is the true RMS endpoint error of that trial
+//!   (exactly what `run` reports).
+//! * PI², PI^BB: rollout 1 is the mean policy θ = 0 (the feedforward of ILC's first
+//!   trial); then each update executes K perturbed rollouts and one rollout of the new mean
+//!   policy, whose true RMS endpoint error is the curve's next point. Every rollout counts.
+//! * The floor of the basis: the true arm's ideal signal v_d fitted by least squares and
+//!   rolled out, the best a learner of the basis can reach.
+//! * Model-based: computed torque with the nominal model on the true arm, no trials.
+//!
+//! Each learner runs S seeds: the reward learners' exploration, and the world's noise and
+//! random force (the true arm is the same for all). A learner with nothing random in it
+//! (ILC in a world without noise or random force, the model) runs once. The curve is the
+//! median over the seeds with the quartiles; "rollouts to 1 mm" is the first point of the
+//! median curve at or below 1 mm.
+
+use std::sync::Arc;
+
+use serde::Serialize;
+
+use super::contrast::{self, ContrastSettings};
+use super::ideal::IdealSolution;
+use super::reward::{Basis, PolicySearch, Reward, Rollouts, SearchSettings, floor};
+use super::session::Session;
+use crate::sim::error::SimError;
+use crate::sim::paper::ilc::MAX_TRIALS;
+use crate::sim::task::settings::Settings;
+use crate::sim::task::setup::Setup;
+
+type Setup4 = Setup<4>;
+
+/// The default budget of rollouts per learner and seed.
+pub const DEFAULT_BUDGET: usize = 1000;
+/// The default number of seeds.
+pub const DEFAULT_SEEDS: usize = 5;
+/// The default number of basis functions per axis.
+pub const DEFAULT_BASIS: usize = 20;
+/// Most seeds.
+pub const MAX_SEEDS: usize = 64;
+/// The thresholds of the table [m].
+pub const THRESHOLDS: [f64; 2] = [1e-3, 1e-4];
+/// Points of each stored endpoint path.
+const PATH_POINTS: usize = 300;
+/// Checkpoints (log-spaced over the budget) at which a learner's path is kept.
+const CHECKPOINTS: usize = 48;
+
+/// A learner of the comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Learner {
+    Ilc,
+    Pi2,
+    Pibb,
+    Model,
+}
+
+impl Learner {
+    pub const ALL: [Learner; 4] = [Learner::Ilc, Learner::Pi2, Learner::Pibb, Learner::Model];
+
+    /// The key of the command line and the JSON.
+    pub fn key(self) -> &'static str {
+        match self {
+            Learner::Ilc => "ilc",
+            Learner::Pi2 => "pi2",
+            Learner::Pibb => "pibb",
+            Learner::Model => "model",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Learner::Ilc => "ILC, no reward (eq. 41)",
+            Learner::Pi2 => "PI², reward per time step",
+            Learner::Pibb => "PI^BB, reward per rollout",
+            Learner::Model => "model-based (eqs. 9–10)",
+        }
+    }
+
+    /// The learner of a key.
+    pub fn parse(key: &str) -> Option<Learner> {
+        Learner::ALL.into_iter().find(|l| l.key() == key)
+    }
+
+    /// The reward a policy-search learner sees; `None` for the others.
+    pub fn reward(self) -> Option<Reward> {
+        match self {
+            Learner::Pi2 => Some(Reward::PerStep),
+            Learner::Pibb => Some(Reward::PerRollout),
+            _ => None,
+        }
+    }
+}
+
+/// The settings of the comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareSettings {
+    pub learners: Vec<Learner>,
+    /// Rollouts each learner may execute, per seed.
+    pub budget: usize,
+    /// S, the seeds (the first is `search.seed`, and the world's seeds as set).
+    pub seeds: usize,
+    /// B, basis functions per task axis.
+    pub basis: usize,
+    /// K, h, σ0 and its schedule, the first seed.
+    pub search: SearchSettings,
+}
+
+impl Default for CompareSettings {
+    fn default() -> Self {
+        CompareSettings {
+            learners: Learner::ALL.to_vec(),
+            budget: DEFAULT_BUDGET,
+            seeds: DEFAULT_SEEDS,
+            basis: DEFAULT_BASIS,
+            search: SearchSettings::default(),
+        }
+    }
+}
+
+impl CompareSettings {
+    /// One line naming the first setting out of range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        if self.learners.is_empty() {
+            return Err(SimError::invalid(
+                "learners (--learners)",
+                0.0,
+                "name at least one of ilc, pi2, pibb, model",
+            ));
+        }
+        if !(1..=MAX_SEEDS).contains(&self.seeds) {
+            return Err(SimError::invalid(
+                "seeds (--seeds)",
+                self.seeds as f64,
+                "must be between 1 and 64",
+            ));
+        }
+        if !(1..=MAX_TRIALS).contains(&self.budget) {
+            return Err(SimError::invalid(
+                "budget (--budget)",
+                self.budget as f64,
+                "must be between 1 and 10 000 rollouts",
+            ));
+        }
+        if self.learners.iter().any(|l| l.reward().is_some()) {
+            self.search.validate()?;
+            let one_update = self.search.rollouts_per_update + 2;
+            if self.budget < one_update {
+                return Err(SimError::invalid(
+                    "budget (--budget)",
+                    self.budget as f64,
+                    "smaller than one update of the reward learners (the mean policy, K \
+                     rollouts and the new mean: K + 2 rollouts)",
+                ));
+            }
+            if !(super::reward::MIN_BASIS..=super::reward::MAX_BASIS).contains(&self.basis) {
+                return Err(SimError::invalid(
+                    "basis (--basis)",
+                    self.basis as f64,
+                    "the number of basis functions must be between 5 and 100",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A point of one seed's curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Point {
+    /// Rollouts executed so far, this one included.
+    pub rollouts: usize,
+    /// The true RMS endpoint error of the policy after them [m].
+    pub rms: f64,
+}
+
+/// A point of a learner's curve over the seeds [m].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CurvePoint {
+    pub rollouts: usize,
+    pub rms_median: f64,
+    pub rms_q25: f64,
+    pub rms_q75: f64,
+}
+
+/// The endpoint path of a learner's first seed after `rollouts` rollouts [m].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathAt {
+    pub rollouts: usize,
+    pub x: Vec<[f64; 2]>,
+}
+
+/// What one learner did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LearnerResult {
+    pub learner: Learner,
+    /// Seeds run (1 for a learner with nothing random in it).
+    pub seeds: usize,
+    /// Each seed's curve.
+    #[serde(skip)]
+    pub runs: Vec<Vec<Point>>,
+    pub curve: Vec<CurvePoint>,
+    /// Rollouts to 1 mm and to 0.1 mm on the median curve (`None`: not within budget; 0
+    /// for the model, which needs none, when it is that good).
+    pub rollouts_to: [Option<usize>; 2],
+    /// The median error at the end [m].
+    pub final_rms: f64,
+    /// The floor of the basis [m] (reward learners).
+    pub floor: Option<f64>,
+    /// The first seed's paths at log-spaced rollout counts, the last one included.
+    #[serde(skip)]
+    pub paths: Vec<PathAt>,
+    /// Why the learner stopped early (the simulation refused a rollout), if it did.
+    pub failed: Option<String>,
+}
+
+impl LearnerResult {
+    /// The kept path after at most `rollouts` rollouts (the first one before any).
+    pub fn path_at(&self, rollouts: usize) -> Option<&PathAt> {
+        self.paths
+            .iter()
+            .rev()
+            .find(|p| p.rollouts <= rollouts)
+            .or(self.paths.first())
+    }
+}
+
+/// The comparison's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareResult {
+    pub settings: CompareSettings,
+    pub learners: Vec<LearnerResult>,
+    /// The floor of the basis, its path [m] (`None` without an ideal signal).
+    pub floor: Option<(f64, Vec<[f64; 2]>)>,
+    /// The target curve [m].
+    pub target: Vec<[f64; 2]>,
+}
+
+impl CompareResult {
+    pub fn learner(&self, l: Learner) -> Option<&LearnerResult> {
+        self.learners.iter().find(|r| r.learner == l)
+    }
+}
+
+/// The q-quantile of sorted values (linear between order statistics).
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let pos = q * (sorted.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
+}
+
+/// The median and quartiles of the seeds' curves, point by point (over the points every
+/// seed has).
+pub fn aggregate(runs: &[Vec<Point>]) -> Vec<CurvePoint> {
+    let n = runs.iter().map(Vec::len).min().unwrap_or(0);
+    (0..n)
+        .map(|i| {
+            let mut v: Vec<f64> = runs.iter().map(|r| r[i].rms).collect();
+            v.sort_by(f64::total_cmp);
+            CurvePoint {
+                rollouts: runs[0][i].rollouts,
+                rms_median: quantile(&v, 0.5),
+                rms_q25: quantile(&v, 0.25),
+                rms_q75: quantile(&v, 0.75),
+            }
+        })
+        .collect()
+}
+
+/// The first point of `curve` whose median is at most `threshold`.
+pub fn rollouts_to(curve: &[CurvePoint], threshold: f64) -> Option<usize> {
+    curve
+        .iter()
+        .find(|p| p.rms_median <= threshold)
+        .map(|p| p.rollouts)
+}
+
+/// The rollout counts at which paths are kept: about [`CHECKPOINTS`] log-spaced over
+/// 1 ..= budget.
+fn checkpoints(budget: usize) -> Vec<usize> {
+    let mut c: Vec<usize> = (0..CHECKPOINTS)
+        .map(|j| {
+            (budget as f64)
+                .powf(j as f64 / (CHECKPOINTS - 1) as f64)
+                .round() as usize
+        })
+        .collect();
+    c.dedup();
+    c
+}
+
+/// Every `n`-th point of a path, the last kept, at most about [`PATH_POINTS`].
+fn thin(x: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let step = x.len().div_ceil(PATH_POINTS).max(1);
+    let mut out: Vec<[f64; 2]> = x.iter().step_by(step).copied().collect();
+    if let Some(last) = x.last()
+        && out.last() != Some(last)
+    {
+        out.push(*last);
+    }
+    out
+}
+
+/// The settings of seed `s` (from 0): the world's noise and random force drawn anew.
+fn seeded(base: &Settings, s: usize) -> Settings {
+    let mut settings = base.clone();
+    settings.noise.seed = settings.noise.seed.wrapping_add(s as u64);
+    settings.disturbance.seed = settings.disturbance.seed.wrapping_add(s as u64);
+    settings
+}
+
+/// The world draws something at random in each trial (noise, a random force).
+fn world_is_random(s: &Settings) -> bool {
+    s.noise.x > 0.0 || s.noise.x_dot > 0.0 || s.disturbance.random > 0.0
+}
+
+/// The trials of ILC per slice.
+const ILC_TRIALS_PER_SLICE: usize = 20;
+
+enum Engine {
+    Ilc(Box<Session<4>>),
+    Search {
+        search: PolicySearch,
+        basis: Arc<Basis>,
+        count: Rollouts,
+    },
+}
+
+/// K, the rollouts of an update.
+fn k_of(search: &PolicySearch) -> usize {
+    search.settings.rollouts_per_update
+}
+
+/// One seed of one learner, on its way.
+struct Track {
+    exp: Arc<Setup4>,
+    engine: Engine,
+    log: Log,
+    done: bool,
+    failed: Option<String>,
+}
+
+/// What a track keeps: its curve, and the first seed's paths at the checkpoints.
+struct Log {
+    seed: usize,
+    curve: Vec<Point>,
+    paths: Vec<PathAt>,
+    checkpoints: Vec<usize>,
+    next_checkpoint: usize,
+}
+
+impl Log {
+    fn rollouts(&self) -> usize {
+        self.curve.last().map_or(0, |p| p.rollouts)
+    }
+
+    /// Notes a point; the path is kept at the next checkpoint passed (first seed only).
+    fn record(&mut self, rollouts: usize, rms: f64, x: &[[f64; 2]], budget: usize, last: bool) {
+        self.curve.push(Point { rollouts, rms });
+        if self.seed != 0 {
+            return;
+        }
+        let due = self
+            .checkpoints
+            .get(self.next_checkpoint)
+            .is_some_and(|c| rollouts >= *c);
+        if due || last || rollouts >= budget {
+            self.paths.push(PathAt {
+                rollouts,
+                x: thin(x),
+            });
+            while self
+                .checkpoints
+                .get(self.next_checkpoint)
+                .is_some_and(|c| rollouts >= *c)
+            {
+                self.next_checkpoint += 1;
+            }
+        }
+    }
+}
+
+impl Track {
+    /// One slice of work; `Err` ends the track (kept as its failure).
+    fn advance(&mut self, budget: usize) -> Result<(), SimError> {
+        let log = &mut self.log;
+        match &mut self.engine {
+            Engine::Ilc(session) => {
+                for _ in 0..ILC_TRIALS_PER_SLICE {
+                    let k = session.trial_count() + 1;
+                    if k > budget {
+                        self.done = true;
+                        return Ok(());
+                    }
+                    let rec = session.step()?;
+                    let rms = rec.metrics.rms_pos_err;
+                    log.record(k, rms, &rec.x, budget, k == budget);
+                }
+                Ok(())
+            }
+            Engine::Search {
+                search,
+                basis,
+                count,
+            } => {
+                if count.0 == 0 {
+                    let r = search.evaluate(&self.exp, basis, count)?;
+                    let n = count.0;
+                    let last = n + k_of(search) + 1 > budget;
+                    log.record(n, r.rms, &r.x, budget, last);
+                    return Ok(());
+                }
+                let k = search.settings.rollouts_per_update;
+                if count.0 + k + 1 > budget {
+                    self.done = true;
+                    return Ok(());
+                }
+                search.update(&self.exp, basis, count)?;
+                let r = search.evaluate(&self.exp, basis, count)?;
+                let n = count.0;
+                let last = n + k + 1 > budget;
+                log.record(n, r.rms, &r.x, budget, last);
+                Ok(())
+            }
+        }
+    }
+}
+
+/// The comparison, run a slice at a time.
+pub struct CompareRun {
+    settings: CompareSettings,
+    base: Settings,
+    tracks: Vec<(Learner, Track)>,
+    /// The tracks not yet finished, in order.
+    current: usize,
+    model: Option<LearnerResult>,
+    floor: Option<(f64, Vec<[f64; 2]>)>,
+    target: Vec<[f64; 2]>,
+    /// Rollouts of all tracks, for the progress.
+    total: usize,
+}
+
+impl CompareRun {
+    /// Validates the settings and prepares every track (the ideal signal, the floor and
+    /// the model-based run are computed here).
+    pub fn new(base: &Settings, settings: &CompareSettings) -> Result<Self, SimError> {
+        settings.validate()?;
+        let exp = Arc::new(Setup4::new(base)?);
+        let session0 = Session::from_setup(exp.clone());
+        let ideal: Option<Arc<IdealSolution<4>>> = session0.ideal().ok().cloned();
+        let target = (0..=exp.steps).map(|i| exp.target_at(i).x.into()).collect();
+        let wants_basis = settings.learners.iter().any(|l| l.reward().is_some());
+        let basis = if wants_basis {
+            Some(Arc::new(Basis::new(&exp, settings.basis)?))
+        } else {
+            None
+        };
+        let floor = match (&basis, &ideal) {
+            (Some(b), Some(id)) => {
+                let f = floor(&exp, &id.v, b)?;
+                Some((f.rms, thin(&f.x)))
+            }
+            _ => None,
+        };
+        let random = world_is_random(base);
+        let mut tracks = Vec::new();
+        let mut model = None;
+        let checkpoints = checkpoints(settings.budget);
+        let mut session0 = Some(session0.with_record_limit(2));
+        for &learner in &settings.learners {
+            if learner == Learner::Model {
+                model = Some(model_result(&exp, ideal.as_deref())?);
+                continue;
+            }
+            let seeds = if learner == Learner::Ilc && !random {
+                1
+            } else {
+                settings.seeds
+            };
+            for seed in 0..seeds {
+                let exp = if seed == 0 {
+                    exp.clone()
+                } else {
+                    Arc::new(Setup4::new(&seeded(base, seed))?)
+                };
+                let engine = match learner.reward() {
+                    None => Engine::Ilc(Box::new(match session0.take() {
+                        Some(s) if seed == 0 => s,
+                        _ => Session::from_setup(exp.clone()).with_record_limit(2),
+                    })),
+                    Some(reward) => {
+                        let basis = basis.clone().expect("a basis for the reward learners");
+                        let search = SearchSettings {
+                            seed: settings.search.seed.wrapping_add(seed as u64),
+                            ..settings.search
+                        };
+                        Engine::Search {
+                            search: PolicySearch::new(reward, &basis, search)?,
+                            basis,
+                            count: Rollouts::default(),
+                        }
+                    }
+                };
+                tracks.push((
+                    learner,
+                    Track {
+                        exp,
+                        engine,
+                        log: Log {
+                            seed,
+                            curve: Vec::new(),
+                            paths: Vec::new(),
+                            checkpoints: checkpoints.clone(),
+                            next_checkpoint: 0,
+                        },
+                        done: false,
+                        failed: None,
+                    },
+                ));
+            }
+        }
+        let total = tracks.len() * settings.budget;
+        Ok(CompareRun {
+            settings: settings.clone(),
+            base: base.clone(),
+            tracks,
+            current: 0,
+            model,
+            floor,
+            target,
+            total,
+        })
+    }
+
+    /// The learning settings the comparison runs on.
+    pub fn base(&self) -> &Settings {
+        &self.base
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.current >= self.tracks.len()
+    }
+
+    /// One slice: ILC's next trials or one update of a reward learner; natively every
+    /// seed of the current learner at once, on all cores. A learner the simulation stops
+    /// is kept with its failure; the others go on.
+    pub fn step(&mut self) {
+        let budget = self.settings.budget;
+        let Some(learner) = self.tracks.get(self.current).map(|(l, _)| *l) else {
+            return;
+        };
+        let advance = |track: &mut Track| {
+            if let Err(e) = track.advance(budget) {
+                track.failed = Some(e.to_string());
+                track.done = true;
+            }
+        };
+        let rest = &mut self.tracks[self.current..];
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use rayon::prelude::*;
+            rest.par_iter_mut()
+                .filter(|(l, t)| *l == learner && !t.done)
+                .for_each(|(_, t)| advance(t));
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = learner;
+            advance(&mut rest[0].1);
+        }
+        while self.tracks.get(self.current).is_some_and(|(_, t)| t.done) {
+            self.current += 1;
+        }
+    }
+
+    /// How far the run is, in [0, 1].
+    pub fn progress(&self) -> f64 {
+        let done: usize = self
+            .tracks
+            .iter()
+            .map(|(_, t)| {
+                if t.done {
+                    self.settings.budget
+                } else {
+                    t.log.rollouts()
+                }
+            })
+            .sum();
+        done as f64 / self.total.max(1) as f64
+    }
+
+    /// The result as far as the run has come (the tracks begun, as far as they went).
+    pub fn result(&self) -> CompareResult {
+        let mut learners = Vec::new();
+        for &l in &self.settings.learners {
+            if l == Learner::Model {
+                learners.extend(self.model.clone());
+                continue;
+            }
+            let tracks: Vec<&Track> = self
+                .tracks
+                .iter()
+                .filter(|(k, t)| *k == l && !t.log.curve.is_empty())
+                .map(|(_, t)| t)
+                .collect();
+            if tracks.is_empty() {
+                continue;
+            }
+            let runs: Vec<Vec<Point>> = tracks.iter().map(|t| t.log.curve.clone()).collect();
+            let curve = aggregate(&runs);
+            let first = tracks.iter().find(|t| t.log.seed == 0);
+            learners.push(LearnerResult {
+                learner: l,
+                seeds: runs.len(),
+                rollouts_to: THRESHOLDS.map(|th| rollouts_to(&curve, th)),
+                final_rms: curve.last().map_or(f64::NAN, |p| p.rms_median),
+                floor: l.reward().and(self.floor.as_ref().map(|f| f.0)),
+                paths: first.map(|t| t.log.paths.clone()).unwrap_or_default(),
+                failed: tracks.iter().find_map(|t| t.failed.clone()),
+                curve,
+                runs,
+            });
+        }
+        CompareResult {
+            settings: self.settings.clone(),
+            learners,
+            floor: self.floor.clone(),
+            target: self.target.clone(),
+        }
+    }
+}
+
+/// The model-based line: computed torque with the nominal model on the true arm.
+fn model_result(exp: &Setup4, ideal: Option<&IdealSolution<4>>) -> Result<LearnerResult, SimError> {
+    let r = contrast::run(exp, ideal, &ContrastSettings::default())?;
+    let rms = r.summary.arm_endpoint_error_rms;
+    Ok(LearnerResult {
+        learner: Learner::Model,
+        seeds: 1,
+        runs: Vec::new(),
+        curve: Vec::new(),
+        rollouts_to: THRESHOLDS.map(|th| (rms <= th).then_some(0)),
+        final_rms: rms,
+        floor: None,
+        paths: vec![PathAt {
+            rollouts: 0,
+            x: thin(&r.x_arm),
+        }],
+        failed: None,
+    })
+}
+
+/// The whole comparison at once.
+pub fn run(base: &Settings, settings: &CompareSettings) -> Result<CompareResult, SimError> {
+    let mut r = CompareRun::new(base, settings)?;
+    while !r.is_done() {
+        r.step();
+    }
+    Ok(r.result())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(quantile(&v, 0.5), 3.0);
+        assert_eq!(quantile(&v, 0.25), 2.0);
+        assert_eq!(quantile(&[1.0, 2.0], 0.5), 1.5);
+        assert_eq!(quantile(&[7.0], 0.75), 7.0);
+    }
+
+    #[test]
+    fn checkpoints_are_log_spaced_from_one_to_the_budget() {
+        let c = checkpoints(1000);
+        assert_eq!(c.first(), Some(&1));
+        assert_eq!(c.last(), Some(&1000));
+        assert!(c.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(checkpoints(1), [1]);
+    }
+
+    #[test]
+    fn thinning_keeps_the_ends() {
+        let x: Vec<[f64; 2]> = (0..1001).map(|i| [i as f64, 0.0]).collect();
+        let t = thin(&x);
+        assert!(t.len() <= PATH_POINTS + 1);
+        assert_eq!(t.first(), x.first());
+        assert_eq!(t.last(), x.last());
+    }
+}
