@@ -266,9 +266,18 @@ try {
     const m0 = Date.now();
     // A query of its own, so that each is a new page load and not a fragment change.
     await page.goto(`${base}?backend=webgl&m=${mode}#mode=${mode}`, { waitUntil: "load" });
-    s = await waitFor(`the ${mode} run`, (s) => s.mode === mode && (s.mode_done || s.mode_error), 60000);
+    s = await waitFor(`the ${mode} run`, (s) => s.mode === mode && (s.mode_done || s.mode_error), 180000);
     if (s.mode_error) fail(`${mode}: ${s.mode_error}`);
     results.modes[mode] = Date.now() - m0;
+    if (mode === "compare") {
+      // The comparison's 1000 rollouts per learner and seed stream in time-sliced: its
+      // wall time against the time spent computing (the rest is the page's painting).
+      const t = s.mode_timing;
+      if (!Array.isArray(t) || !(t[1] > 0)) fail(`compare: no timing: ${JSON.stringify(t)}`);
+      results.compare_wall_s = t[0];
+      results.compare_compute_s = t[1];
+      results.compare_wall_over_compute = t[0] / t[1];
+    }
     if (mode === "handwriting") {
       // The 3-D view (its own depth pass, copied into egui's) is drawn: on its left part
       // the arm's links are far darker than the pale background.

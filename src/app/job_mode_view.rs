@@ -144,6 +144,12 @@ pub trait JobModeView: JobMode + Sized {
         (rect, None)
     }
 
+    /// An outcome's wall-clock time and the part of it spent computing [s] (see
+    /// `ModeView::timing`); `None` by default.
+    fn timing(&self, _outcome: &Self::Outcome) -> Option<[f64; 2]> {
+        None
+    }
+
     /// The hint at the bottom of the canvas.
     fn canvas_hint(&self) -> &'static str {
         "drag: pan · wheel: zoom · double-click: fit"

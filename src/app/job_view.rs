@@ -388,6 +388,10 @@ impl<M: JobModeView> ModeView for JobView<M> {
         self.error.as_deref()
     }
 
+    fn timing(&self) -> Option<[f64; 2]> {
+        self.outcome.as_ref().and_then(|o| self.mode.timing(o))
+    }
+
     fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String> {
         let params = self.mode.snapshot_params(base);
         let outcome = self

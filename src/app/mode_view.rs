@@ -61,6 +61,12 @@ pub trait ModeView: Any {
     /// The error of the last run, if any.
     fn error(&self) -> Option<&str>;
 
+    /// The last result's wall-clock time and the part of it spent computing [s], for a
+    /// mode that keeps them (the browser test compares the two); `None` by default.
+    fn timing(&self) -> Option<[f64; 2]> {
+        None
+    }
+
     /// The canvas of the mode's defaults, computed here and now, with the camera fitted
     /// to `viewport` (the per-mode snapshot test).
     fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String>;

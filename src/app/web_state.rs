@@ -50,6 +50,9 @@ impl BernsteinApp {
         let view = self.current_view();
         let mode_done = !view.is_busy() && view.has_result();
         let mode_error = view.error();
+        let mode_timing = view
+            .timing()
+            .map_or("null".into(), |[w, c]| format!("[{w:.3},{c:.3}]"));
         let keys = self.mode_keys();
         let json = STATE.with(|s| {
             let mut s = s.borrow_mut();
@@ -69,7 +72,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\"}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\",\"mode_timing\":{}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -105,7 +108,8 @@ impl BernsteinApp {
                     Some(Err(e)) => format!("{:?}", format!("error: {e}")),
                     None => "null".into(),
                 },
-                self.settings().plant.error
+                self.settings().plant.error,
+                mode_timing
             )
         });
         if let Some(el) = web_sys::window()

@@ -1,9 +1,12 @@
-//! Wall-clock time of a run, where the platform has a clock.
+//! Wall-clock time of a run: `Instant` natively, the page's `Date.now()` in the browser
+//! (whose std has no clock).
 
-/// A clock where one is at hand (not in the browser's std).
+/// The time since a start.
 pub(crate) struct Clock {
     #[cfg(not(target_arch = "wasm32"))]
     start: std::time::Instant,
+    #[cfg(target_arch = "wasm32")]
+    start_ms: f64,
 }
 
 impl Clock {
@@ -11,9 +14,12 @@ impl Clock {
         Clock {
             #[cfg(not(target_arch = "wasm32"))]
             start: std::time::Instant::now(),
+            #[cfg(target_arch = "wasm32")]
+            start_ms: js_sys::Date::now(),
         }
     }
 
+    /// Seconds since the start.
     pub(crate) fn seconds(&self) -> f64 {
         #[cfg(not(target_arch = "wasm32"))]
         {
@@ -21,7 +27,7 @@ impl Clock {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            0.0
+            (js_sys::Date::now() - self.start_ms) * 1e-3
         }
     }
 }

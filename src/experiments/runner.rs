@@ -39,6 +39,11 @@ enum Message<Ev> {
     Idle(u64),
 }
 
+/// A timed poll works at least this many times as long as the frame spends elsewhere.
+const PAINT_FACTOR: f64 = 3.0;
+/// The most a timed poll works [ms] (the page still answers about once a second).
+const MAX_BUDGET_MS: f64 = 1000.0;
+
 enum Place<E: Engine> {
     #[cfg(not(target_arch = "wasm32"))]
     Thread {
@@ -52,6 +57,9 @@ enum Place<E: Engine> {
         /// Slices go on, past `slices_per_poll`, while this much time has not passed since
         /// the poll began: (budget [ms], the clock [ms]).
         budget: Option<(f64, fn() -> f64)>,
+        /// When the last poll that left work to do ended [ms]: the time from then to the
+        /// next poll is the frame's (its painting).
+        paced: Option<f64>,
         more: bool,
     },
 }
@@ -142,6 +150,7 @@ impl<E: Engine> Runner<E> {
                 pending: VecDeque::new(),
                 slices_per_poll: slices_per_poll.max(1),
                 budget,
+                paced: None,
                 more: false,
             },
             sent: 0,
@@ -195,9 +204,20 @@ impl<E: Engine> Runner<E> {
                 pending,
                 slices_per_poll,
                 budget,
+                paced,
                 more,
             } => {
                 let start = budget.map(|(_, clock)| clock());
+                // The work of a poll lasts its budget, or PAINT_FACTOR times what the
+                // frame spends elsewhere when that is longer (a slow, software-rendered
+                // page): the work keeps at least three quarters of the time.
+                let budget_ms = match (*budget, start) {
+                    (Some((ms, _)), Some(t0)) => {
+                        let paint = paced.map_or(0.0, |end| t0 - end);
+                        ms.max((PAINT_FACTOR * paint).min(MAX_BUDGET_MS))
+                    }
+                    _ => 0.0,
+                };
                 let mut push = |e| out.push(e);
                 while let Some(cmd) = pending.pop_front() {
                     engine.handle(cmd, &mut push);
@@ -208,7 +228,7 @@ impl<E: Engine> Runner<E> {
                     *more = engine.work(&mut push);
                     slices += 1;
                     let time_left = match (*budget, start) {
-                        (Some((ms, clock)), Some(t0)) => clock() - t0 < ms,
+                        (Some((_, clock)), Some(t0)) => clock() - t0 < budget_ms,
                         _ => false,
                     };
                     if !*more || (slices >= *slices_per_poll && !time_left) {
@@ -218,6 +238,11 @@ impl<E: Engine> Runner<E> {
                 if !*more {
                     self.idle_after = self.sent;
                 }
+                // Only the gap between two polls with work between them is a frame's.
+                *paced = match (*budget, *more) {
+                    (Some((_, clock)), true) => Some(clock()),
+                    _ => None,
+                };
             }
         }
         out
@@ -501,6 +526,10 @@ mod tests {
         let n = r.poll().len();
         // Read once at the start and once per slice: five slices fit in 5 ms.
         assert!((4..=6).contains(&n), "{n} slices");
+        // A frame that spends 10 ms elsewhere: the next poll works three times that.
+        NOW.fetch_add(10, Ordering::SeqCst);
+        let n = r.poll().len();
+        assert!((30..=36).contains(&n), "{n} slices after a 10 ms paint");
         // Work that ends early stops at once.
         let mut r = Runner::inline_timed(Counter::default(), 1e9, clock);
         r.send(3);

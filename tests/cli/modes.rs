@@ -94,3 +94,99 @@ fn bad_experiment_input_names_the_field() {
         assert!(err.contains(field), "{args:?}: {err}");
     }
 }
+
+/// A small comparison: every learner, 12 rollouts, 2 seeds, K = 4, B = 10.
+const SMALL_COMPARE: [&str; 9] = [
+    "compare",
+    "--budget",
+    "12",
+    "--seeds",
+    "2",
+    "--rollouts-per-update",
+    "4",
+    "--basis",
+    "10",
+];
+
+#[test]
+fn compare_writes_every_learner_with_its_curve_and_ilc_is_run_bit_for_bit() {
+    let mut args = SMALL_COMPARE.to_vec();
+    args.extend(["--json", "-"]);
+    let doc = json_of(&args);
+    let learners = doc["learners"].as_array().expect("learners");
+    let keys: Vec<&str> = learners.iter().map(|l| l["key"].as_str().unwrap()).collect();
+    assert_eq!(keys, ["ilc", "pi2", "pibb", "model"]);
+    for l in learners {
+        for field in [
+            "label",
+            "settings",
+            "rollouts_to_1mm",
+            "rollouts_to_0_1mm",
+            "final_rms",
+            "floor",
+            "curve",
+        ] {
+            assert!(l.get(field).is_some(), "{}: {field}", l["key"]);
+        }
+    }
+    assert!(doc["plant"].is_object() && doc["seconds"].is_number());
+    // The reward learners: the mean policy, then K + 1 rollouts an update, within budget.
+    let pi2: Vec<u64> = learners[1]["curve"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["rollouts"].as_u64().unwrap())
+        .collect();
+    assert_eq!(pi2, [1, 6, 11]);
+    assert!(num(&learners[1]["floor"]) > 0.0);
+    // Not within a budget of 12: null.
+    assert!(learners[1]["rollouts_to_0_1mm"].is_null());
+    // ILC's curve is `run`'s error per trial, to the last bit.
+    let run = json_of(&["run", "--trials", "12", "--json", "-"]);
+    let trials = run["trials"].as_array().unwrap();
+    let curve = learners[0]["curve"].as_array().unwrap();
+    assert_eq!(curve.len(), 12);
+    for (p, t) in curve.iter().zip(trials) {
+        assert_eq!(num(&p["rms_median"]), num(&t["rms_pos_err"]));
+    }
+}
+
+#[test]
+fn compare_writes_its_csv_and_figure_and_refuses_a_budget_below_one_update() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, png, svg) = (
+        dir.path().join("c.csv"),
+        dir.path().join("c.png"),
+        dir.path().join("c.svg"),
+    );
+    let mut args: Vec<String> = SMALL_COMPARE.iter().map(|s| s.to_string()).collect();
+    args.extend(["--learners".into(), "ilc,pibb".into()]);
+    // The figures need the app's build (its fonts and rasteriser).
+    let figures = cfg!(feature = "app");
+    for (flag, path) in [("--csv", &csv), ("--png", &png), ("--svg", &svg)] {
+        if flag != "--csv" && !figures {
+            continue;
+        }
+        args.push(flag.into());
+        args.push(path.display().to_string());
+    }
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = bernstein(&refs);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("learner,rollouts,rms_median_m,rms_q25_m,rms_q75_m\n"));
+    assert_eq!(text.lines().filter(|l| l.starts_with("ilc,")).count(), 12);
+    assert!(text.lines().any(|l| l.starts_with("floor,0,")));
+    if figures {
+        assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+        assert!(std::fs::read_to_string(&svg).unwrap().contains("rollouts executed"));
+    }
+
+    let out = bernstein(&["compare", "--budget", "5"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--budget") && err.contains('5'), "{err}");
+    let out = bernstein(&["compare", "--learners", "ilc,ddpg"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("ddpg"));
+}

@@ -9,6 +9,7 @@ use egui::Color32;
 use egui_plot::{HLine, HoverPosition, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
+use crate::app::modes::learning::plots::{labelled_log_mark, log_marks, mm_label};
 use crate::experiments::compare::{self, Compare, CompareOutcome};
 use crate::figures::learner_colour;
 use crate::palette::FLOOR_COLOUR;
@@ -117,6 +118,15 @@ fn learners_ui(ui: &mut egui::Ui, p: &mut CompareSettings) -> bool {
     changed
 }
 
+/// An error in mm, tiny ones (computed torque on its own model) in powers of ten.
+fn error_text(metres: f64) -> String {
+    if metres > 0.0 && metres < 1e-8 {
+        format!("{:.1e} mm", metres * 1e3)
+    } else {
+        mm(metres)
+    }
+}
+
 fn count(v: Option<usize>, budget: usize) -> String {
     v.map_or_else(|| format!("> {budget}"), |n| n.to_string())
 }
@@ -138,7 +148,7 @@ fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
                 );
                 ui.label(count(l.rollouts_to[0], budget));
                 ui.label(count(l.rollouts_to[1], budget));
-                ui.label(mm(l.final_rms));
+                ui.label(error_text(l.final_rms));
                 ui.label(l.seeds.to_string());
                 ui.end_row();
                 if let Some(f) = &l.failed {
@@ -161,7 +171,10 @@ fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
     if o.partial {
         ui.weak("still learning: the curves grow as rollouts finish");
     } else if o.seconds > 0.0 {
-        ui.weak(format!("{:.2} s", o.seconds));
+        ui.weak(format!(
+            "{:.2} s ({:.2} s of it computing)",
+            o.seconds, o.compute_seconds
+        ));
     }
     ui.add_space(4.0);
     let mut n = shown(o);
@@ -202,17 +215,18 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
     Plot::new("compare_curves")
         .x_axis_label("rollouts executed")
         .y_axis_label("RMS endpoint error")
+        .x_grid_spacer(log_marks)
+        .y_grid_spacer(log_marks)
         .x_axis_formatter(|m, _| {
-            let v = 10f64.powf(m.value);
-            if (m.value - m.value.round()).abs() < 1e-6 && m.value >= -1e-9 {
-                format!("{v:.0}")
+            if labelled_log_mark(&m) && m.value >= -1e-9 {
+                format!("{:.0}", 10f64.powf(m.value))
             } else {
                 String::new()
             }
         })
         .y_axis_formatter(|m, _| {
-            if (m.value - m.value.round()).abs() < 1e-6 {
-                crate::app::modes::learning::plots::mm_label(m.value)
+            if labelled_log_mark(&m) {
+                mm_label(m.value)
             } else {
                 String::new()
             }
@@ -232,7 +246,7 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
             Some(format!(
                 "{name}\n{:.0} rollouts: {}",
                 10f64.powf(p.x),
-                mm(10f64.powf(p.y) * 1e-3)
+                error_text(10f64.powf(p.y) * 1e-3)
             ))
         })
         .show(ui, |p| {
@@ -341,6 +355,10 @@ impl JobModeView for Compare {
 
     fn shows_reality(&self) -> bool {
         true
+    }
+
+    fn timing(&self, o: &CompareOutcome) -> Option<[f64; 2]> {
+        (!o.partial).then_some([o.seconds, o.compute_seconds])
     }
 
     fn params_ui(

@@ -36,6 +36,8 @@ pub struct CompareOutcome {
     pub base: Settings,
     /// Wall-clock time of the run so far [s].
     pub seconds: f64,
+    /// The part of it spent computing (in the browser the rest is the page's) [s].
+    pub compute_seconds: f64,
     /// Not all learners have finished (a result streaming in, or cancelled).
     pub partial: bool,
 }
@@ -87,11 +89,13 @@ struct CompareSteps {
     base: Settings,
     params: CompareSettings,
     clock: crate::experiments::clock::Clock,
+    /// Seconds spent in the slices.
+    compute: f64,
     partial_at: std::cell::Cell<f64>,
 }
 
 /// The outcome of a run as far as it has come.
-fn outcome_of(run: &CompareRun, seconds: f64) -> Result<CompareOutcome, SimError> {
+fn outcome_of(run: &CompareRun, seconds: f64, compute: f64) -> Result<CompareOutcome, SimError> {
         let setup = crate::sim::Setup::<PAPER_DOF>::new(run.base())?;
         Ok(CompareOutcome {
             result: run.result(),
@@ -99,6 +103,7 @@ fn outcome_of(run: &CompareRun, seconds: f64) -> Result<CompareOutcome, SimError
             q0: setup.q0.into(),
             base: run.base().clone(),
             seconds,
+            compute_seconds: compute,
             partial: !run.is_done(),
         })
 }
@@ -118,9 +123,11 @@ impl Steps<CompareOutcome> for CompareSteps {
             Err(e) => return Some(Err(e.clone())),
         };
         if run.is_done() {
-            return Some(outcome_of(run, self.clock.seconds()));
+            return Some(outcome_of(run, self.clock.seconds(), self.compute));
         }
+        let t0 = self.clock.seconds();
         run.step();
+        self.compute += self.clock.seconds() - t0;
         None
     }
 
@@ -140,7 +147,7 @@ impl Steps<CompareOutcome> for CompareSteps {
             return None;
         }
         self.partial_at.set(p);
-        outcome_of(run, self.clock.seconds()).ok()
+        outcome_of(run, self.clock.seconds(), self.compute).ok()
     }
 }
 
@@ -378,6 +385,7 @@ impl JobMode for Compare {
             base,
             params,
             clock: crate::experiments::clock::Clock::start(),
+            compute: 0.0,
             partial_at: std::cell::Cell::new(0.0),
         })
     }
@@ -388,6 +396,7 @@ impl JobMode for Compare {
             base: base.clone(),
             params: p.clone(),
             clock: crate::experiments::clock::Clock::start(),
+            compute: 0.0,
             partial_at: std::cell::Cell::new(0.0),
         };
         loop {
@@ -431,6 +440,7 @@ impl JobMode for Compare {
             "noise": s.noise,
             "disturbance": s.disturbance,
             "seconds": o.seconds,
+            "compute_seconds": o.compute_seconds,
         });
         let mut summary = format!(
             "compare: budget {} rollouts, {} seeds, B = {}, K = {}, σ0 = {} N; {:.2} s\n",

@@ -98,7 +98,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
 }
 
 /// Marks of a log10 axis: decades, and 2…9 within them when few decades show.
-fn log_marks(input: GridInput) -> Vec<GridMark> {
+pub fn log_marks(input: GridInput) -> Vec<GridMark> {
     let (lo, hi) = input.bounds;
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo || hi - lo > 60.0 {
         return Vec::new();
@@ -179,7 +179,7 @@ fn fmt_sig(v: f64) -> String {
 }
 
 /// Whether a log10 mark is a decade, or 2 or 5 times one (the labelled marks).
-fn labelled_log_mark(mark: &GridMark) -> bool {
+pub fn labelled_log_mark(mark: &GridMark) -> bool {
     let frac = mark.value - mark.value.floor();
     let near = |x: f64| (frac - x).abs() < 1e-3;
     mark.step_size >= 1.0 || near(0.0) || near(2f64.log10()) || near(5f64.log10())
