@@ -269,14 +269,15 @@ try {
     s = await waitFor(`the ${mode} run`, (s) => s.mode === mode && (s.mode_done || s.mode_error), 180000);
     if (s.mode_error) fail(`${mode}: ${s.mode_error}`);
     results.modes[mode] = Date.now() - m0;
-    if (mode === "compare") {
-      // The comparison's 1000 rollouts per learner and seed stream in time-sliced: its
-      // wall time against the time spent computing (the rest is the page's painting).
+    if (mode === "compare" || mode === "sweep") {
+      // The comparison's 1000 rollouts per learner and seed, and the gain map's cells,
+      // come in time-sliced: the wall time against the time spent computing (the rest is
+      // the page's painting).
       const t = s.mode_timing;
-      if (!Array.isArray(t) || !(t[1] > 0)) fail(`compare: no timing: ${JSON.stringify(t)}`);
-      results.compare_wall_s = t[0];
-      results.compare_compute_s = t[1];
-      results.compare_wall_over_compute = t[0] / t[1];
+      if (!Array.isArray(t) || !(t[1] > 0)) fail(`${mode}: no timing: ${JSON.stringify(t)}`);
+      results[`${mode}_wall_s`] = t[0];
+      results[`${mode}_compute_s`] = t[1];
+      results[`${mode}_wall_over_compute`] = t[0] / t[1];
     }
     if (mode === "handwriting") {
       // The 3-D view (its own depth pass, copied into egui's) is drawn: on its left part
@@ -300,6 +301,16 @@ try {
       }
     }
   }
+
+  // The 32 × 32 gain map (10 240 trials), time-sliced: its wall time against its computing.
+  await page.goto(`${base}?backend=webgl&m=sweep32#mode=sweep&p=kappa:1:100:log:32,phi:0.5:50:log:32,10,0.001,final`, { waitUntil: "load" });
+  s = await waitFor("the 32 × 32 gain map", (s) => s.mode === "sweep" && (s.mode_done || s.mode_error), 300000);
+  if (s.mode_error) fail(`sweep 32 × 32: ${s.mode_error}`);
+  if (!s.hash.includes("log:32")) fail("the 32 × 32 gain map was not opened from its link: " + s.hash);
+  if (!Array.isArray(s.mode_timing)) fail("sweep 32 × 32: no timing");
+  results.sweep32_wall_s = s.mode_timing[0];
+  results.sweep32_compute_s = s.mode_timing[1];
+  results.sweep32_wall_over_compute = s.mode_timing[0] / s.mode_timing[1];
 
   // Write your own: Draw on the canvas, one stroke with the mouse; the arm learns it at
   // once, and the link reopens the drawn curve.

@@ -120,6 +120,8 @@ impl SweepDoc {
             total,
             cells,
             seconds: self.seconds,
+            // A shard's time natively is all computing.
+            compute_seconds: self.seconds,
         })
     }
 }

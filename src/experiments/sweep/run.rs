@@ -204,8 +204,10 @@ pub struct SweepOutcome {
     /// Cells computed, and to compute (this shard's).
     pub done: usize,
     pub total: usize,
-    /// Wall-clock time of the sweep [s] (0 where no clock is at hand).
+    /// Wall-clock time of the sweep [s].
     pub seconds: f64,
+    /// The part of it spent computing cells (in the browser the rest is the page's) [s].
+    pub compute_seconds: f64,
 }
 
 impl SweepOutcome {
@@ -299,6 +301,7 @@ impl SweepRun {
                 done: 0,
                 total: todo.len(),
                 seconds: 0.0,
+                compute_seconds: 0.0,
             },
             todo,
             next: 0,
@@ -311,6 +314,7 @@ impl SweepRun {
 
     /// The next batch of cells, in parallel natively.
     fn run_batch(&mut self) {
+        let t0 = self.clock.seconds();
         let end = (self.next + self.batch).min(self.todo.len());
         let batch = &self.todo[self.next..end];
         let (base, params) = (&self.outcome.base, &self.outcome.params);
@@ -335,6 +339,7 @@ impl SweepRun {
         self.outcome.done += end - self.next;
         self.next = end;
         self.outcome.seconds = self.clock.seconds();
+        self.outcome.compute_seconds += self.outcome.seconds - t0;
     }
 }
 

@@ -381,6 +381,10 @@ impl JobModeView for Sweep {
         p.validate().is_ok().then_some(p)
     }
 
+    fn timing(&self, o: &SweepOutcome) -> Option<[f64; 2]> {
+        (o.done == o.total).then_some([o.seconds, o.compute_seconds])
+    }
+
     fn canvas_hint(&self) -> &'static str {
         "hover: a cell's numbers · click: learn with its gains · drag: pan · wheel: zoom · \
          double-click: fit"
