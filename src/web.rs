@@ -91,6 +91,7 @@ fn bench(repeat: usize) -> String {
 #[wasm_bindgen(start)]
 pub fn start() {
     mark("wasm_started");
+    crate::experiments::clock::install(crate::app::page::now_ms);
     eframe::WebLogger::init(log::LevelFilter::Info).ok();
     std::panic::set_hook(Box::new(|info| {
         show_error(&format!(

@@ -1,5 +1,17 @@
-//! Wall-clock time of a run: `Instant` natively, the page's `Date.now()` in the browser
-//! (whose std has no clock).
+//! Wall-clock time of a run: `Instant` natively; in the browser (whose std has no clock)
+//! the page's clock, given at start by the layer that knows the page ([`install`]).
+
+#[cfg(target_arch = "wasm32")]
+static PAGE_CLOCK: std::sync::OnceLock<fn() -> f64> = std::sync::OnceLock::new();
+
+/// Gives the runs the page's clock [ms] (the first call counts); without it a run in the
+/// browser measures no time.
+pub fn install(now_ms: fn() -> f64) {
+    #[cfg(target_arch = "wasm32")]
+    let _ = PAGE_CLOCK.set(now_ms);
+    #[cfg(not(target_arch = "wasm32"))]
+    let _ = now_ms;
+}
 
 /// The time since a start.
 pub(crate) struct Clock {
@@ -15,7 +27,7 @@ impl Clock {
             #[cfg(not(target_arch = "wasm32"))]
             start: std::time::Instant::now(),
             #[cfg(target_arch = "wasm32")]
-            start_ms: js_sys::Date::now(),
+            start_ms: page_ms(),
         }
     }
 
@@ -27,7 +39,12 @@ impl Clock {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            (js_sys::Date::now() - self.start_ms) * 1e-3
+            (page_ms() - self.start_ms) * 1e-3
         }
     }
+}
+
+#[cfg(target_arch = "wasm32")]
+fn page_ms() -> f64 {
+    PAGE_CLOCK.get().map_or(0.0, |f| f())
 }

@@ -29,7 +29,7 @@
 
 pub mod bench;
 pub mod cli;
-mod clock;
+pub mod clock;
 pub mod runner;
 mod steps;
 

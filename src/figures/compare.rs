@@ -5,8 +5,7 @@
 use svg::Document;
 use svg::node::element::Rectangle;
 
-use super::SIZE_MM;
-use super::plot::{Axis, Plot, text};
+use super::plot::{Axis, Plot, SIZE_MM, text};
 use crate::experiments::compare::CompareOutcome;
 use crate::palette::{FLOOR_COLOUR, LEARNER_COLOURS};
 use crate::sim::paper::compare::{Learner, THRESHOLDS};

@@ -55,8 +55,7 @@ pub struct FigureData<'a> {
     pub metrics: &'a [TrialMetrics],
 }
 
-/// The size of a figure [mm].
-pub const SIZE_MM: [f64; 2] = [160.0, 110.0];
+pub use plot::SIZE_MM;
 
 /// The figure as an SVG document.
 pub fn svg(fig: Figure, d: &FigureData<'_>) -> String {

@@ -7,6 +7,9 @@ use svg::node::element::{Group, Line, Polyline, Rectangle, Text};
 use crate::render::Rgba;
 
 /// Font size of tick labels and legends [mm].
+/// The size of a figure [mm].
+pub const SIZE_MM: [f64; 2] = [160.0, 110.0];
+
 const SMALL: f64 = 2.6;
 /// Font size of axis labels [mm].
 const LABEL: f64 = 3.0;

@@ -25,6 +25,22 @@ use crate::sim::{PAPER_DOF, Settings, SimError};
 /// The comparison.
 pub struct Compare;
 
+/// What draws the comparison's figure (`--png`, `--svg`): the figures belong to a layer
+/// above this one, which gives them at start ([`install_figures`]; the command line does).
+pub struct FigureMaker {
+    /// The figure as an SVG document.
+    pub svg: fn(&CompareOutcome) -> String,
+    /// An SVG document rasterised to PNG bytes.
+    pub png: fn(&str) -> Result<Vec<u8>, String>,
+}
+
+static FIGURES: std::sync::OnceLock<FigureMaker> = std::sync::OnceLock::new();
+
+/// Gives the comparison what draws its figure (the first call counts).
+pub fn install_figures(maker: FigureMaker) {
+    let _ = FIGURES.set(maker);
+}
+
 /// The comparison's result, with what draws it.
 #[derive(Debug, Clone)]
 pub struct CompareOutcome {
@@ -474,23 +490,20 @@ impl JobMode for Compare {
                 o.csv().into_bytes(),
             ));
         }
-        #[cfg(not(feature = "app"))]
         if cli.png.is_some() || cli.svg.is_some() {
-            return Err("--png and --svg: this build has no figures (feature `app`)".into());
-        }
-        #[cfg(feature = "app")]
-        if cli.png.is_some() || cli.svg.is_some() {
-            let svg = crate::figures::compare_svg(o);
+            let f = FIGURES
+                .get()
+                .ok_or("--png and --svg: this build draws no figures (feature `app`)")?;
+            let svg = (f.svg)(o);
+            if let Some(path) = &cli.png {
+                let bytes = (f.png)(&svg).map_err(|e| format!("cannot draw the figure: {e}"))?;
+                files.push(OutputFile::bytes(OutputPath::File(path.clone()), bytes));
+            }
             if let Some(path) = &cli.svg {
                 files.push(OutputFile::bytes(
                     OutputPath::File(path.clone()),
-                    svg.clone().into_bytes(),
+                    svg.into_bytes(),
                 ));
-            }
-            if let Some(path) = &cli.png {
-                let bytes = crate::figures::png(&svg, 200.0)
-                    .map_err(|e| format!("cannot draw the figure: {e}"))?;
-                files.push(OutputFile::bytes(OutputPath::File(path.clone()), bytes));
             }
         }
         Ok(files)
