@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the simulation core: the whole paper experiment (ideal
-//! signal + 10 trials, dt = 1 ms, RK4) and its parts.
+//! signal + 10 trials, dt = 1 ms, RK4) and its parts, and the reward learners' update.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -53,5 +53,29 @@ fn handwriting(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, paper, handwriting);
+/// Learning from a reward: one update of PI² and of PI^BB (K = 10 rollouts in parallel,
+/// B = 20) and one rollout.
+fn reward(c: &mut Criterion) {
+    use bernstein::sim::paper::reward::{Basis, PolicySearch, Reward, Rollouts, SearchSettings};
+    let exp = Setup::<4>::new(&presets::paper()).unwrap();
+    let basis = Basis::new(&exp, 20).unwrap();
+    let mut g = c.benchmark_group("reward");
+    g.sample_size(20);
+    for (name, reward) in [
+        ("PI² update (K = 10, B = 20)", Reward::PerStep),
+        ("PI^BB update (K = 10, B = 20)", Reward::PerRollout),
+    ] {
+        let mut l = PolicySearch::new(reward, &basis, SearchSettings::default()).unwrap();
+        let mut n = Rollouts::default();
+        g.bench_function(name, |b| b.iter(|| l.update(&exp, &basis, &mut n).unwrap()));
+    }
+    let l = PolicySearch::new(Reward::PerStep, &basis, SearchSettings::default()).unwrap();
+    g.bench_function("one rollout", |b| {
+        let mut n = Rollouts::default();
+        b.iter(|| black_box(l.evaluate(&exp, &basis, &mut n).unwrap().rms))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, paper, handwriting, reward);
 criterion_main!(benches);

@@ -9,8 +9,8 @@ use clap::Args;
 use indicatif::ProgressBar;
 
 use bernstein::experiments::bench::{
-    Timing, WORLDS, handwriting_experiment, paper_experiment, stroke_to_first_trial, time_runs,
-    world_experiment,
+    REWARD_REPEAT, Timing, WORLDS, handwriting_experiment, paper_experiment, reward_experiment,
+    stroke_to_first_trial, time_runs, world_experiment,
 };
 use bernstein::sim::SimError;
 use bernstein::sim::paper::ilc::check_trial_count;
@@ -55,7 +55,7 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
     }
     let (repeat, trials) = (a.repeat, check_trial_count(a.trials)?);
     // Every timed run and its warm-up: handwriting, the stroke, the worlds, the paper's.
-    let runs = (repeat as u64 + 1) * (3 + WORLDS.len() as u64);
+    let runs = (repeat as u64 + 1) * (3 + WORLDS.len() as u64) + REWARD_REPEAT as u64 + 1;
     let bar = super::run::progress_bar(runs, "{bar:30} {pos}/{len} runs  eta {eta}");
     let result = timings(&bar, repeat, trials);
     bar.finish_and_clear();
@@ -79,6 +79,11 @@ fn timings(bar: &ProgressBar, repeat: usize, trials: usize) -> Result<()> {
     stdout::println(&format!(
         "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {:.3} ms, min {:.3} ms, max {:.3} ms",
         st.median, st.min, st.max
+    ))?;
+    let rw = time_on(bar, REWARD_REPEAT, &mut reward_experiment)?;
+    stdout::println(&format!(
+        "PI² on the paper's task, 1000 rollouts × 5 seeds (B = 20, K = 10; seeds and rollouts in parallel), {REWARD_REPEAT} runs: median {:.0} ms, min {:.0} ms",
+        rw.median, rw.min
     ))?;
     // What the worlds outside the paper's cost, before the paper's own line.
     for (label, world) in WORLDS {

@@ -78,6 +78,21 @@ pub fn world_experiment(world: World, trials: usize) -> Result<f64, SimError> {
     Ok(s.metrics().last().map_or(f64::NAN, |m| m.rms_pos_err))
 }
 
+/// PI² on the paper's task with the comparison's defaults (1000 rollouts × 5 seeds, B =
+/// 20, K = 10); returns the median final RMS error [m].
+pub fn reward_experiment() -> Result<f64, SimError> {
+    use crate::sim::paper::compare::{self, CompareSettings, Learner};
+    let settings = CompareSettings {
+        learners: vec![Learner::Pi2],
+        ..CompareSettings::default()
+    };
+    let r = compare::run(&presets::paper(), &settings)?;
+    Ok(r.learners.first().map_or(f64::NAN, |l| l.final_rms))
+}
+
+/// How many times `bench` runs [`reward_experiment`] (about a second each).
+pub const REWARD_REPEAT: usize = 3;
+
 /// Ideal signal + `trials` trials of the handwriting table preset; returns the final RMS
 /// tangential error [m].
 pub fn handwriting_experiment(trials: usize) -> Result<f64, SimError> {

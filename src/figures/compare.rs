@@ -56,7 +56,10 @@ pub fn compare_svg(o: &CompareOutcome) -> String {
             continue;
         }
         let pts = |f: fn(&crate::sim::paper::compare::CurvePoint) -> f64| -> Vec<(f64, f64)> {
-            l.curve.iter().map(|q| (q.rollouts as f64, f(q) * 1e3)).collect()
+            l.curve
+                .iter()
+                .map(|q| (q.rollouts as f64, f(q) * 1e3))
+                .collect()
         };
         if l.seeds > 1 {
             p.band(&pts(|q| q.rms_q25), &pts(|q| q.rms_q75), c, 0.22);

@@ -24,8 +24,8 @@ use svg::node::element::{Circle, Group, Polyline, Rectangle};
 use crate::render::colour::{ARM_LINK, ARM_OUTLINE, ENDPOINT, TARGET};
 use crate::render::{Rgba, trial_colour};
 use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialMetrics, TrialRecord};
-use plot::{Axis, Plot, hex, text};
 pub use compare::{compare_svg, learner_colour};
+use plot::{Axis, Plot, hex, text};
 pub use scene_svg::scene_svg;
 
 /// Which figure.

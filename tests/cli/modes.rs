@@ -114,7 +114,10 @@ fn compare_writes_every_learner_with_its_curve_and_ilc_is_run_bit_for_bit() {
     args.extend(["--json", "-"]);
     let doc = json_of(&args);
     let learners = doc["learners"].as_array().expect("learners");
-    let keys: Vec<&str> = learners.iter().map(|l| l["key"].as_str().unwrap()).collect();
+    let keys: Vec<&str> = learners
+        .iter()
+        .map(|l| l["key"].as_str().unwrap())
+        .collect();
     assert_eq!(keys, ["ilc", "pi2", "pibb", "model"]);
     for l in learners {
         for field in [
@@ -172,14 +175,22 @@ fn compare_writes_its_csv_and_figure_and_refuses_a_budget_below_one_update() {
     }
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     let out = bernstein(&refs);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("learner,rollouts,rms_median_m,rms_q25_m,rms_q75_m\n"));
     assert_eq!(text.lines().filter(|l| l.starts_with("ilc,")).count(), 12);
     assert!(text.lines().any(|l| l.starts_with("floor,0,")));
     if figures {
         assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
-        assert!(std::fs::read_to_string(&svg).unwrap().contains("rollouts executed"));
+        assert!(
+            std::fs::read_to_string(&svg)
+                .unwrap()
+                .contains("rollouts executed")
+        );
     }
 
     let out = bernstein(&["compare", "--budget", "5"]);

@@ -73,7 +73,10 @@ fn seeds_make_runs_reproducible_and_different_seeds_differ() {
     assert_eq!(a.learners[0].curve[0], c.learners[0].curve[0]);
     let mut session = Session4::new(&base).unwrap();
     session.run(1).unwrap();
-    assert_eq!(a.learners[0].curve[0].rms_median, session.metrics()[0].rms_pos_err);
+    assert_eq!(
+        a.learners[0].curve[0].rms_median,
+        session.metrics()[0].rms_pos_err
+    );
 }
 
 #[test]
@@ -147,7 +150,10 @@ fn bad_settings_are_refused_naming_the_option() {
             "--decay",
         ),
     ] {
-        let e = CompareRun::new(&base, &s).err().expect("refused").to_string();
+        let e = CompareRun::new(&base, &s)
+            .err()
+            .expect("refused")
+            .to_string();
         assert!(e.contains(name), "{name}: {e}");
     }
     // ILC alone needs no update: a budget of 1 is one trial.

@@ -144,7 +144,8 @@ fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
             ui.end_row();
             for l in &r.learners {
                 ui.label(
-                    egui::RichText::new(l.learner.label()).color(colour32(learner_colour(l.learner))),
+                    egui::RichText::new(l.learner.label())
+                        .color(colour32(learner_colour(l.learner))),
                 );
                 ui.label(count(l.rollouts_to[0], budget));
                 ui.label(count(l.rollouts_to[1], budget));
@@ -318,9 +319,13 @@ pub fn compare_scene(o: &CompareOutcome) -> Scene {
     if let Some((_, x)) = &r.floor {
         let mut c = FLOOR_COLOUR;
         c[3] = 0.6;
-        scene.polylines.push(Polyline::new(path(x), c, 1.2).dashed(3.0, 3.0));
+        scene
+            .polylines
+            .push(Polyline::new(path(x), c, 1.2).dashed(3.0, 3.0));
     }
-    scene.arms.push(ArmPose::new(joints(&o.arm, &o.q0)).ghost(0.3));
+    scene
+        .arms
+        .push(ArmPose::new(joints(&o.arm, &o.q0)).ghost(0.3));
     let n = shown(o);
     for l in &r.learners {
         if let Some(p) = l.path_at(n) {

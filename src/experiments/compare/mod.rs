@@ -112,16 +112,16 @@ struct CompareSteps {
 
 /// The outcome of a run as far as it has come.
 fn outcome_of(run: &CompareRun, seconds: f64, compute: f64) -> Result<CompareOutcome, SimError> {
-        let setup = crate::sim::Setup::<PAPER_DOF>::new(run.base())?;
-        Ok(CompareOutcome {
-            result: run.result(),
-            arm: setup.arm().clone(),
-            q0: setup.q0.into(),
-            base: run.base().clone(),
-            seconds,
-            compute_seconds: compute,
-            partial: !run.is_done(),
-        })
+    let setup = crate::sim::Setup::<PAPER_DOF>::new(run.base())?;
+    Ok(CompareOutcome {
+        result: run.result(),
+        arm: setup.arm().clone(),
+        q0: setup.q0.into(),
+        base: run.base().clone(),
+        seconds,
+        compute_seconds: compute,
+        partial: !run.is_done(),
+    })
 }
 
 impl Steps<CompareOutcome> for CompareSteps {
@@ -377,10 +377,11 @@ impl JobMode for Compare {
     const LEAVES_GRAVITY_OUT: bool = false;
 
     fn failure(&self, o: &CompareOutcome) -> Option<String> {
-        o.result
-            .learners
-            .iter()
-            .find_map(|l| l.failed.as_ref().map(|f| format!("{}: {f}", l.learner.key())))
+        o.result.learners.iter().find_map(|l| {
+            l.failed
+                .as_ref()
+                .map(|f| format!("{}: {f}", l.learner.key()))
+        })
     }
 
     fn default_params(&self, _base: &Settings) -> CompareSettings {
@@ -464,7 +465,11 @@ impl JobMode for Compare {
         );
         summary.push_str(&table(o));
         let mut notes = Vec::new();
-        if r.learners.iter().any(|l| l.learner == Learner::Ilc && l.seeds == 1) && p.seeds > 1 {
+        if r.learners
+            .iter()
+            .any(|l| l.learner == Learner::Ilc && l.seeds == 1)
+            && p.seeds > 1
+        {
             notes.push(
                 "ILC has nothing random in a world without noise or random force: it runs once"
                     .into(),

@@ -166,7 +166,10 @@ fn uncounted_rollout<const N: usize>(
     index: usize,
 ) -> Result<Rollout, SimError> {
     let world = TrialWorld::draw(exp, index);
-    let noise = world.as_ref().map(|w| w.noise_x.clone()).unwrap_or_default();
+    let noise = world
+        .as_ref()
+        .map(|w| w.noise_x.clone())
+        .unwrap_or_default();
     let rec = run_trial_in(exp, None, v, index, world)?;
     let costs = rec
         .x
@@ -585,10 +588,17 @@ mod tests {
         }
         // The floor is that signal on the arm, not counted.
         let f = floor(&exp, &id.v, &basis).unwrap();
-        assert_eq!(f.rms, run_trial(&exp, None, &v, 0).unwrap().metrics.rms_pos_err);
+        assert_eq!(
+            f.rms,
+            run_trial(&exp, None, &v, 0).unwrap().metrics.rms_pos_err
+        );
         let f: Vec<f64> = [10, 20, 50]
             .iter()
-            .map(|&b| floor(&exp, &id.v, &Basis::new(&exp, b).unwrap()).unwrap().rms)
+            .map(|&b| {
+                floor(&exp, &id.v, &Basis::new(&exp, b).unwrap())
+                    .unwrap()
+                    .rms
+            })
             .collect();
         assert!(f[0] > f[1] && f[1] > f[2], "{f:?}");
         // And stays above what ILC reaches: the exact v_d has all frequencies.
