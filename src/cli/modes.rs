@@ -51,7 +51,7 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
         files.push(("--json", Path::new(dest)));
     }
-    for (id, option) in [("csv", "--csv"), ("png", "--png")] {
+    for (id, option) in [("csv", "--csv"), ("png", "--png"), ("svg", "--svg")] {
         if let Some(p) = m.try_get_one::<std::path::PathBuf>(id).ok().flatten() {
             output::check_file(option, p, &[id])?;
             files.push((option, p));

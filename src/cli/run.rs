@@ -15,16 +15,15 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde_json::json;
 
 use bernstein::experiments::learning::csv::{
     IDEAL_FILE, is_run_file, trial_file, write_ideal_csv, write_trial_csv,
 };
+use bernstein::experiments::learning::doc::run_json;
 use bernstein::output::{self, CsvDir, short_numbers};
 use bernstein::sim::mechanics::gravity;
 use bernstein::sim::paper::gravity_report::{self, GravityReport};
 use bernstein::sim::paper::ilc::check_trial_count;
-use bernstein::sim::tools::paths::rms_distance;
 use bernstein::sim::{PAPER_DOF, Session4, Settings, Setup, SimError, TrialMetrics};
 
 use super::curve_args::CurveArgs;
@@ -175,44 +174,6 @@ pub fn table(metrics: &[TrialMetrics]) -> String {
     s
 }
 
-/// What the JSON of a run adds outside the paper's world: the true arm's parameters, the
-/// noise, the disturbance, the learning law and the model's ideal signal beside the true
-/// one (`None` in the paper's world, whose JSON stays as it was).
-pub fn world_json(session: &Session4) -> Option<serde_json::Value> {
-    let exp = session.setup();
-    let s = &exp.settings;
-    if s.is_paper_world() {
-        return None;
-    }
-    let arm = exp.true_arm();
-    let model = session.model_ideal().map(|r| match (r, session.ideal()) {
-        (Ok(m), Ok(t)) => json!({
-            "v_max": m.v_max,
-            "rms_diff_from_true": rms_distance(&m.v, &t.v),
-        }),
-        (Ok(m), Err(_)) => json!({ "v_max": m.v_max }),
-        (Err(e), _) => json!({ "error": e.to_string() }),
-    });
-    Some(json!({
-        "plant": {
-            "error": s.plant.error.to_string(),
-            "seed": s.plant.seed,
-            "exact": s.plant.is_exact(),
-            "true_arm": {
-                "lengths": arm.lengths,
-                "masses": arm.masses,
-                "com": arm.com,
-                "inertias": arm.inertias,
-                "joint_damping": arm.joint_damping,
-            },
-        },
-        "noise": s.noise,
-        "disturbance": s.disturbance,
-        "learning": s.learning,
-        "model_ideal": model,
-    }))
-}
-
 /// What gravity does to the ideal motion (Section 6), one line per number.
 fn gravity_lines(g: &GravityReport) -> String {
     let v0 = g.initial_feedforward;
@@ -327,22 +288,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         Stop::Output(e) => e.to_string(),
     });
     if a.json.is_some() {
-        let mut doc = json!({
-            "params": &exp.settings,
-            "dt": exp.dt,
-            "duration": exp.duration(),
-            "steps": exp.steps,
-            "ideal": ideal.map(|i| json!({ "v_max": i.v_max })),
-            "ideal_error": session.ideal().err().map(|e| e.to_string()),
-            "trials": session.metrics(),
-            "gravity": gravity,
-            "error": stop_text,
-        });
-        if let (Some(world), Some(map)) = (world_json(&session), doc.as_object_mut()) {
-            for (k, v) in world.as_object().into_iter().flatten() {
-                map.insert(k.clone(), v.clone());
-            }
-        }
+        let doc = run_json(&session, gravity.as_ref(), stop_text.as_deref());
         let text = serde_json::to_string_pretty(&doc)?;
         match json_path {
             None => stdout::println(&text)?,

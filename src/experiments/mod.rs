@@ -22,6 +22,7 @@
 //! | [`sweep`] | the gain map: a grid of whole learning experiments over two gains |
 //! | [`runner`] | the one runner: a thread natively, time-sliced inline on the web |
 //! | [`cli`] | the registry's CLI subcommands (clap) |
+//! | [`settings_args`] | where a command's settings come from, and the overrides every command shares |
 //! | [`bench`] | the experiments `bernstein bench` and the browser's `?bench` time |
 //!
 //! Each experiment's app side (panel, summary, plots, scene, legend, what a canvas click
@@ -31,6 +32,7 @@ pub mod bench;
 pub mod cli;
 pub mod clock;
 pub mod runner;
+pub mod settings_args;
 mod steps;
 
 // The modes' folders, each registered in `crate::registry::MODES`.

@@ -4,6 +4,7 @@
 //! runner, and its command line is `bernstein run` (streamed trial by trial, with CSV).
 
 pub mod csv;
+pub mod doc;
 pub mod engine;
 pub mod tour;
 pub use engine::{Command, Event, LearningEngine, LearningRunner};

@@ -399,31 +399,38 @@ impl PolicySearch {
                         s[i] += s[i + 1];
                     }
                 }
+                // M_i ε_k per axis: each perturbation projected on the basis active at t_i,
+                // ψ(t_i)ᵀ ε_k, for every t_i and k at once (one matrix product an axis).
+                let projected: Vec<DMatrix<f64>> = (0..2)
+                    .map(|axis| {
+                        let e = DMatrix::from_fn(b, k, |j, kk| eps[kk][axis * b + j]);
+                        &basis.psi * e
+                    })
+                    .collect();
+                // ψ(t_i) as contiguous columns, and |ψ(t_i)|².
+                let psi_t = basis.psi.transpose();
                 let mut num = vec![0.0; n];
                 let mut den = vec![0.0; n];
                 let mut weight_sum = vec![0.0; k];
                 // The buffers of a time step, filled anew at each.
-                let (mut sk, mut p, mut psi) = (vec![0.0; k], Vec::with_capacity(k), vec![0.0; b]);
+                let (mut sk, mut p) = (vec![0.0; k], Vec::with_capacity(k));
                 for i in 0..steps {
                     for (kk, s) in to_go.iter().enumerate() {
                         sk[kk] = s[i];
                     }
                     path_weights(&sk, h, &mut p);
-                    // M_i ε: the perturbation projected on the basis active at t_i.
-                    for (j, v) in psi.iter_mut().enumerate() {
-                        *v = basis.at(i, j);
-                    }
-                    let norm2: f64 = psi.iter().map(|v| v * v).sum();
+                    let psi = psi_t.column(i);
+                    let norm2 = psi.norm_squared();
                     let time_weight = (steps - i) as f64;
-                    for axis in 0..2 {
-                        let mut delta = 0.0;
-                        for (pk, e) in p.iter().zip(eps) {
-                            let dot: f64 = (0..b).map(|j| psi[j] * e[axis * b + j]).sum();
-                            delta += pk * dot;
-                        }
-                        for j in 0..b {
-                            let g = time_weight * psi[j];
-                            num[axis * b + j] += g * delta * psi[j] / norm2;
+                    for (axis, proj) in projected.iter().enumerate() {
+                        let delta: f64 = p
+                            .iter()
+                            .enumerate()
+                            .map(|(kk, pk)| pk * proj[(i, kk)])
+                            .sum();
+                        for (j, psi_j) in psi.iter().enumerate() {
+                            let g = time_weight * psi_j;
+                            num[axis * b + j] += g * delta * psi_j / norm2;
                             den[axis * b + j] += g;
                         }
                     }

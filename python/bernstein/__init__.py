@@ -1,0 +1,295 @@
+"""Bernstein from Python: the paper's experiments (Arimoto, Sekimoto & Tahara 2010) from
+the same Rust core as the app and the command line — no re-implementation, no subprocess.
+
+Every function takes a built-in preset's name (``preset="paper-alpha"``) or a preset file
+(``config="my.toml"``) and keyword overrides with the command line's names, written with
+underscores (``kappa=20.0`` is ``--kappa 20``, ``noise_x=1e-4`` is ``--noise-x 1e-4``,
+``target=(-0.05, 0.3)`` is ``--target=-0.05,0.3``, ``True`` is a flag). The gains and the
+task have the gain map's short names: ``kappa``, ``zeta1``, ``zeta0``, ``phi``,
+``duration``, ``dt``; the world outside the model ``plant_error``, ``noise_x``,
+``noise_xdot``, ``disturbance``, ``forget``, ``q_filter`` (and their seeds). A wrong name
+or value raises ``ValueError`` naming it, as the command line does.
+
+Calls release the GIL while they work, can be stopped with Ctrl-C (``KeyboardInterrupt``,
+whose ``partial`` attribute holds what finished: the trials, the gain map's cells) and report their progress in [0, 1] to ``progress=callable``. Results carry the command
+line's JSON (``.json``, the same schema as ``bernstein <command> --json``) and, where
+there are series, numpy arrays in SI units (see each result's ``units``).
+
+>>> import bernstein
+>>> r = bernstein.run(preset="paper-alpha", trials=10, kappa=10.0, phi=10.0)
+>>> r.rms_pos_err[-1] < r.rms_pos_err[0]
+True
+"""
+
+from __future__ import annotations
+
+import json as _json
+from typing import Any, Callable, Dict, List, Optional, Sequence
+
+import numpy as np
+
+from . import _core
+
+__all__ = [
+    "run",
+    "reach",
+    "geodesic",
+    "variability",
+    "contrast",
+    "handwriting",
+    "sweep",
+    "compare",
+    "presets",
+    "experiments",
+    "Run",
+    "Trial",
+    "Result",
+    "Sweep",
+    "Compare",
+]
+
+Progress = Optional[Callable[[float], Any]]
+
+
+def _value(v: Any) -> str:
+    if isinstance(v, bool):
+        raise TypeError("a flag is given as True")
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return ",".join(_value(x) for x in v)
+    return str(v)
+
+
+def _argv(options: Dict[str, Any]) -> List[str]:
+    """The command line's options of keyword arguments (None: left out)."""
+    argv: List[str] = []
+    for name, v in options.items():
+        if v is None or v is False:
+            continue
+        flag = "--" + name.replace("_", "-")
+        if v is True:
+            argv.append(flag)
+        else:
+            argv.append(f"{flag}={_value(v)}")
+    return argv
+
+
+def presets() -> List[str]:
+    """The names of the built-in presets (``bernstein presets``)."""
+    return list(_core.presets())
+
+
+def experiments() -> List[tuple]:
+    """The experiments of the registry: (key, label, what it shows)."""
+    return list(_core.experiments())
+
+
+class Trial:
+    """One learning trial's time series, sampled at ``Run.t`` (SI units).
+
+    ``x`` [m] and ``x_dot`` [m/s], shape (n, 2): the endpoint; ``q`` [rad] and ``q_dot``
+    [rad/s], shape (n, 4): the joints; ``v`` [N], shape (n, 2): the feedforward this trial
+    applied (v_{k-1}); ``v_next`` [N]: the signal learnt from it (v_k, eq. 41).
+    """
+
+    units = {"x": "m", "x_dot": "m/s", "q": "rad", "q_dot": "rad/s", "v": "N", "v_next": "N"}
+
+    def __init__(self, d: Dict[str, Any]):
+        self.trial: int = d["trial"]
+        self.x: np.ndarray = d["x"]
+        self.x_dot: np.ndarray = d["x_dot"]
+        self.q: np.ndarray = d["q"]
+        self.q_dot: np.ndarray = d["q_dot"]
+        self.v: np.ndarray = d["v"]
+        self.v_next: np.ndarray = d["v_next"]
+
+    def __repr__(self) -> str:
+        return f"Trial({self.trial}, {len(self.x)} samples)"
+
+
+class Run:
+    """A learning run (``bernstein run``): the trials of eq. (41) on the settings given.
+
+    Series (numpy, SI units, ``units`` names them): ``t`` [s] shape (n,); ``x_d`` [m]
+    (n, 2), the target curve; ``v_d`` [N] (n, 2) and ``q_d`` [rad] (n, 4), the ideal signal
+    and motion of Section 4 (absent without one); ``trials``, a list of :class:`Trial`
+    (as ``series=`` kept them); per trial, shape (trials,): ``rms_pos_err`` and
+    ``max_pos_err`` [m], ``rms_v_err`` [N], ``rms_q_err`` [rad]. ``json`` is the document
+    of ``bernstein run --json``; ``error`` why the run stopped early, if it did.
+    """
+
+    units = {
+        "t": "s",
+        "x_d": "m",
+        "v_d": "N",
+        "q_d": "rad",
+        "rms_pos_err": "m",
+        "max_pos_err": "m",
+        "rms_v_err": "N",
+        "rms_q_err": "rad",
+    }
+
+    def __init__(self, doc: str, arrays: Dict[str, Any]):
+        self.json: Dict[str, Any] = _json.loads(doc)
+        self.t: np.ndarray = arrays["t"]
+        self.x_d: np.ndarray = arrays["x_d"]
+        self.v_d: Optional[np.ndarray] = arrays.get("v_d")
+        self.q_d: Optional[np.ndarray] = arrays.get("q_d")
+        self.trials: List[Trial] = [Trial(d) for d in arrays["trials"]]
+        metrics = self.json["trials"]
+
+        def per_trial(key: str) -> np.ndarray:
+            return np.array(
+                [m.get(key) if m.get(key) is not None else np.nan for m in metrics], dtype=float
+            )
+
+        self.rms_pos_err = per_trial("rms_pos_err")
+        self.max_pos_err = per_trial("max_pos_err")
+        self.rms_v_err = per_trial("rms_v_err")
+        self.rms_q_err = per_trial("rms_q_err")
+        self.error: Optional[str] = self.json.get("error")
+
+    def __repr__(self) -> str:
+        e = self.rms_pos_err
+        last = f", last RMS error {e[-1] * 1e3:.4g} mm" if len(e) else ""
+        return f"Run({len(e)} trials{last})"
+
+
+def run(
+    preset: Optional[str] = None,
+    config: Optional[str] = None,
+    trials: int = 10,
+    series: str = "all",
+    progress: Progress = None,
+    **overrides: Any,
+) -> Run:
+    """Learns ``trials`` trials by eq. (41) (``bernstein run``).
+
+    ``preset``/``config``: the settings (default ``paper-alpha``); ``overrides``: the
+    command line's options (``kappa``, ``zeta1``, ``zeta0``, ``phi``, ``duration``, ``dt``,
+    ``gravity``, ``compensation``, ``plant_error``, ``noise_x``, …). ``series``: the trials
+    whose time series are kept, ``"all"``, ``"last"`` or ``"none"`` (metrics are kept for
+    every trial). Raises ``ValueError`` naming a wrong option or value.
+    """
+    argv = _argv({"preset": preset, "config": config, "trials": trials, **overrides})
+    try:
+        doc, arrays = _core.run(argv, series, progress)
+    except KeyboardInterrupt as e:
+        # The trials that finished, as the command line keeps them.
+        if getattr(e, "partial", None) is not None:
+            e.partial = Run(*e.partial)
+        raise
+    return Run(doc, arrays)
+
+
+class Result:
+    """An experiment's result: ``json`` (the document of ``bernstein <key> --json``),
+    ``summary`` (the command line's text), ``notes`` and ``failure`` (why it failed, if
+    it did). ``result["name"]`` reads the JSON."""
+
+    def __init__(self, key: str, doc: str, summary: str, notes: Sequence[str], failure: Optional[str]):
+        self.key = key
+        self.json: Dict[str, Any] = _json.loads(doc)
+        self.summary = summary
+        self.notes = list(notes)
+        self.failure = failure
+
+    def __getitem__(self, name: str) -> Any:
+        return self.json[name]
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.key!r})"
+
+
+class Sweep(Result):
+    """A gain map (``bernstein sweep``): ``x``, ``y`` the axes' values, ``x_name``,
+    ``y_name`` their parameters; ``final_rms`` [m], ``trials_to`` and ``v_err`` [N] as 2-D
+    arrays of shape (len(y), len(x)) (NaN where a cell has none)."""
+
+    def __init__(self, *a: Any):
+        super().__init__(*a)
+        axes = self.json["axes"]
+        self.x = np.array(axes["x"]["values"], dtype=float)
+        self.y = np.array(axes["y"]["values"], dtype=float)
+        self.x_name = axes["x"]["name"]
+        self.y_name = axes["y"]["name"]
+        shape = (len(self.y), len(self.x))
+        self.final_rms = np.full(shape, np.nan)
+        self.trials_to = np.full(shape, np.nan)
+        self.v_err = np.full(shape, np.nan)
+        for c in self.json["cells"]:
+            for grid, key in ((self.final_rms, "final_rms"), (self.trials_to, "trials_to"), (self.v_err, "v_err")):
+                if c.get(key) is not None:
+                    grid[c["iy"], c["ix"]] = c[key]
+
+
+class Compare(Result):
+    """ILC beside PI², PI^BB and computed torque (``bernstein compare``): ``learners``, a
+    dict by key (``ilc``, ``pi2``, ``pibb``, ``model``) of dicts with ``rollouts`` and
+    ``rms_median``, ``rms_q25``, ``rms_q75`` [m] as arrays, and the JSON's other fields."""
+
+    def __init__(self, *a: Any):
+        super().__init__(*a)
+        self.learners: Dict[str, Dict[str, Any]] = {}
+        for l in self.json["learners"]:
+            d = dict(l)
+            curve = l["curve"]
+            d["rollouts"] = np.array([p["rollouts"] for p in curve], dtype=int)
+            for k in ("rms_median", "rms_q25", "rms_q75"):
+                d[k] = np.array([p[k] for p in curve], dtype=float)
+            self.learners[l["key"]] = d
+
+
+def _experiment(cls: type, key: str, preset: Optional[str], config: Optional[str], progress: Progress, options: Dict[str, Any]) -> Any:
+    argv = _argv({"preset": preset, "config": config, **options})
+    try:
+        doc, summary, notes, failure = _core.experiment(key, argv, progress)
+    except KeyboardInterrupt as e:
+        # What finished (the gain map's cells), as the command line keeps it.
+        if getattr(e, "partial", None) is not None:
+            e.partial = cls(key, *e.partial)
+        raise
+    return cls(key, doc, summary, notes, failure)
+
+
+def reach(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Result:
+    """Reaching by the virtual spring-damper, eqs. (13)–(15) (``bernstein reach``);
+    options as its command's (``target=(x, y)``, ``stiffness``, …) and the settings'."""
+    return _experiment(Result, "reach", preset, config, progress, options)
+
+
+def geodesic(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Result:
+    """The geodesic from q(0) to N_P', eqs. (6), (18), (19) (``bernstein geodesic``)."""
+    return _experiment(Result, "geodesic", preset, config, progress, options)
+
+
+def variability(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Result:
+    """Perturbed initial postures, Section 8 (``bernstein variability``; ``cases``,
+    ``spread``, ``mode``, ``trials``, ``seed``)."""
+    return _experiment(Result, "variability", preset, config, progress, options)
+
+
+def contrast(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Result:
+    """Pseudo-inverse IK + computed torque, eqs. (9)–(10) (``bernstein contrast``)."""
+    return _experiment(Result, "contrast", preset, config, progress, options)
+
+
+def handwriting(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Result:
+    """Handwriting on a 3-D surface with pressing-force learning, Sections 7–8
+    (``bernstein handwriting``; ``preset`` names a handwriting preset)."""
+    return _experiment(Result, "handwriting", preset, config, progress, options)
+
+
+def sweep(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Sweep:
+    """The gain map (``bernstein sweep``): ``x="kappa=1:100:log:16"``,
+    ``y="phi=0.5:50:log:16"``, ``trials``, ``metric``, ``threshold``. Ctrl-C stops it
+    within one cell."""
+    return _experiment(Sweep, "sweep", preset, config, progress, options)
+
+
+def compare(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Compare:
+    """Without reward (``bernstein compare``): ``learners="ilc,pi2,pibb,model"``,
+    ``budget``, ``seeds``, ``basis``, ``rollouts_per_update``, ``sigma0``, ``schedule``,
+    ``decay``, and the world's options (``plant_error="mass=+20%"``, …)."""
+    return _experiment(Compare, "compare", preset, config, progress, options)

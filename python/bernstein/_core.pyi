@@ -1,0 +1,19 @@
+"""The Rust side of the package (see ``bernstein``): options as the command line's."""
+
+from typing import Any, Callable, Dict, List, Optional, Tuple
+
+def run(
+    argv: List[str], series: str, progress: Optional[Callable[[float], Any]] = None
+) -> Tuple[str, Dict[str, Any]]:
+    """A learning run: the JSON of ``bernstein run --json`` and a dict of numpy arrays."""
+
+def experiment(
+    key: str, argv: List[str], progress: Optional[Callable[[float], Any]] = None
+) -> Tuple[str, str, List[str], Optional[str]]:
+    """An experiment of the registry: its JSON, summary, notes and failure."""
+
+def presets() -> List[str]:
+    """The built-in presets' names."""
+
+def experiments() -> List[Tuple[str, str, str]]:
+    """The experiments of the registry: (key, label, blurb)."""

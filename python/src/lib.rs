@@ -1,0 +1,285 @@
+//! `bernstein._core`: the Rust side of the Python package. Each call parses its keyword
+//! arguments as the command line's options (the same clap definitions: one set of names,
+//! one validation), runs on a thread of its own with the GIL released, answers Ctrl-C
+//! (KeyboardInterrupt) and reports progress to an optional callback; the results come
+//! back as the command line's JSON and, for learning runs, as numpy arrays.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, mpsc};
+use std::time::Duration;
+
+use clap::{Args, FromArgMatches};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use bernstein::experiments::learning::doc::run_json;
+use bernstein::experiments::settings_args::SettingsArgs;
+use bernstein::experiments::{Cancel, CliError};
+use bernstein::registry;
+use bernstein::sim::paper::gravity_report;
+use bernstein::sim::paper::ilc::check_trial_count;
+use bernstein::sim::{Session4, Setup, TrialRecord};
+
+/// The options of a learning run (`bernstein run` without its files).
+#[derive(Debug, Args)]
+struct RunOptions {
+    #[command(flatten)]
+    settings: SettingsArgs,
+    /// Number of learning trials (1 ..= 10 000).
+    #[arg(long, default_value_t = 10)]
+    trials: usize,
+}
+
+/// A command's options (`argv`, without the program's name) parsed by `command`; a
+/// mistake is a ValueError naming the option.
+fn parse(command: clap::Command, argv: &[String]) -> PyResult<clap::ArgMatches> {
+    let name = command.get_name().to_string();
+    command
+        .no_binary_name(true)
+        .disable_help_flag(true)
+        .try_get_matches_from(argv)
+        .map_err(|e| {
+            let text = e.render().to_string();
+            let line = text.lines().next().unwrap_or("").trim();
+            let line = line.strip_prefix("error: ").unwrap_or(line);
+            PyValueError::new_err(format!("{name}: {line}"))
+        })
+}
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(bernstein::output::short_numbers(&format!("{e:#}")))
+}
+
+/// Runs `work` on a thread of its own while this one, with the GIL released between
+/// looks, passes on its progress to `progress` and a Ctrl-C (or any Python signal
+/// handler's exception) to the work as a cancellation. Returns the work's result and,
+/// when it was interrupted, the exception to raise (the result is then what finished).
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    progress: Option<&Bound<'_, PyAny>>,
+    work: impl FnOnce(&Cancel, &dyn Fn(f64)) -> T + Send + 'static,
+) -> PyResult<(T, Option<PyErr>)> {
+    let cancel = Cancel::new();
+    let done = Arc::new(AtomicU64::new(0f64.to_bits()));
+    let (tx, rx) = mpsc::channel();
+    let (c, d) = (cancel.clone(), done.clone());
+    let worker = std::thread::spawn(move || {
+        let r = work(&c, &|p| d.store(p.to_bits(), Ordering::Relaxed));
+        let _ = tx.send(r);
+    });
+    let mut shown = -1.0;
+    let mut report = |py: Python<'_>| -> PyResult<()> {
+        let p = f64::from_bits(done.load(Ordering::Relaxed));
+        if let Some(cb) = progress
+            && p != shown
+        {
+            shown = p;
+            cb.call1((p,))?;
+        }
+        let _ = py;
+        Ok(())
+    };
+    loop {
+        match py.allow_threads(|| rx.recv_timeout(Duration::from_millis(20))) {
+            Ok(r) => {
+                let _ = worker.join();
+                report(py)?;
+                return Ok((r, None));
+            }
+            Err(mpsc::RecvTimeoutError::Timeout) => {}
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(PyRuntimeError::new_err("the work stopped without a result"));
+            }
+        }
+        let stop = py.check_signals().and_then(|()| report(py));
+        if let Err(e) = stop {
+            cancel.cancel();
+            // The work stops at its next slice (a trial, a cell).
+            let r = py.allow_threads(|| rx.recv());
+            let _ = worker.join();
+            return match r {
+                Ok(r) => Ok((r, Some(e))),
+                Err(_) => Err(e),
+            };
+        }
+    }
+}
+
+/// A 2-D array of `rows` with N columns.
+fn array2<'py, const N: usize>(py: Python<'py>, rows: &[[f64; N]]) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    PyArray1::from_vec(py, flat).reshape([rows.len(), N])
+}
+
+/// One trial's series as a dict of arrays.
+fn trial_dict<'py>(py: Python<'py>, r: &TrialRecord<4>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("trial", r.trial)?;
+    d.set_item("x", array2(py, &r.x)?)?;
+    d.set_item("x_dot", array2(py, &r.x_dot)?)?;
+    d.set_item("q", array2(py, &r.q)?)?;
+    d.set_item("q_dot", array2(py, &r.q_dot)?)?;
+    d.set_item("v", array2(py, &r.v)?)?;
+    d.set_item("v_next", array2(py, &r.v_next)?)?;
+    Ok(d)
+}
+
+/// A learning run: `argv` are `bernstein run`'s options (settings, world, `--trials`);
+/// `series`: the trials whose time series are kept, "all", "last" or "none". Returns the
+/// JSON of `bernstein run --json` and a dict of numpy arrays.
+#[pyfunction]
+#[pyo3(signature = (argv, series, progress=None))]
+fn run<'py>(
+    py: Python<'py>,
+    argv: Vec<String>,
+    series: &str,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let keep = match series {
+        "all" | "last" | "none" => series.to_string(),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "series: `{other}`: expected \"all\", \"last\" or \"none\""
+            )));
+        }
+    };
+    let m = parse(RunOptions::augment_args(clap::Command::new("run")), &argv)?;
+    let o = RunOptions::from_arg_matches(&m).map_err(value_error)?;
+    let trials = check_trial_count(o.trials).map_err(value_error)?;
+    let settings = o.settings.load().map_err(value_error)?;
+    let exp = Setup::<4>::new(&settings).map_err(value_error)?;
+    let ((session, records, stop), interrupted) = interruptible(py, progress, move |cancel, progress| {
+        let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
+        let mut records = Vec::new();
+        let mut stop = None;
+        for k in 0..trials {
+            if cancel.is_cancelled() {
+                stop = Some(format!("interrupted at trial {}", k + 1));
+                break;
+            }
+            match session.step() {
+                Ok(rec) => {
+                    if keep == "all" || (keep == "last" && k + 1 == trials) {
+                        records.push(rec);
+                    }
+                }
+                Err(e) => {
+                    stop = Some(e.to_string());
+                    break;
+                }
+            }
+            progress((k + 1) as f64 / trials as f64);
+        }
+        (session, records, stop)
+    })?;
+    let exp = session.setup();
+    let gravity = match session.ideal() {
+        Ok(id) => gravity_report::report(exp, id).map_err(value_error)?,
+        Err(_) => None,
+    };
+    let doc = run_json(&session, gravity.as_ref(), stop.as_deref());
+    let arrays = PyDict::new(py);
+    arrays.set_item("t", PyArray1::from_vec(py, exp.times()))?;
+    arrays.set_item("x_d", array2(py, &exp.target_path())?)?;
+    if let Ok(id) = session.ideal() {
+        arrays.set_item("v_d", array2(py, &id.v)?)?;
+        arrays.set_item("q_d", array2(py, &id.q)?)?;
+    }
+    let list = PyList::empty(py);
+    for r in &records {
+        list.append(trial_dict(py, r)?)?;
+    }
+    arrays.set_item("trials", list)?;
+    let out = (doc.to_string(), arrays);
+    match interrupted {
+        None => Ok(out),
+        Some(e) => Err(with_partial(py, e, out)?),
+    }
+}
+
+/// `e` with what finished before it as its attribute `partial`.
+fn with_partial<'py>(py: Python<'py>, e: PyErr, partial: impl IntoPyObject<'py>) -> PyResult<PyErr> {
+    e.value(py).setattr("partial", partial)?;
+    Ok(e)
+}
+
+/// An experiment of the registry by its key (`reach`, `sweep`, `compare`, …), `argv` its
+/// command's options with the settings' ones. Returns the JSON of `bernstein KEY --json`,
+/// the summary, the notes, whether it was interrupted and why it failed (if it did).
+#[pyfunction]
+#[pyo3(signature = (key, argv, progress=None))]
+fn experiment(
+    py: Python<'_>,
+    key: &str,
+    argv: Vec<String>,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(String, String, Vec<String>, Option<String>)> {
+    let entry = registry::find(key)
+        .filter(|e| e.mode.cli_command().is_some())
+        .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
+    let command = entry
+        .mode
+        .cli_command()
+        .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
+    let m = parse(SettingsArgs::augment_args(command), &argv)?;
+    let base = if entry.mode.own_settings() {
+        bernstein::sim::task::presets::paper()
+    } else {
+        SettingsArgs::from_arg_matches(&m)
+            .map_err(value_error)?
+            .load()
+            .map_err(value_error)?
+    };
+    let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
+        let mut p = |f: f64| progress(f);
+        entry.mode.run_cli(&base, &m, &mut p, cancel)
+    })?;
+    let run = match run {
+        Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) if interrupted.is_some() => {
+            return Err(interrupted.unwrap_or_else(|| PyRuntimeError::new_err("cancelled")));
+        }
+        Ok(r) => r,
+        Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) => {
+            return Err(PyRuntimeError::new_err("cancelled"));
+        }
+        Err(e) => return Err(value_error(e)),
+    };
+    let out = (
+        run.report.json.to_string(),
+        run.report.summary,
+        run.report.notes,
+        run.failure,
+    );
+    match interrupted {
+        // A run with partial results (the gain map) keeps what finished, as the command
+        // line writes it.
+        Some(e) => Err(with_partial(py, e, out)?),
+        None => Ok(out),
+    }
+}
+
+/// The built-in presets' names.
+#[pyfunction]
+fn presets() -> Vec<&'static str> {
+    bernstein::sim::task::presets::names()
+}
+
+/// The experiments of the registry with a command: (key, label, blurb).
+#[pyfunction]
+fn experiments() -> Vec<(&'static str, &'static str, &'static str)> {
+    registry::modes()
+        .filter(|e| e.mode.cli_command().is_some())
+        .map(|e| (e.mode.key(), e.mode.label(), e.mode.blurb()))
+        .collect()
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(experiments, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,192 @@
+"""The Python package against the command line (one schema, the same numbers), its arrays'
+shapes and units, its errors, Ctrl-C, the GIL and the example notebook.
+
+The command line is ``$BERNSTEIN_BIN`` (``scripts/test`` sets it to the binary it built).
+"""
+
+import _thread
+import json
+import os
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import bernstein
+
+HERE = Path(__file__).resolve().parent
+BIN = os.environ.get("BERNSTEIN_BIN") or str(HERE.parents[1] / "target" / "debug" / "bernstein")
+
+
+def cli_json(*args):
+    """The JSON of ``bernstein ARGS --json -``."""
+    assert Path(BIN).exists(), f"no command line at {BIN} (set BERNSTEIN_BIN)"
+    out = subprocess.run([BIN, *args, "--json", "-"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+def without_clock(doc):
+    """The document without its wall-clock times (which differ from run to run)."""
+    if isinstance(doc, dict):
+        return {k: without_clock(v) for k, v in doc.items() if k not in ("seconds", "compute_seconds")}
+    if isinstance(doc, list):
+        return [without_clock(v) for v in doc]
+    return doc
+
+
+def test_run_equals_the_command_line_and_has_the_documented_arrays():
+    r = bernstein.run(preset="paper-alpha", trials=4, kappa=12.0, phi=8.0)
+    assert r.json == cli_json("run", "--preset", "paper-alpha", "--trials", "4", "--kappa", "12", "--phi", "8")
+    assert r.json["params"]["gains"]["stiffness"] == 12.0
+    n = r.json["steps"] + 1
+    assert r.t.shape == (n,) and r.t[1] - r.t[0] == pytest.approx(r.json["dt"])
+    assert r.x_d.shape == (n, 2) and r.v_d.shape == (n, 2) and r.q_d.shape == (n, 4)
+    assert len(r.trials) == 4 and [t.trial for t in r.trials] == [1, 2, 3, 4]
+    for t in r.trials:
+        assert t.x.shape == (n, 2) and t.x_dot.shape == (n, 2) and t.v.shape == (n, 2)
+        assert t.q.shape == (n, 4) and t.q_dot.shape == (n, 4) and t.v_next.shape == (n, 2)
+    # Each trial applies what the one before it learnt (eq. 41).
+    assert np.array_equal(r.trials[1].v, r.trials[0].v_next)
+    # The per-trial errors are the JSON's, and the endpoint error is its RMS over time.
+    assert r.rms_pos_err.shape == (4,)
+    assert list(r.rms_pos_err) == [m["rms_pos_err"] for m in r.json["trials"]]
+    e = np.sqrt(np.mean(np.sum((r.trials[3].x - r.x_d) ** 2, axis=1)))
+    assert e == pytest.approx(r.rms_pos_err[3], rel=1e-9)
+    assert r.units["x_d"] == "m" and r.units["v_d"] == "N" and r.units["q_d"] == "rad"
+
+
+def test_series_keeps_the_trials_asked_for():
+    assert [t.trial for t in bernstein.run(trials=3, series="last").trials] == [3]
+    assert bernstein.run(trials=3, series="none").trials == []
+    with pytest.raises(ValueError, match="series"):
+        bernstein.run(trials=1, series="some")
+
+
+@pytest.mark.parametrize(
+    "name, options, args",
+    [
+        ("reach", {"target": (-0.05, 0.3)}, ["--target=-0.05,0.3"]),
+        ("geodesic", {}, []),
+        ("variability", {"cases": 3, "trials": 2}, ["--cases", "3", "--trials", "2"]),
+        ("contrast", {}, []),
+        ("handwriting", {"trials": 2}, ["--trials", "2"]),
+        (
+            "sweep",
+            {"x": "kappa=5:20:log:2", "y": "phi=2:10:log:2", "trials": 3},
+            ["--x", "kappa=5:20:log:2", "--y", "phi=2:10:log:2", "--trials", "3"],
+        ),
+        (
+            "compare",
+            {"budget": 12, "seeds": 2, "rollouts_per_update": 4, "basis": 10},
+            ["--budget", "12", "--seeds", "2", "--rollouts-per-update", "4", "--basis", "10"],
+        ),
+    ],
+)
+def test_every_experiment_equals_its_command(name, options, args):
+    r = getattr(bernstein, name)(**options)
+    assert without_clock(r.json) == without_clock(cli_json(name, *args))
+    assert r.summary and r.failure is None
+
+
+def test_the_gain_map_and_the_comparison_as_arrays():
+    m = bernstein.sweep(x="kappa=5:20:log:3", y="phi=2:10:log:2", trials=3)
+    assert m.x.shape == (3,) and m.y.shape == (2,) and m.x_name == "kappa" and m.y_name == "phi"
+    assert m.final_rms.shape == (2, 3) and np.all(np.isfinite(m.final_rms))
+    cell = m.json["cells"][0]
+    assert m.final_rms[cell["iy"], cell["ix"]] == cell["final_rms"]
+    c = bernstein.compare(learners="ilc,pibb", budget=12, seeds=2, rollouts_per_update=4, basis=10)
+    assert set(c.learners) == {"ilc", "pibb"}
+    ilc = c.learners["ilc"]
+    assert list(ilc["rollouts"]) == list(range(1, 13))
+    # ILC's curve is the learning run's error per trial.
+    assert list(ilc["rms_median"]) == list(bernstein.run(trials=12, series="none").rms_pos_err)
+    assert list(c.learners["pibb"]["rollouts"]) == [1, 6, 11]
+
+
+def test_overrides_are_the_command_lines_too():
+    # `--kappa` and `--phi` exist on the command line with the same meaning.
+    doc = cli_json("run", "--trials", "1", "--kappa", "20", "--phi", "5", "--zeta1", "0.9")
+    gains = doc["params"]["gains"]
+    assert gains["stiffness"] == 20.0 and gains["learning_gain"] == 5.0 and gains["damping_ratio"] == 0.9
+
+
+def test_bad_keywords_and_values_raise_value_error_naming_them():
+    with pytest.raises(ValueError, match="kapa"):
+        bernstein.run(trials=1, kapa=10.0)
+    with pytest.raises(ValueError, match="stiffness"):
+        bernstein.run(trials=1, kappa=-1.0)
+    with pytest.raises(ValueError, match="trials"):
+        bernstein.run(trials=0)
+    with pytest.raises(ValueError, match="budget"):
+        bernstein.compare(budget=5)
+    with pytest.raises(ValueError, match="no-such-preset"):
+        bernstein.reach(preset="no-such-preset")
+    with pytest.raises(ValueError, match="noise"):
+        bernstein.run(trials=1, noise_x=float("nan"))
+
+
+def test_progress_reaches_one():
+    seen = []
+    bernstein.run(trials=4, series="none", progress=seen.append)
+    assert seen and seen[-1] == 1.0 and seen == sorted(seen)
+
+
+def test_ctrl_c_stops_a_long_sweep_within_a_cell_and_keeps_what_finished():
+    timer = threading.Timer(1.0, _thread.interrupt_main)
+    t0 = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt) as e:
+        bernstein.sweep(x="kappa=1:100:log:32", y="phi=0.5:50:log:32", trials=10)
+    stopped = time.monotonic() - t0
+    timer.cancel()
+    # A cell is ten trials: far less than the whole map (1024 cells).
+    assert stopped < 15, stopped
+    partial = e.value.partial
+    assert isinstance(partial, bernstein.Sweep)
+    assert 0 < len(partial.json["cells"]) < 32 * 32
+
+
+def test_the_gil_is_released_while_a_call_works():
+    counts = [0]
+    running = threading.Event()
+
+    def count():
+        running.set()
+        while running.is_set():
+            counts[0] += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    t0 = time.monotonic()
+    bernstein.run(trials=30, series="none")
+    elapsed = time.monotonic() - t0
+    running.clear()
+    t.join()
+    # The other thread ran through the call (about one count per millisecond).
+    assert counts[0] > 0.2 * elapsed * 1000, (counts[0], elapsed)
+
+
+def test_presets_and_experiments_are_listed():
+    assert "paper-alpha" in bernstein.presets()
+    keys = [k for k, _, _ in bernstein.experiments()]
+    assert {"reach", "sweep", "compare", "handwriting"} <= set(keys)
+
+
+def test_the_example_notebook_executes():
+    import nbclient
+    import nbformat
+
+    nb = nbformat.read(HERE.parent / "examples" / "paper.ipynb", as_version=4)
+    nbclient.NotebookClient(nb, timeout=600, kernel_name="python3").execute(
+        cwd=str(HERE.parent / "examples")
+    )
+    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    # Figs. 5–7 and the gain map are drawn.
+    images = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert len(images) >= 4, len(images)

@@ -1,0 +1,181 @@
+//! Where the settings of a command come from: a built-in preset or a preset file, and
+//! the overrides every command shares (the command line's and the Python package's: one
+//! set of names, one validation). The gains and the task have the gain map's short names
+//! (`--kappa`, `--zeta1`, `--zeta0`, `--phi`, `--duration`, `--dt`).
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+
+use crate::experiments::sweep::grid::Param;
+use crate::sim::mechanics::gravity::Compensation;
+use crate::sim::task::reality::PlantError;
+use crate::sim::{Settings, task::presets};
+
+/// Where the settings come from.
+#[derive(Debug, Args, Clone, Default)]
+pub struct SettingsArgs {
+    /// A built-in preset (see `bernstein presets`).
+    #[arg(long, conflicts_with = "config")]
+    pub preset: Option<String>,
+    /// A preset file (TOML).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// κ, the task-space stiffness [N/m].
+    #[arg(long, value_name = "N_PER_M")]
+    pub kappa: Option<f64>,
+    /// ζ1, the damping ratio of the task-space PD loop.
+    #[arg(long)]
+    pub zeta1: Option<f64>,
+    /// ζ0, the scale of the joint dampings.
+    #[arg(long)]
+    pub zeta0: Option<f64>,
+    /// Φ, the learning gain (a scalar times the identity) [N·s/m].
+    #[arg(long)]
+    pub phi: Option<f64>,
+    /// T, the duration of the task [s].
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Override the integration step [s].
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Put the arm in a vertical plane with this g [m/s²] (Section 6; 0 = horizontal).
+    #[arg(long, value_name = "G")]
+    pub gravity: Option<f64>,
+    /// What the joints feed forward against gravity: none, null-space (g2) or full.
+    #[arg(long, value_enum)]
+    pub compensation: Option<CompensationArg>,
+    #[command(flatten)]
+    pub reality: Box<RealityArgs>,
+}
+
+/// The help heading of the world's options.
+const WORLD: &str = "The world is not the model";
+
+/// The true arm and its imperfections: the preset's `[plant]`, `[noise]`,
+/// `[disturbance]` and `[learning]` tables from the command line.
+#[derive(Debug, Args, Clone, Default)]
+pub struct RealityArgs {
+    /// How the true arm differs from the model, e.g. `mass=+20%,com=-5%,length=+1%`,
+    /// `mass=[+20%,0,0,-10%]` or `random=0.2` (kinds: mass, com, inertia, damping,
+    /// length; `none`: exact).
+    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = parse_plant_error)]
+    pub plant_error: Option<PlantError>,
+    /// The seed of `random=` in --plant-error.
+    #[arg(long, help_heading = WORLD, value_name = "N")]
+    pub plant_seed: Option<u64>,
+    /// σ of the noise on the measured endpoint position, per axis [m].
+    #[arg(long, help_heading = WORLD, value_name = "M")]
+    pub noise_x: Option<f64>,
+    /// σ of the noise on the measured endpoint velocity, per axis [m/s].
+    #[arg(long, help_heading = WORLD, value_name = "M_PER_S")]
+    pub noise_xdot: Option<f64>,
+    /// The seed of the sensor noise (fresh each trial, the same for the same seed).
+    #[arg(long, help_heading = WORLD, value_name = "N")]
+    pub noise_seed: Option<u64>,
+    /// A force on the endpoint: `const=FX,FY` [N], `curl=B` [N·s/m] (F = B (ẏ, −ẋ)),
+    /// `random=SIGMA` [N] (a new constant force each trial), several joined by `;`, or
+    /// `none`.
+    #[arg(long, help_heading = WORLD, value_name = "SPEC")]
+    pub disturbance: Option<String>,
+    /// The seed of `random=` in --disturbance.
+    #[arg(long, help_heading = WORLD, value_name = "N")]
+    pub disturbance_seed: Option<u64>,
+    /// γ, the forgetting factor of learning: v ← (1 − γ) v − Φ Δẋ (0 ≤ γ < 1).
+    #[arg(long, help_heading = WORLD, value_name = "GAMMA")]
+    pub forget: Option<f64>,
+    /// A zero-phase low-pass Q-filter on the learned signal, cut-off [Hz].
+    #[arg(long, help_heading = WORLD, value_name = "HZ")]
+    pub q_filter: Option<f64>,
+}
+
+fn parse_plant_error(s: &str) -> Result<PlantError, String> {
+    s.parse()
+}
+
+impl RealityArgs {
+    /// Writes the options given into `s`.
+    pub fn apply(&self, s: &mut Settings) -> Result<()> {
+        if let Some(e) = &self.plant_error {
+            s.plant.error = e.clone();
+        }
+        if let Some(n) = self.plant_seed {
+            s.plant.seed = n;
+        }
+        if let Some(v) = self.noise_x {
+            s.noise.x = v;
+        }
+        if let Some(v) = self.noise_xdot {
+            s.noise.x_dot = v;
+        }
+        if let Some(n) = self.noise_seed {
+            s.noise.seed = n;
+        }
+        if let Some(n) = self.disturbance_seed {
+            s.disturbance.seed = n;
+        }
+        if let Some(d) = &self.disturbance {
+            s.disturbance
+                .parse_spec(d)
+                .map_err(|e| anyhow::anyhow!("invalid value '{d}' for '--disturbance': {e}"))?;
+        }
+        if let Some(g) = self.forget {
+            s.learning.forgetting = g;
+        }
+        if let Some(hz) = self.q_filter {
+            s.learning.q_filter_hz = Some(hz);
+        }
+        Ok(())
+    }
+}
+
+/// [`Compensation`] on the command line.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum CompensationArg {
+    None,
+    NullSpace,
+    Full,
+}
+
+impl From<CompensationArg> for Compensation {
+    fn from(c: CompensationArg) -> Self {
+        match c {
+            CompensationArg::None => Compensation::None,
+            CompensationArg::NullSpace => Compensation::NullSpace,
+            CompensationArg::Full => Compensation::Full,
+        }
+    }
+}
+
+impl SettingsArgs {
+    /// The settings: the preset (the default one without `--preset` or `--config`) with
+    /// the options given written into it (validated when the experiment is set up).
+    pub fn load(&self) -> Result<Settings> {
+        let mut s = match (&self.preset, &self.config) {
+            (_, Some(path)) => presets::from_file(path)?,
+            (Some(name), None) => presets::builtin(name)?,
+            (None, None) => presets::builtin(presets::DEFAULT_PRESET)?,
+        };
+        for (param, v) in [
+            (Param::Kappa, self.kappa),
+            (Param::Zeta1, self.zeta1),
+            (Param::Zeta0, self.zeta0),
+            (Param::Phi, self.phi),
+            (Param::Duration, self.duration),
+            (Param::Dt, self.dt),
+        ] {
+            if let Some(v) = v {
+                param.set(&mut s, v);
+            }
+        }
+        if let Some(g) = self.gravity {
+            s.gravity.acceleration = g;
+        }
+        if let Some(c) = self.compensation {
+            s.gravity.compensation = c.into();
+        }
+        self.reality.apply(&mut s)?;
+        Ok(s)
+    }
+}
