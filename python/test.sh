@@ -20,5 +20,7 @@ echo "python/test.sh: pip install ./python took $((SECONDS - t0)) s" >&2
 "$PY" -m ipykernel install --user --name python3 >/dev/null 2>&1 || true
 export BERNSTEIN_BIN="${BERNSTEIN_BIN:-$ROOT/target/debug/bernstein}"
 export MPLBACKEND=Agg
-cd "$ROOT/python"
-"$PY" -m pytest -q tests
+# From outside python/, so that `import bernstein` is the installed package, not its
+# sources.
+cd "$ROOT/target"
+"$VENV/bin/pytest" -q -p no:cacheprovider "$ROOT/python/tests"

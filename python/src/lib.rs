@@ -30,6 +30,9 @@ struct RunOptions {
     /// Number of learning trials (1 ..= 10 000).
     #[arg(long, default_value_t = 10)]
     trials: usize,
+    /// The duration T [s] of the task (as `bernstein run --duration`).
+    #[arg(long, value_name = "T")]
+    duration: Option<f64>,
 }
 
 /// A command's options (`argv`, without the program's name) parsed by `command`; a
@@ -63,7 +66,7 @@ fn interruptible<T: Send + 'static>(
 ) -> PyResult<(T, Option<PyErr>)> {
     let cancel = Cancel::new();
     let done = Arc::new(AtomicU64::new(0f64.to_bits()));
-    let (tx, rx) = mpsc::channel();
+    let (tx, mut rx) = mpsc::channel();
     let (c, d) = (cancel.clone(), done.clone());
     let worker = std::thread::spawn(move || {
         let r = work(&c, &|p| d.store(p.to_bits(), Ordering::Relaxed));
@@ -82,7 +85,13 @@ fn interruptible<T: Send + 'static>(
         Ok(())
     };
     loop {
-        match py.allow_threads(|| rx.recv_timeout(Duration::from_millis(20))) {
+        // The receiver goes with the closure (it is not Sync) and comes back.
+        let (back, got) = py.allow_threads(move || {
+            let got = rx.recv_timeout(Duration::from_millis(20));
+            (rx, got)
+        });
+        rx = back;
+        match got {
             Ok(r) => {
                 let _ = worker.join();
                 report(py)?;
@@ -97,7 +106,7 @@ fn interruptible<T: Send + 'static>(
         if let Err(e) = stop {
             cancel.cancel();
             // The work stops at its next slice (a trial, a cell).
-            let r = py.allow_threads(|| rx.recv());
+            let r = py.allow_threads(move || rx.recv());
             let _ = worker.join();
             return match r {
                 Ok(r) => Ok((r, Some(e))),
@@ -148,7 +157,10 @@ fn run<'py>(
     let m = parse(RunOptions::augment_args(clap::Command::new("run")), &argv)?;
     let o = RunOptions::from_arg_matches(&m).map_err(value_error)?;
     let trials = check_trial_count(o.trials).map_err(value_error)?;
-    let settings = o.settings.load().map_err(value_error)?;
+    let mut settings = o.settings.load().map_err(value_error)?;
+    if let Some(t) = o.duration {
+        settings.task.duration = t;
+    }
     let exp = Setup::<4>::new(&settings).map_err(value_error)?;
     let ((session, records, stop), interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
@@ -232,26 +244,28 @@ fn experiment(
             .load()
             .map_err(value_error)?
     };
+    // What crosses back from the worker: the report's parts (the files' writers stay),
+    // or why there is none (`None`: cancelled).
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut p = |f: f64| progress(f);
-        entry.mode.run_cli(&base, &m, &mut p, cancel)
+        match entry.mode.run_cli(&base, &m, &mut p, cancel) {
+            Ok(run) => Ok((
+                run.report.json.to_string(),
+                run.report.summary,
+                run.report.notes,
+                run.failure,
+            )),
+            Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) => Err(None),
+            Err(e) => Err(Some(format!("{e:#}"))),
+        }
     })?;
-    let run = match run {
-        Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) if interrupted.is_some() => {
+    let out = match run {
+        Ok(out) => out,
+        Err(None) => {
             return Err(interrupted.unwrap_or_else(|| PyRuntimeError::new_err("cancelled")));
         }
-        Ok(r) => r,
-        Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) => {
-            return Err(PyRuntimeError::new_err("cancelled"));
-        }
-        Err(e) => return Err(value_error(e)),
+        Err(Some(e)) => return Err(value_error(e)),
     };
-    let out = (
-        run.report.json.to_string(),
-        run.report.summary,
-        run.report.notes,
-        run.failure,
-    );
     match interrupted {
         // A run with partial results (the gain map) keeps what finished, as the command
         // line writes it.

@@ -44,8 +44,8 @@ pub struct CurveArgs {
     /// Then move them by X,Y [m].
     #[arg(long, value_name = "X,Y", value_delimiter = ',')]
     pub offset: Option<Vec<f64>>,
-    /// The duration T [s] of a curve given by --curve or --text (default: as fast as the
-    /// paper's α is written, from its length).
+    /// The duration T [s] of the task; of a curve given by --curve or --text, by default
+    /// as fast as the paper's α is written, from its length.
     #[arg(long, value_name = "T")]
     pub duration: Option<f64>,
 }
@@ -119,8 +119,8 @@ impl CurveArgs {
             if self.fit.is_some() || self.scale.is_some() || self.offset.is_some() {
                 bail!("--fit, --scale and --offset place a --curve or --text");
             }
-            if self.duration.is_some() {
-                bail!("--duration sets the T of a --curve or --text");
+            if let Some(t) = self.duration {
+                settings.task.duration = t;
             }
             return Ok(settings);
         };

@@ -119,3 +119,13 @@ pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    /// Every subcommand's options are well formed (no two with one name: the settings'
+    /// options beside each mode's own).
+    #[test]
+    fn the_command_line_is_well_formed() {
+        super::command().debug_assert();
+    }
+}

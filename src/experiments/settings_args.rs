@@ -1,7 +1,8 @@
 //! Where the settings of a command come from: a built-in preset or a preset file, and
 //! the overrides every command shares (the command line's and the Python package's: one
 //! set of names, one validation). The gains and the task have the gain map's short names
-//! (`--kappa`, `--zeta1`, `--zeta0`, `--phi`, `--duration`, `--dt`).
+//! (`--kappa`, `--zeta1`, `--zeta0`, `--phi`, `--dt`; `run` has `--duration`, the modes
+//! with a duration of their own theirs).
 
 use std::path::PathBuf;
 
@@ -34,9 +35,6 @@ pub struct SettingsArgs {
     /// Φ, the learning gain (a scalar times the identity) [N·s/m].
     #[arg(long)]
     pub phi: Option<f64>,
-    /// T, the duration of the task [s].
-    #[arg(long, value_name = "S")]
-    pub duration: Option<f64>,
     /// Override the integration step [s].
     #[arg(long)]
     pub dt: Option<f64>,
@@ -162,7 +160,6 @@ impl SettingsArgs {
             (Param::Zeta1, self.zeta1),
             (Param::Zeta0, self.zeta0),
             (Param::Phi, self.phi),
-            (Param::Duration, self.duration),
             (Param::Dt, self.dt),
         ] {
             if let Some(v) = v {
