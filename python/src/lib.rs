@@ -1,11 +1,11 @@
 //! `bernstein._core`: the Rust side of the Python package. Each call parses its keyword
 //! arguments as the command line's options (the same clap definitions: one set of names,
-//! one validation), runs on a thread of its own with the GIL released, answers Ctrl-C
+//! one validation), runs on a worker thread with the GIL released, answers Ctrl-C
 //! (KeyboardInterrupt) and reports progress to an optional callback; the results come
 //! back as the command line's JSON and, for learning runs, as numpy arrays.
 
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, mpsc};
+use std::sync::{Arc, Mutex, OnceLock, mpsc};
 use std::time::Duration;
 
 use clap::{Args, FromArgMatches};
@@ -21,6 +21,10 @@ use bernstein::registry;
 use bernstein::sim::paper::gravity_report;
 use bernstein::sim::paper::ilc::check_trial_count;
 use bernstein::sim::{Session4, Setup, TrialRecord};
+
+/// The allocator of the command line, so that the numbers are its.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 /// The options of a learning run (`bernstein run` without its files).
 #[derive(Debug, Args)]
@@ -55,7 +59,32 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(bernstein::output::short_numbers(&format!("{e:#}")))
 }
 
-/// Runs `work` on a thread of its own while this one, with the GIL released between
+/// A job for the worker thread.
+type Job = Box<dyn FnOnce() + Send>;
+
+/// Hands `job` to the one worker thread, started on first use and kept: its memory stays
+/// warm from call to call (a fresh thread's allocator would touch new pages every time).
+/// Calls from several Python threads run one after another.
+fn send_to_worker(job: Job) -> PyResult<()> {
+    static WORKER: OnceLock<Mutex<mpsc::Sender<Job>>> = OnceLock::new();
+    let sender = WORKER.get_or_init(|| {
+        let (tx, rx) = mpsc::channel::<Job>();
+        std::thread::spawn(move || {
+            while let Ok(job) = rx.recv() {
+                // A panic ends the job (its caller sees no result), not the worker.
+                let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(job));
+            }
+        });
+        Mutex::new(tx)
+    });
+    sender
+        .lock()
+        .map_err(|_| PyRuntimeError::new_err("the worker thread is gone"))?
+        .send(job)
+        .map_err(|_| PyRuntimeError::new_err("the worker thread is gone"))
+}
+
+/// Runs `work` on the worker thread while this one, with the GIL released between
 /// looks, passes on its progress to `progress` and a Ctrl-C (or any Python signal
 /// handler's exception) to the work as a cancellation. Returns the work's result and,
 /// when it was interrupted, the exception to raise (the result is then what finished).
@@ -68,10 +97,10 @@ fn interruptible<T: Send + 'static>(
     let done = Arc::new(AtomicU64::new(0f64.to_bits()));
     let (tx, mut rx) = mpsc::channel();
     let (c, d) = (cancel.clone(), done.clone());
-    let worker = std::thread::spawn(move || {
+    send_to_worker(Box::new(move || {
         let r = work(&c, &|p| d.store(p.to_bits(), Ordering::Relaxed));
         let _ = tx.send(r);
-    });
+    }))?;
     let mut shown = -1.0;
     let mut report = |py: Python<'_>| -> PyResult<()> {
         let p = f64::from_bits(done.load(Ordering::Relaxed));
@@ -93,7 +122,6 @@ fn interruptible<T: Send + 'static>(
         rx = back;
         match got {
             Ok(r) => {
-                let _ = worker.join();
                 report(py)?;
                 return Ok((r, None));
             }
@@ -107,7 +135,6 @@ fn interruptible<T: Send + 'static>(
             cancel.cancel();
             // The work stops at its next slice (a trial, a cell).
             let r = py.allow_threads(move || rx.recv());
-            let _ = worker.join();
             return match r {
                 Ok(r) => Ok((r, Some(e))),
                 Err(_) => Err(e),

@@ -2,10 +2,7 @@
 //! for every learner (median over the seeds, the interquartile range as a band), the
 //! model-based error and the basis's floor as horizontal lines, and 1 mm and 0.1 mm marked.
 
-use svg::Document;
-use svg::node::element::Rectangle;
-
-use super::plot::{Axis, Plot, SIZE_MM, text};
+use super::plot::{Axis, FRAME, Plot, document, text};
 use crate::experiments::compare::CompareOutcome;
 use crate::palette::{FLOOR_COLOUR, LEARNER_COLOURS};
 use crate::sim::paper::compare::{Learner, THRESHOLDS};
@@ -18,8 +15,7 @@ pub fn learner_colour(l: Learner) -> [f32; 4] {
 
 /// The figure as an SVG document (160 × 110 mm).
 pub fn compare_svg(o: &CompareOutcome) -> String {
-    let [w, h] = SIZE_MM;
-    let frame = [20.0, 8.0, w - 26.0, h - 22.0];
+    let frame = FRAME;
     let r = &o.result;
     let budget = r.settings.budget.max(2) as f64;
     let mut values: Vec<f64> = r
@@ -81,17 +77,9 @@ pub fn compare_svg(o: &CompareOutcome) -> String {
         let (px, py) = p.at(x0, th * 1e3);
         marks = marks.add(text(px + 1.0, py - 0.6, label, 2.4, "start"));
     }
-    let doc = Document::new()
-        .set("width", format!("{w}mm"))
-        .set("height", format!("{h}mm"))
-        .set("viewBox", (0, 0, w, h))
-        .add(
-            Rectangle::new()
-                .set("width", w)
-                .set("height", h)
-                .set("fill", "#ffffff"),
-        )
-        .add(p.finish("clip-compare"))
-        .add(marks);
-    doc.to_string()
+    document(
+        svg::node::element::Group::new()
+            .add(p.finish("clip-compare"))
+            .add(marks),
+    )
 }

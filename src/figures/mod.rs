@@ -18,8 +18,7 @@ mod scene_svg;
 use std::sync::Arc;
 
 use nalgebra::SVector;
-use svg::Document;
-use svg::node::element::{Circle, Group, Polyline, Rectangle};
+use svg::node::element::{Circle, Group, Polyline};
 
 use crate::render::colour::{ARM_LINK, ARM_OUTLINE, ENDPOINT, TARGET};
 use crate::render::{Rgba, trial_colour};
@@ -59,26 +58,14 @@ pub use plot::SIZE_MM;
 
 /// The figure as an SVG document.
 pub fn svg(fig: Figure, d: &FigureData<'_>) -> String {
-    let [w, h] = SIZE_MM;
-    let frame = [20.0, 8.0, w - 26.0, h - 22.0];
+    let frame = plot::FRAME;
     let body = match fig {
         Figure::Paths => paths(d, frame),
         Figure::Signal => signal(d, frame),
         Figure::SignalOverTrials => signal_over_trials(d, frame),
         Figure::Error => error(d, frame),
     };
-    let doc = Document::new()
-        .set("width", format!("{w}mm"))
-        .set("height", format!("{h}mm"))
-        .set("viewBox", (0, 0, w, h))
-        .add(
-            Rectangle::new()
-                .set("width", w)
-                .set("height", h)
-                .set("fill", "#ffffff"),
-        )
-        .add(body);
-    doc.to_string()
+    plot::document(body)
 }
 
 fn n_trials(d: &FigureData<'_>) -> usize {

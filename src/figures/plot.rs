@@ -10,6 +10,26 @@ use crate::render::Rgba;
 /// The size of a figure [mm].
 pub const SIZE_MM: [f64; 2] = [160.0, 110.0];
 
+/// The frame of a figure's one plot [mm]: left, top, width, height.
+pub const FRAME: [f64; 4] = [20.0, 8.0, SIZE_MM[0] - 26.0, SIZE_MM[1] - 22.0];
+
+/// A figure's SVG document: [`SIZE_MM`] on white, with `body`.
+pub fn document(body: Group) -> String {
+    let [w, h] = SIZE_MM;
+    svg::Document::new()
+        .set("width", format!("{w}mm"))
+        .set("height", format!("{h}mm"))
+        .set("viewBox", (0, 0, w, h))
+        .add(
+            Rectangle::new()
+                .set("width", w)
+                .set("height", h)
+                .set("fill", "#ffffff"),
+        )
+        .add(body)
+        .to_string()
+}
+
 const SMALL: f64 = 2.6;
 /// Font size of axis labels [mm].
 const LABEL: f64 = 3.0;

@@ -53,6 +53,18 @@ pub fn plot_without_legend(id: &str, x: &str, y: &str) -> Plot<'static> {
         .y_axis_min_width(48.0)
 }
 
+/// The name of the curve under the pointer (empty away from the data) and the point.
+pub fn hovered(pos: &egui_plot::HoverPosition<'_>) -> (String, egui_plot::PlotPoint) {
+    match pos {
+        egui_plot::HoverPosition::NearDataPoint {
+            plot_name,
+            position,
+            ..
+        } => (plot_name.to_string(), *position),
+        egui_plot::HoverPosition::Elsewhere { position } => (String::new(), *position),
+    }
+}
+
 /// One entry of a [`caption`]: the colour of the line, what it is, whether it is dashed.
 pub type CaptionItem<'a> = (Color32, &'a str, bool);
 

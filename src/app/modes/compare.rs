@@ -6,7 +6,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use egui::Color32;
-use egui_plot::{HLine, HoverPosition, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
+use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::app::modes::learning::plots::{labelled_log_mark, log_marks, mm_label};
@@ -236,14 +236,7 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
         .include_x(0.0)
         .include_x(budget.log10())
         .label_formatter(|pos| {
-            let (name, p) = match pos {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => (*plot_name, *position),
-                HoverPosition::Elsewhere { position } => ("", *position),
-            };
+            let (name, p) = crate::ui::plot::hovered(pos);
             Some(format!(
                 "{name}\n{:.0} rollouts: {}",
                 10f64.powf(p.x),

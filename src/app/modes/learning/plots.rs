@@ -5,9 +5,7 @@
 use std::sync::Arc;
 
 use egui::{Color32, Vec2};
-use egui_plot::{
-    AxisHints, GridInput, GridMark, HoverPosition, Legend, Line, LineStyle, Plot, PlotPoints, VLine,
-};
+use egui_plot::{AxisHints, GridInput, GridMark, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
 
 use crate::render::trial_colour;
 use crate::sim::{IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
@@ -231,14 +229,7 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
         })
         .custom_x_axes(vec![x_axis])
         .label_formatter(move |pos| {
-            let (name, p) = match pos {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => (*plot_name, *position),
-                HoverPosition::Elsewhere { position } => ("", *position),
-            };
+            let (name, p) = crate::ui::plot::hovered(pos);
             let k = if log_trials { 10f64.powf(p.x) } else { p.x };
             Some(format!(
                 "{name}\ntrial {k:.0}: {}",
