@@ -144,7 +144,10 @@ fn interruptible<T: Send + 'static>(
 }
 
 /// A 2-D array of `rows` with N columns.
-fn array2<'py, const N: usize>(py: Python<'py>, rows: &[[f64; N]]) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn array2<'py, const N: usize>(
+    py: Python<'py>,
+    rows: &[[f64; N]],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
     PyArray1::from_vec(py, flat).reshape([rows.len(), N])
 }
@@ -189,30 +192,31 @@ fn run<'py>(
         settings.task.duration = t;
     }
     let exp = Setup::<4>::new(&settings).map_err(value_error)?;
-    let ((session, records, stop), interrupted) = interruptible(py, progress, move |cancel, progress| {
-        let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
-        let mut records = Vec::new();
-        let mut stop = None;
-        for k in 0..trials {
-            if cancel.is_cancelled() {
-                stop = Some(format!("interrupted at trial {}", k + 1));
-                break;
-            }
-            match session.step() {
-                Ok(rec) => {
-                    if keep == "all" || (keep == "last" && k + 1 == trials) {
-                        records.push(rec);
-                    }
-                }
-                Err(e) => {
-                    stop = Some(e.to_string());
+    let ((session, records, stop), interrupted) =
+        interruptible(py, progress, move |cancel, progress| {
+            let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
+            let mut records = Vec::new();
+            let mut stop = None;
+            for k in 0..trials {
+                if cancel.is_cancelled() {
+                    stop = Some(format!("interrupted at trial {}", k + 1));
                     break;
                 }
+                match session.step() {
+                    Ok(rec) => {
+                        if keep == "all" || (keep == "last" && k + 1 == trials) {
+                            records.push(rec);
+                        }
+                    }
+                    Err(e) => {
+                        stop = Some(e.to_string());
+                        break;
+                    }
+                }
+                progress((k + 1) as f64 / trials as f64);
             }
-            progress((k + 1) as f64 / trials as f64);
-        }
-        (session, records, stop)
-    })?;
+            (session, records, stop)
+        })?;
     let exp = session.setup();
     let gravity = match session.ideal() {
         Ok(id) => gravity_report::report(exp, id).map_err(value_error)?,
@@ -239,7 +243,11 @@ fn run<'py>(
 }
 
 /// `e` with what finished before it as its attribute `partial`.
-fn with_partial<'py>(py: Python<'py>, e: PyErr, partial: impl IntoPyObject<'py>) -> PyResult<PyErr> {
+fn with_partial<'py>(
+    py: Python<'py>,
+    e: PyErr,
+    partial: impl IntoPyObject<'py>,
+) -> PyResult<PyErr> {
     e.value(py).setattr("partial", partial)?;
     Ok(e)
 }
