@@ -186,14 +186,38 @@ def run(
 class Result:
     """An experiment's result: ``json`` (the document of ``bernstein <key> --json``),
     ``summary`` (the command line's text), ``notes`` and ``failure`` (why it failed, if
-    it did). ``result["name"]`` reads the JSON."""
+    it did); ``series``, its time series as numpy arrays in SI units by name (``units``
+    names each one's unit), also as attributes (``result.x``). ``result["name"]`` reads
+    the JSON.
 
-    def __init__(self, key: str, doc: str, summary: str, notes: Sequence[str], failure: Optional[str]):
+    The series: reach ``t``, ``q``, ``q_dot``, ``x``, ``x_dot``, ``speed``, ``energy``;
+    geodesic ``s``, ``q``, ``x`` and ``reach_x``; variability ``endpoint_paths`` (cases,
+    n, 2); contrast ``t``, ``q_ik``, ``x_ik``, ``q_arm``, ``x_arm``, ``torque``, ``x_d``;
+    handwriting the last trial's ``x``, ``x_dot`` (n, 3), ``q``, ``force``, ``v``,
+    ``sigma``."""
+
+    def __init__(
+        self,
+        key: str,
+        doc: str,
+        summary: str,
+        notes: Sequence[str],
+        failure: Optional[str],
+        series: Sequence[tuple] = (),
+    ):
         self.key = key
         self.json: Dict[str, Any] = _json.loads(doc)
         self.summary = summary
         self.notes = list(notes)
         self.failure = failure
+        self.series: Dict[str, np.ndarray] = {name: a for name, _, a in series}
+        self.units: Dict[str, str] = {name: unit for name, unit, _ in series}
+
+    def __getattr__(self, name: str) -> Any:
+        series = self.__dict__.get("series", {})
+        if name in series:
+            return series[name]
+        raise AttributeError(name)
 
     def __getitem__(self, name: str) -> Any:
         return self.json[name]
@@ -244,13 +268,13 @@ class Compare(Result):
 def _experiment(cls: type, key: str, preset: Optional[str], config: Optional[str], progress: Progress, options: Dict[str, Any]) -> Any:
     argv = _argv({"preset": preset, "config": config, **options})
     try:
-        doc, summary, notes, failure = _core.experiment(key, argv, progress)
+        out = _core.experiment(key, argv, progress)
     except KeyboardInterrupt as e:
         # What finished (the gain map's cells), as the command line keeps it.
         if getattr(e, "partial", None) is not None:
             e.partial = cls(key, *e.partial)
         raise
-    return cls(key, doc, summary, notes, failure)
+    return cls(key, *out)
 
 
 def reach(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Result:

@@ -9,8 +9,9 @@ def run(
 
 def experiment(
     key: str, argv: List[str], progress: Optional[Callable[[float], Any]] = None
-) -> Tuple[str, str, List[str], Optional[str]]:
-    """An experiment of the registry: its JSON, summary, notes and failure."""
+) -> Tuple[str, str, List[str], Optional[str], List[Tuple[str, str, Any]]]:
+    """An experiment of the registry: its JSON, summary, notes, failure and series
+    (name, unit, numpy array)."""
 
 def presets() -> List[str]:
     """The built-in presets' names."""

@@ -252,17 +252,45 @@ fn with_partial<'py>(
     Ok(e)
 }
 
+/// What an experiment's call gives back: its JSON, summary, notes, failure and series.
+type ExperimentOut = (
+    String,
+    String,
+    Vec<String>,
+    Option<String>,
+    Vec<(&'static str, &'static str, Vec<usize>, Vec<f64>)>,
+);
+
+/// The series as (name, unit, numpy array of its shape).
+fn series_list<'py>(
+    py: Python<'py>,
+    series: Vec<(&'static str, &'static str, Vec<usize>, Vec<f64>)>,
+) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for (name, unit, shape, values) in series {
+        let a = PyArray1::from_vec(py, values).reshape(shape)?;
+        list.append((name, unit, a))?;
+    }
+    Ok(list)
+}
+
 /// An experiment of the registry by its key (`reach`, `sweep`, `compare`, …), `argv` its
 /// command's options with the settings' ones. Returns the JSON of `bernstein KEY --json`,
-/// the summary, the notes, whether it was interrupted and why it failed (if it did).
+/// the summary, the notes, why it failed (if it did) and its series as numpy arrays.
 #[pyfunction]
 #[pyo3(signature = (key, argv, progress=None))]
-fn experiment(
-    py: Python<'_>,
+fn experiment<'py>(
+    py: Python<'py>,
     key: &str,
     argv: Vec<String>,
-    progress: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(String, String, Vec<String>, Option<String>)> {
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(
+    String,
+    String,
+    Vec<String>,
+    Option<String>,
+    Bound<'py, PyList>,
+)> {
     let entry = registry::find(key)
         .filter(|e| e.mode.cli_command().is_some())
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
@@ -284,18 +312,24 @@ fn experiment(
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut p = |f: f64| progress(f);
         match entry.mode.run_cli(&base, &m, &mut p, cancel) {
-            Ok(run) => Ok((
+            Ok(run) => Ok::<ExperimentOut, Option<String>>((
                 run.report.json.to_string(),
                 run.report.summary,
                 run.report.notes,
                 run.failure,
+                run.series
+                    .into_iter()
+                    .map(|s| (s.name, s.unit, s.shape, s.values))
+                    .collect(),
             )),
             Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) => Err(None),
             Err(e) => Err(Some(format!("{e:#}"))),
         }
     })?;
     let out = match run {
-        Ok(out) => out,
+        Ok((json, summary, notes, failure, series)) => {
+            (json, summary, notes, failure, series_list(py, series)?)
+        }
         Err(None) => {
             return Err(interrupted.unwrap_or_else(|| PyRuntimeError::new_err("cancelled")));
         }

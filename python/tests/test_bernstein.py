@@ -92,6 +92,25 @@ def test_every_experiment_equals_its_command(name, options, args):
     assert r.summary and r.failure is None
 
 
+def test_the_experiments_series_are_arrays_of_the_documented_shapes():
+    r = bernstein.reach(target=(-0.05, 0.3))
+    n = len(r.t)
+    assert r.q.shape == (n, 4) and r.x.shape == (n, 2) and r.speed.shape == (n,)
+    assert r.units["x"] == "m" and r.units["energy"] == "J"
+    # The reach ends near its target (the JSON's final error, from the same series).
+    assert np.hypot(*(r.x[-1] - np.array([-0.05, 0.3]))) == pytest.approx(r["summary"]["final_error"], rel=1e-9)
+    v = bernstein.variability(cases=3, trials=2)
+    assert v.endpoint_paths.shape[0] == 3 and v.endpoint_paths.shape[2] == 2
+    c = bernstein.contrast()
+    assert c.torque.shape == (len(c.t), 4) and c.x_arm.shape == (len(c.t), 2)
+    h = bernstein.handwriting(trials=2)
+    assert h.x.shape[1] == 3 and h.force.shape == (len(h.x),)
+    g = bernstein.geodesic()
+    assert g.q.shape == (len(g.s), 4)
+    with pytest.raises(AttributeError):
+        g.no_such_series
+
+
 def test_the_gain_map_and_the_comparison_as_arrays():
     m = bernstein.sweep(x="kappa=5:20:log:3", y="phi=2:10:log:2", trials=3)
     assert m.x.shape == (3,) and m.y.shape == (2,) and m.x_name == "kappa" and m.y_name == "phi"

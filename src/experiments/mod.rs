@@ -65,6 +65,57 @@ pub struct Report {
     pub json: serde_json::Value,
 }
 
+/// A named array of an outcome (the Python package's numpy arrays): its values in
+/// row-major order, its shape and its unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub shape: Vec<usize>,
+    pub values: Vec<f64>,
+}
+
+impl Series {
+    /// Samples of one number: shape (n,).
+    pub fn scalar(name: &'static str, unit: &'static str, v: &[f64]) -> Self {
+        Series {
+            name,
+            unit,
+            shape: vec![v.len()],
+            values: v.to_vec(),
+        }
+    }
+
+    /// Samples of N numbers: shape (n, N).
+    pub fn rows<const N: usize>(name: &'static str, unit: &'static str, rows: &[[f64; N]]) -> Self {
+        Series {
+            name,
+            unit,
+            shape: vec![rows.len(), N],
+            values: rows.iter().flatten().copied().collect(),
+        }
+    }
+
+    /// Several runs of samples of N numbers, all as long as the shortest: shape (runs, n,
+    /// N).
+    pub fn runs<const N: usize>(
+        name: &'static str,
+        unit: &'static str,
+        runs: &[Vec<[f64; N]>],
+    ) -> Self {
+        let n = runs.iter().map(Vec::len).min().unwrap_or(0);
+        Series {
+            name,
+            unit,
+            shape: vec![runs.len(), n, N],
+            values: runs
+                .iter()
+                .flat_map(|r| r[..n].iter().flatten().copied())
+                .collect(),
+        }
+    }
+}
+
 /// A cancellation flag shared between whoever runs and whoever may stop the run.
 #[derive(Debug, Clone, Default)]
 pub struct Cancel(Arc<AtomicBool>);
@@ -153,6 +204,11 @@ pub trait JobMode: Send + Sync + 'static {
 
     /// The summary and JSON of an outcome.
     fn report(&self, params: &Self::Params, outcome: &Self::Outcome) -> Report;
+
+    /// The outcome's series as arrays (the Python package's); none by default.
+    fn series(&self, _outcome: &Self::Outcome) -> Vec<Series> {
+        Vec::new()
+    }
 
     /// The files a command line asks for besides the JSON (e.g. `--csv`, `--png`);
     /// none by default.
@@ -250,6 +306,8 @@ pub struct CliRun {
     /// The run failed after some work (its outputs are still written): the exit status
     /// is not zero, with this line.
     pub failure: Option<String>,
+    /// The outcome's series ([`JobMode::series`]).
+    pub series: Vec<Series>,
 }
 
 /// The note of an experiment that leaves gravity out, when the learning settings have it.
@@ -360,6 +418,7 @@ impl<M: JobMode> DynMode for M {
                 .notes
                 .push("interrupted: the results that had finished are kept".into());
         }
+        let series = self.series(&outcome);
         let files = self
             .cli_files(&cli, &params, &Arc::new(outcome))
             .map_err(CliError::Output)?;
@@ -368,6 +427,7 @@ impl<M: JobMode> DynMode for M {
             files,
             interrupted,
             failure,
+            series,
         })
     }
 }

@@ -19,7 +19,7 @@ use nalgebra::{SVector, Vector2};
 use serde_json::json;
 
 use super::cli::{NumberList, parse_number_list};
-use super::{JobMode, Report, deg};
+use super::{JobMode, Report, Series, deg};
 use crate::sim::paper::contrast::{self, ContrastResult, ContrastSettings, NullSpaceTerm};
 use crate::sim::{IdealSolution, PAPER_DOF, Settings, Setup, SimError, ideal_signal};
 
@@ -187,6 +187,19 @@ impl JobMode for Contrast {
 
     fn compute(&self, base: &Settings, p: &ContrastParams) -> Result<ContrastOutcome, SimError> {
         contrast_runs(base, p)
+    }
+
+    fn series(&self, o: &ContrastOutcome) -> Vec<Series> {
+        let r = &o.result;
+        vec![
+            Series::scalar("t", "s", &r.t),
+            Series::rows("q_ik", "rad", &r.q_ik),
+            Series::rows("x_ik", "m", &r.x_ik),
+            Series::rows("q_arm", "rad", &r.q_arm),
+            Series::rows("x_arm", "m", &r.x_arm),
+            Series::rows("torque", "N·m", &r.torque),
+            Series::rows("x_d", "m", &r.x_d),
+        ]
     }
 
     fn report(&self, p: &ContrastParams, o: &ContrastOutcome) -> Report {

@@ -19,7 +19,7 @@ use nalgebra::{SVector, Vector2};
 use serde_json::json;
 
 use super::reach::ReachCli;
-use super::{JobMode, Report};
+use super::{JobMode, Report, Series};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::paper::geodesic::{self, GeodesicSettings, GeodesicStart};
 use crate::sim::paper::reach::{ReachProblem, ReachResult, ReachSettings, ReachSummary};
@@ -189,6 +189,16 @@ impl JobMode for Geodesic {
 
     fn compute(&self, base: &Settings, p: &GeodesicParams) -> Result<GeodesicOutcome, SimError> {
         geodesics(base, p)
+    }
+
+    fn series(&self, o: &GeodesicOutcome) -> Vec<Series> {
+        let g = &o.geodesic;
+        vec![
+            Series::scalar("s", "√kg·m", &g.s),
+            Series::rows("q", "rad", &g.q),
+            Series::rows("x", "m", &g.x),
+            Series::rows("reach_x", "m", &o.reach.x),
+        ]
     }
 
     fn report(&self, p: &GeodesicParams, o: &GeodesicOutcome) -> Report {

@@ -22,7 +22,7 @@ use std::sync::Arc;
 use clap::{ArgMatches, Args, FromArgMatches};
 
 use super::learning::csv::{IDEAL_FILE, trial_file};
-use super::{JobMode, OutputFile, OutputPath, Report, Steps};
+use super::{JobMode, OutputFile, OutputPath, Report, Series, Steps};
 
 pub mod csv;
 use crate::sim::error::SimError;
@@ -435,6 +435,21 @@ impl JobMode for Handwriting {
         o.error
             .as_ref()
             .map(|e| format!("stopped after {n} {trials}: {e}"))
+    }
+
+    /// The last trial's series.
+    fn series(&self, o: &HandwritingOutcome) -> Vec<Series> {
+        let Some(t) = o.run.trials.last() else {
+            return Vec::new();
+        };
+        vec![
+            Series::rows("x", "m", &t.x),
+            Series::rows("x_dot", "m/s", &t.x_dot),
+            Series::rows("q", "rad", &t.q),
+            Series::scalar("force", "N", &t.force),
+            Series::rows("v", "N", &t.v),
+            Series::scalar("sigma", "N", &t.sigma),
+        ]
     }
 
     fn report(&self, p: &HandwritingParams, o: &HandwritingOutcome) -> Report {

@@ -15,7 +15,7 @@ use clap::Args;
 use serde_json::json;
 
 use super::cli::parse_pair;
-use super::{JobMode, Report, deg};
+use super::{JobMode, Report, Series, deg};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::paper::reach::{
     DEFAULT_DAMPING_RATIO, DEFAULT_DURATION, DEFAULT_STIFFNESS_RISE, DEFAULT_TARGET, ReachProblem,
@@ -204,6 +204,19 @@ impl JobMode for Reach {
 
     fn compute(&self, base: &Settings, params: &ReachSettings) -> Result<ReachOutcome, SimError> {
         reach(base, params)
+    }
+
+    fn series(&self, o: &ReachOutcome) -> Vec<Series> {
+        let r = &o.run;
+        vec![
+            Series::scalar("t", "s", &r.t),
+            Series::rows("q", "rad", &r.q),
+            Series::rows("q_dot", "rad/s", &r.q_dot),
+            Series::rows("x", "m", &r.x),
+            Series::rows("x_dot", "m/s", &r.x_dot),
+            Series::scalar("speed", "m/s", &r.speed),
+            Series::scalar("energy", "J", &r.energy),
+        ]
     }
 
     fn report(&self, params: &ReachSettings, o: &ReachOutcome) -> Report {

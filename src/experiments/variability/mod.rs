@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use clap::Args;
 use nalgebra::SVector;
 
-use super::{JobMode, Report, Steps};
+use super::{JobMode, Report, Series, Steps};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::paper::variability::{
     self, PerturbMode, VariabilityResult, VariabilityRun, VariabilitySettings,
@@ -214,6 +214,10 @@ impl JobMode for Variability {
         p: &VariabilitySettings,
     ) -> Result<VariabilityOutcome, SimError> {
         cases(base, p)
+    }
+
+    fn series(&self, o: &VariabilityOutcome) -> Vec<Series> {
+        vec![Series::runs("endpoint_paths", "m", &o.endpoint_paths)]
     }
 
     fn report(&self, s: &VariabilitySettings, o: &VariabilityOutcome) -> Report {
