@@ -261,6 +261,15 @@ type ExperimentOut = (
     Vec<(&'static str, &'static str, Vec<usize>, Vec<f64>)>,
 );
 
+/// What `experiment` returns to Python: its JSON, summary, notes, failure and series.
+type ExperimentResult<'py> = (
+    String,
+    String,
+    Vec<String>,
+    Option<String>,
+    Bound<'py, PyList>,
+);
+
 /// The series as (name, unit, numpy array of its shape).
 fn series_list<'py>(
     py: Python<'py>,
@@ -284,13 +293,7 @@ fn experiment<'py>(
     key: &str,
     argv: Vec<String>,
     progress: Option<&Bound<'py, PyAny>>,
-) -> PyResult<(
-    String,
-    String,
-    Vec<String>,
-    Option<String>,
-    Bound<'py, PyList>,
-)> {
+) -> PyResult<ExperimentResult<'py>> {
     let entry = registry::find(key)
         .filter(|e| e.mode.cli_command().is_some())
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
