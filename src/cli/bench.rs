@@ -26,6 +26,10 @@ pub struct BenchArgs {
     /// Trials per experiment.
     #[arg(long, default_value_t = 10)]
     pub trials: usize,
+    /// Also time PI² on the paper's task, 1000 rollouts × 5 seeds (about a second a run,
+    /// run 3 times).
+    #[arg(long)]
+    pub reward: bool,
 }
 
 /// [`time_runs`] on this process's monotonic clock, each run a step of `bar`.
@@ -55,15 +59,20 @@ pub fn bench(a: &BenchArgs) -> Result<()> {
     }
     let (repeat, trials) = (a.repeat, check_trial_count(a.trials)?);
     // Every timed run and its warm-up: handwriting, the stroke, the worlds, the paper's.
-    let runs = (repeat as u64 + 1) * (3 + WORLDS.len() as u64) + REWARD_REPEAT as u64 + 1;
+    let reward_runs = if a.reward {
+        REWARD_REPEAT as u64 + 1
+    } else {
+        0
+    };
+    let runs = (repeat as u64 + 1) * (3 + WORLDS.len() as u64) + reward_runs;
     let bar = super::run::progress_bar(runs, "{bar:30} {pos}/{len} runs  eta {eta}");
-    let result = timings(&bar, repeat, trials);
+    let result = timings(&bar, repeat, trials, a.reward);
     bar.finish_and_clear();
     result
 }
 
 /// The lines of `bench`, printed as they are measured.
-fn timings(bar: &ProgressBar, repeat: usize, trials: usize) -> Result<()> {
+fn timings(bar: &ProgressBar, repeat: usize, trials: usize, reward: bool) -> Result<()> {
     let time = |f: &mut dyn FnMut() -> Result<f64, SimError>| time_on(bar, repeat, f);
     // The handwriting experiment first: the paper's median stays the last line.
     let hw = time(&mut || handwriting_experiment(trials))?;
@@ -80,11 +89,13 @@ fn timings(bar: &ProgressBar, repeat: usize, trials: usize) -> Result<()> {
         "a drawn stroke to its first learnt trial (curve, validation, ideal signal, trial 1; the app adds at most a frame), {repeat} runs: median {:.3} ms, min {:.3} ms, max {:.3} ms",
         st.median, st.min, st.max
     ))?;
-    let rw = time_on(bar, REWARD_REPEAT, &mut reward_experiment)?;
-    stdout::println(&format!(
-        "PI² on the paper's task, 1000 rollouts × 5 seeds (B = 20, K = 10; seeds and rollouts in parallel), {REWARD_REPEAT} runs: median {:.0} ms, min {:.0} ms",
-        rw.median, rw.min
-    ))?;
+    if reward {
+        let rw = time_on(bar, REWARD_REPEAT, &mut reward_experiment)?;
+        stdout::println(&format!(
+            "PI² on the paper's task, 1000 rollouts × 5 seeds (B = 20, K = 10; seeds and rollouts in parallel), {REWARD_REPEAT} runs: median {:.0} ms, min {:.0} ms",
+            rw.median, rw.min
+        ))?;
+    }
     // What the worlds outside the paper's cost, before the paper's own line.
     for (label, world) in WORLDS {
         let w = time(&mut || world_experiment(world, trials))?;
