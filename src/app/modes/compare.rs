@@ -72,7 +72,7 @@ const DECAY: Param = Param {
     slider: 0.8..=1.0,
     accepted: 1e-3..=1.0,
     logarithmic: false,
-    hover: "Decay: σ ← λ σ per update. Adapt: the adapted σ stays above λ σ0.",
+    hover: "Decay: σ is multiplied by λ after each update. Adapt: the adapted σ stays above λ σ0.",
 };
 
 /// The rollouts shown on the canvas for an outcome.
