@@ -102,7 +102,7 @@ fn interruptible<T: Send + 'static>(
         let _ = tx.send(r);
     }))?;
     let mut shown = -1.0;
-    let mut report = |py: Python<'_>| -> PyResult<()> {
+    let mut report = || -> PyResult<()> {
         let p = f64::from_bits(done.load(Ordering::Relaxed));
         if let Some(cb) = progress
             && p != shown
@@ -110,7 +110,6 @@ fn interruptible<T: Send + 'static>(
             shown = p;
             cb.call1((p,))?;
         }
-        let _ = py;
         Ok(())
     };
     loop {
@@ -122,7 +121,7 @@ fn interruptible<T: Send + 'static>(
         rx = back;
         match got {
             Ok(r) => {
-                report(py)?;
+                report()?;
                 return Ok((r, None));
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {}
@@ -130,7 +129,7 @@ fn interruptible<T: Send + 'static>(
                 return Err(PyRuntimeError::new_err("the work stopped without a result"));
             }
         }
-        let stop = py.check_signals().and_then(|()| report(py));
+        let stop = py.check_signals().and_then(|()| report());
         if let Err(e) = stop {
             cancel.cancel();
             // The work stops at its next slice (a trial, a cell).

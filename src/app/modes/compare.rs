@@ -10,7 +10,7 @@ use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::app::modes::learning::plots::{labelled_log_mark, log_marks, mm_label};
-use crate::experiments::compare::{self, Compare, CompareOutcome};
+use crate::experiments::compare::{self, Compare, CompareOutcome, count};
 use crate::figures::learner_colour;
 use crate::palette::FLOOR_COLOUR;
 use crate::render::colour::TARGET;
@@ -125,10 +125,6 @@ fn error_text(metres: f64) -> String {
     } else {
         mm(metres)
     }
-}
-
-fn count(v: Option<usize>, budget: usize) -> String {
-    v.map_or_else(|| format!("> {budget}"), |n| n.to_string())
 }
 
 fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {

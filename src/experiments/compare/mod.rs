@@ -111,17 +111,31 @@ struct CompareSteps {
 }
 
 /// The outcome of a run as far as it has come.
-fn outcome_of(run: &CompareRun, seconds: f64, compute: f64) -> Result<CompareOutcome, SimError> {
-    let setup = crate::sim::Setup::<PAPER_DOF>::new(run.base())?;
-    Ok(CompareOutcome {
+fn outcome_of(run: &CompareRun, seconds: f64, compute: f64) -> CompareOutcome {
+    let setup = run.setup();
+    CompareOutcome {
         result: run.result(),
         arm: setup.arm().clone(),
         q0: setup.q0.into(),
-        base: run.base().clone(),
+        base: setup.settings.clone(),
         seconds,
         compute_seconds: compute,
         partial: !run.is_done(),
-    })
+    }
+}
+
+impl CompareSteps {
+    /// A run of `params` on `base`, its clock started.
+    fn new(base: &Settings, params: &CompareSettings) -> Self {
+        CompareSteps {
+            run: None,
+            base: base.clone(),
+            params: params.clone(),
+            clock: crate::experiments::clock::Clock::start(),
+            compute: 0.0,
+            partial_at: std::cell::Cell::new(0.0),
+        }
+    }
 }
 
 impl Steps<CompareOutcome> for CompareSteps {
@@ -139,7 +153,7 @@ impl Steps<CompareOutcome> for CompareSteps {
             Err(e) => return Some(Err(e.clone())),
         };
         if run.is_done() {
-            return Some(outcome_of(run, self.clock.seconds(), self.compute));
+            return Some(Ok(outcome_of(run, self.clock.seconds(), self.compute)));
         }
         let t0 = self.clock.seconds();
         run.step();
@@ -163,7 +177,7 @@ impl Steps<CompareOutcome> for CompareSteps {
             return None;
         }
         self.partial_at.set(p);
-        outcome_of(run, self.clock.seconds(), self.compute).ok()
+        Some(outcome_of(run, self.clock.seconds(), self.compute))
     }
 }
 
@@ -272,11 +286,6 @@ impl CompareCli {
     }
 }
 
-/// The default settings (as the command line's defaults).
-pub fn default_settings() -> CompareSettings {
-    CompareSettings::default()
-}
-
 /// A learner's settings for the JSON.
 fn learner_settings(p: &CompareSettings, l: Learner, base: &Settings) -> serde_json::Value {
     let s = &p.search;
@@ -319,7 +328,8 @@ fn mm(v: Option<f64>) -> String {
     }
 }
 
-fn count(v: Option<usize>, budget: usize) -> String {
+/// A count of rollouts, or "> budget" when not within it.
+pub fn count(v: Option<usize>, budget: usize) -> String {
     v.map_or_else(|| format!("> {budget}"), |n| n.to_string())
 }
 
@@ -385,7 +395,7 @@ impl JobMode for Compare {
     }
 
     fn default_params(&self, _base: &Settings) -> CompareSettings {
-        default_settings()
+        CompareSettings::default()
     }
 
     fn cli_params(&self, _base: &Settings, cli: &CompareCli) -> CompareSettings {
@@ -397,25 +407,11 @@ impl JobMode for Compare {
         base: Settings,
         params: CompareSettings,
     ) -> Box<dyn Steps<CompareOutcome>> {
-        Box::new(CompareSteps {
-            run: None,
-            base,
-            params,
-            clock: crate::experiments::clock::Clock::start(),
-            compute: 0.0,
-            partial_at: std::cell::Cell::new(0.0),
-        })
+        Box::new(CompareSteps::new(&base, &params))
     }
 
     fn compute(&self, base: &Settings, p: &CompareSettings) -> Result<CompareOutcome, SimError> {
-        let mut steps = CompareSteps {
-            run: None,
-            base: base.clone(),
-            params: p.clone(),
-            clock: crate::experiments::clock::Clock::start(),
-            compute: 0.0,
-            partial_at: std::cell::Cell::new(0.0),
-        };
+        let mut steps = CompareSteps::new(base, p);
         loop {
             if let Some(r) = steps.step() {
                 return r;
@@ -573,7 +569,7 @@ mod tests {
 
     #[test]
     fn the_link_round_trips_and_refuses_what_is_out_of_range() {
-        let mut p = default_settings();
+        let mut p = CompareSettings::default();
         assert_eq!(from_link(&link(&p)), Some(p.clone()));
         p.learners = vec![Learner::Pibb, Learner::Ilc];
         p.search.schedule = Schedule::Adapt { floor: 0.1 };

@@ -331,11 +331,6 @@ enum Engine {
     },
 }
 
-/// K, the rollouts of an update.
-fn k_of(search: &PolicySearch) -> usize {
-    search.settings.rollouts_per_update
-}
-
 /// One seed of one learner, on its way.
 struct Track {
     exp: Arc<Setup4>,
@@ -408,23 +403,18 @@ impl Track {
                 basis,
                 count,
             } => {
-                if count.0 == 0 {
-                    let r = search.evaluate(&self.exp, basis, count)?;
-                    let n = count.0;
-                    let last = n + k_of(search) + 1 > budget;
-                    log.record(n, r.rms, &r.x, budget, last);
-                    return Ok(());
-                }
+                // The mean policy first (rollout 1), then an update and the new mean a slice.
                 let k = search.settings.rollouts_per_update;
-                if count.0 + k + 1 > budget {
-                    self.done = true;
-                    return Ok(());
+                if count.0 > 0 {
+                    if count.0 + k + 1 > budget {
+                        self.done = true;
+                        return Ok(());
+                    }
+                    search.update(&self.exp, basis, count)?;
                 }
-                search.update(&self.exp, basis, count)?;
                 let r = search.evaluate(&self.exp, basis, count)?;
                 let n = count.0;
-                let last = n + k + 1 > budget;
-                log.record(n, r.rms, &r.x, budget, last);
+                log.record(n, r.rms, &r.x, budget, n + k + 1 > budget);
                 Ok(())
             }
         }
@@ -434,7 +424,8 @@ impl Track {
 /// The comparison, run a slice at a time.
 pub struct CompareRun {
     settings: CompareSettings,
-    base: Settings,
+    /// The first seed's experiment (the learning settings as given).
+    exp: Arc<Setup4>,
     tracks: Vec<(Learner, Track)>,
     /// The tracks not yet finished, in order.
     current: usize,
@@ -527,7 +518,7 @@ impl CompareRun {
         let total = tracks.len() * settings.budget;
         Ok(CompareRun {
             settings: settings.clone(),
-            base: base.clone(),
+            exp,
             tracks,
             current: 0,
             model,
@@ -537,9 +528,9 @@ impl CompareRun {
         })
     }
 
-    /// The learning settings the comparison runs on.
-    pub fn base(&self) -> &Settings {
-        &self.base
+    /// The first seed's experiment: the learning settings the comparison runs on.
+    pub fn setup(&self) -> &Arc<Setup4> {
+        &self.exp
     }
 
     pub fn is_done(&self) -> bool {
