@@ -185,23 +185,61 @@ try {
   // Export: the menu's "Settings TOML" downloads the settings (a Blob and an anchor; the
   // download event of the page), the preset file of these settings.
   {
-    // Opens the Export menu and answers where its item `key` is. The probe keeps an
-    // item's place from the last opening: wait for frames painted after this click, and
-    // (the menu's first frame only sizes it) read the place once it shows.
-    const openExportItem = async (label, key) => {
-      const [bx, by] = centre(s.export_button);
-      const f0 = (await probe()).frames;
-      await page.mouse.click(bx, by);
-      await waitFor(label, (s) => s[key] && s.frames > f0, 10000);
-      await page.waitForTimeout(300);
-      s = await probe();
-      return centre(s[key]);
+    // Like waitFor, but answers null at the time-out instead of failing.
+    const waitUpTo = async (pred, timeoutMs) => {
+      const t0 = Date.now();
+      for (;;) {
+        const s = await probe();
+        if (s && pred(s)) return s;
+        if (problems.length) fail(problems.join("\n"));
+        if (Date.now() - t0 > timeoutMs) return null;
+        await page.waitForTimeout(50);
+      }
     };
-    const [sx, sy] = await openExportItem("the Export menu", "export_settings");
-    const [download] = await Promise.all([
-      page.waitForEvent("download", { timeout: 20000 }),
-      page.mouse.click(sx, sy),
-    ]);
+    // Opens the Export menu and clicks its item `key`; answers the download it starts
+    // (a promise, in an object: an async function's promise would wait for it). The
+    // probe says how many frames the menu has been open (its first frame only sizes it)
+    // and how many items the app acted on, so a click that did not reach the app is seen
+    // and the menu opened and clicked again, at most three times; what each attempt saw
+    // is reported.
+    results.export_clicks = {};
+    const clickExport = async (key, timeoutMs) => {
+      const seen = (results.export_clicks[key] = []);
+      for (let attempt = 1; ; attempt++) {
+        if (attempt > 3) fail(`${key}: no click on the Export menu reached the app in 3 attempts (${seen.join("; ")}); state ${JSON.stringify(await probe())}`);
+        // The app paints on input only: a move of the pointer (onto the Export button) paints
+        // a frame, so that the probe says whether the menu is still open (an item closes it
+        // in the frame after its click).
+        let st = await probe();
+        const focused = await page.evaluate(() => document.hasFocus());
+        const [hx, hy] = centre(st.export_button);
+        await page.mouse.move(hx + (attempt % 2 ? 1 : -1), hy);
+        st = (await waitUpTo((s) => s.frames > st.frames, 5000)) || (await probe());
+        if (st.export_menu === 0) {
+          const [bx, by] = centre(st.export_button);
+          await page.mouse.click(bx, by);
+        }
+        // The pointer on the item paints the menu's next frame, with the item's place.
+        st = await waitUpTo((s) => s.export_menu >= 1 && s[key], 10000);
+        if (!st) { seen.push(`menu not open (page focused: ${focused})`); continue; }
+        await page.mouse.move(...centre(st[key]));
+        st = await waitUpTo((s) => s.export_menu >= 2, 10000);
+        if (!st) { seen.push("menu closed before its second frame"); continue; }
+        await page.mouse.move(...centre(st[key]));
+        await page.waitForTimeout(200);
+        st = await probe();
+        if (st.export_menu < 2) { seen.push("menu closed on the pointer's move"); continue; }
+        const asked = st.export_asked;
+        const download = page.waitForEvent("download", { timeout: timeoutMs });
+        download.catch(() => {}); // a lost click's wait is dropped
+        await page.mouse.click(...centre(st[key]));
+        const after = await waitUpTo((s) => s.export_asked > asked, 10000);
+        if (after) { seen.push("clicked"); return { download }; }
+        const now = await probe();
+        seen.push(`click lost (page focused before: ${focused}; menu frames now ${now.export_menu})`);
+      }
+    };
+    const download = await (await clickExport("export_settings", 20000)).download;
     const name = download.suggestedFilename();
     if (name !== "bernstein-learning.toml") fail(`the download is named ${name}`);
     const text = await readFile(await download.path(), "utf8");
@@ -214,16 +252,11 @@ try {
 
     // The canvas as PNG: rendered on the page's own GPU device and read back across
     // frames (the browser cannot block on it), then downloaded.
-    const [px, py] = await openExportItem("the Export menu again", "export_png");
-    await page.mouse.move(px, py);
-    await page.waitForTimeout(200);
-    const [pngDownload] = await Promise.all([
-      page.waitForEvent("download", { timeout: 30000 }).catch(async (e) => {
-        await page.screenshot({ path: "/tmp/webfail.png" });
-        fail(`no PNG download: ${e.message}; state ${JSON.stringify(await probe())}`);
-      }),
-      page.mouse.click(px, py),
-    ]);
+    const pngDownload = await (await clickExport("export_png", 60000)).download.catch(async (e) => {
+      await page.screenshot({ path: "/tmp/webfail.png" });
+      fail(`no PNG download: ${e.message}; state ${JSON.stringify(await probe())}`);
+    });
+    s = await probe();
     const pngName = pngDownload.suggestedFilename();
     if (pngName !== "bernstein-learning-canvas-1x.png") fail(`the PNG download is named ${pngName}`);
     const png = PNG.sync.read(await readFile(await pngDownload.path()));
@@ -240,12 +273,8 @@ try {
     // Record GIF: the recording runs time-sliced in the page's frames (a frame rendered
     // and read back per app frame), shows its progress, and is downloaded at the end.
     {
-      const [rx, ry] = await openExportItem("the Export menu once more", "export_gif");
-      await page.mouse.move(rx, ry);
-      await page.waitForTimeout(200);
       const g0 = Date.now();
-      const gifEvent = page.waitForEvent("download", { timeout: 120000 });
-      await page.mouse.click(rx, ry);
+      const gifEvent = (await clickExport("export_gif", 120000)).download;
       s = await waitFor("the recording's progress", (s) => s.gif_progress !== null && s.gif_progress > 0, 60000);
       const gif = await gifEvent;
       if (gif.suggestedFilename() !== "bernstein-learning.gif") fail(`the GIF is named ${gif.suggestedFilename()}`);

@@ -7,8 +7,11 @@ underscores (``kappa=20.0`` is ``--kappa 20``, ``noise_x=1e-4`` is ``--noise-x 1
 ``target=(-0.05, 0.3)`` is ``--target=-0.05,0.3``, ``True`` is a flag). The gains and the
 task have the gain map's short names: ``kappa``, ``zeta1``, ``zeta0``, ``phi``,
 ``duration``, ``dt``; the world outside the model ``plant_error``, ``noise_x``,
-``noise_xdot``, ``disturbance``, ``forget``, ``q_filter`` (and their seeds). A wrong name
-or value raises ``ValueError`` naming it, as the command line does.
+``noise_xdot``, ``disturbance``, ``forget``, ``q_filter`` (and their seeds). Any other
+field of the preset goes by its name in the preset file when one field has it
+(``masses=[2.2, 1.1, 0.4, 0.03]`` is ``arm.masses``) or by its dotted path in ``set=``
+(``set={"task.curve.amplitude": [0.06, 0.09]}``): the command line's ``--set``. A wrong
+name or value raises ``ValueError`` naming it, as the command line does.
 
 Calls release the GIL while they work, can be stopped with Ctrl-C (``KeyboardInterrupt``,
 whose ``partial`` attribute holds what finished: the trials, the gain map's cells) and report their progress in [0, 1] to ``progress=callable``. Results carry the command
@@ -61,17 +64,69 @@ def _value(v: Any) -> str:
     return str(v)
 
 
-def _argv(options: Dict[str, Any]) -> List[str]:
-    """The command line's options of keyword arguments (None: left out)."""
+def _toml(v: Any) -> str:
+    """A Python value as a TOML value (for ``--set FIELD=VALUE``)."""
+    if isinstance(v, (bool, np.bool_)):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, str):
+        return _json.dumps(v)
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_json.dumps(str(k))} = {_toml(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"{v!r} has no TOML form")
+
+
+def _argv(command: str, options: Dict[str, Any]) -> List[str]:
+    """The command line of keyword arguments (None: left out).
+
+    A keyword is the command's option of that name (``noise_x`` is ``--noise-x``); else
+    a field of the preset by its name in the preset file when one field has it
+    (``masses`` is ``arm.masses``), or ``set={"task.curve.amplitude": [0.06, 0.09]}`` by
+    its dotted path: both ``--set FIELD=VALUE``.
+    """
+    known = set(_core.options(command))
     argv: List[str] = []
+    fields: Optional[List[str]] = None
+    sets: List[tuple] = []
     for name, v in options.items():
         if v is None or v is False:
             continue
-        flag = "--" + name.replace("_", "-")
-        if v is True:
-            argv.append(flag)
+        flag = name.replace("_", "-")
+        if name == "set":
+            if not isinstance(v, dict):
+                raise TypeError("set= takes a dict of {dotted.field: value}")
+            sets.extend(v.items())
+        elif flag in known:
+            if v is True:
+                argv.append("--" + flag)
+            else:
+                argv.append(f"--{flag}={_value(v)}")
         else:
-            argv.append(f"{flag}={_value(v)}")
+            if fields is None:
+                config = options.get("config")
+                fields = _core.fields(
+                    command, options.get("preset"), None if config is None else str(config)
+                )
+            hits = [f for f in fields if f == name or f.endswith("." + name)]
+            if len(hits) == 1:
+                sets.append((hits[0], v))
+            elif hits:
+                raise ValueError(
+                    f"{command}: `{name}` is more than one field of the preset "
+                    f"({', '.join(hits)}): give it as set={{\"{hits[0]}\": ...}}"
+                )
+            else:
+                raise ValueError(
+                    f"{command}: `{name}` is neither an option nor a field of the preset "
+                    f"(options: {', '.join(sorted(o.replace('-', '_') for o in known))})"
+                )
+    for path, v in sets:
+        argv.append(f"--set={path}={_toml(v)}")
     return argv
 
 
@@ -172,7 +227,7 @@ def run(
     whose time series are kept, ``"all"``, ``"last"`` or ``"none"`` (metrics are kept for
     every trial). Raises ``ValueError`` naming a wrong option or value.
     """
-    argv = _argv({"preset": preset, "config": config, "trials": trials, **overrides})
+    argv = _argv("run", {"preset": preset, "config": config, "trials": trials, **overrides})
     try:
         doc, arrays = _core.run(argv, series, progress)
     except KeyboardInterrupt as e:
@@ -266,7 +321,7 @@ class Compare(Result):
 
 
 def _experiment(cls: type, key: str, preset: Optional[str], config: Optional[str], progress: Progress, options: Dict[str, Any]) -> Any:
-    argv = _argv({"preset": preset, "config": config, **options})
+    argv = _argv(key, {"preset": preset, "config": config, **options})
     try:
         out = _core.experiment(key, argv, progress)
     except KeyboardInterrupt as e:

@@ -18,3 +18,9 @@ def presets() -> List[str]:
 
 def experiments() -> List[Tuple[str, str, str]]:
     """The experiments of the registry: (key, label, blurb)."""
+
+def options(key: str) -> List[str]:
+    """The long options of the command ``key`` (``run`` or an experiment's)."""
+
+def fields(key: str, preset: Optional[str] = None, config: Optional[str] = None) -> List[str]:
+    """The dotted paths of the preset's fields that ``--set FIELD=VALUE`` sets."""

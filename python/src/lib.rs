@@ -345,6 +345,57 @@ fn experiment<'py>(
     }
 }
 
+/// The command `key` (`run` or an experiment's) with its options as the package parses
+/// them.
+fn command_of(key: &str) -> PyResult<clap::Command> {
+    if key == "run" {
+        return Ok(RunOptions::augment_args(clap::Command::new("run")));
+    }
+    registry::find(key)
+        .and_then(|e| e.mode.cli_command())
+        .map(SettingsArgs::augment_args)
+        .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))
+}
+
+/// The long options of the command `key`, as the keywords name them (`noise-x`).
+#[pyfunction]
+fn options(key: &str) -> PyResult<Vec<String>> {
+    Ok(command_of(key)?
+        .get_arguments()
+        .filter_map(|a| a.get_long().map(str::to_string))
+        .collect())
+}
+
+/// The dotted paths of the fields of the settings the command `key` runs on, from the
+/// preset `preset` or the file `config` (the default preset without either): what
+/// `--set FIELD=VALUE` sets.
+#[pyfunction]
+#[pyo3(signature = (key, preset=None, config=None))]
+fn fields(key: &str, preset: Option<&str>, config: Option<&str>) -> PyResult<Vec<String>> {
+    use bernstein::sim::task::{handwriting_presets as hw, presets};
+    let own = key != "run"
+        && registry::find(key).is_some_and(|e| e.mode.own_settings());
+    let paths = if own {
+        let s = match (config, preset) {
+            (Some(path), _) => hw::from_file(std::path::Path::new(path)),
+            (None, Some(name)) => hw::builtin(name),
+            (None, None) => Ok(hw::default_settings()),
+        }
+        .map_err(value_error)?;
+        hw::field_paths(&s)
+    } else {
+        let s = SettingsArgs {
+            preset: preset.map(str::to_string),
+            config: config.map(Into::into),
+            ..SettingsArgs::default()
+        }
+        .load()
+        .map_err(value_error)?;
+        presets::settings_field_paths(&s)
+    };
+    Ok(paths)
+}
+
 /// The built-in presets' names.
 #[pyfunction]
 fn presets() -> Vec<&'static str> {
@@ -366,5 +417,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiment, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(experiments, m)?)?;
+    m.add_function(wrap_pyfunction!(options, m)?)?;
+    m.add_function(wrap_pyfunction!(fields, m)?)?;
     Ok(())
 }

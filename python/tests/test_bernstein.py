@@ -133,6 +133,26 @@ def test_overrides_are_the_command_lines_too():
     assert gains["stiffness"] == 20.0 and gains["learning_gain"] == 5.0 and gains["damping_ratio"] == 0.9
 
 
+def test_the_presets_fields_by_name_are_the_command_lines_set():
+    # A field of the preset by its name in the file (one field has it), or by its dotted
+    # path in set=, is `--set FIELD=VALUE`: the same run as the command line's.
+    r = bernstein.run(trials=2, masses=[2.2, 1.1, 0.4, 0.03], set={"task.curve.amplitude": (0.06, 0.09)})
+    assert r.json == cli_json(
+        "run", "--trials", "2", "--set", "arm.masses=[2.2, 1.1, 0.4, 0.03]", "--set", "task.curve.amplitude=[0.06, 0.09]"
+    )
+    assert r.json["params"]["arm"]["masses"] == [2.2, 1.1, 0.4, 0.03]
+    assert r.json["params"]["task"]["curve"]["amplitude"] == [0.06, 0.09]
+    h = bernstein.handwriting(trials=1, force_gain=0.25)
+    assert h.json["params"]["gains"]["force_gain"] == 0.25
+    # A name that is more than one field, or none, is a ValueError that says so.
+    with pytest.raises(ValueError, match="seed.*more than one field"):
+        bernstein.run(trials=1, seed=3)
+    with pytest.raises(ValueError, match="mases.*neither an option nor a field"):
+        bernstein.reach(mases=[1, 2, 3, 4])
+    with pytest.raises(ValueError, match="--set arm.mases"):
+        bernstein.run(trials=1, set={"arm.mases": [1, 2, 3, 4]})
+
+
 def test_bad_keywords_and_values_raise_value_error_naming_them():
     with pytest.raises(ValueError, match="kapa"):
         bernstein.run(trials=1, kapa=10.0)

@@ -72,7 +72,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\",\"mode_timing\":{}}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\",\"mode_timing\":{},\"export_menu\":{},\"export_asked\":{},\"png_busy\":{}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -109,7 +109,10 @@ impl BernsteinApp {
                     None => "null".into(),
                 },
                 self.settings().plant.error,
-                mode_timing
+                mode_timing,
+                self.export_ui().menu_frames(ctx.cumulative_frame_nr()),
+                self.export_ui().asked(),
+                self.export_ui().rendering_png(),
             )
         });
         if let Some(el) = web_sys::window()

@@ -2,7 +2,8 @@
 //! the overrides every command shares (the command line's and the Python package's: one
 //! set of names, one validation). The gains and the task have the gain map's short names
 //! (`--kappa`, `--zeta1`, `--zeta0`, `--phi`, `--dt`; `run` has `--duration`, the modes
-//! with a duration of their own theirs).
+//! with a duration of their own theirs); any other field of the preset by its path in the
+//! preset file (`--set arm.masses=[…]`).
 
 use std::path::PathBuf;
 
@@ -23,6 +24,11 @@ pub struct SettingsArgs {
     /// A preset file (TOML).
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Set any field of the preset by its path in the preset file, VALUE in TOML:
+    /// `--set arm.masses=[2.2,1.1,0.4,0.03]`, `--set task.curve.kind=spiral` (repeatable;
+    /// before the named options below, which win).
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
     /// κ, the task-space stiffness [N/m].
     #[arg(long, value_name = "N_PER_M")]
     pub kappa: Option<f64>,
@@ -155,6 +161,9 @@ impl SettingsArgs {
             (Some(name), None) => presets::builtin(name)?,
             (None, None) => presets::builtin(presets::DEFAULT_PRESET)?,
         };
+        if !self.set.is_empty() {
+            s = presets::with_fields(&s, &self.set)?;
+        }
         for (param, v) in [
             (Param::Kappa, self.kappa),
             (Param::Zeta1, self.zeta1),

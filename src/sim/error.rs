@@ -63,6 +63,9 @@ pub enum SimError {
     /// A preset or configuration file could not be read or parsed.
     #[error("preset `{name}`: {message}")]
     Preset { name: String, message: String },
+    /// A field set by its path (`--set FIELD=VALUE`) that the settings cannot take.
+    #[error("--set {assignment}: {message}")]
+    Field { assignment: String, message: String },
     /// A target point (reaching, eq. (13); the manifold N_P' of eq. (16)) lies outside the
     /// arm's reach.
     #[error(

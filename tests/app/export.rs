@@ -141,6 +141,42 @@ fn the_canvas_png_is_read_back_from_the_app_device_and_matches_the_reference() {
     assert_eq!((png2.width(), png2.height()), (2 * size.x, 2 * size.y));
 }
 
+/// The menu's frames since it opened, as the browser test reads them (0: closed).
+fn menu_frames(h: &Harness<'_, BernsteinApp>) -> u64 {
+    // The harness's context counts the frames completed; the last one is one less.
+    let last = h.ctx.cumulative_frame_nr() - 1;
+    h.state().export_ui().menu_frames(last)
+}
+
+#[test]
+fn the_menu_counts_its_frames_open_and_the_items_acted_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut h = harness(presets::paper(), 1, tmp.path());
+    settle(&mut h);
+    assert_eq!(menu_frames(&h), 0, "closed at first");
+    let asked = h.state().export_ui().asked();
+    h.get_by_label("Export").click();
+    h.step();
+    assert_eq!(menu_frames(&h), 1, "open since the click's frame");
+    for n in 2..=4 {
+        h.step();
+        assert_eq!(menu_frames(&h), n, "open without a break");
+    }
+    assert_eq!(h.state().export_ui().asked(), asked, "nothing acted on yet");
+    h.get_by_label_contains("Settings TOML").click();
+    h.run_steps(2);
+    assert_eq!(
+        h.state().export_ui().asked(),
+        asked + 1,
+        "one item acted on"
+    );
+    assert_eq!(menu_frames(&h), 0, "an item closes the menu");
+    // Opened again: counted from its new first frame.
+    h.get_by_label("Export").click();
+    h.step();
+    assert_eq!(menu_frames(&h), 1);
+}
+
 #[test]
 fn the_canvas_svg_holds_a_path_per_polyline_and_a_group_per_arm() {
     let tmp = tempfile::tempdir().unwrap();

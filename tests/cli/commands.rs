@@ -362,3 +362,79 @@ fn runs_that_failed_exit_non_zero_and_still_write_what_finished() {
         last_line(&out)
     );
 }
+
+/// The run's JSON without its timing fields.
+fn untimed(out: &std::process::Output) -> serde_json::Value {
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let mut doc: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
+    if let Some(o) = doc.as_object_mut() {
+        o.retain(|k, _| !k.contains("seconds") && !k.ends_with("_ms"));
+    }
+    doc
+}
+
+#[test]
+fn set_writes_any_field_of_the_preset_as_the_preset_file_would() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The paper's preset with the masses and the curve's amplitude edited in the file.
+    let src = include_str!("../../assets/presets/paper-alpha.toml")
+        .replace(
+            "masses = [1.96, 1.12, 0.395, 0.025]",
+            "masses = [2.2, 1.1, 0.4, 0.03]",
+        )
+        .replace("amplitude = [0.075, 0.100]", "amplitude = [0.06, 0.09]");
+    assert!(src.contains("[2.2, 1.1") && src.contains("[0.06, 0.09]"));
+    let file = tmp.path().join("edited.toml");
+    std::fs::write(&file, src).unwrap();
+    let by_file = untimed(&bernstein(&[
+        "run",
+        "--trials",
+        "2",
+        "--config",
+        file.to_str().unwrap(),
+        "--json",
+        "-",
+    ]));
+    let by_set = untimed(&bernstein(&[
+        "run",
+        "--trials",
+        "2",
+        "--set",
+        "arm.masses=[2.2, 1.1, 0.4, 0.03]",
+        "--set=task.curve.amplitude=[0.06,0.09]",
+        "--json",
+        "-",
+    ]));
+    assert_eq!(by_set["params"]["arm"]["masses"][0], 2.2);
+    // The name of the settings differs (the file's path); the rest is the same run.
+    let strip = |mut d: serde_json::Value| {
+        d["params"]["name"] = serde_json::Value::Null;
+        d
+    };
+    assert_eq!(strip(by_set), strip(by_file));
+
+    // The modes and handwriting take it too; a wrong field is one line naming it.
+    let out = bernstein(&["reach", "--set", "arm.mases=[1,2,3,4]"]);
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(err.contains("--set arm.mases=[1,2,3,4]: unknown field `mases`"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let out = bernstein(&[
+        "handwriting",
+        "--trials",
+        "1",
+        "--set",
+        "gains.force_gain=0.25",
+        "--kappa",
+        "7",
+        "--phi",
+        "4",
+        "--json",
+        "-",
+    ]);
+    let doc = untimed(&out);
+    assert_eq!(doc["params"]["gains"]["force_gain"], 0.25, "{doc}");
+    // The gain map's names are handwriting's gains too (eqs. 76–77).
+    assert_eq!(doc["params"]["gains"]["stiffness"], 7.0, "{doc}");
+    assert_eq!(doc["params"]["gains"]["learning_gain"], 4.0, "{doc}");
+}

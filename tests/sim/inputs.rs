@@ -312,3 +312,92 @@ fn malformed_tables_say_which_shapes_they_take() {
         "{e}"
     );
 }
+
+/// `--set FIELD=VALUE`: a field of the preset by its path, the same as writing it in the
+/// preset file.
+fn set(s: &Settings, assignments: &[&str]) -> Result<Settings, SimError> {
+    let a: Vec<String> = assignments.iter().map(|s| s.to_string()).collect();
+    presets::with_fields(s, &a)
+}
+
+#[test]
+fn a_field_set_by_its_path_is_the_field_written_in_the_preset_file() {
+    let base = paper();
+    let s = set(
+        &base,
+        &[
+            "arm.masses=[2.2, 1.1, 0.4, 0.03]",
+            "gains.stiffness=12.5",
+            "task.anchor=curve",
+            "plant.error=\"mass=+20%\"",
+        ],
+    )
+    .unwrap();
+    let mut want = base.clone();
+    want.arm.masses = vec![2.2, 1.1, 0.4, 0.03];
+    want.gains.stiffness = 12.5;
+    want.task.anchor = Anchor::Curve;
+    want.plant.error = "mass=+20%".parse().unwrap();
+    assert_eq!(s, want, "only the fields set changed");
+    // The preset file with those lines edited reads as the same settings.
+    let text = presets::to_toml(&want).unwrap();
+    assert_eq!(presets::parse(&base.name, &text).unwrap(), s);
+    // None: the settings as they were.
+    assert_eq!(set(&base, &[]).unwrap(), base);
+}
+
+#[test]
+fn a_field_that_cannot_be_set_is_refused_naming_the_assignment() {
+    let base = paper();
+    for (a, says) in [
+        ("arm.mases=[1,2,3,4]", "unknown field `mases`"),
+        ("armm.masses=[1,2,3,4]", "unknown field `armm`"),
+        ("gains.stiffness=stiff", "stiff"),
+        ("arm.masses", "expected FIELD=VALUE"),
+        ("arm..masses=[1]", "dotted path"),
+        ("name.x=1", "`name` is a value, not a table"),
+    ] {
+        let e = set(&base, &[a]).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("--set {a}: ")), "{e}");
+        assert!(e.contains(says), "`{e}` should say `{says}`");
+        assert!(!e.contains('\n'), "one line: {e}");
+    }
+    // The one at fault among several.
+    let e = set(&base, &["gains.stiffness=12", "arm.mases=[1]"])
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("--set arm.mases=[1]:"), "{e}");
+    // A value the settings refuse when the experiment is set up is refused there, by name.
+    let s = set(&base, &["gains.stiffness=-1"]).unwrap();
+    assert_names(&err_of(&s), "gains.stiffness", "-1");
+}
+
+#[test]
+fn the_field_paths_are_the_preset_files_and_each_can_be_set_to_itself() {
+    let base = paper();
+    let paths = presets::field_paths(&base);
+    for p in ["arm.masses", "gains.stiffness", "task.curve.kind", "task.dt"] {
+        assert!(paths.iter().any(|q| q == p), "{p} in {paths:?}");
+    }
+    // Every path names a field: setting it to its own value changes nothing.
+    let table = toml::Table::try_from(&base).unwrap();
+    for p in &paths {
+        let mut v = &toml::Value::Table(table.clone());
+        for k in p.split('.') {
+            v = &v[k];
+        }
+        let a = format!("{p}={v}");
+        assert_eq!(set(&base, &[&a]).unwrap(), base, "{a}");
+    }
+}
+
+#[test]
+fn every_field_lists_the_tables_a_preset_leaves_out() {
+    let base = paper();
+    let paths = presets::settings_field_paths(&base);
+    for p in ["plant.error", "plant.seed", "noise.x", "disturbance.seed", "gravity.acceleration"] {
+        assert!(paths.iter().any(|q| q == p), "{p} in {paths:?}");
+    }
+    let s = set(&base, &["noise.x=1e-4", "noise.seed=7"]).unwrap();
+    assert_eq!((s.noise.x, s.noise.seed), (1e-4, 7));
+}

@@ -112,6 +112,12 @@ pub struct ExportUi {
     gpu: Option<Gpu>,
     png: Option<PngJob>,
     gif: Option<GifJob>,
+    /// How many of the menu's items were acted on (for tests that drive the app from
+    /// outside: a click that reached the app).
+    asked: u64,
+    /// The frame the menu opened in, while it is open; the frame it was last drawn in.
+    menu_since: Option<u64>,
+    menu_drawn: u64,
 }
 
 /// `scene` at `scale` × its size: the same view with `scale` × the pixels, every width,
@@ -173,6 +179,26 @@ impl ExportUi {
         self.gif.as_ref()
     }
 
+    /// Whether a PNG is being rendered.
+    pub fn rendering_png(&self) -> bool {
+        self.png.is_some()
+    }
+
+    /// How many times an item of the menu was acted on.
+    pub fn asked(&self) -> u64 {
+        self.asked
+    }
+
+    /// For how many frames up to `frame` the menu has been drawn without a break (0: it
+    /// is closed). Its first frame only sizes it: an item's place is known from the
+    /// second.
+    pub fn menu_frames(&self, frame: u64) -> u64 {
+        match self.menu_since {
+            Some(since) if self.menu_drawn == frame => frame - since + 1,
+            _ => 0,
+        }
+    }
+
     fn done(&mut self, r: Result<String, String>) {
         self.note = Some(r.map_err(|e| one_line(&e)));
     }
@@ -213,6 +239,7 @@ impl ExportUi {
     /// Does what the menu asked, for the mode `view` on the learning settings `base`;
     /// `trials`: the trials learnt in Learning (what a recording shows).
     pub fn apply(&mut self, what: Export, view: &dyn ModeView, base: &Settings, trials: usize) {
+        self.asked += 1;
         let r = match what {
             Export::CanvasPng(scale) => self.start_png(view, scale).map(|()| None),
             Export::SpacePng(scale) => self.start_space_png(view, scale).map(|()| None),
@@ -329,17 +356,30 @@ impl ExportUi {
     /// bar; returns what was asked.
     pub fn bar(&mut self, ui: &mut egui::Ui, view: &dyn ModeView) -> Option<Export> {
         let mut asked = None;
+        let frame = ui.ctx().cumulative_frame_nr();
+        let mut drawn = false;
         // Clicks inside (the folder field) keep the menu open; an item closes it.
         let config = egui::containers::menu::MenuConfig::new()
             .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
         let (button, _) = egui::containers::menu::MenuButton::new("Export")
             .config(config)
             .ui(ui, |ui| {
+                drawn = true;
                 asked = self.menu(ui, view);
                 if asked.is_some() {
                     ui.close();
                 }
             });
+        // (A frame may run the UI twice, the first pass only sizing a new popup.)
+        if drawn {
+            let goes_on = self.menu_since.is_some() && self.menu_drawn + 1 >= frame;
+            if !goes_on {
+                self.menu_since = Some(frame);
+            }
+            self.menu_drawn = frame;
+        } else if self.menu_drawn != frame {
+            self.menu_since = None;
+        }
         ui::probe::record(ui.ctx(), ui::probe::EXPORT_BUTTON, button.rect);
         if let Some(job) = &self.gif {
             let p = job.progress() as f32;

@@ -28,7 +28,7 @@ pub mod csv;
 use crate::sim::error::SimError;
 use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::paper::handwriting::{HandwritingRun, MAX_HANDWRITING_TRIALS};
-use crate::sim::task::handwriting::HandwritingSettings;
+use crate::sim::task::handwriting::{HandwritingSettings, LearningGain3};
 use crate::sim::task::handwriting_presets as hw_presets;
 use crate::sim::tools::surface::SURFACE_NAMES;
 use crate::sim::{Settings, task::presets};
@@ -129,11 +129,33 @@ impl FromArgMatches for HandwritingCli {
             (None, Some(name)) => hw_presets::builtin(&name).map_err(usage)?,
             (None, None) => hw_presets::default_settings(),
         };
+        let sets: Vec<String> = m
+            .try_get_many::<String>("set")
+            .ok()
+            .flatten()
+            .map(|v| v.cloned().collect())
+            .unwrap_or_default();
+        if !sets.is_empty() {
+            s = presets::with_fields(&s, &sets).map_err(usage)?;
+        }
         if let Some(name) = &opts.surface {
             with_surface(&mut s, name).map_err(usage)?;
         }
         if let Some(dt) = common::<f64>(m, "dt") {
             s.task.dt = dt;
+        }
+        // The gain map's names, on the gains of eqs. (76)–(77).
+        if let Some(k) = common::<f64>(m, "kappa") {
+            s.gains.stiffness = k;
+        }
+        if let Some(z) = common::<f64>(m, "zeta1") {
+            s.gains.damping_ratio = z;
+        }
+        if let Some(z) = common::<f64>(m, "zeta0") {
+            s.gains.joint_damping_scale = z;
+        }
+        if let Some(phi) = common::<f64>(m, "phi") {
+            s.gains.learning_gain = LearningGain3::Scalar(phi);
         }
         if let Some(g) = common::<f64>(m, "gravity") {
             s.gravity.acceleration = g;

@@ -80,6 +80,22 @@ pub fn from_file(path: &std::path::Path) -> Result<HandwritingSettings, SimError
     parse(&name, &src)
 }
 
+/// Every field `--set` can set in `s` (see [`presets::settings_field_paths`]): with the
+/// fields of `plant` and `noise`, which a preset leaves out when they are off.
+pub fn field_paths(s: &HandwritingSettings) -> Vec<String> {
+    use crate::sim::task::reality as r;
+    let mut out = presets::field_paths(s);
+    for (table, fields) in [
+        ("plant", presets::field_paths(&r::PlantSettings::default())),
+        ("noise", presets::field_paths(&r::NoiseSettings::default())),
+    ] {
+        out.extend(fields.iter().map(|f| format!("{table}.{f}")));
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
 /// Writes settings as preset TOML.
 pub fn to_toml(s: &HandwritingSettings) -> Result<String, SimError> {
     presets::toml_of(&s.name, s)

@@ -87,6 +87,119 @@ pub fn toml_of<T: serde::Serialize>(name: &str, s: &T) -> Result<String, SimErro
     })
 }
 
+/// `s` with fields set by their dotted paths in the preset file: each `FIELD=VALUE` of
+/// `assignments` (the command line's `--set`), VALUE in TOML (`arm.masses=[2, 1.1, 0.4,
+/// 0.03]`, `plant.error="mass=+20%"`; a value that is not TOML is a string:
+/// `task.curve.kind=spiral`). Tables the settings leave out are made. Each assignment is
+/// checked as it is made, so an error names the one at fault, e.g. `--set arm.mases=[1]:
+/// unknown field `mases`, expected one of `lengths`, `masses`, …`.
+pub fn with_fields<T>(s: &T, assignments: &[String]) -> Result<T, SimError>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned,
+{
+    let fail = |assignment: &str, message: String| SimError::Field {
+        assignment: assignment.to_string(),
+        message,
+    };
+    let mut table = toml::Table::try_from(s).map_err(|e| fail("", format!("{e}")))?;
+    let mut out = None;
+    for a in assignments {
+        let (path, raw) = a.split_once('=').ok_or_else(|| {
+            fail(
+                a,
+                "expected FIELD=VALUE, e.g. arm.masses=[2, 1.1, 0.4, 0.03]".into(),
+            )
+        })?;
+        let path = path.trim();
+        let keys: Vec<&str> = path.split('.').map(str::trim).collect();
+        if keys.iter().any(|k| k.is_empty()) {
+            return Err(fail(a, format!("`{path}` is not a field's dotted path")));
+        }
+        let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
+            Ok(mut t) => t
+                .remove("v")
+                .unwrap_or_else(|| toml::Value::String(raw.into())),
+            Err(_) => toml::Value::String(raw.trim().into()),
+        };
+        let (last, parents) = keys.split_last().expect("a path has a key");
+        let mut at = &mut table;
+        for (i, k) in parents.iter().enumerate() {
+            let next = at
+                .entry(k.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            at = next.as_table_mut().ok_or_else(|| {
+                fail(
+                    a,
+                    format!("`{}` is a value, not a table", keys[..=i].join(".")),
+                )
+            })?;
+        }
+        at.insert(last.to_string(), value);
+        let parsed: T =
+            toml::Value::Table(table.clone())
+                .try_into()
+                .map_err(|e: toml::de::Error| {
+                    fail(
+                        a,
+                        e.message().split_whitespace().collect::<Vec<_>>().join(" "),
+                    )
+                })?;
+        out = Some(parsed);
+    }
+    match out {
+        Some(s) => Ok(s),
+        None => toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| fail("", e.to_string())),
+    }
+}
+
+/// Every field [`with_fields`] can set in `s`: [`field_paths`] with the fields of the
+/// tables a preset leaves out when they are off (`gravity`, `plant`, `noise`,
+/// `disturbance`, `learning`), sorted.
+pub fn settings_field_paths(s: &Settings) -> Vec<String> {
+    use crate::sim::mechanics::gravity::GravitySettings;
+    use crate::sim::task::reality as r;
+    let mut out = field_paths(s);
+    let optional = [
+        ("gravity", field_paths(&GravitySettings::default())),
+        ("plant", field_paths(&r::PlantSettings::default())),
+        ("noise", field_paths(&r::NoiseSettings::default())),
+        ("disturbance", field_paths(&r::DisturbanceSettings::default())),
+        ("learning", field_paths(&r::LearningSettings::default())),
+    ];
+    for (table, fields) in optional {
+        out.extend(fields.iter().map(|f| format!("{table}.{f}")));
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// The dotted paths of `s`'s fields as its preset file has them (`arm.masses`,
+/// `task.curve.kind`, …; a list is one field), sorted: what [`with_fields`] sets.
+pub fn field_paths<T: serde::Serialize>(s: &T) -> Vec<String> {
+    fn walk(prefix: &str, t: &toml::Table, out: &mut Vec<String>) {
+        for (k, v) in t {
+            let path = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v {
+                toml::Value::Table(inner) => walk(&path, inner, out),
+                _ => out.push(path),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(t) = toml::Table::try_from(s) {
+        walk("", &t, &mut out);
+    }
+    out.sort();
+    out
+}
+
 /// Longest message kept of a parse error [characters].
 const MAX_MESSAGE: usize = 240;
 
