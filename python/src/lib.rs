@@ -373,8 +373,7 @@ fn options(key: &str) -> PyResult<Vec<String>> {
 #[pyo3(signature = (key, preset=None, config=None))]
 fn fields(key: &str, preset: Option<&str>, config: Option<&str>) -> PyResult<Vec<String>> {
     use bernstein::sim::task::{handwriting_presets as hw, presets};
-    let own = key != "run"
-        && registry::find(key).is_some_and(|e| e.mode.own_settings());
+    let own = key != "run" && registry::find(key).is_some_and(|e| e.mode.own_settings());
     let paths = if own {
         let s = match (config, preset) {
             (Some(path), _) => hw::from_file(std::path::Path::new(path)),

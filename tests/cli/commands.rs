@@ -417,7 +417,10 @@ fn set_writes_any_field_of_the_preset_as_the_preset_file_would() {
     let out = bernstein(&["reach", "--set", "arm.mases=[1,2,3,4]"]);
     assert!(!out.status.success());
     let err = text(&out.stderr);
-    assert!(err.contains("--set arm.mases=[1,2,3,4]: unknown field `mases`"), "{err}");
+    assert!(
+        err.contains("--set arm.mases=[1,2,3,4]: unknown field `mases`"),
+        "{err}"
+    );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     let out = bernstein(&[
         "handwriting",

@@ -376,7 +376,12 @@ fn a_field_that_cannot_be_set_is_refused_naming_the_assignment() {
 fn the_field_paths_are_the_preset_files_and_each_can_be_set_to_itself() {
     let base = paper();
     let paths = presets::field_paths(&base);
-    for p in ["arm.masses", "gains.stiffness", "task.curve.kind", "task.dt"] {
+    for p in [
+        "arm.masses",
+        "gains.stiffness",
+        "task.curve.kind",
+        "task.dt",
+    ] {
         assert!(paths.iter().any(|q| q == p), "{p} in {paths:?}");
     }
     // Every path names a field: setting it to its own value changes nothing.
@@ -395,7 +400,13 @@ fn the_field_paths_are_the_preset_files_and_each_can_be_set_to_itself() {
 fn every_field_lists_the_tables_a_preset_leaves_out() {
     let base = paper();
     let paths = presets::settings_field_paths(&base);
-    for p in ["plant.error", "plant.seed", "noise.x", "disturbance.seed", "gravity.acceleration"] {
+    for p in [
+        "plant.error",
+        "plant.seed",
+        "noise.x",
+        "disturbance.seed",
+        "gravity.acceleration",
+    ] {
         assert!(paths.iter().any(|q| q == p), "{p} in {paths:?}");
     }
     let s = set(&base, &["noise.x=1e-4", "noise.seed=7"]).unwrap();

@@ -165,7 +165,10 @@ pub fn settings_field_paths(s: &Settings) -> Vec<String> {
         ("gravity", field_paths(&GravitySettings::default())),
         ("plant", field_paths(&r::PlantSettings::default())),
         ("noise", field_paths(&r::NoiseSettings::default())),
-        ("disturbance", field_paths(&r::DisturbanceSettings::default())),
+        (
+            "disturbance",
+            field_paths(&r::DisturbanceSettings::default()),
+        ),
         ("learning", field_paths(&r::LearningSettings::default())),
     ];
     for (table, fields) in optional {
