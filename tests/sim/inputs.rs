@@ -372,18 +372,25 @@ fn a_field_that_cannot_be_set_is_refused_naming_the_assignment() {
     assert_names(&err_of(&s), "gains.stiffness", "-1");
 }
 
+fn assert_lists(paths: &[String], want: &[&str]) {
+    for p in want {
+        assert!(paths.iter().any(|q| q == p), "{p} in {paths:?}");
+    }
+}
+
 #[test]
 fn the_field_paths_are_the_preset_files_and_each_can_be_set_to_itself() {
     let base = paper();
     let paths = presets::field_paths(&base);
-    for p in [
-        "arm.masses",
-        "gains.stiffness",
-        "task.curve.kind",
-        "task.dt",
-    ] {
-        assert!(paths.iter().any(|q| q == p), "{p} in {paths:?}");
-    }
+    assert_lists(
+        &paths,
+        &[
+            "arm.masses",
+            "gains.stiffness",
+            "task.curve.kind",
+            "task.dt",
+        ],
+    );
     // Every path names a field: setting it to its own value changes nothing.
     let table = toml::Table::try_from(&base).unwrap();
     for p in &paths {
@@ -400,15 +407,16 @@ fn the_field_paths_are_the_preset_files_and_each_can_be_set_to_itself() {
 fn every_field_lists_the_tables_a_preset_leaves_out() {
     let base = paper();
     let paths = presets::settings_field_paths(&base);
-    for p in [
-        "plant.error",
-        "plant.seed",
-        "noise.x",
-        "disturbance.seed",
-        "gravity.acceleration",
-    ] {
-        assert!(paths.iter().any(|q| q == p), "{p} in {paths:?}");
-    }
+    assert_lists(
+        &paths,
+        &[
+            "plant.error",
+            "plant.seed",
+            "noise.x",
+            "disturbance.seed",
+            "gravity.acceleration",
+        ],
+    );
     let s = set(&base, &["noise.x=1e-4", "noise.seed=7"]).unwrap();
     assert_eq!((s.noise.x, s.noise.seed), (1e-4, 7));
 }

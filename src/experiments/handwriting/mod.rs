@@ -119,6 +119,13 @@ fn common<T: Clone + Send + Sync + 'static>(m: &ArgMatches, id: &str) -> Option<
     m.try_get_one::<T>(id).ok().flatten().cloned()
 }
 
+/// Writes the common option `id` into `field` when it is given.
+fn put<T: Clone + Send + Sync + 'static>(m: &ArgMatches, id: &str, field: &mut T) {
+    if let Some(v) = common(m, id) {
+        *field = v;
+    }
+}
+
 impl FromArgMatches for HandwritingCli {
     fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
         let opts = HandwritingOptions::from_arg_matches(m)?;
@@ -141,25 +148,15 @@ impl FromArgMatches for HandwritingCli {
         if let Some(name) = &opts.surface {
             with_surface(&mut s, name).map_err(usage)?;
         }
-        if let Some(dt) = common::<f64>(m, "dt") {
-            s.task.dt = dt;
-        }
+        put(m, "dt", &mut s.task.dt);
         // The gain map's names, on the gains of eqs. (76)–(77).
-        if let Some(k) = common::<f64>(m, "kappa") {
-            s.gains.stiffness = k;
-        }
-        if let Some(z) = common::<f64>(m, "zeta1") {
-            s.gains.damping_ratio = z;
-        }
-        if let Some(z) = common::<f64>(m, "zeta0") {
-            s.gains.joint_damping_scale = z;
-        }
+        put(m, "kappa", &mut s.gains.stiffness);
+        put(m, "zeta1", &mut s.gains.damping_ratio);
+        put(m, "zeta0", &mut s.gains.joint_damping_scale);
         if let Some(phi) = common::<f64>(m, "phi") {
             s.gains.learning_gain = LearningGain3::Scalar(phi);
         }
-        if let Some(g) = common::<f64>(m, "gravity") {
-            s.gravity.acceleration = g;
-        }
+        put(m, "gravity", &mut s.gravity.acceleration);
         // The common `--compensation` (its value as typed: the enum is the command line's).
         if let Some(c) = m
             .try_get_raw("compensation")
@@ -192,21 +189,11 @@ impl FromArgMatches for HandwritingCli {
                 )));
             }
         }
-        if let Some(e) = common::<crate::sim::task::reality::PlantError>(m, "plant_error") {
-            s.plant.error = e;
-        }
-        if let Some(n) = common::<u64>(m, "plant_seed") {
-            s.plant.seed = n;
-        }
-        if let Some(v) = common::<f64>(m, "noise_x") {
-            s.noise.x = v;
-        }
-        if let Some(v) = common::<f64>(m, "noise_xdot") {
-            s.noise.x_dot = v;
-        }
-        if let Some(n) = common::<u64>(m, "noise_seed") {
-            s.noise.seed = n;
-        }
+        put(m, "plant_error", &mut s.plant.error);
+        put(m, "plant_seed", &mut s.plant.seed);
+        put(m, "noise_x", &mut s.noise.x);
+        put(m, "noise_xdot", &mut s.noise.x_dot);
+        put(m, "noise_seed", &mut s.noise.seed);
         if let Some(v) = opts.noise_force {
             s.noise.force = v;
         }
