@@ -25,7 +25,7 @@ pub struct SettingsArgs {
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Set any field of the preset by its path in the preset file, VALUE in TOML:
-    /// `--set arm.masses=[2.2,1.1,0.4,0.03]`, `--set task.curve.kind=spiral` (repeatable;
+    /// `--set arm.masses=[2.2,1.1,0.4,0.03]`, `--set task.anchor=curve` (repeatable;
     /// before the named options below, which win).
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,

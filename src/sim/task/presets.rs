@@ -90,7 +90,7 @@ pub fn toml_of<T: serde::Serialize>(name: &str, s: &T) -> Result<String, SimErro
 /// `s` with fields set by their dotted paths in the preset file: each `FIELD=VALUE` of
 /// `assignments` (the command line's `--set`), VALUE in TOML (`arm.masses=[2, 1.1, 0.4,
 /// 0.03]`, `plant.error="mass=+20%"`; a value that is not TOML is a string:
-/// `task.curve.kind=spiral`). Tables the settings leave out are made. Each assignment is
+/// `task.anchor=curve`). Tables the settings leave out are made. Each assignment is
 /// checked as it is made, so an error names the one at fault, e.g. `--set arm.mases=[1]:
 /// unknown field `mases`, expected one of `lengths`, `masses`, …`.
 pub fn with_fields<T>(s: &T, assignments: &[String]) -> Result<T, SimError>
