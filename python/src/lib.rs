@@ -375,12 +375,7 @@ fn fields(key: &str, preset: Option<&str>, config: Option<&str>) -> PyResult<Vec
     use bernstein::sim::task::{handwriting_presets as hw, presets};
     let own = key != "run" && registry::find(key).is_some_and(|e| e.mode.own_settings());
     let paths = if own {
-        let s = match (config, preset) {
-            (Some(path), _) => hw::from_file(std::path::Path::new(path)),
-            (None, Some(name)) => hw::builtin(name),
-            (None, None) => Ok(hw::default_settings()),
-        }
-        .map_err(value_error)?;
+        let s = hw::load(preset, config.map(std::path::Path::new)).map_err(value_error)?;
         hw::field_paths(&s)
     } else {
         let s = SettingsArgs {

@@ -131,11 +131,7 @@ impl FromArgMatches for HandwritingCli {
         let opts = HandwritingOptions::from_arg_matches(m)?;
         let preset: Option<String> = common(m, "preset");
         let config: Option<PathBuf> = common(m, "config");
-        let mut s = match (config, preset) {
-            (Some(path), _) => hw_presets::from_file(&path).map_err(usage)?,
-            (None, Some(name)) => hw_presets::builtin(&name).map_err(usage)?,
-            (None, None) => hw_presets::default_settings(),
-        };
+        let mut s = hw_presets::load(preset.as_deref(), config.as_deref()).map_err(usage)?;
         let sets: Vec<String> = m
             .try_get_many::<String>("set")
             .ok()

@@ -84,16 +84,26 @@ pub fn from_file(path: &std::path::Path) -> Result<HandwritingSettings, SimError
 /// fields of `plant` and `noise`, which a preset leaves out when they are off.
 pub fn field_paths(s: &HandwritingSettings) -> Vec<String> {
     use crate::sim::task::reality as r;
-    let mut out = presets::field_paths(s);
-    for (table, fields) in [
-        ("plant", presets::field_paths(&r::PlantSettings::default())),
-        ("noise", presets::field_paths(&r::NoiseSettings::default())),
-    ] {
-        out.extend(fields.iter().map(|f| format!("{table}.{f}")));
+    presets::with_tables(
+        presets::field_paths(s),
+        [
+            ("plant", presets::field_paths(&r::PlantSettings::default())),
+            ("noise", presets::field_paths(&r::NoiseSettings::default())),
+        ],
+    )
+}
+
+/// The settings of the preset file `config`, else of the built-in preset `preset`, else
+/// the default preset.
+pub fn load(
+    preset: Option<&str>,
+    config: Option<&std::path::Path>,
+) -> Result<HandwritingSettings, SimError> {
+    match (config, preset) {
+        (Some(path), _) => from_file(path),
+        (None, Some(name)) => builtin(name),
+        (None, None) => Ok(default_settings()),
     }
-    out.sort();
-    out.dedup();
-    out
 }
 
 /// Writes settings as preset TOML.

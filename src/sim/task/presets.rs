@@ -101,6 +101,15 @@ where
         assignment: assignment.to_string(),
         message,
     };
+    // The settings of the table as it stands; an error names assignment `a`.
+    let read = |table: &toml::Table, a: &str| -> Result<T, SimError> {
+        toml::Value::Table(table.clone())
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                let message = e.message().split_whitespace().collect::<Vec<_>>();
+                fail(a, message.join(" "))
+            })
+    };
     let mut table = toml::Table::try_from(s).map_err(|e| fail("", format!("{e}")))?;
     let mut out = None;
     for a in assignments {
@@ -135,23 +144,9 @@ where
             })?;
         }
         at.insert(last.to_string(), value);
-        let parsed: T =
-            toml::Value::Table(table.clone())
-                .try_into()
-                .map_err(|e: toml::de::Error| {
-                    fail(
-                        a,
-                        e.message().split_whitespace().collect::<Vec<_>>().join(" "),
-                    )
-                })?;
-        out = Some(parsed);
+        out = Some(read(&table, a)?);
     }
-    match out {
-        Some(s) => Ok(s),
-        None => toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| fail("", e.to_string())),
-    }
+    out.map_or_else(|| read(&table, ""), Ok)
 }
 
 /// Every field [`with_fields`] can set in `s`: [`field_paths`] with the fields of the
@@ -160,23 +155,33 @@ where
 pub fn settings_field_paths(s: &Settings) -> Vec<String> {
     use crate::sim::mechanics::gravity::GravitySettings;
     use crate::sim::task::reality as r;
-    let mut out = field_paths(s);
-    let optional = [
-        ("gravity", field_paths(&GravitySettings::default())),
-        ("plant", field_paths(&r::PlantSettings::default())),
-        ("noise", field_paths(&r::NoiseSettings::default())),
-        (
-            "disturbance",
-            field_paths(&r::DisturbanceSettings::default()),
-        ),
-        ("learning", field_paths(&r::LearningSettings::default())),
-    ];
-    for (table, fields) in optional {
-        out.extend(fields.iter().map(|f| format!("{table}.{f}")));
+    with_tables(
+        field_paths(s),
+        [
+            ("gravity", field_paths(&GravitySettings::default())),
+            ("plant", field_paths(&r::PlantSettings::default())),
+            ("noise", field_paths(&r::NoiseSettings::default())),
+            (
+                "disturbance",
+                field_paths(&r::DisturbanceSettings::default()),
+            ),
+            ("learning", field_paths(&r::LearningSettings::default())),
+        ],
+    )
+}
+
+/// `paths` with the fields of each (table, its fields) under the table's name, sorted and
+/// once each.
+pub fn with_tables<const N: usize>(
+    mut paths: Vec<String>,
+    tables: [(&str, Vec<String>); N],
+) -> Vec<String> {
+    for (table, fields) in tables {
+        paths.extend(fields.iter().map(|f| format!("{table}.{f}")));
     }
-    out.sort();
-    out.dedup();
-    out
+    paths.sort();
+    paths.dedup();
+    paths
 }
 
 /// The dotted paths of `s`'s fields as its preset file has them (`arm.masses`,
