@@ -1,4 +1,4 @@
-//! The eframe application: a mode picker over the modes of [`crate::registry`], and the
+//! The eframe application: a mode picker over the modes of [`crate::experiments::registry`], and the
 //! shown mode's panels — its controls on the left, its canvas in the middle, its plots
 //! below it, its status at the bottom — laid out once for every mode.
 //!
@@ -38,7 +38,7 @@ use std::any::Any;
 use std::time::Duration;
 
 use crate::experiments::DynMode;
-use crate::registry;
+use crate::experiments::registry;
 use crate::render;
 use crate::sim::{Settings, task::presets};
 use crate::ui;
@@ -163,8 +163,8 @@ impl BernsteinApp {
         // a gain of 1e308 would not be learnt and would stretch the panel.
         let clamped = crate::app::modes::learning::gains::accept_all(&mut init.settings);
         init.notes.extend(clamped);
-        let views: Vec<Box<dyn ModeView>> = registry::modes()
-            .map(|e| (e.view)(&init.settings, init.threaded))
+        let views: Vec<Box<dyn ModeView>> = crate::app::modes::views()
+            .map(|v| (v.make)(&init.settings, init.threaded))
             .collect();
         let current = views
             .iter()

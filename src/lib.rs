@@ -25,7 +25,8 @@ pub mod experiments;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod output;
 pub mod palette;
-pub mod registry;
+/// The registry of modes, in the experiment layer (`experiments::registry`).
+pub use experiments::registry;
 pub mod sim;
 pub mod urlcurve;
 pub mod urlstate;

@@ -480,4 +480,16 @@ mod tests {
         }
         assert_eq!(percent_decode("a%20b%2Cc"), "a b,c");
     }
+
+    #[test]
+    fn the_test_only_mode_rides_in_the_link() {
+        use crate::experiments::{dummy::Dummy, registry};
+        let key = Dummy::KEY_STR;
+        let frag = with_mode(to_fragment(&crate::sim::task::presets::paper()), Some(key));
+        let parsed = mode_key(&frag);
+        assert_eq!(
+            parsed.as_deref().and_then(registry::find).map(|m| m.key()),
+            Some(key)
+        );
+    }
 }

@@ -20,7 +20,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::app::page::{mark, now_ms};
 use crate::app::{AppInit, BernsteinApp};
-use crate::registry;
+use crate::experiments::registry;
 use crate::urlstate;
 
 fn document() -> Option<web_sys::Document> {
@@ -106,7 +106,7 @@ pub fn start() {
     let hash = location.hash().unwrap_or_default();
     let (settings, mut notes) = urlstate::from_fragment(&hash);
     let mode = match urlstate::mode_key(&hash) {
-        Some(k) => registry::find(&k).map(|e| e.mode.key()).or_else(|| {
+        Some(k) => registry::find(&k).map(|m| m.key()).or_else(|| {
             notes.push(format!(
                 "unknown mode `{k}` in the link (known: {}); showing the learning experiment",
                 registry::keys().join(", ")

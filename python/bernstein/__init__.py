@@ -229,13 +229,13 @@ def run(
     """
     argv = _argv("run", {"preset": preset, "config": config, "trials": trials, **overrides})
     try:
-        doc, arrays = _core.run(argv, series, progress)
+        out = _core.run(argv, series, progress)
     except KeyboardInterrupt as e:
         # The trials that finished, as the command line keeps them.
         if getattr(e, "partial", None) is not None:
-            e.partial = Run(*e.partial)
+            e.partial = Run(**e.partial)
         raise
-    return Run(doc, arrays)
+    return Run(**out)
 
 
 class Result:
@@ -286,8 +286,8 @@ class Sweep(Result):
     ``y_name`` their parameters; ``final_rms`` [m], ``trials_to`` and ``v_err`` [N] as 2-D
     arrays of shape (len(y), len(x)) (NaN where a cell has none)."""
 
-    def __init__(self, *a: Any):
-        super().__init__(*a)
+    def __init__(self, *a: Any, **kw: Any):
+        super().__init__(*a, **kw)
         axes = self.json["axes"]
         self.x = np.array(axes["x"]["values"], dtype=float)
         self.y = np.array(axes["y"]["values"], dtype=float)
@@ -308,8 +308,8 @@ class Compare(Result):
     dict by key (``ilc``, ``pi2``, ``pibb``, ``model``) of dicts with ``rollouts`` and
     ``rms_median``, ``rms_q25``, ``rms_q75`` [m] as arrays, and the JSON's other fields."""
 
-    def __init__(self, *a: Any):
-        super().__init__(*a)
+    def __init__(self, *a: Any, **kw: Any):
+        super().__init__(*a, **kw)
         self.learners: Dict[str, Dict[str, Any]] = {}
         for l in self.json["learners"]:
             d = dict(l)
@@ -327,9 +327,9 @@ def _experiment(cls: type, key: str, preset: Optional[str], config: Optional[str
     except KeyboardInterrupt as e:
         # What finished (the gain map's cells), as the command line keeps it.
         if getattr(e, "partial", None) is not None:
-            e.partial = cls(key, *e.partial)
+            e.partial = cls(key, **e.partial)
         raise
-    return cls(key, *out)
+    return cls(key, **out)
 
 
 def reach(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Result:

@@ -4,14 +4,15 @@ from typing import Any, Callable, Dict, List, Optional, Tuple
 
 def run(
     argv: List[str], series: str, progress: Optional[Callable[[float], Any]] = None
-) -> Tuple[str, Dict[str, Any]]:
-    """A learning run: the JSON of ``bernstein run --json`` and a dict of numpy arrays."""
+) -> Dict[str, Any]:
+    """A learning run: ``doc``, the JSON of ``bernstein run --json``, and ``arrays``, a
+    dict of numpy arrays."""
 
 def experiment(
     key: str, argv: List[str], progress: Optional[Callable[[float], Any]] = None
-) -> Tuple[str, str, List[str], Optional[str], List[Tuple[str, str, Any]]]:
-    """An experiment of the registry: its JSON, summary, notes, failure and series
-    (name, unit, numpy array)."""
+) -> Dict[str, Any]:
+    """An experiment of the registry: ``doc`` (its JSON), ``summary``, ``notes``,
+    ``failure`` and ``series`` (a list of (name, unit, numpy array))."""
 
 def presets() -> List[str]:
     """The built-in presets' names."""

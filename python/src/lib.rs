@@ -4,6 +4,7 @@
 //! (KeyboardInterrupt) and reports progress to an optional callback; the results come
 //! back as the command line's JSON and, for learning runs, as numpy arrays.
 
+use std::convert::Infallible;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, mpsc};
 use std::time::Duration;
@@ -14,13 +15,12 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use bernstein::experiments::learning::doc::run_json;
+use bernstein::experiments::learning::run::{learn, setup_within_memory};
 use bernstein::experiments::settings_args::SettingsArgs;
 use bernstein::experiments::{Cancel, CliError};
 use bernstein::registry;
-use bernstein::sim::paper::gravity_report;
+use bernstein::sim::TrialRecord;
 use bernstein::sim::paper::ilc::check_trial_count;
-use bernstein::sim::{Session4, Setup, TrialRecord};
 
 /// The allocator of the command line, so that the numbers are its.
 #[global_allocator]
@@ -174,7 +174,7 @@ fn run<'py>(
     argv: Vec<String>,
     series: &str,
     progress: Option<&Bound<'py, PyAny>>,
-) -> PyResult<(String, Bound<'py, PyDict>)> {
+) -> PyResult<RunResult<'py>> {
     let keep = match series {
         "all" | "last" | "none" => series.to_string(),
         other => {
@@ -190,38 +190,23 @@ fn run<'py>(
     if let Some(t) = o.duration {
         settings.task.duration = t;
     }
-    let exp = Setup::<4>::new(&settings).map_err(value_error)?;
-    let ((session, records, stop), interrupted) =
-        interruptible(py, progress, move |cancel, progress| {
-            let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
-            let mut records = Vec::new();
-            let mut stop = None;
-            for k in 0..trials {
-                if cancel.is_cancelled() {
-                    stop = Some(format!("interrupted at trial {}", k + 1));
-                    break;
-                }
-                match session.step() {
-                    Ok(rec) => {
-                        if keep == "all" || (keep == "last" && k + 1 == trials) {
-                            records.push(rec);
-                        }
-                    }
-                    Err(e) => {
-                        stop = Some(e.to_string());
-                        break;
-                    }
-                }
-                progress((k + 1) as f64 / trials as f64);
+    let exp = setup_within_memory(&settings, (0, 0)).map_err(value_error)?;
+    let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
+        let mut kept = Vec::new();
+        let run = learn::<Infallible>(exp, trials, cancel, |_, rec| {
+            if keep == "all" || (keep == "last" && rec.trial == trials) {
+                kept.push(rec.clone());
             }
-            (session, records, stop)
-        })?;
+            progress(rec.trial as f64 / trials as f64);
+            Ok(())
+        });
+        (run, kept)
+    })?;
+    let (run, records) = run;
+    let gravity = run.gravity().map_err(value_error)?;
+    let doc = run.json(gravity.as_ref());
+    let session = &run.session;
     let exp = session.setup();
-    let gravity = match session.ideal() {
-        Ok(id) => gravity_report::report(exp, id).map_err(value_error)?,
-        Err(_) => None,
-    };
-    let doc = run_json(&session, gravity.as_ref(), stop.as_deref());
     let arrays = PyDict::new(py);
     arrays.set_item("t", PyArray1::from_vec(py, exp.times()))?;
     arrays.set_item("x_d", array2(py, &exp.target_path())?)?;
@@ -234,11 +219,22 @@ fn run<'py>(
         list.append(trial_dict(py, r)?)?;
     }
     arrays.set_item("trials", list)?;
-    let out = (doc.to_string(), arrays);
+    let out = RunResult {
+        doc: doc.to_string(),
+        arrays,
+    };
     match interrupted {
         None => Ok(out),
         Some(e) => Err(with_partial(py, e, out)?),
     }
+}
+
+/// What `run` returns to Python (a dict): the JSON of `bernstein run --json` and the
+/// arrays (`t`, `x_d`, `v_d`, `q_d`, `trials`).
+#[derive(IntoPyObject)]
+struct RunResult<'py> {
+    doc: String,
+    arrays: Bound<'py, PyDict>,
 }
 
 /// `e` with what finished before it as its attribute `partial`.
@@ -251,28 +247,33 @@ fn with_partial<'py>(
     Ok(e)
 }
 
-/// What an experiment's call gives back: its JSON, summary, notes, failure and series.
-type ExperimentOut = (
-    String,
-    String,
-    Vec<String>,
-    Option<String>,
-    Vec<(&'static str, &'static str, Vec<usize>, Vec<f64>)>,
-);
+/// One series of an experiment: its name, unit, shape and values (row-major).
+type Series = (&'static str, &'static str, Vec<usize>, Vec<f64>);
 
-/// What `experiment` returns to Python: its JSON, summary, notes, failure and series.
-type ExperimentResult<'py> = (
-    String,
-    String,
-    Vec<String>,
-    Option<String>,
-    Bound<'py, PyList>,
-);
+/// What an experiment's run gives back across the worker thread: its JSON, summary,
+/// notes, failure and series.
+struct ExperimentOut {
+    doc: String,
+    summary: String,
+    notes: Vec<String>,
+    failure: Option<String>,
+    series: Vec<Series>,
+}
+
+/// What `experiment` returns to Python (a dict of these names).
+#[derive(IntoPyObject)]
+struct ExperimentResult<'py> {
+    doc: String,
+    summary: String,
+    notes: Vec<String>,
+    failure: Option<String>,
+    series: Bound<'py, PyList>,
+}
 
 /// The series as (name, unit, numpy array of its shape).
 fn series_list<'py>(
     py: Python<'py>,
-    series: Vec<(&'static str, &'static str, Vec<usize>, Vec<f64>)>,
+    series: Vec<Series>,
 ) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
     for (name, unit, shape, values) in series {
@@ -294,44 +295,45 @@ fn experiment<'py>(
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<ExperimentResult<'py>> {
     let entry = registry::find(key)
-        .filter(|e| e.mode.cli_command().is_some())
+        .filter(|m| m.cli_command().is_some())
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
     let command = entry
         .mode
         .cli_command()
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
     let m = parse(SettingsArgs::augment_args(command), &argv)?;
-    let base = if entry.mode.own_settings() {
-        bernstein::sim::task::presets::paper()
-    } else {
-        SettingsArgs::from_arg_matches(&m)
-            .map_err(value_error)?
-            .load()
-            .map_err(value_error)?
-    };
+    let base = SettingsArgs::from_arg_matches(&m)
+        .map_err(value_error)?
+        .base_for(entry.own_settings())
+        .map_err(value_error)?;
     // What crosses back from the worker: the report's parts (the files' writers stay),
     // or why there is none (`None`: cancelled).
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut p = |f: f64| progress(f);
-        match entry.mode.run_cli(&base, &m, &mut p, cancel) {
-            Ok(run) => Ok::<ExperimentOut, Option<String>>((
-                run.report.json.to_string(),
-                run.report.summary,
-                run.report.notes,
-                run.failure,
-                run.series
+        match entry.run_cli(&base, &m, &mut p, cancel) {
+            Ok(run) => Ok::<ExperimentOut, Option<String>>(ExperimentOut {
+                doc: run.report.json.to_string(),
+                summary: run.report.summary,
+                notes: run.report.notes,
+                failure: run.failure,
+                series: run
+                    .series
                     .into_iter()
                     .map(|s| (s.name, s.unit, s.shape, s.values))
                     .collect(),
-            )),
+            }),
             Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) => Err(None),
             Err(e) => Err(Some(format!("{e:#}"))),
         }
     })?;
     let out = match run {
-        Ok((json, summary, notes, failure, series)) => {
-            (json, summary, notes, failure, series_list(py, series)?)
-        }
+        Ok(o) => ExperimentResult {
+            doc: o.doc,
+            summary: o.summary,
+            notes: o.notes,
+            failure: o.failure,
+            series: series_list(py, o.series)?,
+        },
         Err(None) => {
             return Err(interrupted.unwrap_or_else(|| PyRuntimeError::new_err("cancelled")));
         }
@@ -352,7 +354,7 @@ fn command_of(key: &str) -> PyResult<clap::Command> {
         return Ok(RunOptions::augment_args(clap::Command::new("run")));
     }
     registry::find(key)
-        .and_then(|e| e.mode.cli_command())
+        .and_then(|m| m.cli_command())
         .map(SettingsArgs::augment_args)
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))
 }
@@ -372,22 +374,14 @@ fn options(key: &str) -> PyResult<Vec<String>> {
 #[pyfunction]
 #[pyo3(signature = (key, preset=None, config=None))]
 fn fields(key: &str, preset: Option<&str>, config: Option<&str>) -> PyResult<Vec<String>> {
-    use bernstein::sim::task::{handwriting_presets as hw, presets};
-    let own = key != "run" && registry::find(key).is_some_and(|e| e.mode.own_settings());
-    let paths = if own {
-        let s = hw::load(preset, config.map(std::path::Path::new)).map_err(value_error)?;
-        hw::field_paths(&s)
-    } else {
-        let s = SettingsArgs {
-            preset: preset.map(str::to_string),
-            config: config.map(Into::into),
-            ..SettingsArgs::default()
-        }
-        .load()
-        .map_err(value_error)?;
-        presets::settings_field_paths(&s)
-    };
-    Ok(paths)
+    let own = key != "run" && registry::find(key).is_some_and(|m| m.own_settings());
+    SettingsArgs {
+        preset: preset.map(str::to_string),
+        config: config.map(Into::into),
+        ..SettingsArgs::default()
+    }
+    .field_paths(own)
+    .map_err(value_error)
 }
 
 /// The built-in presets' names.
@@ -400,8 +394,8 @@ fn presets() -> Vec<&'static str> {
 #[pyfunction]
 fn experiments() -> Vec<(&'static str, &'static str, &'static str)> {
     registry::modes()
-        .filter(|e| e.mode.cli_command().is_some())
-        .map(|e| (e.mode.key(), e.mode.label(), e.mode.blurb()))
+        .filter(|m| m.cli_command().is_some())
+        .map(|m| (m.key(), m.label(), m.blurb()))
         .collect()
 }
 

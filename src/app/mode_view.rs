@@ -1,6 +1,6 @@
 //! What the shared frame asks of every mode's view ([`ModeView`]): its panel, canvas,
 //! plots, status and exports, and how a view is made ([`MakeView`], one per line of
-//! `crate::registry::MODES`). The view of a job mode is [`crate::app::job_view::JobView`].
+//! `crate::app::modes::VIEWS`). The view of a job mode is [`crate::app::job_view::JobView`].
 
 use std::any::Any;
 use std::sync::Arc;
@@ -158,6 +158,6 @@ pub struct FigureExport {
     pub file: String,
 }
 
-/// How a mode's view is made (see `crate::registry::ModeEntry`): from the learning
+/// How a mode's view is made (see `crate::app::modes::VIEWS`): from the learning
 /// settings; `threaded`: its runner on a thread.
 pub type MakeView = fn(&Settings, bool) -> Box<dyn ModeView>;

@@ -85,7 +85,7 @@ pub fn app(a: &AppArgs) -> Result<()> {
         bernstein::output::check_file("--screenshot", p, &["png"])
             .context("cannot write the screenshot")?;
     }
-    let Some(mode) = registry::find(&a.mode).map(|e| e.mode.key()) else {
+    let Some(mode) = registry::find(&a.mode).map(|m| m.key()) else {
         bail!(
             "--mode: no mode `{}` (known: {})",
             a.mode,

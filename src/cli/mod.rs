@@ -85,9 +85,9 @@ fn values_may_start_with_a_hyphen(cmd: clap::Command) -> clap::Command {
 pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
     use clap::FromArgMatches;
     if let Some((name, sub)) = matches.subcommand()
-        && let Some(entry) = bernstein::registry::find(name)
+        && let Some(mode) = bernstein::registry::find(name)
     {
-        return modes::run(entry, sub);
+        return modes::run(mode, sub);
     }
     let cli = Cli::from_arg_matches(matches).map_err(|e| anyhow::anyhow!(e.to_string()))?;
     match cli.command {

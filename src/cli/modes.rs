@@ -14,7 +14,8 @@ use clap::{Arg, ArgMatches, Args, FromArgMatches};
 
 use bernstein::experiments::{self, Cancel};
 use bernstein::output;
-use bernstein::registry::{self, ModeEntry};
+use bernstein::experiments::DynMode;
+use bernstein::registry;
 
 use super::settings::SettingsArgs;
 
@@ -38,8 +39,8 @@ pub fn subcommands() -> Vec<clap::Command> {
     })
 }
 
-/// Runs the mode of `entry` on the command line `m`.
-pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
+/// Runs `mode` on the command line `m`.
+pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
     let json = m.get_one::<String>("json").cloned();
     // The output path is checked before the work.
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
@@ -75,17 +76,13 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
         None => None,
     };
     // A mode with settings of its own (handwriting) reads `--preset` / `--config` itself.
-    let base = if entry.mode.own_settings() {
-        bernstein::sim::task::presets::paper()
-    } else {
-        SettingsArgs::from_arg_matches(m)?.load()?
-    };
+    let base = SettingsArgs::from_arg_matches(m)?.base_for(mode.own_settings())?;
     // Ctrl-C or SIGTERM stops the run between slices; a mode with partial results (the
     // gain map) still writes what had finished.
     let cancel = Cancel::from_flag(super::run::interrupt_flag());
     let bar = super::run::progress_bar(1000, "{prefix} {bar:30} {percent:>3} %  eta {eta}");
-    bar.set_prefix(entry.mode.key());
-    let run = entry.mode.run_cli(
+    bar.set_prefix(mode.key());
+    let run = mode.run_cli(
         &base,
         m,
         &mut |f| bar.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64),
@@ -94,7 +91,7 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
     bar.finish_and_clear();
     let run = match run {
         Err(experiments::CliError::Run(experiments::RunError::Cancelled)) => {
-            anyhow::bail!("{}: interrupted; nothing was written", entry.mode.key())
+            anyhow::bail!("{}: interrupted; nothing was written", mode.key())
         }
         r => r?,
     };
@@ -145,7 +142,7 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
         std::process::exit(130);
     }
     if let Some(f) = &run.failure {
-        anyhow::bail!("{}: {f} (what had finished is written)", entry.mode.key());
+        anyhow::bail!("{}: {f} (what had finished is written)", mode.key());
     }
     Ok(())
 }

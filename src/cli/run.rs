@@ -1,30 +1,32 @@
 //! `bernstein run`: learning trials headless.
 //!
-//! The run streams: every trial's metrics are kept, its time series only as long as the
-//! CSV of that trial takes to write, so memory does not grow with the trial count. The
-//! outputs are checked before the work starts and written atomically ([`output`]); Ctrl-C
-//! or SIGTERM stops after the trial in progress and writes what finished.
+//! The trials run in the experiment layer's learning run
+//! ([`bernstein::experiments::learning::run`], as the Python package's do), streamed:
+//! every trial's CSV is written as the trial finishes. The outputs are checked before the
+//! work starts and written atomically ([`output`]); Ctrl-C or SIGTERM stops after the
+//! trial in progress and writes what finished.
 
 use super::stdout;
 use std::fmt::Write as _;
 use std::io::{self, IsTerminal as _};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use bernstein::experiments::Cancel;
 use bernstein::experiments::learning::csv::{
     IDEAL_FILE, is_run_file, trial_file, write_ideal_csv, write_trial_csv,
 };
-use bernstein::experiments::learning::doc::run_json;
+use bernstein::experiments::learning::run::{Stop, learn, setup_within_memory};
 use bernstein::output::{self, CsvDir, short_numbers};
 use bernstein::sim::mechanics::gravity;
-use bernstein::sim::paper::gravity_report::{self, GravityReport};
+use bernstein::sim::paper::gravity_report::GravityReport;
 use bernstein::sim::paper::ilc::check_trial_count;
-use bernstein::sim::{PAPER_DOF, Session4, Settings, Setup, SimError, TrialMetrics};
+use bernstein::sim::{Settings, TrialMetrics};
 
 use super::curve_args::CurveArgs;
 use super::settings::SettingsArgs;
@@ -47,42 +49,6 @@ pub struct RunArgs {
     /// Replace the files of an earlier run found in the --csv directory.
     #[arg(long, requires = "csv")]
     pub force: bool,
-}
-
-/// Most memory a run may need; settings that need more are refused before the work.
-pub const MEMORY_LIMIT: u64 = 1 << 30;
-
-/// Memory a streamed run of `steps` time steps needs at its peak [bytes], from the sizes of
-/// what is alive at once, per sample: the target at whole and half steps (2 × 48 B), the
-/// ideal solution (152 B), three trial records (the first, the latest and the one being
-/// computed, 3 × 136 B) and two copies of the learned signal (2 × 16 B); 10 % more for
-/// the allocator, and 16 MiB for the program.
-pub fn memory_needed(steps: usize) -> u64 {
-    let per_sample = 2 * 48 + 152 + 3 * 136 + 2 * 16;
-    (16 << 20) + (steps as u64 + 1) * per_sample * 11 / 10
-}
-
-/// The experiment of `settings`, refused when a run of it would need more than
-/// [`MEMORY_LIMIT`]: [`memory_needed`] and, on top, `extra.0` bytes and `extra.1` bytes
-/// per time sample.
-pub fn experiment_within_memory(
-    settings: &Settings,
-    extra: (u64, u64),
-) -> Result<Setup<PAPER_DOF>> {
-    let exp = Setup::<PAPER_DOF>::new(settings)?;
-    let need = memory_needed(exp.steps) + extra.0 + (exp.steps as u64 + 1) * extra.1;
-    if need > MEMORY_LIMIT {
-        bail!(
-            "`task.dt` = {}: {} steps over {} s need about {:.1} GB of memory, more than the \
-             {} GB allowed; choose a larger dt (--dt) or a shorter task.duration",
-            short_numbers(&settings.task.dt.to_string()),
-            exp.steps,
-            exp.duration(),
-            need as f64 / 1e9,
-            MEMORY_LIMIT >> 30
-        );
-    }
-    Ok(exp)
 }
 
 /// A note when `--compensation` is given but there is no gravity to compensate.
@@ -195,13 +161,6 @@ fn gravity_lines(g: &GravityReport) -> String {
     )
 }
 
-/// Why the trials stopped before the last one.
-enum Stop {
-    Failed(SimError),
-    Interrupted,
-    Output(output::OutputError),
-}
-
 pub fn run(a: &RunArgs) -> Result<()> {
     run_checked(a).map_err(|e| anyhow!(short_numbers(&format!("{e:#}"))))
 }
@@ -219,39 +178,23 @@ fn run_checked(a: &RunArgs) -> Result<()> {
         None => None,
     };
     note_settings(&a.settings, &settings);
-    let exp = experiment_within_memory(&settings, (0, 0))?;
-    let interrupted = interrupt_flag();
-    // The first and the latest record stay (the fewest a session keeps); CSVs are written
-    // from the record each step returns.
-    let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
+    let exp = setup_within_memory(&settings, (0, 0))?;
+    let cancel = Cancel::from_flag(interrupt_flag());
     if let Some(c) = &csv {
         c.create()?;
     }
     let bar = progress(a.trials);
-    let mut stop = None;
-    for _ in 0..a.trials {
-        if interrupted.load(Ordering::SeqCst) {
-            stop = Some(Stop::Interrupted);
-            break;
-        }
-        let rec = match session.step() {
-            Ok(rec) => rec,
-            Err(e) => {
-                stop = Some(Stop::Failed(e));
-                break;
-            }
-        };
+    // CSVs are written from the record each trial returns.
+    let mut run = learn(exp, a.trials, &cancel, |exp, rec| {
         bar.inc(1);
         bar.set_message(format!("rms|dx| {:.3} mm", rec.metrics.rms_pos_err * 1e3));
-        if let Some(c) = csv.as_mut() {
-            let exp = session.setup();
-            if let Err(e) = c.write(&trial_file(rec.trial), |w| write_trial_csv(w, exp, &rec)) {
-                stop = Some(Stop::Output(e));
-                break;
-            }
+        match csv.as_mut() {
+            Some(c) => c.write(&trial_file(rec.trial), |w| write_trial_csv(w, exp, rec)),
+            None => Ok(()),
         }
-    }
+    });
     bar.finish_and_clear();
+    let session = &run.session;
     let exp = session.setup();
     let out = table(session.metrics());
     if to_stdout {
@@ -261,18 +204,15 @@ fn run_checked(a: &RunArgs) -> Result<()> {
     }
     let ideal = session.ideal().ok();
     if let Some(mut c) = csv.take() {
-        let written = match (&stop, ideal) {
+        let written = match (&run.stop, ideal) {
             (Some(Stop::Output(_)), _) | (_, None) => Ok(()),
             (_, Some(id)) => c.write(IDEAL_FILE, |w| write_ideal_csv(w, exp, id)),
         };
         if let Err(e) = written.and_then(|()| c.finish()) {
-            stop.get_or_insert(Stop::Output(e));
+            run.stop.get_or_insert(Stop::Output(e));
         }
     }
-    let gravity = match ideal {
-        Some(id) => gravity_report::report(exp, id)?,
-        None => None,
-    };
+    let gravity = run.gravity()?;
     if let Some(g) = &gravity {
         let text = gravity_lines(g);
         if to_stdout {
@@ -281,21 +221,15 @@ fn run_checked(a: &RunArgs) -> Result<()> {
             stdout::print(&text)?;
         }
     }
-    let done = session.trial_count();
-    let stop_text = stop.as_ref().map(|s| match s {
-        Stop::Failed(e) => e.to_string(),
-        Stop::Interrupted => format!("interrupted at trial {}", done + 1),
-        Stop::Output(e) => e.to_string(),
-    });
     if a.json.is_some() {
-        let doc = run_json(&session, gravity.as_ref(), stop_text.as_deref());
-        let text = serde_json::to_string_pretty(&doc)?;
+        let text = serde_json::to_string_pretty(&run.json(gravity.as_ref()))?;
         match json_path {
             None => stdout::println(&text)?,
             Some(p) => output::write_text("--json", p, &(text + "\n"))?,
         }
     }
-    match stop {
+    let done = run.done();
+    match run.stop {
         Some(Stop::Failed(e)) => Err(e).context(format!(
             "trial {} failed ({done} trials finished)",
             done + 1
@@ -305,7 +239,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
             done + 1
         ),
         Some(Stop::Output(e)) => Err(e).context(format!("stopped after {done} trials")),
-        None => match session.ideal() {
+        None => match run.session.ideal() {
             Err(e) => bail!(
                 "no ideal signal, so no error against it ({e}); {} written",
                 if done == 1 {
@@ -337,12 +271,5 @@ mod tests {
             assert!(!is_run_file(name), "{name}");
         }
         assert!(is_run_file(&trial_file(7)));
-    }
-
-    #[test]
-    fn the_memory_estimate_allows_the_presets_and_refuses_the_finest_steps() {
-        assert!(memory_needed(2_000) < 20 << 20);
-        assert!(memory_needed(1_000_000) < MEMORY_LIMIT);
-        assert!(memory_needed(2_000_000) > MEMORY_LIMIT);
     }
 }

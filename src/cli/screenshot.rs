@@ -20,7 +20,8 @@ use bernstein::render::OffscreenRenderer;
 use bernstein::sim::Session4;
 use bernstein::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 
-use super::run::{experiment_within_memory, note_settings};
+use super::run::note_settings;
+use bernstein::experiments::learning::run::setup_within_memory;
 use super::settings::SettingsArgs;
 
 #[derive(Debug, Args)]
@@ -78,7 +79,7 @@ fn screenshot_checked(a: &ScreenshotArgs) -> Result<()> {
         show_ideal: a.ideal,
         ..ViewOptions::default()
     };
-    let exp = experiment_within_memory(&settings, drawing_memory(&opts))?;
+    let exp = setup_within_memory(&settings, drawing_memory(&opts))?;
     if let Some(t) = a.time.filter(|t| *t > exp.duration()) {
         bail!(
             "--time {t} s is after the end of a trial (T = {} s)",

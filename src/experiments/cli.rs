@@ -1,5 +1,5 @@
 //! The small parsers the modes' command-line options share (their subcommands are
-//! `crate::registry::subcommands`).
+//! `crate::experiments::registry::subcommands`).
 
 /// Parses "X,Y" [m].
 pub fn parse_pair(s: &str) -> Result<[f64; 2], String> {

@@ -1,6 +1,6 @@
 //! The experiment layer: one [`JobMode`] (or, for learning, one [`DynMode`]) per
 //! experiment of the paper, each in its own folder, all listed once in
-//! `crate::registry`. No egui, wgpu or web crate is used here (a test guards it): the
+//! [`registry`]. No egui, wgpu or web crate is used here (a test guards it): the
 //! CLI, the app, the link and the tests all read the same definitions.
 //!
 //! An experiment has a key (`reach`, used in links, `--mode` and as its CLI command), a
@@ -31,11 +31,12 @@
 pub mod bench;
 pub mod cli;
 pub mod clock;
+pub mod registry;
 pub mod runner;
 pub mod settings_args;
 mod steps;
 
-// The modes' folders, each registered in `crate::registry::MODES`.
+// The modes' folders, each registered in `registry::MODES`.
 pub mod compare;
 pub mod contrast;
 #[cfg(test)]

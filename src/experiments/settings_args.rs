@@ -184,4 +184,34 @@ impl SettingsArgs {
         self.reality.apply(&mut s)?;
         Ok(s)
     }
+
+    /// The settings a mode's command starts from: the learning settings of these options
+    /// ([`SettingsArgs::load`]), or, for a mode with settings of its own (`own_settings`:
+    /// handwriting reads `--preset` / `--config` itself), the paper's, which it does not
+    /// read. The one place that chooses, for the command line and the Python package.
+    pub fn base_for(&self, own_settings: bool) -> Result<Settings> {
+        if own_settings {
+            Ok(presets::paper())
+        } else {
+            self.load()
+        }
+    }
+
+    /// The dotted paths of the fields that `--set FIELD=VALUE` sets in the settings a mode
+    /// reads: its own (`own_settings`, the handwriting preset of `--preset` / `--config`)
+    /// or the learning settings of the preset (the options other than these two are not
+    /// applied: they do not add fields).
+    pub fn field_paths(&self, own_settings: bool) -> Result<Vec<String>> {
+        if own_settings {
+            use crate::sim::task::handwriting_presets as hw;
+            let s = hw::load(self.preset.as_deref(), self.config.as_deref())?;
+            return Ok(hw::field_paths(&s));
+        }
+        let only_source = SettingsArgs {
+            preset: self.preset.clone(),
+            config: self.config.clone(),
+            ..SettingsArgs::default()
+        };
+        Ok(presets::settings_field_paths(&only_source.load()?))
+    }
 }

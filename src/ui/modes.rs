@@ -1,4 +1,4 @@
-//! The mode picker (the modes of [`crate::registry`]) and the small widgets the modes'
+//! The mode picker (the modes of [`crate::experiments::registry`]) and the small widgets the modes'
 //! panels share: the rows of a summary grid.
 
 use egui::RichText;

@@ -17,9 +17,9 @@ fn each_registered_mode_canvas_from_its_defaults() {
     let settings = presets::paper();
     let viewport = UVec2::new(960, 540);
     let mut failures = Vec::new();
-    for entry in registry::modes() {
+    for entry in bernstein::app::modes::views() {
         let key = entry.mode.key();
-        let view = (entry.view)(&settings, false);
+        let view = (entry.make)(&settings, false);
         let scene = view
             .default_scene(&settings, viewport)
             .unwrap_or_else(|e| panic!("{key}: {e}"));
@@ -56,7 +56,7 @@ fn every_mode_snapshot_is_of_a_registered_mode() {
         .collect();
     found.sort();
     let mut keys: Vec<String> = registry::modes()
-        .map(|e| e.mode.key().to_string())
+        .map(|m| m.key().to_string())
         .collect();
     keys.sort();
     assert_eq!(

@@ -483,7 +483,7 @@ impl ExportUi {
         if settings.clicked() {
             asked = Some(Export::Settings);
         }
-        if view.mode().key() == crate::registry::default_key() {
+        if view.mode().key() == crate::experiments::registry::default_key() {
             ui.separator();
             let recording = self.gif.is_some();
             let record = ui

@@ -1,6 +1,11 @@
-//! The app side of every mode, one file or folder per line of `crate::registry::MODES`:
-//! its `JobModeView` (panel, summary, plots, scene, legend, what a canvas click means) or,
-//! for Learning (α), its whole view.
+//! The app side of every mode, one file or folder per mode of the registry
+//! (`crate::experiments::registry::MODES`): its `JobModeView` (panel, summary, plots,
+//! scene, legend, what a canvas click means) or, for Learning (α), its whole view; and
+//! [`VIEWS`], the app's table of views, which a test checks against the registry.
+
+use crate::app::job_view::new_view;
+use crate::app::mode_view::MakeView;
+use crate::experiments::{self, DynMode, registry};
 
 pub mod compare;
 pub mod contrast;
@@ -12,3 +17,93 @@ pub mod learning;
 pub mod reach;
 pub mod sweep;
 pub mod variability;
+
+/// A mode of the registry and how its view is made.
+pub struct ViewEntry {
+    pub mode: &'static dyn DynMode,
+    pub make: MakeView,
+}
+
+/// The view of every mode of the registry, in the registry's order.
+pub static VIEWS: &[ViewEntry] = &[
+    ViewEntry {
+        mode: &experiments::learning::Learning,
+        make: learning::new_view,
+    },
+    ViewEntry {
+        mode: &experiments::reach::Reach,
+        make: new_view::<experiments::reach::Reach>,
+    },
+    ViewEntry {
+        mode: &experiments::geodesic::Geodesic,
+        make: new_view::<experiments::geodesic::Geodesic>,
+    },
+    ViewEntry {
+        mode: &experiments::variability::Variability,
+        make: new_view::<experiments::variability::Variability>,
+    },
+    ViewEntry {
+        mode: &experiments::contrast::Contrast,
+        make: new_view::<experiments::contrast::Contrast>,
+    },
+    ViewEntry {
+        mode: &experiments::compare::Compare,
+        make: new_view::<experiments::compare::Compare>,
+    },
+    ViewEntry {
+        mode: &experiments::handwriting::Handwriting,
+        make: new_view::<experiments::handwriting::Handwriting>,
+    },
+    ViewEntry {
+        mode: &experiments::sweep::Sweep,
+        make: new_view::<experiments::sweep::Sweep>,
+    },
+];
+
+/// The view of the test-only mode (`registry::TEST_MODES`).
+#[cfg(test)]
+static TEST_VIEWS: &[ViewEntry] = &[ViewEntry {
+    mode: &experiments::dummy::Dummy,
+    make: new_view::<experiments::dummy::Dummy>,
+}];
+
+/// The views of every registered mode, in registry order (with, in the crate's own unit
+/// tests, the test-only ones).
+pub fn views() -> impl Iterator<Item = &'static ViewEntry> {
+    #[cfg(test)]
+    let extra = TEST_VIEWS;
+    #[cfg(not(test))]
+    let extra: &[ViewEntry] = &[];
+    VIEWS.iter().chain(extra)
+}
+
+/// The view of the mode `key`.
+pub fn view_of(key: &str) -> Option<MakeView> {
+    views().find(|v| v.mode.key() == key).map(|v| v.make)
+}
+
+/// The keys of [`views`], in order (they are the registry's: see the tests).
+pub fn view_keys() -> Vec<&'static str> {
+    views().map(|v| v.mode.key()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_views_are_the_registrys_modes_in_its_order() {
+        assert_eq!(view_keys(), registry::keys());
+    }
+
+    #[test]
+    fn every_file_or_folder_here_is_a_registered_mode() {
+        let mut keys: Vec<String> = registry::keys().iter().map(|k| k.to_string()).collect();
+        keys.sort();
+        assert_eq!(
+            registry::source_entries("src/app/modes", false),
+            keys,
+            "the files and folders under src/app/modes/ and the keys of the registry"
+        );
+    }
+}

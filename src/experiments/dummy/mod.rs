@@ -1,4 +1,4 @@
-//! A test-only mode: registered under `#[cfg(test)]` (`crate::registry`) to show that a new mode shows
+//! A test-only mode: registered under `#[cfg(test)]` (`crate::experiments::registry`) to show that a new mode shows
 //! up in the picker, the link parser and the CLI without any of them being touched.
 
 use clap::Args;

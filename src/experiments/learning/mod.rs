@@ -6,6 +6,7 @@
 pub mod csv;
 pub mod doc;
 pub mod engine;
+pub mod run;
 pub mod tour;
 pub use engine::{Command, Event, LearningEngine, LearningRunner};
 
