@@ -216,6 +216,22 @@ def test_presets_and_experiments_are_listed():
     assert {"reach", "sweep", "compare", "handwriting"} <= set(keys)
 
 
+def test_every_experiment_of_the_registry_has_its_function():
+    # A mode added to the registry with a command needs `bernstein.<key>`: exported, with
+    # a docstring naming its command and the signature every experiment's function has.
+    import inspect
+
+    for key, label, _ in bernstein.experiments():
+        f = getattr(bernstein, key, None)
+        assert callable(f), f"bernstein.{key} is missing (the registry has {label})"
+        assert key in bernstein.__all__, key
+        assert f.__doc__ and f"bernstein {key}" in f.__doc__, key
+        params = inspect.signature(f).parameters
+        assert list(params)[:3] == ["preset", "config", "progress"], (key, list(params))
+        assert any(p.kind is p.VAR_KEYWORD for p in params.values()), key
+        assert inspect.signature(f).return_annotation in ("Result", "Sweep", "Compare"), key
+
+
 def test_the_example_notebook_executes():
     import nbclient
     import nbformat

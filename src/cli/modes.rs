@@ -12,7 +12,7 @@ use std::path::Path;
 use anyhow::Result;
 use clap::{Arg, ArgMatches, Args, FromArgMatches};
 
-use bernstein::experiments::{self, Cancel};
+use bernstein::experiments::{self, Cancel, CliOutputKind};
 use bernstein::output;
 use bernstein::experiments::DynMode;
 use bernstein::registry;
@@ -42,40 +42,28 @@ pub fn subcommands() -> Vec<clap::Command> {
 /// Runs `mode` on the command line `m`.
 pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
     let json = m.get_one::<String>("json").cloned();
-    // The output path is checked before the work.
-    if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
-        output::check_file("--json", Path::new(dest), &["json"])?;
-    }
-    // A mode's files (`--csv FILE`, `--png FILE`) and directory (`--csv DIR`), too, and
-    // no two of them the same file.
+    // The output paths are checked before the work: `--json` and the files and folders
+    // the mode's options name, no two of them the same file.
+    let json_file = json.as_deref().filter(|d| *d != "-").map(Path::new);
     let mut files: Vec<(&str, &Path)> = Vec::new();
-    if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
-        files.push(("--json", Path::new(dest)));
+    if let Some(dest) = json_file {
+        output::check_file("--json", dest, &["json"])?;
+        files.push(("--json", dest));
     }
-    for (id, option) in [("csv", "--csv"), ("png", "--png"), ("svg", "--svg")] {
-        if let Some(p) = m.try_get_one::<std::path::PathBuf>(id).ok().flatten() {
-            output::check_file(option, p, &[id])?;
-            files.push((option, p));
+    let outputs = mode.cli_outputs(m)?;
+    let mut csv_dir = None;
+    for o in &outputs {
+        match &o.kind {
+            CliOutputKind::File { extensions } => {
+                output::check_file(o.option, &o.path, extensions)?;
+                files.push((o.option, &o.path));
+            }
+            CliOutputKind::CsvDir { force, is_ours } => {
+                csv_dir = Some(output::CsvDir::check(o.option, &o.path, *force, *is_ours)?);
+            }
         }
     }
     output::check_distinct(&files)?;
-    let mut csv_dir = match m
-        .try_get_one::<std::path::PathBuf>("csv_dir")
-        .ok()
-        .flatten()
-    {
-        Some(dir) => {
-            let force = m.try_get_one::<bool>("force").ok().flatten() == Some(&true);
-            Some(output::CsvDir::check(
-                "--csv",
-                dir,
-                force,
-                bernstein::experiments::learning::csv::is_run_file,
-            )?)
-        }
-        None => None,
-    };
-    // A mode with settings of its own (handwriting) reads `--preset` / `--config` itself.
     let base = SettingsArgs::from_arg_matches(m)?.base_for(mode.own_settings())?;
     // Ctrl-C or SIGTERM stops the run between slices; a mode with partial results (the
     // gain map) still writes what had finished.
@@ -125,11 +113,10 @@ pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
                 c.write(name, |w| (f.write)(w))?;
             }
             experiments::OutputPath::File(path) => {
-                let option = match path.extension().and_then(|e| e.to_str()) {
-                    Some("png") => "--png",
-                    Some("csv") => "--csv",
-                    _ => "--out",
-                };
+                let option = outputs
+                    .iter()
+                    .find(|o| &o.path == path)
+                    .map_or("--out", |o| o.option);
                 output::write_file(option, path, |w| (f.write)(w))?;
             }
         }

@@ -49,7 +49,7 @@ pub mod sweep;
 pub mod variability;
 
 use std::fmt::Debug;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -211,8 +211,15 @@ pub trait JobMode: Send + Sync + 'static {
         Vec::new()
     }
 
-    /// The files a command line asks for besides the JSON (e.g. `--csv`, `--png`);
-    /// none by default.
+    /// The files and folders the command line's options name besides `--json` (`--csv
+    /// FILE`, `--png FILE`, `--csv DIR`), checked before the work starts; none by default.
+    /// [`JobMode::cli_files`] writes into them.
+    fn cli_outputs(&self, _cli: &Self::Cli) -> Vec<CliOutput> {
+        Vec::new()
+    }
+
+    /// The files a command line asks for besides the JSON (e.g. `--csv`, `--png`), at the
+    /// places [`JobMode::cli_outputs`] declared; none by default.
     fn cli_files(
         &self,
         _cli: &Self::Cli,
@@ -257,6 +264,39 @@ pub(crate) fn drive<O>(
             return r.map(|o| (o, false)).map_err(RunError::from);
         }
         progress(steps.progress());
+    }
+}
+
+/// A file or folder an option of a mode's command line names ([`JobMode::cli_outputs`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CliOutput {
+    /// The option, as the user typed it (`--png`).
+    pub option: &'static str,
+    pub path: PathBuf,
+    pub kind: CliOutputKind,
+}
+
+/// What an option's path is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CliOutputKind {
+    /// A file, with one of these extensions.
+    File { extensions: &'static [&'static str] },
+    /// A directory of CSV files (`--csv DIR`), whose files of an earlier run
+    /// (`is_ours`) are replaced only with `force`.
+    CsvDir {
+        force: bool,
+        is_ours: fn(&str) -> bool,
+    },
+}
+
+impl CliOutput {
+    /// `option` names the file `path`, of one of `extensions`.
+    pub fn file(option: &'static str, path: &Path, extensions: &'static [&'static str]) -> Self {
+        CliOutput {
+            option,
+            path: path.to_path_buf(),
+            kind: CliOutputKind::File { extensions },
+        }
     }
 }
 
@@ -345,6 +385,11 @@ pub trait DynMode: Send + Sync + 'static {
     /// Its CLI command, or `None` when the mode has a command of its own (learning:
     /// `run`).
     fn cli_command(&self) -> Option<clap::Command>;
+    /// The files and folders the command line `matches` names besides `--json`
+    /// ([`JobMode::cli_outputs`]), for the command line to check before the work.
+    fn cli_outputs(&self, _matches: &clap::ArgMatches) -> Result<Vec<CliOutput>, CliError> {
+        Ok(Vec::new())
+    }
     /// Runs the command line `matches` (of [`DynMode::cli_command`]) on `base`.
     fn run_cli(
         &'static self,
@@ -393,6 +438,11 @@ impl<M: JobMode> DynMode for M {
         // `about` after the options: clap's derive would put the doc comment of the
         // options' struct there.
         Some(<M::Cli as clap::Args>::augment_args(clap::Command::new(M::KEY)).about(M::ABOUT))
+    }
+
+    fn cli_outputs(&self, matches: &clap::ArgMatches) -> Result<Vec<CliOutput>, CliError> {
+        let cli = <M::Cli as clap::FromArgMatches>::from_arg_matches(matches)?;
+        Ok(JobMode::cli_outputs(self, &cli))
     }
 
     fn run_cli(

@@ -267,7 +267,8 @@ fn the_geodesic_endpoint_path_resembles_the_reaching_path() {
     let c = paths::compare_paths(&t.x, &run.x, 201);
     let dist = run.summary().distance;
     assert!(c.mean_distance < 0.1 * dist, "{c:?}");
-    assert!(c.max_distance >= c.mean_distance);
+    // Nowhere do they part by more than a fifth of the distance.
+    assert!(c.max_distance < 0.2 * dist, "{c:?}");
     assert!(c.straightness_a < 0.1 && c.straightness_b < 0.1, "{c:?}");
     let same = paths::compare_paths(&run.x, &run.x, 101);
     assert!(same.max_distance < 1e-15);

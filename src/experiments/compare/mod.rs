@@ -14,7 +14,7 @@ use std::sync::Arc;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
-use super::{JobMode, OutputFile, OutputPath, Report, Steps};
+use super::{CliOutput, JobMode, OutputFile, OutputPath, Report, Steps};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::paper::compare::{
     self, CompareResult, CompareRun, CompareSettings, CurvePoint, Learner, LearnerResult,
@@ -476,6 +476,21 @@ impl JobMode for Compare {
             summary,
             json,
         }
+    }
+
+    fn cli_outputs(&self, cli: &CompareCli) -> Vec<CliOutput> {
+        let file = |option, path: &Option<PathBuf>, extensions: &'static [&'static str]| {
+            path.as_deref()
+                .map(|p| CliOutput::file(option, p, extensions))
+        };
+        [
+            file("--csv", &cli.csv, &["csv"]),
+            file("--png", &cli.png, &["png"]),
+            file("--svg", &cli.svg, &["svg"]),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
     }
 
     fn cli_files(

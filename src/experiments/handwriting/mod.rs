@@ -21,8 +21,8 @@ use std::sync::Arc;
 
 use clap::{ArgMatches, Args, FromArgMatches};
 
-use super::learning::csv::{IDEAL_FILE, trial_file};
-use super::{JobMode, OutputFile, OutputPath, Report, Series, Steps};
+use super::learning::csv::{IDEAL_FILE, is_run_file, trial_file};
+use super::{CliOutput, CliOutputKind, JobMode, OutputFile, OutputPath, Report, Series, Steps};
 
 pub mod csv;
 use crate::sim::error::SimError;
@@ -108,6 +108,8 @@ pub struct HandwritingCli {
     pub trials: usize,
     /// `--csv DIR`.
     pub csv: Option<PathBuf>,
+    /// `--force`: replace the files of an earlier run in the `--csv` directory.
+    pub force: bool,
 }
 
 fn usage(e: impl std::fmt::Display) -> clap::Error {
@@ -203,6 +205,7 @@ impl FromArgMatches for HandwritingCli {
             settings: s,
             trials: opts.trials,
             csv: opts.csv,
+            force: opts.force,
         })
     }
 
@@ -405,6 +408,18 @@ impl JobMode for Handwriting {
         p: &HandwritingParams,
     ) -> Result<HandwritingOutcome, SimError> {
         compute(p)
+    }
+
+    fn cli_outputs(&self, cli: &HandwritingCli) -> Vec<CliOutput> {
+        let dir = cli.csv.as_ref().map(|dir| CliOutput {
+            option: "--csv",
+            path: dir.clone(),
+            kind: CliOutputKind::CsvDir {
+                force: cli.force,
+                is_ours: is_run_file,
+            },
+        });
+        dir.into_iter().collect()
     }
 
     fn cli_files(

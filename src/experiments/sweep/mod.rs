@@ -21,7 +21,7 @@ use std::sync::Arc;
 
 use clap::Args;
 
-use super::{JobMode, OutputFile, OutputPath, Report, Steps};
+use super::{CliOutput, JobMode, OutputFile, OutputPath, Report, Steps};
 use crate::sim::{Settings, SimError};
 use cell::Verdict;
 use grid::{Axis, Param, Scale, Shard, parse_axis, parse_shard};
@@ -195,6 +195,12 @@ impl JobMode for Sweep {
             summary: summary(o),
             json: serde_json::to_value(doc::SweepDoc::new(o)).unwrap_or(serde_json::Value::Null),
         }
+    }
+
+    fn cli_outputs(&self, cli: &SweepCli) -> Vec<CliOutput> {
+        let csv = cli.csv.as_deref().map(|p| CliOutput::file("--csv", p, &["csv"]));
+        let png = cli.png.as_deref().map(|p| CliOutput::file("--png", p, &["png"]));
+        csv.into_iter().chain(png).collect()
     }
 
     fn cli_files(
