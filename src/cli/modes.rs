@@ -12,9 +12,9 @@ use std::path::Path;
 use anyhow::Result;
 use clap::{Arg, ArgMatches, Args, FromArgMatches};
 
+use bernstein::experiments::DynMode;
 use bernstein::experiments::{self, Cancel, CliOutputKind};
 use bernstein::output;
-use bernstein::experiments::DynMode;
 use bernstein::registry;
 
 use super::settings::SettingsArgs;

@@ -21,8 +21,8 @@ use bernstein::sim::Session4;
 use bernstein::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 
 use super::run::note_settings;
-use bernstein::experiments::learning::run::setup_within_memory;
 use super::settings::SettingsArgs;
+use bernstein::experiments::learning::run::setup_within_memory;
 
 #[derive(Debug, Args)]
 pub struct ScreenshotArgs {

@@ -268,7 +268,7 @@ pub(crate) fn drive<O>(
 }
 
 /// A file or folder an option of a mode's command line names ([`JobMode::cli_outputs`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct CliOutput {
     /// The option, as the user typed it (`--png`).
     pub option: &'static str,
@@ -277,7 +277,7 @@ pub struct CliOutput {
 }
 
 /// What an option's path is.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub enum CliOutputKind {
     /// A file, with one of these extensions.
     File { extensions: &'static [&'static str] },

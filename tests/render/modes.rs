@@ -55,9 +55,7 @@ fn every_mode_snapshot_is_of_a_registered_mode() {
         })
         .collect();
     found.sort();
-    let mut keys: Vec<String> = registry::modes()
-        .map(|m| m.key().to_string())
-        .collect();
+    let mut keys: Vec<String> = registry::modes().map(|m| m.key().to_string()).collect();
     keys.sort();
     assert_eq!(
         found, keys,

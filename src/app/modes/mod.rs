@@ -5,7 +5,7 @@
 
 use crate::app::job_view::new_view;
 use crate::app::mode_view::MakeView;
-use crate::experiments::{self, DynMode, registry};
+use crate::experiments::{self, DynMode};
 
 pub mod compare;
 pub mod contrast;
@@ -90,6 +90,7 @@ pub fn view_keys() -> Vec<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiments::registry;
 
     #[test]
     fn the_views_are_the_registrys_modes_in_its_order() {

@@ -168,7 +168,11 @@ mod tests {
         assert_eq!(run.stop_text().as_deref(), Some("interrupted at trial 3"));
 
         let run = learn(setup, 5, &Cancel::new(), |_, r| {
-            if r.trial == 1 { Err("disk full") } else { Ok(()) }
+            if r.trial == 1 {
+                Err("disk full")
+            } else {
+                Ok(())
+            }
         });
         assert_eq!(run.done(), 1);
         assert_eq!(run.stop_text().as_deref(), Some("disk full"));

@@ -198,8 +198,14 @@ impl JobMode for Sweep {
     }
 
     fn cli_outputs(&self, cli: &SweepCli) -> Vec<CliOutput> {
-        let csv = cli.csv.as_deref().map(|p| CliOutput::file("--csv", p, &["csv"]));
-        let png = cli.png.as_deref().map(|p| CliOutput::file("--png", p, &["png"]));
+        let csv = cli
+            .csv
+            .as_deref()
+            .map(|p| CliOutput::file("--csv", p, &["csv"]));
+        let png = cli
+            .png
+            .as_deref()
+            .map(|p| CliOutput::file("--png", p, &["png"]));
         csv.into_iter().chain(png).collect()
     }
 
