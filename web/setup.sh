@@ -2,10 +2,11 @@
 # Installs what the web build and its browser test need (idempotent):
 # Debian's Rust with the wasm32 backend and std sources (rustup here cannot add the
 # wasm32 target), lld, chromium; wasm-bindgen-cli at exactly the version in Cargo.lock;
-# the npm packages of the browser test.
+# the npm packages of the browser test. wasm-bindgen-cli goes into a folder of this
+# machine's (web/tools.sh), not of the clone: a new clone on the same machine finds it.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-TOOLS="$ROOT/target/web-tools"
+source "$ROOT/web/tools.sh"
 
 # Installed, not merely known to dpkg (a removed package keeps its configuration).
 installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }

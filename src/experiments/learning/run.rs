@@ -143,9 +143,9 @@ mod tests {
 
     #[test]
     fn a_run_does_its_trials_keeps_two_records_and_stops_when_cancelled() {
-        let setup = setup_within_memory(&presets::paper(), (0, 0)).expect("the paper's setup");
+        let setup = || setup_within_memory(&presets::paper(), (0, 0)).expect("the paper's setup");
         let mut seen = Vec::new();
-        let run = learn::<String>(setup.clone(), 3, &Cancel::new(), |_, r| {
+        let run = learn::<String>(setup(), 3, &Cancel::new(), |_, r| {
             seen.push(r.trial);
             Ok(())
         });
@@ -157,7 +157,7 @@ mod tests {
         assert_eq!(run.json(None)["trials"].as_array().map(Vec::len), Some(3));
 
         let cancel = Cancel::new();
-        let run = learn::<String>(setup.clone(), 5, &cancel, |_, r| {
+        let run = learn::<String>(setup(), 5, &cancel, |_, r| {
             if r.trial == 2 {
                 cancel.cancel();
             }
@@ -167,7 +167,7 @@ mod tests {
         assert!(matches!(run.stop, Some(Stop::Interrupted)));
         assert_eq!(run.stop_text().as_deref(), Some("interrupted at trial 3"));
 
-        let run = learn(setup, 5, &Cancel::new(), |_, r| {
+        let run = learn(setup(), 5, &Cancel::new(), |_, r| {
             if r.trial == 1 {
                 Err("disk full")
             } else {
