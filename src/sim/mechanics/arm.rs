@@ -285,7 +285,8 @@ pub fn sigma_min_2xn<const N: usize>(j: &SMatrix<f64, 2, N>) -> f64 {
     }
 }
 
-/// The reconstructed Table 1 arm of `PARAMETERS.md` (used by tests and as the default).
+/// The reconstructed Table 1 arm of `docs/parameters.md`: the `[arm]` of the planar presets,
+/// for the unit tests (what runs reads its arm from a preset).
 pub fn paper_arm_params() -> ArmParams {
     ArmParams {
         lengths: vec![0.28, 0.28, 0.095, 0.09],

@@ -310,3 +310,32 @@ pub fn from_file(path: &std::path::Path) -> Result<Settings, SimError> {
 pub fn to_toml(s: &Settings) -> Result<String, SimError> {
     toml_of(&s.name, s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::mechanics::arm::paper_arm_params;
+    use crate::sim::task::settings::LearningGain;
+
+    /// docs/parameters.md: every planar preset has the reconstructed Table 1 arm and
+    /// Table 2's gains and start posture.
+    #[test]
+    fn every_preset_has_the_paper_arm_and_gains() {
+        for name in names() {
+            let s = builtin(name).unwrap();
+            assert_eq!(s.arm, paper_arm_params(), "{name}");
+            let g = &s.gains;
+            assert_eq!(
+                (g.stiffness, g.damping_ratio, g.joint_damping_scale),
+                (10.0, 2.5, 0.5),
+                "{name}"
+            );
+            assert_eq!(g.learning_gain, LearningGain::Scalar(10.0), "{name}");
+            assert_eq!(
+                s.task.initial_posture_deg,
+                [21.02, 75.47, 44.20, 64.87],
+                "{name}"
+            );
+        }
+    }
+}
