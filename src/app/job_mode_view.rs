@@ -19,8 +19,9 @@ pub type TableCsv<M> = fn(&<M as JobMode>::Params, &<M as JobMode>::Outcome) -> 
 /// One row of a canvas legend: label, colour, dashed.
 pub type LegendRow = (String, Rgba, bool);
 
-/// What a [`JobMode`] shows in the app. Every method has a default, so a new mode can
-/// start with nothing but `impl JobModeView for MyMode { fn instance() ... }`.
+/// What a [`JobMode`] shows in the app. Every method but [`JobModeView::instance`] has a
+/// default, so a new mode can start with nothing but `impl JobModeView for MyMode { fn
+/// instance() ... }`.
 pub trait JobModeView: JobMode + Sized {
     /// The mode's static value (its views refer to it).
     fn instance() -> &'static Self;
