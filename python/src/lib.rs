@@ -271,10 +271,7 @@ struct ExperimentResult<'py> {
 }
 
 /// The series as (name, unit, numpy array of its shape).
-fn series_list<'py>(
-    py: Python<'py>,
-    series: Vec<Series>,
-) -> PyResult<Bound<'py, PyList>> {
+fn series_list<'py>(py: Python<'py>, series: Vec<Series>) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
     for (name, unit, shape, values) in series {
         let a = PyArray1::from_vec(py, values).reshape(shape)?;
@@ -294,23 +291,22 @@ fn experiment<'py>(
     argv: Vec<String>,
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<ExperimentResult<'py>> {
-    let entry = registry::find(key)
+    let mode = registry::find(key)
         .filter(|m| m.cli_command().is_some())
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
-    let command = entry
-        .mode
+    let command = mode
         .cli_command()
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
     let m = parse(SettingsArgs::augment_args(command), &argv)?;
     let base = SettingsArgs::from_arg_matches(&m)
         .map_err(value_error)?
-        .base_for(entry.own_settings())
+        .base_for(mode.own_settings())
         .map_err(value_error)?;
     // What crosses back from the worker: the report's parts (the files' writers stay),
     // or why there is none (`None`: cancelled).
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut p = |f: f64| progress(f);
-        match entry.run_cli(&base, &m, &mut p, cancel) {
+        match mode.run_cli(&base, &m, &mut p, cancel) {
             Ok(run) => Ok::<ExperimentOut, Option<String>>(ExperimentOut {
                 doc: run.report.json.to_string(),
                 summary: run.report.summary,
