@@ -14,6 +14,7 @@ use nalgebra::SVector;
 
 use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Camera2d, Marker, Polyline, Scene, trial_colour};
+use crate::sim::tools::paths::every_nth;
 use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialRecord};
 
 /// An endpoint path of one trial, kept by the app (possibly decimated).
@@ -34,15 +35,10 @@ impl TrialPath {
 
     /// The path with every `step`-th sample (and the last), for old trials.
     pub fn decimated(&self, step: usize) -> Self {
-        let step = step.max(1);
-        let n = self.points.len();
-        let mut pts: Vec<Vec2> = self.points.iter().step_by(step).copied().collect();
-        if n > 0 && !(n - 1).is_multiple_of(step) {
-            pts.push(self.points[n - 1]);
-        }
+        let pts = every_nth(self.points.len(), step).map(|i| self.points[i]);
         TrialPath {
             trial: self.trial,
-            points: Arc::new(pts),
+            points: Arc::new(pts.collect()),
         }
     }
 }

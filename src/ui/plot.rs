@@ -5,6 +5,8 @@
 use egui::{Color32, Vec2};
 use egui_plot::{Legend, Plot, PlotPoints};
 
+use crate::sim::tools::paths::every_nth;
+
 /// The colour of reference curves.
 pub const INK: Color32 = Color32::from_rgb(0x20, 0x20, 0x24);
 
@@ -99,10 +101,7 @@ pub fn series(
 ) -> PlotPoints<'static> {
     let len = n.min(t.len());
     let step = len.div_ceil(MAX_POINTS).max(1);
-    let mut samples: Vec<[f64; 2]> = (0..len).step_by(step).map(|i| [t[i], y(i)]).collect();
-    if len > 0 && !(len - 1).is_multiple_of(step) {
-        samples.push([t[len - 1], y(len - 1)]);
-    }
+    let samples: Vec<[f64; 2]> = every_nth(len, step).map(|i| [t[i], y(i)]).collect();
     let transform = p.transform();
     let (frame, bounds) = (transform.frame(), transform.bounds());
     let px = [f64::from(frame.width()), f64::from(frame.height())];

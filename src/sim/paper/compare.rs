@@ -29,6 +29,8 @@ use crate::sim::error::SimError;
 use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
+use crate::sim::tools::parallel;
+use crate::sim::tools::paths::every_nth;
 
 type Setup4 = Setup<4>;
 
@@ -297,13 +299,7 @@ fn checkpoints(budget: usize) -> Vec<usize> {
 /// Every `n`-th point of a path, the last kept, at most about [`PATH_POINTS`].
 fn thin(x: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let step = x.len().div_ceil(PATH_POINTS).max(1);
-    let mut out: Vec<[f64; 2]> = x.iter().step_by(step).copied().collect();
-    if let Some(last) = x.last()
-        && out.last() != Some(last)
-    {
-        out.push(*last);
-    }
-    out
+    every_nth(x.len(), step).map(|i| x[i]).collect()
 }
 
 /// The settings of seed `s` (from 0): the world's noise and random force drawn anew.
@@ -551,19 +547,19 @@ impl CompareRun {
                 track.done = true;
             }
         };
-        let rest = &mut self.tracks[self.current..];
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            use rayon::prelude::*;
-            rest.par_iter_mut()
-                .filter(|(l, t)| *l == learner && !t.done)
-                .for_each(|(_, t)| advance(t));
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = learner;
-            advance(&mut rest[0].1);
-        }
+        // In the browser one track a slice (the current one).
+        let at_once = if parallel::ON_ALL_CORES {
+            usize::MAX
+        } else {
+            1
+        };
+        let mut todo: Vec<&mut Track> = self.tracks[self.current..]
+            .iter_mut()
+            .filter(|(l, t)| *l == learner && !t.done)
+            .map(|(_, t)| t)
+            .take(at_once)
+            .collect();
+        parallel::for_each(&mut todo, |t| advance(t));
         while self.tracks.get(self.current).is_some_and(|(_, t)| t.done) {
             self.current += 1;
         }

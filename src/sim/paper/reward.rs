@@ -24,6 +24,7 @@ use super::ilc::run_trial_in;
 use super::world::TrialWorld;
 use crate::sim::error::SimError;
 use crate::sim::task::setup::Setup;
+use crate::sim::tools::parallel;
 use crate::sim::tools::random::XorShift;
 
 /// Fewest and most basis functions per axis.
@@ -303,19 +304,6 @@ pub fn path_weights(costs: &[f64], h: f64, out: &mut Vec<f64>) {
     out.iter_mut().for_each(|p| *p /= sum);
 }
 
-/// `f` over `items`, on all cores natively (rayon), in order in the browser.
-fn map_all<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> Vec<R> {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        use rayon::prelude::*;
-        items.par_iter().map(f).collect()
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
-        items.iter().map(f).collect()
-    }
-}
-
 impl PolicySearch {
     /// A learner starting from θ = 0 (v = v_0, as ILC's first trial) with 2B weights.
     pub fn new(reward: Reward, basis: &Basis, settings: SearchSettings) -> Result<Self, SimError> {
@@ -357,7 +345,7 @@ impl PolicySearch {
             .enumerate()
             .map(|(k, e)| (first + k, self.perturbed(e)))
             .collect();
-        let runs = map_all(&jobs, |(index, w)| {
+        let runs = parallel::map(&jobs, |(index, w)| {
             uncounted_rollout(exp, &basis.signal(w), *index)
         });
         count.0 += runs.len();

@@ -7,11 +7,13 @@
 //! | [`random`] | seeded xorshift64*: uniform, normal, unit vectors |
 //! | [`surface`] | writing surfaces φ(x) = 0 (plane, sphere, cylinder): φ, ∇φ, Hessian, a chart (u, v) ↦ X with its derivatives (Section 7) |
 //! | [`filter`] | a zero-phase low-pass (Butterworth, forwards and backwards): the Q-filter of learning |
+//! | [`parallel`] | independent work over many items: on all cores natively, in order in the browser |
 //! | [`checks`] | a posture in degrees, a target inside the workspace, a state at time t |
 
 pub mod checks;
 pub mod filter;
 pub mod manifold;
+pub mod parallel;
 pub mod paths;
 pub mod random;
 pub mod surface;

@@ -1,8 +1,16 @@
 //! Path tools shared by the experiments: length, straightness, resampling by arclength,
-//! the comparison of two endpoint paths, peak counting of sampled profiles.
+//! thinning, the comparison of two endpoint paths, peak counting of sampled profiles.
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
+
+/// The indices of every `step`-th of `len` samples, 0, step, 2 step, …, and the last one,
+/// `len − 1`, whether or not it is on that grid (a path thinned keeps its end).
+pub fn every_nth(len: usize, step: usize) -> impl Iterator<Item = usize> {
+    let step = step.max(1);
+    let last = len.checked_sub(1).filter(|l| !l.is_multiple_of(step));
+    (0..len).step_by(step).chain(last)
+}
 
 /// RMS over the samples of the distance between two series of points (paths, postures,
 /// signals), sample by sample.
@@ -178,6 +186,17 @@ pub fn compare_paths(a: &[[f64; 2]], b: &[[f64; 2]], points: usize) -> PathCompa
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_nth_keeps_the_first_and_the_last_sample_once() {
+        let all = |len, step| every_nth(len, step).collect::<Vec<_>>();
+        assert_eq!(all(10, 4), [0, 4, 8, 9]);
+        assert_eq!(all(9, 4), [0, 4, 8]);
+        assert_eq!(all(3, 1), [0, 1, 2]);
+        assert_eq!(all(3, 0), [0, 1, 2]);
+        assert_eq!(all(1, 5), [0]);
+        assert!(all(0, 5).is_empty());
+    }
 
     #[test]
     fn peaks_of_simple_profiles() {
