@@ -358,92 +358,114 @@ impl PolicySearch {
     }
 
     /// The new mean and exploration from the perturbations `eps` and the costs of each
-    /// one's time steps (`costs[k][i]`, the reward the learner sees). PI^BB uses only the
-    /// sum over the time steps of each rollout.
+    /// one's time steps (`costs[k][i]`, the reward the learner sees): PI^BB
+    /// ([`Self::improve_pibb`]) uses only the sum over the time steps of each rollout, PI²
+    /// ([`Self::improve_pi2`]) every step's cost to go; then the exploration follows the
+    /// schedule.
     pub fn improve(&mut self, basis: &Basis, eps: &[Vec<f64>], costs: &[Vec<f64>]) {
+        let weighted_sq = match self.reward {
+            Reward::PerRollout => self.improve_pibb(eps, costs),
+            Reward::PerStep => self.improve_pi2(basis, eps, costs),
+        };
+        self.adapt_exploration(&weighted_sq);
+    }
+
+    /// PI^BB's mean: θ ← θ + Σ_k P_k ε_k, P_k the path weights of each rollout's total
+    /// cost. Returns Σ_k P_k ε_k² per weight.
+    fn improve_pibb(&mut self, eps: &[Vec<f64>], costs: &[Vec<f64>]) -> Vec<f64> {
+        let n = self.theta.len();
+        let mut weighted_sq = vec![0.0; n];
+        let total: Vec<f64> = costs.iter().map(|c| c.iter().sum()).collect();
+        let mut p = Vec::with_capacity(eps.len());
+        path_weights(&total, self.settings.eliteness, &mut p);
+        for (pk, e) in p.iter().zip(eps) {
+            for j in 0..n {
+                self.theta[j] += pk * e[j];
+                weighted_sq[j] += pk * e[j] * e[j];
+            }
+        }
+        weighted_sq
+    }
+
+    /// PI²'s mean: at every time step t_i the path weights P_k(i) of the costs to go S_k(i),
+    /// each perturbation projected on the basis active at t_i, δθ(i) = Σ_k P_k(i) M_i ε_k;
+    /// θ ← θ + the average of the δθ(i) weighted by the steps to go and the activation
+    /// ψ(t_i). Returns the time average of the weighted ε² per weight.
+    fn improve_pi2(&mut self, basis: &Basis, eps: &[Vec<f64>], costs: &[Vec<f64>]) -> Vec<f64> {
         let k = eps.len();
         let n = self.theta.len();
         let b = basis.count();
         let h = self.settings.eliteness;
-        let mut weighted_sq = vec![0.0; n];
-        match self.reward {
-            Reward::PerRollout => {
-                let total: Vec<f64> = costs.iter().map(|c| c.iter().sum()).collect();
-                let mut p = Vec::with_capacity(k);
-                path_weights(&total, h, &mut p);
-                for (pk, e) in p.iter().zip(eps) {
-                    for j in 0..n {
-                        self.theta[j] += pk * e[j];
-                        weighted_sq[j] += pk * e[j] * e[j];
-                    }
-                }
-            }
-            Reward::PerStep => {
-                let steps = costs[0].len();
-                // S_k(i) = Σ_{j ≥ i} r_k(j), from the end.
-                let mut to_go = costs.to_vec();
-                for s in &mut to_go {
-                    for i in (0..steps.saturating_sub(1)).rev() {
-                        s[i] += s[i + 1];
-                    }
-                }
-                // M_i ε_k per axis: each perturbation projected on the basis active at t_i,
-                // ψ(t_i)ᵀ ε_k, for every t_i and k at once (one matrix product an axis).
-                let projected: Vec<DMatrix<f64>> = (0..2)
-                    .map(|axis| {
-                        let e = DMatrix::from_fn(b, k, |j, kk| eps[kk][axis * b + j]);
-                        &basis.psi * e
-                    })
-                    .collect();
-                // ψ(t_i) as contiguous columns, and |ψ(t_i)|².
-                let psi_t = basis.psi.transpose();
-                let mut num = vec![0.0; n];
-                let mut den = vec![0.0; n];
-                let mut weight_sum = vec![0.0; k];
-                // The buffers of a time step, filled anew at each.
-                let (mut sk, mut p) = (vec![0.0; k], Vec::with_capacity(k));
-                for i in 0..steps {
-                    for (kk, s) in to_go.iter().enumerate() {
-                        sk[kk] = s[i];
-                    }
-                    path_weights(&sk, h, &mut p);
-                    let psi = psi_t.column(i);
-                    let norm2 = psi.norm_squared();
-                    let time_weight = (steps - i) as f64;
-                    for (axis, proj) in projected.iter().enumerate() {
-                        let delta: f64 = p
-                            .iter()
-                            .enumerate()
-                            .map(|(kk, pk)| pk * proj[(i, kk)])
-                            .sum();
-                        for (j, psi_j) in psi.iter().enumerate() {
-                            let g = time_weight * psi_j;
-                            num[axis * b + j] += g * delta * psi_j / norm2;
-                            den[axis * b + j] += g;
-                        }
-                    }
-                    for (total, pk) in weight_sum.iter_mut().zip(&p) {
-                        *total += pk;
-                    }
-                }
-                // The time average of the weighted ε², Σ_k (Σ_i P_k(i) / N) ε_k².
-                for (total, e) in weight_sum.iter().zip(eps) {
-                    for j in 0..n {
-                        weighted_sq[j] += total / steps as f64 * e[j] * e[j];
-                    }
-                }
-                for j in 0..n {
-                    if den[j] > 0.0 {
-                        self.theta[j] += num[j] / den[j];
-                    }
-                }
+        let steps = costs[0].len();
+        // S_k(i) = Σ_{j ≥ i} r_k(j), from the end.
+        let mut to_go = costs.to_vec();
+        for s in &mut to_go {
+            for i in (0..steps.saturating_sub(1)).rev() {
+                s[i] += s[i + 1];
             }
         }
+        // M_i ε_k per axis: each perturbation projected on the basis active at t_i,
+        // ψ(t_i)ᵀ ε_k, for every t_i and k at once (one matrix product an axis).
+        let projected: Vec<DMatrix<f64>> = (0..2)
+            .map(|axis| {
+                let e = DMatrix::from_fn(b, k, |j, kk| eps[kk][axis * b + j]);
+                &basis.psi * e
+            })
+            .collect();
+        // ψ(t_i) as contiguous columns, and |ψ(t_i)|².
+        let psi_t = basis.psi.transpose();
+        let mut num = vec![0.0; n];
+        let mut den = vec![0.0; n];
+        let mut weight_sum = vec![0.0; k];
+        // The buffers of a time step, filled anew at each.
+        let (mut sk, mut p) = (vec![0.0; k], Vec::with_capacity(k));
+        for i in 0..steps {
+            for (kk, s) in to_go.iter().enumerate() {
+                sk[kk] = s[i];
+            }
+            path_weights(&sk, h, &mut p);
+            let psi = psi_t.column(i);
+            let norm2 = psi.norm_squared();
+            let time_weight = (steps - i) as f64;
+            for (axis, proj) in projected.iter().enumerate() {
+                let delta: f64 = p
+                    .iter()
+                    .enumerate()
+                    .map(|(kk, pk)| pk * proj[(i, kk)])
+                    .sum();
+                for (j, psi_j) in psi.iter().enumerate() {
+                    let g = time_weight * psi_j;
+                    num[axis * b + j] += g * delta * psi_j / norm2;
+                    den[axis * b + j] += g;
+                }
+            }
+            for (total, pk) in weight_sum.iter_mut().zip(&p) {
+                *total += pk;
+            }
+        }
+        // The time average of the weighted ε², Σ_k (Σ_i P_k(i) / N) ε_k².
+        let mut weighted_sq = vec![0.0; n];
+        for (total, e) in weight_sum.iter().zip(eps) {
+            for j in 0..n {
+                weighted_sq[j] += total / steps as f64 * e[j] * e[j];
+            }
+        }
+        for j in 0..n {
+            if den[j] > 0.0 {
+                self.theta[j] += num[j] / den[j];
+            }
+        }
+        weighted_sq
+    }
+
+    /// The exploration of the next update: σ ← λ σ (decay), or the weighted ε² of this
+    /// one low-passed with the old σ² and kept at least `floor` × σ0 (adapt).
+    fn adapt_exploration(&mut self, weighted_sq: &[f64]) {
         match self.settings.schedule {
             Schedule::Decay(lambda) => self.sigma.iter_mut().for_each(|s| *s *= lambda),
             Schedule::Adapt { floor } => {
                 let min = floor * self.settings.sigma0;
-                for (s, w) in self.sigma.iter_mut().zip(&weighted_sq) {
+                for (s, w) in self.sigma.iter_mut().zip(weighted_sq) {
                     *s = (0.5 * *s * *s + 0.5 * w).sqrt().max(min);
                 }
             }
