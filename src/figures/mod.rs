@@ -276,12 +276,15 @@ fn error(d: &FigureData<'_>, frame: [f64; 4]) -> Group {
     p.finish("clip-error")
 }
 
+/// The largest side of a PNG figure [px].
+pub const MAX_PNG_SIDE: u32 = 16384;
+
 /// Why a PNG could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum PngError {
     #[error("the figure's SVG does not parse: {0}")]
     Parse(String),
-    #[error("a {width}×{height} px image is out of range (1 ..= 16384 px a side)")]
+    #[error("a {width}×{height} px image is out of range (1 ..= {MAX_PNG_SIDE} px a side)")]
     Size { width: u32, height: u32 },
     #[error("PNG encoding failed: {0}")]
     Encode(String),
@@ -306,7 +309,7 @@ pub fn png(svg_text: &str, dpi: f64) -> Result<Vec<u8>, PngError> {
         (size.width() * scale).round() as u32,
         (size.height() * scale).round() as u32,
     );
-    if !(1..=16384).contains(&width) || !(1..=16384).contains(&height) {
+    if !(1..=MAX_PNG_SIDE).contains(&width) || !(1..=MAX_PNG_SIDE).contains(&height) {
         return Err(PngError::Size { width, height });
     }
     let mut pixmap =

@@ -1,5 +1,7 @@
 //! Errors of the simulation layer. Every message names the field, value or time.
 
+use std::borrow::Cow;
+
 use thiserror::Error;
 
 /// Everything that can go wrong while building or running a simulation.
@@ -10,7 +12,8 @@ pub enum SimError {
     InvalidParameter {
         field: String,
         value: f64,
-        reason: &'static str,
+        /// What the value must be; a range is written from its constants ([`grouped`]).
+        reason: Cow<'static, str>,
     },
     /// A list parameter has the wrong number of entries.
     #[error("parameter `{field}` has {got} entries, expected {expected}")]
@@ -93,13 +96,34 @@ pub enum SimError {
 
 impl SimError {
     /// Shorthand for [`SimError::InvalidParameter`].
-    pub fn invalid(field: impl Into<String>, value: f64, reason: &'static str) -> Self {
+    pub fn invalid(
+        field: impl Into<String>,
+        value: f64,
+        reason: impl Into<Cow<'static, str>>,
+    ) -> Self {
         SimError::InvalidParameter {
             field: field.into(),
             value,
-            reason,
+            reason: reason.into(),
         }
     }
+}
+
+/// A count as the messages and the help write it: from 10 000 up, its digits grouped by
+/// three with a space (`1000`, `10 000`, `2 000 000`).
+pub fn grouped(n: usize) -> String {
+    let digits = n.to_string();
+    if digits.len() < 5 {
+        return digits;
+    }
+    let mut out = String::new();
+    for (i, d) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(' ');
+        }
+        out.push(d);
+    }
+    out
 }
 
 /// Checks that `value` is finite and strictly positive.
@@ -119,5 +143,54 @@ pub fn require_finite(field: &str, value: f64) -> Result<f64, SimError> {
         Ok(value)
     } else {
         Err(SimError::invalid(field, value, "must be a finite number"))
+    }
+}
+
+/// A number as the messages write it, a whole power of ten from 10⁴ up as one (`10⁶`).
+pub fn power_of_ten(v: f64) -> String {
+    let k = v.log10();
+    if k >= 4.0 && k.fract() == 0.0 && 10f64.powf(k) == v {
+        const SUPERSCRIPTS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+        let exponent: String = (k as usize)
+            .to_string()
+            .bytes()
+            .map(|d| SUPERSCRIPTS[usize::from(d - b'0')])
+            .collect();
+        format!("10{exponent}")
+    } else {
+        v.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_group_their_digits_from_ten_thousand_up() {
+        let cases = [
+            (0, "0"),
+            (1000, "1000"),
+            (9999, "9999"),
+            (10_000, "10 000"),
+            (100_000, "100 000"),
+            (2_000_000, "2 000 000"),
+        ];
+        for (n, text) in cases {
+            assert_eq!(grouped(n), text);
+        }
+    }
+
+    #[test]
+    fn powers_of_ten_are_written_with_their_exponent() {
+        let cases = [
+            (1e6, "10⁶"),
+            (1e12, "10¹²"),
+            (100.0, "100"),
+            (2e6, "2000000"),
+        ];
+        for (v, text) in cases {
+            assert_eq!(power_of_ten(v), text);
+        }
     }
 }

@@ -25,7 +25,7 @@ use super::learning::csv::{IDEAL_FILE, trial_file};
 use super::{JobMode, OutputFile, OutputPath, Report, Series, Steps};
 
 pub mod csv;
-use crate::sim::error::SimError;
+use crate::sim::error::{SimError, grouped};
 use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::paper::handwriting::{HandwritingRun, MAX_HANDWRITING_TRIALS};
 use crate::sim::task::handwriting::{HandwritingSettings, LearningGain3};
@@ -78,8 +78,9 @@ pub struct HandwritingOptions {
     /// cylinder (replaces the preset's).
     #[arg(long, value_parser = SURFACE_NAMES)]
     pub surface: Option<String>,
-    /// Number of trials (1 ..= 500).
-    #[arg(long, default_value_t = DEFAULT_TRIALS)]
+    /// Number of trials (1 ..= [`MAX_HANDWRITING_TRIALS`]).
+    #[arg(long, default_value_t = DEFAULT_TRIALS,
+          help = format!("Number of trials (1 ..= {})", grouped(MAX_HANDWRITING_TRIALS)))]
     pub trials: usize,
     /// The pressing force f_d [N] (constant).
     #[arg(long)]
@@ -235,7 +236,7 @@ impl Steps<HandwritingOutcome> for TrialSteps {
                 return Some(Err(SimError::invalid(
                     "trials",
                     p.trials as f64,
-                    "must be between 1 and 500",
+                    format!("must be between 1 and {}", grouped(MAX_HANDWRITING_TRIALS)),
                 )));
             }
             return match HandwritingRun::new(&p.settings) {

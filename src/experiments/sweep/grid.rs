@@ -2,11 +2,13 @@
 //! world (the mass error, the sensor noise, γ) over a range,
 //! linear or logarithmic, with a number of values; the rest of the settings stay.
 
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
+use crate::sim::error::grouped;
 use crate::sim::{LearningGain, Settings};
 
 /// Most values on one axis.
@@ -249,28 +251,30 @@ impl Axis {
     }
 
     /// Refuses an unusable axis: the reason and the bad value.
-    pub fn check(&self) -> Result<(), (&'static str, f64)> {
+    pub fn check(&self) -> Result<(), (Cow<'static, str>, f64)> {
+        let refused = |reason: &'static str, value: f64| Err((reason.into(), value));
         if !self.min.is_finite() {
-            return Err(("the range must be finite numbers", self.min));
+            return refused("the range must be finite numbers", self.min);
         }
         if !self.max.is_finite() {
-            return Err(("the range must be finite numbers", self.max));
+            return refused("the range must be finite numbers", self.max);
         }
         if self.min >= self.max {
-            return Err(("min must be less than max", self.min));
+            return refused("min must be less than max", self.min);
         }
         if self.scale == Scale::Log && self.min <= 0.0 {
-            return Err(("a log axis needs a positive range (min > 0)", self.min));
+            return refused("a log axis needs a positive range (min > 0)", self.min);
         }
         let (lo, hi, open, reason) = self.param.domain();
         if self.min < lo || (open && self.min <= lo) {
-            return Err((reason, self.min));
+            return refused(reason, self.min);
         }
         if self.max > hi {
-            return Err((reason, self.max));
+            return refused(reason, self.max);
         }
         if self.count == 0 || self.count > MAX_COUNT {
-            return Err(("the count must be between 1 and 256", self.count as f64));
+            let reason = format!("the count must be between 1 and {}", grouped(MAX_COUNT));
+            return Err((reason.into(), self.count as f64));
         }
         Ok(())
     }

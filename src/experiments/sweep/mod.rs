@@ -22,6 +22,8 @@ use std::sync::Arc;
 use clap::Args;
 
 use super::{JobMode, OutputFile, OutputPath, Report, Steps};
+use crate::sim::error::grouped;
+use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::{Settings, SimError};
 use cell::Verdict;
 use grid::{Axis, Param, Scale, Shard, parse_axis, parse_shard};
@@ -40,14 +42,16 @@ pub const DEFAULT_Y: &str = "phi=0.5:50:log:16";
 pub struct SweepCli {
     /// The x axis: NAME=MIN:MAX:lin|log:COUNT, NAME one of kappa (κ, N/m), zeta1 (ζ1),
     /// zeta0 (ζ0), phi (Φ, N·s/m), T (s), dt (s), mass_error (the true arm's, 0.2 = +20 %),
-    /// noise_x (σ on x, m), noise_xdot (σ on dx/dt, m/s), forget (γ); COUNT 1 ..= 256.
-    #[arg(long, value_parser = parse_axis, default_value = DEFAULT_X)]
+    /// noise_x (σ on x, m), noise_xdot (σ on dx/dt, m/s), forget (γ); COUNT 1 ..=
+    /// [`grid::MAX_COUNT`].
+    #[arg(long, value_parser = parse_axis, default_value = DEFAULT_X, help = x_help())]
     pub x: Axis,
     /// The y axis, as --x.
     #[arg(long, value_parser = parse_axis, default_value = DEFAULT_Y)]
     pub y: Axis,
-    /// Learning trials of every cell (1 ..= 10 000).
-    #[arg(long, default_value_t = 10)]
+    /// Learning trials of every cell (1 ..= [`MAX_TRIALS`]).
+    #[arg(long, default_value_t = 10,
+          help = format!("Learning trials of every cell (1 ..= {})", grouped(MAX_TRIALS)))]
     pub trials: usize,
     /// What the map is coloured by: final (RMS error of the last trial), trials-to
     /// (trials to the threshold), monotone (error growth max e_k/e_1) or v-err (‖v_N − v_d‖).
@@ -66,6 +70,16 @@ pub struct SweepCli {
     /// Draw the map as a PNG.
     #[arg(long, value_name = "FILE")]
     pub png: Option<PathBuf>,
+}
+
+/// The help of `--x`.
+fn x_help() -> String {
+    format!(
+        "The x axis: NAME=MIN:MAX:lin|log:COUNT, NAME one of kappa (κ, N/m), zeta1 (ζ1), zeta0 \
+         (ζ0), phi (Φ, N·s/m), T (s), dt (s), mass_error (the true arm's, 0.2 = +20 %), noise_x \
+         (σ on x, m), noise_xdot (σ on dx/dt, m/s), forget (γ); COUNT 1 ..= {}",
+        grouped(grid::MAX_COUNT)
+    )
 }
 
 /// The map's defaults: `DEFAULT_X` × `DEFAULT_Y`, 10 trials, 0.1 mm.

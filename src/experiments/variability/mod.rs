@@ -13,6 +13,7 @@ use clap::Args;
 use nalgebra::SVector;
 
 use super::{JobMode, Report, Series, Steps};
+use crate::sim::error::grouped;
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::paper::variability::{
     self, PerturbMode, VariabilityResult, VariabilityRun, VariabilitySettings,
@@ -143,8 +144,9 @@ fn parse_perturb(s: &str) -> Result<PerturbMode, String> {
 /// Options of `bernstein variability`.
 #[derive(Debug, Args, Clone)]
 pub struct VariabilityCli {
-    /// Number of perturbed cases (2 ..= 256).
-    #[arg(long, default_value_t = variability::DEFAULT_CASES)]
+    /// Number of perturbed cases (2 ..= [`variability::MAX_CASES`]).
+    #[arg(long, default_value_t = variability::DEFAULT_CASES,
+          help = format!("Number of perturbed cases (2 ..= {})", grouped(variability::MAX_CASES)))]
     pub cases: usize,
     /// Seed of the perturbations.
     #[arg(long, default_value_t = variability::DEFAULT_SEED)]

@@ -13,7 +13,7 @@ use nalgebra::{SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
 use super::trig::LinkTrig;
-use crate::sim::error::{SimError, require_finite, require_positive};
+use crate::sim::error::{SimError, power_of_ten, require_finite, require_positive};
 
 /// Physical parameters of an n-link planar arm, as read from a preset (SI units).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -87,7 +87,13 @@ impl<const N: usize> Arm<N> {
                     return Err(SimError::invalid(
                         format!("arm.{field}[{i}]"),
                         v,
-                        "is beyond any arm (lengths ≤ 100 m, masses ≤ 10⁶ kg, inertias ≤ 10⁶ kg·m², dampings ≤ 10⁶ N·m·s)",
+                        format!(
+                            "is beyond any arm (lengths ≤ {MAX_LENGTH} m, masses ≤ {} kg, \
+                             inertias ≤ {} kg·m², dampings ≤ {} N·m·s)",
+                            power_of_ten(MAX_MASS),
+                            power_of_ten(MAX_INERTIA),
+                            power_of_ten(MAX_DAMPING)
+                        ),
                     ));
                 }
             }

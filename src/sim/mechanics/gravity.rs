@@ -134,7 +134,7 @@ impl<const N: usize> Gravity<N> {
             return Err(SimError::invalid(
                 "gravity.acceleration",
                 g,
-                "must be between 0 (horizontal plane) and 50 m/s²",
+                format!("must be between 0 (horizontal plane) and {MAX_GRAVITY} m/s²"),
             ));
         }
         if g == 0.0 {

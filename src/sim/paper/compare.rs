@@ -23,9 +23,11 @@ use serde::Serialize;
 
 use super::contrast::{self, ContrastSettings};
 use super::ideal::IdealSolution;
-use super::reward::{Basis, PolicySearch, Reward, Rollouts, SearchSettings, floor};
+use super::reward::{
+    Basis, MAX_BASIS, MIN_BASIS, PolicySearch, Reward, Rollouts, SearchSettings, basis_range, floor,
+};
 use super::session::Session;
-use crate::sim::error::SimError;
+use crate::sim::error::{SimError, grouped};
 use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
@@ -123,6 +125,12 @@ impl Default for CompareSettings {
 }
 
 impl CompareSettings {
+    /// The smallest budget of the reward learners: one update, the mean policy, K
+    /// rollouts and the new mean (K + 2 rollouts).
+    pub fn least_budget(&self) -> usize {
+        self.search.rollouts_per_update + 2
+    }
+
     /// One line naming the first setting out of range.
     pub fn validate(&self) -> Result<(), SimError> {
         if self.learners.is_empty() {
@@ -136,20 +144,19 @@ impl CompareSettings {
             return Err(SimError::invalid(
                 "seeds (--seeds)",
                 self.seeds as f64,
-                "must be between 1 and 64",
+                format!("must be between 1 and {}", grouped(MAX_SEEDS)),
             ));
         }
         if !(1..=MAX_TRIALS).contains(&self.budget) {
             return Err(SimError::invalid(
                 "budget (--budget)",
                 self.budget as f64,
-                "must be between 1 and 10 000 rollouts",
+                format!("must be between 1 and {} rollouts", grouped(MAX_TRIALS)),
             ));
         }
         if self.learners.iter().any(|l| l.reward().is_some()) {
             self.search.validate()?;
-            let one_update = self.search.rollouts_per_update + 2;
-            if self.budget < one_update {
+            if self.budget < self.least_budget() {
                 return Err(SimError::invalid(
                     "budget (--budget)",
                     self.budget as f64,
@@ -157,11 +164,11 @@ impl CompareSettings {
                      rollouts and the new mean: K + 2 rollouts)",
                 ));
             }
-            if !(super::reward::MIN_BASIS..=super::reward::MAX_BASIS).contains(&self.basis) {
+            if !(MIN_BASIS..=MAX_BASIS).contains(&self.basis) {
                 return Err(SimError::invalid(
                     "basis (--basis)",
                     self.basis as f64,
-                    "the number of basis functions must be between 5 and 100",
+                    basis_range(),
                 ));
             }
         }

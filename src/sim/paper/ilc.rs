@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ideal::IdealSolution;
 use super::world::TrialWorld;
-use crate::sim::error::SimError;
+use crate::sim::error::{SimError, grouped};
 use crate::sim::mechanics::control::checks::check_state;
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
 use crate::sim::mechanics::control::kernel::Kernel;
@@ -328,14 +328,15 @@ fn simulate_trial<const N: usize, K: Kernel<N>>(
 /// Checks a requested number of trials: 1 ..= [`MAX_TRIALS`].
 pub fn check_trial_count(n: usize) -> Result<usize, SimError> {
     if n == 0 || n > MAX_TRIALS {
-        Err(SimError::invalid(
-            "trials",
-            n as f64,
-            "must be between 1 and 10 000",
-        ))
+        Err(SimError::invalid("trials", n as f64, trial_count_range()))
     } else {
         Ok(n)
     }
+}
+
+/// What [`check_trial_count`] says of a count outside 1 ..= [`MAX_TRIALS`].
+pub fn trial_count_range() -> String {
+    format!("must be between 1 and {}", grouped(MAX_TRIALS))
 }
 
 #[cfg(test)]

@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, DVector, Vector2};
 
 use super::ilc::run_trial_in;
 use super::world::TrialWorld;
-use crate::sim::error::SimError;
+use crate::sim::error::{SimError, grouped};
 use crate::sim::task::setup::Setup;
 use crate::sim::tools::parallel;
 use crate::sim::tools::random::XorShift;
@@ -30,8 +30,14 @@ use crate::sim::tools::random::XorShift;
 /// Fewest and most basis functions per axis.
 pub const MIN_BASIS: usize = 5;
 pub const MAX_BASIS: usize = 100;
-/// Most rollouts per update.
+/// Fewest and most rollouts per update.
+pub const MIN_ROLLOUTS_PER_UPDATE: usize = 2;
 pub const MAX_ROLLOUTS_PER_UPDATE: usize = 1000;
+
+/// What a count of basis functions outside [`MIN_BASIS`] ..= [`MAX_BASIS`] is told.
+pub fn basis_range() -> String {
+    format!("the number of basis functions must be between {MIN_BASIS} and {MAX_BASIS}")
+}
 
 /// B normalised Gaussians over [0, T], sampled at the experiment's time steps, added to
 /// the feedforward of ILC's first trial (zero in the horizontal plane).
@@ -59,7 +65,7 @@ impl Basis {
             return Err(SimError::invalid(
                 "basis (--basis)",
                 count as f64,
-                "the number of basis functions must be between 5 and 100",
+                basis_range(),
             ));
         }
         let spacing = duration / (count - 1) as f64;
@@ -233,11 +239,14 @@ impl SearchSettings {
     /// One line naming the first setting out of range.
     pub fn validate(&self) -> Result<(), SimError> {
         let k = self.rollouts_per_update;
-        if !(2..=MAX_ROLLOUTS_PER_UPDATE).contains(&k) {
+        if !(MIN_ROLLOUTS_PER_UPDATE..=MAX_ROLLOUTS_PER_UPDATE).contains(&k) {
             return Err(SimError::invalid(
                 "rollouts_per_update (--rollouts-per-update)",
                 k as f64,
-                "K must be between 2 and 1000",
+                format!(
+                    "K must be between {MIN_ROLLOUTS_PER_UPDATE} and {}",
+                    grouped(MAX_ROLLOUTS_PER_UPDATE)
+                ),
             ));
         }
         for (field, v) in [

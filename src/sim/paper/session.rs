@@ -7,7 +7,7 @@ use nalgebra::Vector2;
 
 use super::ideal::{IdealSolution, ideal_signal, model_ideal_signal};
 use super::ilc::{MAX_TRIALS, TrialMetrics, TrialRecord, check_trial_count, run_trial};
-use crate::sim::error::SimError;
+use crate::sim::error::{SimError, grouped};
 use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
 
@@ -105,7 +105,7 @@ impl<const N: usize> Session<N> {
             return Err(SimError::invalid(
                 "trials",
                 k as f64,
-                "a session runs at most 10 000 trials",
+                format!("a session runs at most {} trials", grouped(MAX_TRIALS)),
             ));
         }
         let ideal = self.ideal.as_ref().ok().map(|a| a.as_ref());

@@ -30,9 +30,9 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-use super::ilc::check_trial_count;
+use super::ilc::{check_trial_count, trial_count_range};
 use super::session::Session;
-use crate::sim::error::{SimError, require_finite};
+use crate::sim::error::{SimError, grouped, require_finite};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::task::settings::{Anchor, Settings};
 use crate::sim::task::setup::arm_and_start;
@@ -95,7 +95,7 @@ fn validate(s: &VariabilitySettings) -> Result<(), SimError> {
         return Err(SimError::invalid(
             "variability.cases",
             s.cases as f64,
-            "must be between 2 and 256",
+            format!("must be between 2 and {}", grouped(MAX_CASES)),
         ));
     }
     let spread = require_finite("variability.spread_deg", s.spread_deg)?;
@@ -103,15 +103,11 @@ fn validate(s: &VariabilitySettings) -> Result<(), SimError> {
         return Err(SimError::invalid(
             "variability.spread_deg",
             spread,
-            "must be greater than 0 and at most 30 degrees",
+            format!("must be greater than 0 and at most {MAX_SPREAD_DEG} degrees"),
         ));
     }
     check_trial_count(s.trials).map_err(|_| {
-        SimError::invalid(
-            "variability.trials",
-            s.trials as f64,
-            "must be between 1 and 10 000",
-        )
+        SimError::invalid("variability.trials", s.trials as f64, trial_count_range())
     })?;
     Ok(())
 }

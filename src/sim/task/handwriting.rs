@@ -391,7 +391,7 @@ impl HandwritingTask {
             return Err(SimError::invalid(
                 "gravity.acceleration",
                 ga,
-                "must be between 0 and 50 m/s²",
+                format!("must be between 0 and {MAX_GRAVITY} m/s²"),
             ));
         }
         let planar: Arc<dyn crate::sim::task::curve::Curve> = Arc::from(t.curve.build(t.duration)?);

@@ -139,7 +139,7 @@ pub fn step_count(prefix: &str, duration: f64, dt: f64) -> Result<(usize, f64), 
         return Err(SimError::invalid(
             format!("{prefix}duration"),
             duration,
-            "too long: at most 3600 s",
+            format!("too long: at most {MAX_DURATION} s"),
         ));
     }
     let steps_f = (duration / dt).round();
