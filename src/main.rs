@@ -12,13 +12,6 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() -> ExitCode {
     runtime_dir();
-    #[cfg(feature = "app")]
-    bernstein::experiments::compare::install_figures(
-        bernstein::experiments::compare::FigureMaker {
-            svg: bernstein::figures::compare_svg,
-            png: |svg| bernstein::figures::png(svg, 200.0).map_err(|e| e.to_string()),
-        },
-    );
     let matches = cli::command().get_matches();
     match cli::dispatch(&matches) {
         Ok(()) => ExitCode::SUCCESS,

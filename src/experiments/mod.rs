@@ -54,7 +54,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::sim::{Settings, SimError};
 
-pub use steps::{Once, Steps};
+pub use steps::{Once, Staged, Stages, Steps, run_slices, to_end};
 
 /// What a run reports besides its outcome: a summary for people and a JSON document
 /// (SI units), and notes (e.g. what the experiment leaves out).
@@ -136,6 +136,15 @@ impl Cancel {
 
     pub fn is_cancelled(&self) -> bool {
         self.0.load(Ordering::Relaxed)
+    }
+
+    /// `Err(Cancelled)` once the flag is set.
+    pub fn check(&self) -> Result<(), RunError> {
+        if self.is_cancelled() {
+            Err(RunError::Cancelled)
+        } else {
+            Ok(())
+        }
     }
 }
 
@@ -244,18 +253,13 @@ pub(crate) fn drive<O>(
     cancel: &Cancel,
     keep_partial: bool,
 ) -> Result<(O, bool), RunError> {
-    loop {
-        if cancel.is_cancelled() {
-            return match steps.partial().filter(|_| keep_partial) {
-                Some(o) => Ok((o, true)),
-                None => Err(RunError::Cancelled),
-            };
-        }
-        if let Some(r) = steps.step() {
-            progress(1.0);
-            return r.map(|o| (o, false)).map_err(RunError::from);
-        }
-        progress(steps.progress());
+    match run_slices(steps.as_mut(), progress, || cancel.check()) {
+        Ok(o) => Ok((o, false)),
+        Err(RunError::Cancelled) => match steps.partial().filter(|_| keep_partial) {
+            Some(o) => Ok((o, true)),
+            None => Err(RunError::Cancelled),
+        },
+        Err(e) => Err(e),
     }
 }
 

@@ -22,6 +22,134 @@ pub trait Steps<O>: Send {
     }
 }
 
+/// Runs `steps` slice by slice to its end: before each slice `go_on` may stop it with its
+/// error, after each `progress` hears how far it is (1 at the end). The one loop over a
+/// run's slices: the runner's command line ([`super::drive`]) and [`to_end`] use it.
+pub fn run_slices<O, E: From<SimError>>(
+    steps: &mut (impl Steps<O> + ?Sized),
+    progress: &mut dyn FnMut(f64),
+    mut go_on: impl FnMut() -> Result<(), E>,
+) -> Result<O, E> {
+    loop {
+        go_on()?;
+        if let Some(r) = steps.step() {
+            progress(1.0);
+            return r.map_err(E::from);
+        }
+        progress(steps.progress());
+    }
+}
+
+/// The whole run at once: [`super::JobMode::compute`] of a mode that runs in slices.
+pub fn to_end<O>(mut steps: impl Steps<O>) -> Result<O, SimError> {
+    run_slices(&mut steps, &mut |_| {}, || Ok::<(), SimError>(()))
+}
+
+/// A run in three stages, as every sliced experiment is: prepared in its first slice (the
+/// settings checked, the ideal signal or the postures made), then advanced a bounded piece
+/// a slice until it is done, then finished into its outcome. [`Staged`] runs it as
+/// [`Steps`].
+pub trait Stages: Send + Sized {
+    type Outcome;
+
+    /// Every piece of the work is done.
+    fn is_done(&self) -> bool;
+
+    /// One bounded piece of the work.
+    fn advance(&mut self) -> Result<(), SimError>;
+
+    /// How far the run is, in [0, 1].
+    fn progress(&self) -> f64;
+
+    /// See [`Steps::partial`]; `None` by default.
+    fn partial(&self) -> Option<Self::Outcome> {
+        None
+    }
+
+    /// The outcome of the finished work.
+    fn finish(self) -> Result<Self::Outcome, SimError>;
+}
+
+/// What prepares a run in [`Stages`].
+type Prepare<R> = Box<dyn FnOnce() -> Result<R, SimError> + Send>;
+
+/// Where a run in [`Stages`] is.
+enum Stage<R> {
+    /// To be prepared by the next slice.
+    Prepare(Prepare<R>),
+    /// Refused before it began: the next slice says why.
+    Refused(SimError),
+    Running(R),
+    /// The outcome (or the error) is given.
+    Over,
+}
+
+/// [`Steps`] of a run in [`Stages`]: the first slice prepares it ([`Staged::new`]; or it
+/// is prepared already, [`Staged::ready`]), each later one advances it by a piece, the one
+/// after its last piece finishes it. Progress is 0 until it runs.
+pub struct Staged<R> {
+    stage: Stage<R>,
+}
+
+impl<R: Stages> Staged<R> {
+    /// A run that `prepare` makes in the first slice.
+    pub fn new(prepare: impl FnOnce() -> Result<R, SimError> + Send + 'static) -> Self {
+        Staged {
+            stage: Stage::Prepare(Box::new(prepare)),
+        }
+    }
+
+    /// A run made already (cheaply), whose first slice is a piece of its work; refused,
+    /// the first slice says why.
+    pub fn ready(run: Result<R, SimError>) -> Self {
+        Staged {
+            stage: match run {
+                Ok(r) => Stage::Running(r),
+                Err(e) => Stage::Refused(e),
+            },
+        }
+    }
+}
+
+impl<R: Stages> Steps<R::Outcome> for Staged<R> {
+    fn step(&mut self) -> Option<Result<R::Outcome, SimError>> {
+        match std::mem::replace(&mut self.stage, Stage::Over) {
+            Stage::Prepare(prepare) => match prepare() {
+                Ok(run) => {
+                    self.stage = Stage::Running(run);
+                    None
+                }
+                Err(e) => Some(Err(e)),
+            },
+            Stage::Refused(e) => Some(Err(e)),
+            Stage::Running(run) if run.is_done() => Some(run.finish()),
+            Stage::Running(mut run) => match run.advance() {
+                Ok(()) => {
+                    self.stage = Stage::Running(run);
+                    None
+                }
+                Err(e) => Some(Err(e)),
+            },
+            // Called again after the end: the run has nothing more to give.
+            Stage::Over => None,
+        }
+    }
+
+    fn progress(&self) -> f64 {
+        match &self.stage {
+            Stage::Running(run) => run.progress(),
+            _ => 0.0,
+        }
+    }
+
+    fn partial(&self) -> Option<R::Outcome> {
+        match &self.stage {
+            Stage::Running(run) => run.partial(),
+            _ => None,
+        }
+    }
+}
+
 /// A run done in a single slice.
 pub struct Once<O> {
     work: Option<Box<dyn FnOnce() -> Result<O, SimError> + Send>>,

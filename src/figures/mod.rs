@@ -20,6 +20,7 @@ use std::sync::Arc;
 use nalgebra::SVector;
 use svg::node::element::{Circle, Group, Polyline};
 
+use crate::experiments::compare::{CompareFigure, CompareOutcome};
 use crate::render::colour::{ARM_LINK, ARM_OUTLINE, ENDPOINT, TARGET};
 use crate::render::{Rgba, trial_colour};
 use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialMetrics, TrialRecord};
@@ -274,6 +275,20 @@ fn error(d: &FigureData<'_>, frame: [f64; 4]) -> Group {
     p.curve(&rms, [0.12, 0.44, 0.71, 1.0], 0.5, false, "RMS |x_k - x_d|");
     p.curve(&max, [0.85, 0.35, 0.09, 1.0], 0.4, true, "max |x_k - x_d|");
     p.finish("clip-error")
+}
+
+/// Resolution of the comparison's PNG (`bernstein compare --png`) [dots per inch].
+const COMPARE_PNG_DPI: f64 = 200.0;
+
+/// What draws `bernstein compare --png | --svg`.
+impl CompareFigure for CompareOutcome {
+    fn figure_svg(&self) -> String {
+        compare_svg(self)
+    }
+
+    fn figure_png(svg: &str) -> Result<Vec<u8>, String> {
+        png(svg, COMPARE_PNG_DPI).map_err(|e| e.to_string())
+    }
 }
 
 /// The largest side of a PNG figure [px].

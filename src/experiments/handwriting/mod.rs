@@ -22,7 +22,7 @@ use std::sync::Arc;
 use clap::{ArgMatches, Args, FromArgMatches};
 
 use super::learning::csv::{IDEAL_FILE, trial_file};
-use super::{JobMode, OutputFile, OutputPath, Report, Series, Steps};
+use super::{JobMode, OutputFile, OutputPath, Report, Series, Staged, Stages, Steps, to_end};
 
 pub mod csv;
 use crate::sim::error::{SimError, grouped};
@@ -222,71 +222,63 @@ impl Args for HandwritingCli {
     }
 }
 
-/// The ideal signal in the first slice, then one trial per slice.
-struct TrialSteps {
-    params: Option<HandwritingParams>,
-    run: Option<HandwritingRun>,
+/// The ideal signal in the first slice, then one trial per slice; a trial the simulation
+/// stops ends the run with the trials so far (and why).
+struct Trials {
+    run: HandwritingRun,
     trials: usize,
+    error: Option<String>,
 }
 
-impl Steps<HandwritingOutcome> for TrialSteps {
-    fn step(&mut self) -> Option<Result<HandwritingOutcome, SimError>> {
-        if let Some(p) = self.params.take() {
+impl Trials {
+    /// The run of `p`.
+    fn steps(p: HandwritingParams) -> Staged<Trials> {
+        Staged::new(move || {
             if p.trials == 0 || p.trials > MAX_HANDWRITING_TRIALS {
-                return Some(Err(SimError::invalid(
+                return Err(SimError::invalid(
                     "trials",
                     p.trials as f64,
                     format!("must be between 1 and {}", grouped(MAX_HANDWRITING_TRIALS)),
-                )));
+                ));
             }
-            return match HandwritingRun::new(&p.settings) {
-                Ok(r) => {
-                    self.run = Some(r);
-                    None
-                }
-                Err(e) => Some(Err(e)),
-            };
+            Ok(Trials {
+                run: HandwritingRun::new(&p.settings)?,
+                trials: p.trials,
+                error: None,
+            })
+        })
+    }
+}
+
+impl Stages for Trials {
+    type Outcome = HandwritingOutcome;
+
+    fn is_done(&self) -> bool {
+        self.error.is_some() || self.run.trials.len() >= self.trials
+    }
+
+    fn advance(&mut self) -> Result<(), SimError> {
+        if let Err(e) = self.run.step() {
+            self.error = Some(e.to_string());
         }
-        let run = self.run.as_mut()?;
-        if run.trials.len() < self.trials {
-            match run.step() {
-                Ok(_) => {
-                    if run.trials.len() < self.trials {
-                        return None;
-                    }
-                }
-                Err(e) => {
-                    let run = self.run.take()?;
-                    return Some(Ok(HandwritingOutcome {
-                        run,
-                        error: Some(e.to_string()),
-                    }));
-                }
-            }
-        }
-        let run = self.run.take()?;
-        Some(Ok(HandwritingOutcome { run, error: None }))
+        Ok(())
     }
 
     fn progress(&self) -> f64 {
-        self.run.as_ref().map_or(0.0, |r| {
-            (1 + r.trials.len()) as f64 / (1 + self.trials).max(1) as f64
+        (1 + self.run.trials.len()) as f64 / (1 + self.trials).max(1) as f64
+    }
+
+    fn finish(self) -> Result<HandwritingOutcome, SimError> {
+        Ok(HandwritingOutcome {
+            run: self.run,
+            error: self.error,
         })
     }
 }
 
 /// Runs the whole experiment at once.
 pub fn compute(p: &HandwritingParams) -> Result<HandwritingOutcome, SimError> {
-    let mut steps = TrialSteps {
-        params: Some(p.clone()),
-        run: None,
-        trials: p.trials,
-    };
-    loop {
-        if let Some(r) = steps.step() {
-            return r;
-        }
-    }
+    to_end(Trials::steps(p.clone()))
 }
 
 /// The JSON of a run (see the module doc).
@@ -392,12 +384,7 @@ impl JobMode for Handwriting {
         _base: Settings,
         params: HandwritingParams,
     ) -> Box<dyn Steps<HandwritingOutcome>> {
-        let trials = params.trials;
-        Box::new(TrialSteps {
-            params: Some(params),
-            run: None,
-            trials,
-        })
+        Box::new(Trials::steps(params))
     }
 
     fn compute(
@@ -494,7 +481,8 @@ mod tests {
             seen.push(steps.progress());
         };
         assert_eq!(out.run.trials.len(), 3);
-        assert_eq!(seen, [0.25, 0.5, 0.75]);
+        // The ideal signal, one trial a slice; the slice after the last one ends the run.
+        assert_eq!(seen, [0.25, 0.5, 0.75, 1.0]);
         let rep = Handwriting.report(&p, &out);
         let j = &rep.json;
         assert_eq!(j["trials"].as_array().unwrap().len(), 3);

@@ -196,7 +196,7 @@ impl JobMode for Sweep {
     }
 
     fn start(&'static self, base: Settings, params: SweepParams) -> Box<dyn Steps<SweepOutcome>> {
-        Box::new(SweepRun::new(base, params, run::default_batch()))
+        Box::new(SweepRun::start(base, params, run::default_batch()))
     }
 
     fn compute(&self, base: &Settings, params: &SweepParams) -> Result<SweepOutcome, SimError> {

@@ -5,9 +5,10 @@
 
 use super::cell::{Cell, cell_settings, learn};
 use super::grid::{Axis, Shard};
-use crate::experiments::Steps;
 use crate::experiments::clock::Clock;
+use crate::experiments::{Staged, Stages, to_end};
 use crate::sim::paper::ilc::check_trial_count;
+use crate::sim::tools::parallel;
 use crate::sim::{Settings, SimError};
 
 /// The default threshold of "learnt": 0.1 mm RMS error [m].
@@ -249,8 +250,6 @@ pub struct SweepRun {
     next: usize,
     batch: usize,
     clock: Clock,
-    /// The settings were refused: the first slice says so.
-    refused: Option<SimError>,
     /// Cells done when the last partial outcome was given (a partial outcome copies the
     /// map: at most about a hundred per run, however large the map).
     partial_at: std::cell::Cell<usize>,
@@ -259,40 +258,24 @@ pub struct SweepRun {
 /// Cells per slice: natively four per thread of the pool the sweep runs in (one slice
 /// keeps every core busy for a few tens of milliseconds), one in the browser.
 pub fn default_batch() -> usize {
-    if cfg!(target_arch = "wasm32") {
-        1
+    if parallel::ON_ALL_CORES {
+        4 * parallel::threads()
     } else {
-        4 * threads()
-    }
-}
-
-fn threads() -> usize {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        rayon::current_num_threads()
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
         1
     }
 }
 
 impl SweepRun {
-    pub fn new(base: Settings, params: SweepParams, batch: usize) -> Self {
-        let refused = params
-            .validate()
-            .and_then(|()| params.validate_on(&base))
-            .err();
-        let todo = if refused.is_some() {
-            Vec::new()
-        } else {
-            params.shard_cells()
-        };
-        let n = if refused.is_some() {
-            0
-        } else {
-            params.cell_count()
-        };
+    /// The sweep of `params` on `base`, `batch` cells a slice, from the first slice on
+    /// (settings refused: the first slice says why).
+    pub fn start(base: Settings, params: SweepParams, batch: usize) -> Staged<SweepRun> {
+        let checked = params.validate().and_then(|()| params.validate_on(&base));
+        Staged::ready(checked.map(|()| SweepRun::new(base, params, batch)))
+    }
+
+    fn new(base: Settings, params: SweepParams, batch: usize) -> Self {
+        let todo = params.shard_cells();
+        let n = params.cell_count();
         SweepRun {
             outcome: SweepOutcome {
                 params,
@@ -307,30 +290,25 @@ impl SweepRun {
             next: 0,
             batch: batch.max(1),
             clock: Clock::start(),
-            refused,
             partial_at: std::cell::Cell::new(0),
         }
     }
+}
+
+impl Stages for SweepRun {
+    type Outcome = SweepOutcome;
+
+    fn is_done(&self) -> bool {
+        self.next >= self.todo.len()
+    }
 
     /// The next batch of cells, in parallel natively.
-    fn run_batch(&mut self) {
+    fn advance(&mut self) -> Result<(), SimError> {
         let t0 = self.clock.seconds();
         let end = (self.next + self.batch).min(self.todo.len());
         let batch = &self.todo[self.next..end];
         let (base, params) = (&self.outcome.base, &self.outcome.params);
-        #[cfg(not(target_arch = "wasm32"))]
-        let cells: Vec<Cell> = {
-            use rayon::prelude::*;
-            batch
-                .par_iter()
-                .map(|&ij| compute_cell(base, params, ij))
-                .collect()
-        };
-        #[cfg(target_arch = "wasm32")]
-        let cells: Vec<Cell> = batch
-            .iter()
-            .map(|&ij| compute_cell(base, params, ij))
-            .collect();
+        let cells = parallel::map(batch, |&ij| compute_cell(base, params, ij));
         let nx = params.x.count;
         for c in cells {
             let i = c.iy * nx + c.ix;
@@ -340,20 +318,7 @@ impl SweepRun {
         self.next = end;
         self.outcome.seconds = self.clock.seconds();
         self.outcome.compute_seconds += self.outcome.seconds - t0;
-    }
-}
-
-impl Steps<SweepOutcome> for SweepRun {
-    fn step(&mut self) -> Option<Result<SweepOutcome, SimError>> {
-        if let Some(e) = self.refused.take() {
-            return Some(Err(e));
-        }
-        if self.next < self.todo.len() {
-            self.run_batch();
-            return None;
-        }
-        self.outcome.seconds = self.clock.seconds();
-        Some(Ok(self.outcome.clone()))
+        Ok(())
     }
 
     fn progress(&self) -> f64 {
@@ -369,14 +334,18 @@ impl Steps<SweepOutcome> for SweepRun {
         self.partial_at.set(done);
         Some(self.outcome.clone())
     }
+
+    fn finish(mut self) -> Result<SweepOutcome, SimError> {
+        self.outcome.seconds = self.clock.seconds();
+        Ok(self.outcome)
+    }
 }
 
 /// The whole sweep at once.
 pub fn sweep(base: &Settings, params: &SweepParams) -> Result<SweepOutcome, SimError> {
-    let mut run = SweepRun::new(base.clone(), params.clone(), default_batch());
-    loop {
-        if let Some(r) = run.step() {
-            return r;
-        }
-    }
+    to_end(SweepRun::start(
+        base.clone(),
+        params.clone(),
+        default_batch(),
+    ))
 }

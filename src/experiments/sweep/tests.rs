@@ -55,7 +55,7 @@ fn the_map_does_not_depend_on_the_thread_count_or_the_batch() {
             .build()
             .unwrap();
         pool.install(|| {
-            let mut run = SweepRun::new(base.clone(), p.clone(), batch);
+            let mut run = SweepRun::start(base.clone(), p.clone(), batch);
             loop {
                 if let Some(r) = run.step() {
                     break r.unwrap();
@@ -104,7 +104,7 @@ fn a_cancelled_map_stops_within_one_batch_and_keeps_what_finished() {
     let base = presets::paper();
     let p = small();
     let cancel = Cancel::new();
-    let run = Box::new(SweepRun::new(base.clone(), p.clone(), 2));
+    let run = Box::new(SweepRun::start(base.clone(), p.clone(), 2));
     let mut slices = 0;
     let (o, partial) = drive(
         run,
@@ -135,7 +135,7 @@ fn a_large_map_gives_about_a_hundred_partial_outcomes() {
     p.x.count = 256;
     p.y.count = 2;
     p.trials = 1;
-    let mut run = SweepRun::new(base, p, 1);
+    let mut run = SweepRun::start(base, p, 1);
     // The first cells, one a slice: a partial outcome every 5 cells (512 / 100).
     let mut given = Vec::new();
     for _ in 0..12 {

@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use clap::Args;
 use nalgebra::SVector;
 
-use super::{JobMode, Report, Series, Steps};
+use super::{JobMode, Report, Series, Staged, Stages, Steps};
 use crate::sim::error::grouped;
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::paper::variability::{
@@ -94,38 +94,43 @@ fn outcome(settings: &Settings, result: VariabilityResult) -> Result<Variability
 
 /// The cases learnt a batch per slice: as many as there are cores natively (one slice
 /// keeps them all busy), one in the browser (a case of the paper's 10 trials costs a few
-/// tens of milliseconds there).
-struct CaseSteps {
+/// tens of milliseconds there). Drawing the postures is the first slice.
+struct Cases {
     base: Settings,
-    run: Option<VariabilityRun<PAPER_DOF>>,
-    start: Option<VariabilitySettings>,
+    run: VariabilityRun<PAPER_DOF>,
     batch: usize,
 }
 
-impl Steps<VariabilityOutcome> for CaseSteps {
-    fn step(&mut self) -> Option<Result<VariabilityOutcome, SimError>> {
-        if let Some(s) = self.start.take() {
-            // Drawing the postures is the first slice.
-            return match VariabilityRun::new(&self.base, &s) {
-                Ok(r) => {
-                    self.run = Some(r);
-                    None
-                }
-                Err(e) => Some(Err(e)),
-            };
-        }
-        let run = self.run.as_mut()?;
-        if !run.is_done() {
-            return run.run_next(self.batch).err().map(Err);
-        }
-        let run = self.run.take()?;
-        Some(outcome(&self.base, run.finish()))
+impl Cases {
+    /// The run of `params` on `base`, `batch` cases a slice.
+    fn steps(base: Settings, params: VariabilitySettings, batch: usize) -> Staged<Cases> {
+        Staged::new(move || {
+            Ok(Cases {
+                run: VariabilityRun::new(&base, &params)?,
+                base,
+                batch,
+            })
+        })
+    }
+}
+
+impl Stages for Cases {
+    type Outcome = VariabilityOutcome;
+
+    fn is_done(&self) -> bool {
+        self.run.is_done()
+    }
+
+    fn advance(&mut self) -> Result<(), SimError> {
+        self.run.run_next(self.batch)
     }
 
     fn progress(&self) -> f64 {
-        self.run
-            .as_ref()
-            .map_or(0.0, |r| r.cases_done() as f64 / r.cases().max(1) as f64)
+        self.run.cases_done() as f64 / self.run.cases().max(1) as f64
+    }
+
+    fn finish(self) -> Result<VariabilityOutcome, SimError> {
+        outcome(&self.base, self.run.finish())
     }
 }
 
@@ -202,12 +207,7 @@ impl JobMode for Variability {
         } else {
             std::thread::available_parallelism().map_or(1, |n| n.get())
         };
-        Box::new(CaseSteps {
-            base,
-            run: None,
-            start: Some(params),
-            batch,
-        })
+        Box::new(Cases::steps(base, params, batch))
     }
 
     fn compute(
@@ -277,12 +277,7 @@ mod tests {
             ..VariabilitySettings::default()
         };
         let whole = cases(&s, &p).unwrap();
-        let mut steps = CaseSteps {
-            base: s.clone(),
-            run: None,
-            start: Some(p.clone()),
-            batch: 1,
-        };
+        let mut steps = Cases::steps(s.clone(), p.clone(), 1);
         let mut seen = Vec::new();
         let sliced = loop {
             if let Some(r) = steps.step() {

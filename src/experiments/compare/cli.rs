@@ -1,0 +1,198 @@
+//! `bernstein compare`'s options, and the files they ask for: the curves as CSV, the
+//! figure as PNG or SVG.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use clap::{Args, ValueEnum};
+
+use super::CompareOutcome;
+use crate::experiments::{OutputFile, OutputPath};
+use crate::sim::error::grouped;
+use crate::sim::paper::compare::{self, CompareSettings, Learner};
+use crate::sim::paper::ilc::MAX_TRIALS;
+use crate::sim::paper::reward::{
+    MAX_BASIS, MAX_ROLLOUTS_PER_UPDATE, MIN_BASIS, MIN_ROLLOUTS_PER_UPDATE, Schedule,
+    SearchSettings,
+};
+
+/// What draws the comparison's figure (`--png`, `--svg`). The figures belong to a layer
+/// above this one, which implements this for [`CompareOutcome`] (`crate::figures`, with
+/// feature `app`): a build with that feature and without the figure does not compile. A
+/// build without the feature draws no figures, and the options say so.
+pub trait CompareFigure {
+    /// The figure as an SVG document.
+    fn figure_svg(&self) -> String;
+    /// An SVG document rasterised to PNG bytes.
+    fn figure_png(svg: &str) -> Result<Vec<u8>, String>;
+}
+
+/// The exploration's schedule on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ScheduleKind {
+    /// σ ← λ σ after every update (`--decay`).
+    Decay,
+    /// σ from the weighted spread of the elite perturbations, kept above `--decay` × σ0.
+    Adapt,
+}
+
+/// Parses `ilc,pi2,pibb,model` (any of them, in any order).
+pub(super) fn parse_learners(s: &str) -> Result<LearnerList, String> {
+    let mut out = Vec::new();
+    for k in s.split(',').map(str::trim).filter(|k| !k.is_empty()) {
+        let l = Learner::parse(k)
+            .ok_or_else(|| format!("`{k}` is not a learner: expected ilc, pi2, pibb or model"))?;
+        if !out.contains(&l) {
+            out.push(l);
+        }
+    }
+    if out.is_empty() {
+        return Err("no learner given: expected some of ilc, pi2, pibb, model".into());
+    }
+    Ok(LearnerList(out))
+}
+
+/// A list of learners (a newtype: clap reads `Vec<T>` as repeated values).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LearnerList(pub Vec<Learner>);
+
+/// The default decay λ of the exploration (as [`SearchSettings::default`]'s).
+fn default_decay() -> f64 {
+    match SearchSettings::default().schedule {
+        Schedule::Decay(l) => l,
+        Schedule::Adapt { floor } => floor,
+    }
+}
+
+/// Options of `bernstein compare`.
+#[derive(Debug, Args, Clone)]
+pub struct CompareCli {
+    /// The learners, comma-separated: ilc (the paper's, no reward), pi2 (reward per
+    /// time step), pibb (reward per rollout), model (computed torque, no trials).
+    #[arg(long, value_parser = parse_learners, default_value = "ilc,pi2,pibb,model")]
+    pub learners: LearnerList,
+    /// Rollouts each learner may execute on the arm, per seed (≤ [`MAX_TRIALS`]).
+    #[arg(long, default_value_t = compare::DEFAULT_BUDGET, help = format!(
+        "Rollouts each learner may execute on the arm, per seed (≤ {})", grouped(MAX_TRIALS)))]
+    pub budget: usize,
+    /// Seeds: the median and quartiles are over them (1 ..= [`compare::MAX_SEEDS`]).
+    #[arg(long, default_value_t = compare::DEFAULT_SEEDS, help = format!(
+        "Seeds: the median and quartiles are over them (1 ..= {})", grouped(compare::MAX_SEEDS)))]
+    pub seeds: usize,
+    /// The first seed of the reward learners' exploration.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// B, normalised Gaussian basis functions per task axis ([`MIN_BASIS`] ..=
+    /// [`MAX_BASIS`]).
+    #[arg(long, default_value_t = compare::DEFAULT_BASIS, help = format!(
+        "B, normalised Gaussian basis functions per task axis ({MIN_BASIS} ..= {MAX_BASIS})"))]
+    pub basis: usize,
+    /// K, rollouts per update of the reward learners ([`MIN_ROLLOUTS_PER_UPDATE`] ..=
+    /// [`MAX_ROLLOUTS_PER_UPDATE`]).
+    #[arg(long, default_value_t = SearchSettings::default().rollouts_per_update, help = format!(
+        "K, rollouts per update of the reward learners ({MIN_ROLLOUTS_PER_UPDATE} ..= {})",
+        grouped(MAX_ROLLOUTS_PER_UPDATE)))]
+    pub rollouts_per_update: usize,
+    /// σ0, the initial exploration of every basis weight [N].
+    #[arg(long, default_value_t = SearchSettings::default().sigma0)]
+    pub sigma0: f64,
+    /// How the exploration changes from update to update.
+    #[arg(long, value_enum, default_value = "decay")]
+    pub schedule: ScheduleKind,
+    /// λ: σ ← λ σ per update (decay), or the floor of the adapted σ in units of σ0.
+    #[arg(long, default_value_t = default_decay())]
+    pub decay: f64,
+    /// h, the eliteness of the path-integral weights exp(−h · normalised cost).
+    #[arg(long, default_value_t = SearchSettings::default().eliteness)]
+    pub eliteness: f64,
+    /// The curves as CSV: learner, rollouts, median and quartiles [m].
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// The figure (error against rollouts, log–log) as PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+    /// The figure as SVG.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+}
+
+impl CompareCli {
+    /// The comparison's settings of these options.
+    pub fn settings(&self) -> CompareSettings {
+        let schedule = match self.schedule {
+            ScheduleKind::Decay => Schedule::Decay(self.decay),
+            ScheduleKind::Adapt => Schedule::Adapt { floor: self.decay },
+        };
+        CompareSettings {
+            learners: self.learners.0.clone(),
+            budget: self.budget,
+            seeds: self.seeds,
+            basis: self.basis,
+            search: SearchSettings {
+                rollouts_per_update: self.rollouts_per_update,
+                eliteness: self.eliteness,
+                sigma0: self.sigma0,
+                schedule,
+                seed: self.seed,
+            },
+        }
+    }
+
+    /// The files these options ask for (`--csv`, `--png`, `--svg`).
+    pub fn files(&self, o: &Arc<CompareOutcome>) -> Result<Vec<OutputFile>, String> {
+        let mut files = Vec::new();
+        if let Some(path) = &self.csv {
+            files.push(OutputFile::bytes(
+                OutputPath::File(path.clone()),
+                o.csv().into_bytes(),
+            ));
+        }
+        if self.png.is_none() && self.svg.is_none() {
+            return Ok(files);
+        }
+        let (svg, png) = figure(o)?;
+        if let Some(path) = &self.png {
+            let bytes = png(&svg).map_err(|e| format!("cannot draw the figure: {e}"))?;
+            files.push(OutputFile::bytes(OutputPath::File(path.clone()), bytes));
+        }
+        if let Some(path) = &self.svg {
+            files.push(OutputFile::bytes(
+                OutputPath::File(path.clone()),
+                svg.into_bytes(),
+            ));
+        }
+        Ok(files)
+    }
+}
+
+/// The figure of `o` as SVG and what rasterises it, drawn by the layer above
+/// ([`CompareFigure`]); a build without feature `app` has none.
+fn figure(o: &CompareOutcome) -> Result<(String, RasterFn), String> {
+    #[cfg(feature = "app")]
+    {
+        Ok((o.figure_svg(), CompareOutcome::figure_png))
+    }
+    #[cfg(not(feature = "app"))]
+    {
+        let _ = o;
+        Err("--png and --svg: this build draws no figures (feature `app`)".into())
+    }
+}
+
+/// An SVG document rasterised to PNG bytes.
+type RasterFn = fn(&str) -> Result<Vec<u8>, String>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn learners_parse_by_key_and_name_what_is_wrong() {
+        assert_eq!(
+            parse_learners("pi2, ilc,pi2").unwrap().0,
+            [Learner::Pi2, Learner::Ilc]
+        );
+        assert!(parse_learners("ilc,ddpg").unwrap_err().contains("`ddpg`"));
+        assert!(parse_learners(",").is_err());
+    }
+}

@@ -1,0 +1,78 @@
+//! The comparison's settings in a link (`&p=…`): learners joined by `+`, then budget,
+//! seeds, B, K, σ0, the schedule (`decay:λ` or `adapt:floor`), h and the first seed,
+//! comma-separated.
+
+use super::cli::parse_learners;
+use crate::sim::paper::compare::CompareSettings;
+use crate::sim::paper::reward::{Schedule, SearchSettings};
+
+/// The settings in a link.
+pub fn link(p: &CompareSettings) -> String {
+    let learners: Vec<&str> = p.learners.iter().map(|l| l.key()).collect();
+    let s = &p.search;
+    let schedule = match s.schedule {
+        Schedule::Decay(l) => format!("decay:{l}"),
+        Schedule::Adapt { floor } => format!("adapt:{floor}"),
+    };
+    format!(
+        "{},{},{},{},{},{},{schedule},{},{}",
+        learners.join("+"),
+        p.budget,
+        p.seeds,
+        p.basis,
+        s.rollouts_per_update,
+        s.sigma0,
+        s.eliteness,
+        s.seed
+    )
+}
+
+/// The settings of a link written by [`link`]; `None` when it does not parse or is out
+/// of range.
+pub fn from_link(text: &str) -> Option<CompareSettings> {
+    let parts: Vec<&str> = text.split(',').collect();
+    let [learners, budget, seeds, basis, k, sigma0, schedule, h, seed] = parts.as_slice() else {
+        return None;
+    };
+    let schedule = match schedule.split_once(':')? {
+        ("decay", l) => Schedule::Decay(l.parse().ok()?),
+        ("adapt", f) => Schedule::Adapt {
+            floor: f.parse().ok()?,
+        },
+        _ => return None,
+    };
+    let p = CompareSettings {
+        learners: parse_learners(&learners.replace('+', ",")).ok()?.0,
+        budget: budget.parse().ok()?,
+        seeds: seeds.parse().ok()?,
+        basis: basis.parse().ok()?,
+        search: SearchSettings {
+            rollouts_per_update: k.parse().ok()?,
+            sigma0: sigma0.parse().ok()?,
+            schedule,
+            eliteness: h.parse().ok()?,
+            seed: seed.parse().ok()?,
+        },
+    };
+    p.validate().is_ok().then_some(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::paper::compare::Learner;
+
+    #[test]
+    fn the_link_round_trips_and_refuses_what_is_out_of_range() {
+        let mut p = CompareSettings::default();
+        assert_eq!(from_link(&link(&p)), Some(p.clone()));
+        p.learners = vec![Learner::Pibb, Learner::Ilc];
+        p.search.schedule = Schedule::Adapt { floor: 0.1 };
+        p.search.sigma0 = 0.25;
+        assert_eq!(from_link(&link(&p)), Some(p.clone()));
+        assert!(!link(&p).contains(['&', '=', '#', '%', ' ']));
+        assert_eq!(from_link("ilc,0,5,20,10,0.5,decay:0.95,10,1"), None);
+        assert_eq!(from_link("nope,100,5,20,10,0.5,decay:0.95,10,1"), None);
+        assert_eq!(from_link("ilc,100"), None);
+    }
+}

@@ -1,0 +1,99 @@
+//! The comparison a slice at a time: the tracks prepared in the first slice (the ideal
+//! signal, the floor, the model), then one slice per step of [`CompareRun`]; partial
+//! results stream in (about fifty per run).
+
+use std::cell::Cell;
+
+use crate::experiments::clock::Clock;
+use crate::experiments::{Staged, Stages};
+use crate::sim::mechanics::arm::Arm;
+use crate::sim::paper::compare::{CompareResult, CompareRun, CompareSettings};
+use crate::sim::{PAPER_DOF, Settings, SimError};
+
+/// The comparison's result, with what draws it.
+#[derive(Debug, Clone)]
+pub struct CompareOutcome {
+    pub result: CompareResult,
+    /// The model's arm and q(0), for the canvas.
+    pub arm: Arm<PAPER_DOF>,
+    pub q0: [f64; PAPER_DOF],
+    /// The learning settings it ran on.
+    pub base: Settings,
+    /// Wall-clock time of the run so far [s].
+    pub seconds: f64,
+    /// The part of it spent computing (in the browser the rest is the page's) [s].
+    pub compute_seconds: f64,
+    /// Not all learners have finished (a result streaming in, or cancelled).
+    pub partial: bool,
+}
+
+/// A run of the comparison in progress.
+pub(super) struct Tracks {
+    run: CompareRun,
+    clock: Clock,
+    /// Seconds spent in the slices.
+    compute: f64,
+    /// The progress when the last partial outcome was given.
+    partial_at: Cell<f64>,
+}
+
+impl Tracks {
+    /// The run of `params` on `base`, its clock started now.
+    pub(super) fn steps(base: Settings, params: CompareSettings) -> Staged<Tracks> {
+        let clock = Clock::start();
+        Staged::new(move || {
+            Ok(Tracks {
+                run: CompareRun::new(&base, &params)?,
+                clock,
+                compute: 0.0,
+                partial_at: Cell::new(0.0),
+            })
+        })
+    }
+
+    /// The outcome of the run as far as it has come.
+    fn outcome(&self) -> CompareOutcome {
+        let setup = self.run.setup();
+        CompareOutcome {
+            result: self.run.result(),
+            arm: setup.arm().clone(),
+            q0: setup.q0.into(),
+            base: setup.settings.clone(),
+            seconds: self.clock.seconds(),
+            compute_seconds: self.compute,
+            partial: !self.run.is_done(),
+        }
+    }
+}
+
+impl Stages for Tracks {
+    type Outcome = CompareOutcome;
+
+    fn is_done(&self) -> bool {
+        self.run.is_done()
+    }
+
+    fn advance(&mut self) -> Result<(), SimError> {
+        let t0 = self.clock.seconds();
+        self.run.step();
+        self.compute += self.clock.seconds() - t0;
+        Ok(())
+    }
+
+    fn progress(&self) -> f64 {
+        self.run.progress()
+    }
+
+    fn partial(&self) -> Option<CompareOutcome> {
+        let p = self.run.progress();
+        if p < self.partial_at.get() + 0.02 {
+            return None;
+        }
+        self.partial_at.set(p);
+        Some(self.outcome())
+    }
+
+    fn finish(self) -> Result<CompareOutcome, SimError> {
+        Ok(self.outcome())
+    }
+}
