@@ -362,7 +362,7 @@ impl<M: JobModeView> ModeView for JobView<M> {
         let changed = self
             .submitted
             .as_ref()
-            .is_none_or(|(_, b, p)| **b != *base || *p != self.params);
+            .is_none_or(|(_, b, p)| **b != *base || self.mode.needs_rerun(&self.params, p));
         if changed && self.throttle.due(now, pointer_down) {
             let id = self.submitted() + 1;
             let params = self.params.clone();

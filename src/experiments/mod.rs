@@ -208,6 +208,13 @@ pub trait JobMode: Send + Sync + 'static {
         Box::new(Once::new(move || self.compute(&base, &params)))
     }
 
+    /// Whether parameters `new` must be run again after a run of `last` (the app runs a
+    /// new job when they differ): by default whenever they differ; the gain map's not when
+    /// only what colours the map does ([`sweep::SweepParams::needs_rerun`]).
+    fn needs_rerun(&self, new: &Self::Params, last: &Self::Params) -> bool {
+        new != last
+    }
+
     /// The whole run at once.
     fn compute(&self, base: &Settings, params: &Self::Params) -> Result<Self::Outcome, SimError>;
 

@@ -13,6 +13,7 @@ pub mod cell;
 pub mod colour;
 pub mod doc;
 pub mod grid;
+pub mod link;
 pub mod png;
 pub mod run;
 use std::fmt::Write as _;
@@ -201,6 +202,10 @@ impl JobMode for Sweep {
 
     fn compute(&self, base: &Settings, params: &SweepParams) -> Result<SweepOutcome, SimError> {
         sweep(base, params)
+    }
+
+    fn needs_rerun(&self, new: &SweepParams, last: &SweepParams) -> bool {
+        new.needs_rerun(last)
     }
 
     fn report(&self, _params: &SweepParams, o: &SweepOutcome) -> Report {

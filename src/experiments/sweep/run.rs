@@ -83,10 +83,8 @@ impl std::str::FromStr for Metric {
     }
 }
 
-/// The parameters of a gain map. Two are equal when they run the same sweep: the metric
-/// only colours the map, so changing it in the app recolours the map without running it
-/// again.
-#[derive(Debug, Clone)]
+/// The parameters of a gain map.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SweepParams {
     pub x: Axis,
     pub y: Axis,
@@ -98,17 +96,26 @@ pub struct SweepParams {
     pub shard: Shard,
 }
 
-impl PartialEq for SweepParams {
-    fn eq(&self, o: &Self) -> bool {
-        self.x == o.x
-            && self.y == o.y
-            && self.trials == o.trials
-            && self.threshold == o.threshold
-            && self.shard == o.shard
-    }
-}
-
 impl SweepParams {
+    /// Whether a map of these parameters must be computed again after one of `last`: any
+    /// change but the metric's, which only colours the map (changing it in the app
+    /// recolours the map without running it again).
+    pub fn needs_rerun(&self, last: &SweepParams) -> bool {
+        let SweepParams {
+            x,
+            y,
+            trials,
+            threshold,
+            metric: _,
+            shard,
+        } = self;
+        *x != last.x
+            || *y != last.y
+            || *trials != last.trials
+            || *threshold != last.threshold
+            || *shard != last.shard
+    }
+
     /// Refuses unusable parameters, naming the option.
     pub fn validate(&self) -> Result<(), SimError> {
         for (name, a) in [("--x", &self.x), ("--y", &self.y)] {

@@ -349,36 +349,13 @@ impl JobModeView for Sweep {
         map::overlay(painter, to_screen, o, params.metric);
     }
 
-    /// `kappa:1:100:log:12,phi:0.5:50:log:12,10,0.0001,final`: the axes, trials,
-    /// threshold [m] and metric (the shard is the command line's business).
+    /// See [`crate::experiments::sweep::link`].
     fn params_link(&self, p: &SweepParams) -> Option<String> {
-        let axis = |a: &Axis| a.spec().replacen('=', ":", 1);
-        Some(format!(
-            "{},{},{},{},{}",
-            axis(&p.x),
-            axis(&p.y),
-            p.trials,
-            p.threshold,
-            p.metric.name()
-        ))
+        Some(crate::experiments::sweep::link::link(p))
     }
 
     fn params_from_link(&self, link: &str) -> Option<SweepParams> {
-        let parts: Vec<&str> = link.split(',').collect();
-        let [x, y, trials, threshold, metric] = parts.as_slice() else {
-            return None;
-        };
-        let axis =
-            |s: &str| crate::experiments::sweep::grid::parse_axis(&s.replacen(':', "=", 1)).ok();
-        let p = SweepParams {
-            x: axis(x)?,
-            y: axis(y)?,
-            trials: trials.parse().ok()?,
-            threshold: threshold.parse().ok()?,
-            metric: metric.parse().ok()?,
-            ..default_params()
-        };
-        p.validate().is_ok().then_some(p)
+        crate::experiments::sweep::link::from_link(link)
     }
 
     fn timing(&self, o: &SweepOutcome) -> Option<[f64; 2]> {
