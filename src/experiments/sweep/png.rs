@@ -107,150 +107,168 @@ pub fn tick_fractions(a: &Axis) -> Vec<f64> {
 /// The figure of `o` (PNG bytes).
 pub fn render(o: &SweepOutcome) -> Result<Vec<u8>, image::ImageError> {
     let p = &o.params;
-    let (nx, ny) = (p.x.count as u32, p.y.count as u32);
-    let cell = (512 / nx.max(ny)).clamp(4, 64);
-    let (w, h) = (nx * cell, ny * cell);
-    let width = LEFT + w + BAR_GAP + BAR_WIDTH + RIGHT;
-    let height = MARGIN + h + MARGIN;
-    let mut img = RgbImage::from_pixel(width, height, Rgb([255, 255, 255]));
     let range = Range::of(o, p.metric);
-    // Pixel of grid point (gx, gy) (grid units, y up).
-    let px = |gx: f64, gy: f64| {
+    let mut f = Figure::new(p.x.count as u32, p.y.count as u32);
+    f.cells(o, &range);
+    f.contour(o);
+    f.axis_ticks(&p.x, &p.y);
+    f.paper_ring(&p.x, &p.y);
+    f.colour_bar(&range);
+    let mut bytes = Vec::new();
+    f.img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )?;
+    Ok(bytes)
+}
+
+/// The figure being drawn: the image, a cell's side and the map's size [px].
+struct Figure {
+    img: RgbImage,
+    cell: u32,
+    w: u32,
+    h: u32,
+}
+
+impl Figure {
+    /// A white figure for a map of nx × ny cells (at most 512 px a side, 4 to 64 px a cell).
+    fn new(nx: u32, ny: u32) -> Self {
+        let cell = (512 / nx.max(ny)).clamp(4, 64);
+        let (w, h) = (nx * cell, ny * cell);
+        let width = LEFT + w + BAR_GAP + BAR_WIDTH + RIGHT;
+        let height = MARGIN + h + MARGIN;
+        Figure {
+            img: RgbImage::from_pixel(width, height, Rgb([255, 255, 255])),
+            cell,
+            w,
+            h,
+        }
+    }
+
+    /// The pixel of grid point (gx, gy) (grid units, y up).
+    fn px(&self, gx: f64, gy: f64) -> (f64, f64) {
         (
-            LEFT as f64 + gx * f64::from(cell),
-            (MARGIN + h) as f64 - gy * f64::from(cell),
+            LEFT as f64 + gx * f64::from(self.cell),
+            (MARGIN + self.h) as f64 - gy * f64::from(self.cell),
         )
-    };
-    for iy in 0..ny {
-        for ix in 0..nx {
-            let c = o.cell(ix as usize, iy as usize);
-            let colour = cell_colour(p.metric, &range, c);
-            let (x0, y1) = px(f64::from(ix), f64::from(iy));
-            let (x0, y0) = (x0 as u32, y1 as u32 - cell);
-            fill(&mut img, x0, y0, cell, cell, rgb(colour));
-            if c.is_some_and(|c| c.verdict() == Verdict::TransientGrowth) {
-                // A dot: the error grew before it fell.
-                let d = (cell / 3).max(2);
-                fill(
-                    &mut img,
-                    x0 + (cell - d) / 2,
-                    y0 + (cell - d) / 2,
-                    d,
-                    d,
-                    Rgb([255, 255, 255]),
-                );
-            }
-            if colour == FAILED {
-                // Hatched: failed, not merely bad.
-                for y in y0..y0 + cell {
-                    for x in x0..x0 + cell {
-                        if (x + y) % 8 < 2 {
-                            img.put_pixel(x, y, Rgb([60, 0, 0]));
+    }
+
+    /// Every cell in its colour, a dot where the error grew before it fell, failed cells
+    /// hatched.
+    fn cells(&mut self, o: &SweepOutcome, range: &Range) {
+        let p = &o.params;
+        let cell = self.cell;
+        for iy in 0..p.y.count as u32 {
+            for ix in 0..p.x.count as u32 {
+                let c = o.cell(ix as usize, iy as usize);
+                let colour = cell_colour(p.metric, range, c);
+                let (x0, y1) = self.px(f64::from(ix), f64::from(iy));
+                let (x0, y0) = (x0 as u32, y1 as u32 - cell);
+                let img = &mut self.img;
+                fill(img, x0, y0, cell, cell, rgb(colour));
+                if c.is_some_and(|c| c.verdict() == Verdict::TransientGrowth) {
+                    // A dot: the error grew before it fell.
+                    let d = (cell / 3).max(2);
+                    let (x, y) = (x0 + (cell - d) / 2, y0 + (cell - d) / 2);
+                    fill(img, x, y, d, d, Rgb([255, 255, 255]));
+                }
+                if colour == FAILED {
+                    // Hatched: failed, not merely bad.
+                    for y in y0..y0 + cell {
+                        for x in x0..x0 + cell {
+                            if (x + y) % 8 < 2 {
+                                img.put_pixel(x, y, Rgb([60, 0, 0]));
+                            }
                         }
                     }
                 }
             }
         }
     }
-    for [a, b] in contour(o) {
-        let (x0, y0) = px(a[0], a[1]);
-        let (x1, y1) = px(b[0], b[1]);
-        let (x0, y0, x1, y1) = (x0 as u32, y0 as u32, x1 as u32, y1 as u32);
+
+    /// The threshold's contour along the cells' edges.
+    fn contour(&mut self, o: &SweepOutcome) {
         let ink = rgb(INK);
-        if x0 == x1 {
-            fill(
-                &mut img,
-                x0.saturating_sub(1),
-                y0.min(y1),
-                2,
-                y0.abs_diff(y1),
-                ink,
-            );
-        } else {
-            fill(
-                &mut img,
-                x0.min(x1),
-                y0.saturating_sub(1),
-                x0.abs_diff(x1),
-                2,
-                ink,
-            );
+        for [a, b] in contour(o) {
+            let (x0, y0) = self.px(a[0], a[1]);
+            let (x1, y1) = self.px(b[0], b[1]);
+            let (x0, y0, x1, y1) = (x0 as u32, y0 as u32, x1 as u32, y1 as u32);
+            if x0 == x1 {
+                let (y, h) = (y0.min(y1), y0.abs_diff(y1));
+                fill(&mut self.img, x0.saturating_sub(1), y, 2, h, ink);
+            } else {
+                let (x, w) = (x0.min(x1), x0.abs_diff(x1));
+                fill(&mut self.img, x, y0.saturating_sub(1), w, 2, ink);
+            }
         }
     }
-    // Ticks and their values below and left of the map.
-    let ink = rgb(INK);
-    for f in tick_fractions(&p.x) {
-        let x = (LEFT + (f * f64::from(w)).round() as u32).min(LEFT + w - 1);
-        fill(&mut img, x, MARGIN + h, 1, 6, ink);
-        let label = number(p.x.at_fraction(f));
-        let x = x.saturating_sub(text_width(&label) / 2);
-        text(&mut img, x, MARGIN + h + 8, &label, ink);
+
+    /// Ticks and their values below (x) and left of (y) the map.
+    fn axis_ticks(&mut self, x_axis: &Axis, y_axis: &Axis) {
+        let (w, h) = (self.w, self.h);
+        let ink = rgb(INK);
+        for f in tick_fractions(x_axis) {
+            let x = (LEFT + (f * f64::from(w)).round() as u32).min(LEFT + w - 1);
+            fill(&mut self.img, x, MARGIN + h, 1, 6, ink);
+            let label = number(x_axis.at_fraction(f));
+            let x = x.saturating_sub(text_width(&label) / 2);
+            text(&mut self.img, x, MARGIN + h + 8, &label, ink);
+        }
+        for f in tick_fractions(y_axis) {
+            let y = (MARGIN + h - (f * f64::from(h)).round() as u32).min(MARGIN + h - 1);
+            fill(&mut self.img, LEFT - 6, y, 6, 1, ink);
+            let label = number(y_axis.at_fraction(f));
+            let x = (LEFT - 8).saturating_sub(text_width(&label));
+            let y = y.saturating_sub(5 * FONT_SCALE / 2);
+            text(&mut self.img, x, y, &label, ink);
+        }
     }
-    for f in tick_fractions(&p.y) {
-        let y = (MARGIN + h - (f * f64::from(h)).round() as u32).min(MARGIN + h - 1);
-        fill(&mut img, LEFT - 6, y, 6, 1, ink);
-        let label = number(p.y.at_fraction(f));
-        let x = (LEFT - 8).saturating_sub(text_width(&label));
-        text(
-            &mut img,
-            x,
-            y.saturating_sub(5 * FONT_SCALE / 2),
-            &label,
-            ink,
+
+    /// The paper's setting as a ring, if it is on the map.
+    fn paper_ring(&mut self, x_axis: &Axis, y_axis: &Axis) {
+        let paper = presets::paper();
+        let (fx, fy) = (
+            x_axis.fraction(x_axis.param.get(&paper)),
+            y_axis.fraction(y_axis.param.get(&paper)),
         );
-    }
-    // The paper's setting, if it is on the map.
-    let paper = presets::paper();
-    let (fx, fy) = (
-        p.x.fraction(p.x.param.get(&paper)),
-        p.y.fraction(p.y.param.get(&paper)),
-    );
-    if (0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy) {
+        if !((0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy)) {
+            return;
+        }
         let (cx, cy) = (
-            LEFT as f64 + fx * f64::from(w),
-            (MARGIN + h) as f64 - fy * f64::from(h),
+            LEFT as f64 + fx * f64::from(self.w),
+            (MARGIN + self.h) as f64 - fy * f64::from(self.h),
         );
-        let r = (f64::from(cell) * 0.6).max(5.0);
+        let r = (f64::from(self.cell) * 0.6).max(5.0);
+        let ink = rgb(INK);
+        let (width, height) = self.img.dimensions();
         for yy in 0..height {
             for xx in 0..width {
                 let d = ((f64::from(xx) - cx).powi(2) + (f64::from(yy) - cy).powi(2)).sqrt();
                 if (d - r).abs() < 1.0 {
-                    img.put_pixel(xx, yy, Rgb([255, 255, 255]));
+                    self.img.put_pixel(xx, yy, Rgb([255, 255, 255]));
                 } else if (d - r - 1.5).abs() < 0.8 || (d - r + 1.5).abs() < 0.8 {
-                    img.put_pixel(xx, yy, ink);
+                    self.img.put_pixel(xx, yy, ink);
                 }
             }
         }
     }
-    // The colour bar, low at the bottom.
-    let bx = LEFT + w + BAR_GAP;
-    for y in 0..h {
-        let f = 1.0 - (f64::from(y) + 0.5) / f64::from(h);
-        fill(
-            &mut img,
-            bx,
-            MARGIN + y,
-            BAR_WIDTH,
-            1,
-            rgb(colour::scale(f)),
-        );
+
+    /// The colour bar right of the map, low at the bottom, with its ticks' values.
+    fn colour_bar(&mut self, range: &Range) {
+        let h = self.h;
+        let bx = LEFT + self.w + BAR_GAP;
+        for y in 0..h {
+            let f = 1.0 - (f64::from(y) + 0.5) / f64::from(h);
+            let c = rgb(colour::scale(f));
+            fill(&mut self.img, bx, MARGIN + y, BAR_WIDTH, 1, c);
+        }
+        let ink = rgb(INK);
+        for t in range.ticks() {
+            let y = (MARGIN + h - (range.fraction(t) * f64::from(h)).round() as u32)
+                .min(MARGIN + h - 1);
+            fill(&mut self.img, bx + BAR_WIDTH, y, 6, 1, ink);
+            let y = y.saturating_sub(5 * FONT_SCALE / 2);
+            text(&mut self.img, bx + BAR_WIDTH + 9, y, &number(t), ink);
+        }
     }
-    for t in range.ticks() {
-        let y =
-            (MARGIN + h - (range.fraction(t) * f64::from(h)).round() as u32).min(MARGIN + h - 1);
-        fill(&mut img, bx + BAR_WIDTH, y, 6, 1, ink);
-        text(
-            &mut img,
-            bx + BAR_WIDTH + 9,
-            y.saturating_sub(5 * FONT_SCALE / 2),
-            &number(t),
-            ink,
-        );
-    }
-    let mut bytes = Vec::new();
-    img.write_to(
-        &mut std::io::Cursor::new(&mut bytes),
-        image::ImageFormat::Png,
-    )?;
-    Ok(bytes)
 }

@@ -109,6 +109,9 @@ fn rms_of(v: impl Iterator<Item = f64>) -> f64 {
     if n == 0 { 0.0 } else { (s / n as f64).sqrt() }
 }
 
+/// The largest ω·dt the computed-torque loop runs at.
+const MAX_OMEGA_DT: f64 = 0.5;
+
 /// Runs the contrast: IK with `s.null_space`, then the arm under computed torque; compares
 /// with the ideal motion when given.
 pub fn run<const N: usize>(
@@ -117,15 +120,29 @@ pub fn run<const N: usize>(
     s: &ContrastSettings,
 ) -> Result<ContrastResult<N>, SimError> {
     let omega = require_positive("contrast.bandwidth", s.bandwidth)?;
-    if omega * exp.dt > 0.5 {
+    if omega * exp.dt > MAX_OMEGA_DT {
         return Err(SimError::invalid(
             "contrast.bandwidth",
             omega,
-            "too high for the time step (ω·dt must be at most 0.5)",
+            format!("too high for the time step (ω·dt must be at most {MAX_OMEGA_DT})"),
         ));
     }
-    let (kp, kd) = (omega * omega, 2.0 * omega);
     let ik = resolved_rate_ik(exp, &s.null_space)?;
+    let mut r = track(exp, &ik, omega, s)?;
+    r.summary = ContrastSummary::of(exp.arm(), &r, s, ideal);
+    Ok(r)
+}
+
+/// The arm driven along the IK path `ik` by computed torque at bandwidth `omega`
+/// (K_p = ω², K_d = 2ω), sampled at every step; its summary not yet made
+/// ([`ContrastSummary::of`]).
+fn track<const N: usize>(
+    exp: &Setup<N>,
+    ik: &IkPath<N>,
+    omega: f64,
+    s: &ContrastSettings,
+) -> Result<ContrastResult<N>, SimError> {
+    let (kp, kd) = (omega * omega, 2.0 * omega);
     let arm = exp.arm();
     let zeta0 = exp.settings.gains.joint_damping_scale;
     let n = exp.steps;
@@ -146,22 +163,7 @@ pub fn run<const N: usize>(
         x_arm: Vec::with_capacity(n + 1),
         torque: Vec::with_capacity(n + 1),
         x_d: Vec::with_capacity(n + 1),
-        summary: ContrastSummary {
-            null_space: s.null_space.clone(),
-            ik_endpoint_error_max: 0.0,
-            arm_endpoint_error_rms: 0.0,
-            arm_endpoint_error_max: 0.0,
-            arm_joint_error_max: 0.0,
-            ik_null_speed_rms: 0.0,
-            torque_rms: vec![0.0; N],
-            torque_max: vec![0.0; N],
-            final_posture: ik.q[2 * n].iter().copied().collect(),
-            ideal_joint_diff_rms: None,
-            ideal_joint_diff_max: None,
-            ideal_joint_diff_final: None,
-            ideal_null_speed_rms: None,
-            ideal_torque_rms: None,
-        },
+        summary: ContrastSummary::empty(s),
     };
     // The torque is computed with the model; the arm that moves is the true one, with the
     // force from outside on its endpoint (the first trial's draw of a random one). The
@@ -205,46 +207,97 @@ pub fn run<const N: usize>(
         })
         .map_err(|e| at_time(e, t))?;
     }
-    let m = &mut r.summary;
-    let dist = |a: &[f64; 2], b: &[f64; 2]| (Vector2::from(*a) - Vector2::from(*b)).norm();
-    m.ik_endpoint_error_max = r
-        .x_ik
-        .iter()
-        .zip(&r.x_d)
-        .map(|(a, b)| dist(a, b))
-        .fold(0.0, f64::max);
-    m.arm_endpoint_error_rms = rms_of(r.x_arm.iter().zip(&r.x_d).map(|(a, b)| dist(a, b)));
-    m.arm_endpoint_error_max = r
-        .x_arm
-        .iter()
-        .zip(&r.x_d)
-        .map(|(a, b)| dist(a, b))
-        .fold(0.0, f64::max);
-    m.arm_joint_error_max = r
-        .q_arm
-        .iter()
-        .zip(&r.q_ik)
-        .map(|(a, b)| (SVector::<f64, N>::from(*a) - SVector::from(*b)).norm())
-        .fold(0.0, f64::max);
-    m.ik_null_speed_rms = rms_of(
-        r.q_ik
-            .iter()
-            .zip(&r.q_dot_ik)
-            .map(|(q, v)| null_part(arm, &SVector::from(*q), &SVector::from(*v))),
-    );
-    for k in 0..N {
-        m.torque_rms[k] = rms_of(r.torque.iter().map(|u| u[k]));
-        m.torque_max[k] = r.torque.iter().map(|u| u[k].abs()).fold(0.0, f64::max);
+    Ok(r)
+}
+
+impl ContrastSummary {
+    /// The summary of the run `r` of `s` on `arm`, against the ideal motion when given.
+    fn of<const N: usize>(
+        arm: &Arm<N>,
+        r: &ContrastResult<N>,
+        s: &ContrastSettings,
+        ideal: Option<&IdealSolution<N>>,
+    ) -> Self {
+        let mut m = ContrastSummary {
+            final_posture: r.q_ik.last().map(|q| q.to_vec()).unwrap_or_default(),
+            ..ContrastSummary::empty(s)
+        };
+        m.tracking(arm, r);
+        if let Some(id) = ideal {
+            m.against_ideal(arm, &r.q_ik, id);
+        }
+        m
     }
-    if let Some(id) = ideal {
-        let count = id.q.len().min(r.q_ik.len());
-        let diffs: Vec<f64> = (0..count)
-            .map(|i| (SVector::<f64, N>::from(r.q_ik[i]) - SVector::from(id.q[i])).norm())
+
+    /// The summary of a run of `s` before its numbers are filled in.
+    fn empty(s: &ContrastSettings) -> Self {
+        ContrastSummary {
+            null_space: s.null_space.clone(),
+            ik_endpoint_error_max: 0.0,
+            arm_endpoint_error_rms: 0.0,
+            arm_endpoint_error_max: 0.0,
+            arm_joint_error_max: 0.0,
+            ik_null_speed_rms: 0.0,
+            torque_rms: Vec::new(),
+            torque_max: Vec::new(),
+            final_posture: Vec::new(),
+            ideal_joint_diff_rms: None,
+            ideal_joint_diff_max: None,
+            ideal_joint_diff_final: None,
+            ideal_null_speed_rms: None,
+            ideal_torque_rms: None,
+        }
+    }
+
+    /// The IK's and the computed-torque arm's errors, the IK's null-space speed and the
+    /// torques of the run `r`.
+    fn tracking<const N: usize>(&mut self, arm: &Arm<N>, r: &ContrastResult<N>) {
+        let dist = |a: &[f64; 2], b: &[f64; 2]| (Vector2::from(*a) - Vector2::from(*b)).norm();
+        let max_dist = |x: &[[f64; 2]]| {
+            x.iter()
+                .zip(&r.x_d)
+                .map(|(a, b)| dist(a, b))
+                .fold(0.0, f64::max)
+        };
+        self.ik_endpoint_error_max = max_dist(&r.x_ik);
+        self.arm_endpoint_error_rms = rms_of(r.x_arm.iter().zip(&r.x_d).map(|(a, b)| dist(a, b)));
+        self.arm_endpoint_error_max = max_dist(&r.x_arm);
+        self.arm_joint_error_max = r
+            .q_arm
+            .iter()
+            .zip(&r.q_ik)
+            .map(|(a, b)| (SVector::<f64, N>::from(*a) - SVector::from(*b)).norm())
+            .fold(0.0, f64::max);
+        self.ik_null_speed_rms = rms_of(
+            r.q_ik
+                .iter()
+                .zip(&r.q_dot_ik)
+                .map(|(q, v)| null_part(arm, &SVector::from(*q), &SVector::from(*v))),
+        );
+        self.torque_rms = (0..N)
+            .map(|k| rms_of(r.torque.iter().map(|u| u[k])))
             .collect();
-        m.ideal_joint_diff_rms = Some(rms_of(diffs.iter().copied()));
-        m.ideal_joint_diff_max = Some(diffs.iter().copied().fold(0.0, f64::max));
-        m.ideal_joint_diff_final = diffs.last().copied();
-        m.ideal_null_speed_rms =
+        self.torque_max = (0..N)
+            .map(|k| r.torque.iter().map(|u| u[k].abs()).fold(0.0, f64::max))
+            .collect();
+    }
+
+    /// The IK path `q_ik` against the ideal motion `id` of Section 4: the joint
+    /// difference, the ideal's null-space speed and its torque Jᵀ v_d (eq. (20)).
+    fn against_ideal<const N: usize>(
+        &mut self,
+        arm: &Arm<N>,
+        q_ik: &[[f64; N]],
+        id: &IdealSolution<N>,
+    ) {
+        let count = id.q.len().min(q_ik.len());
+        let diffs: Vec<f64> = (0..count)
+            .map(|i| (SVector::<f64, N>::from(q_ik[i]) - SVector::from(id.q[i])).norm())
+            .collect();
+        self.ideal_joint_diff_rms = Some(rms_of(diffs.iter().copied()));
+        self.ideal_joint_diff_max = Some(diffs.iter().copied().fold(0.0, f64::max));
+        self.ideal_joint_diff_final = diffs.last().copied();
+        self.ideal_null_speed_rms =
             Some(rms_of(id.q.iter().zip(&id.q_dot).map(|(q, v)| {
                 null_part(arm, &SVector::from(*q), &SVector::from(*v))
             })));
@@ -253,13 +306,12 @@ pub fn run<const N: usize>(
                 .zip(&id.v)
                 .map(|(q, v)| arm.jacobian(&SVector::from(*q)).transpose() * Vector2::from(*v))
                 .collect();
-        m.ideal_torque_rms = Some(
+        self.ideal_torque_rms = Some(
             (0..N)
                 .map(|k| rms_of(ideal_torque.iter().map(|u| u[k])))
                 .collect(),
         );
     }
-    Ok(r)
 }
 
 /// ‖(I − J⁺J) v‖ at q (0 where J⁺ does not exist).

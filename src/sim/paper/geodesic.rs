@@ -26,10 +26,12 @@
 //! ∫ √(q̇ᵀ G q̇) dt of other curves from q⁰ to N_P': the reaching motion of eq. (13)
 //! (Section 3) and straight lines in joint space.
 
+use std::ops::RangeInclusive;
+
 use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::sim::error::{SimError, require_positive};
+use crate::sim::error::{SimError, grouped, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{State, rk4_step};
 use crate::sim::tools::checks::{check_state, check_target};
@@ -228,6 +230,20 @@ impl<const N: usize> Shooting<'_, N> {
     }
 }
 
+/// RK4 steps a geodesic may take.
+const STEPS: RangeInclusive<usize> = 10..=100_000;
+/// Shooting iterations a run may take at most.
+const ITERATIONS: RangeInclusive<usize> = 1..=1000;
+
+/// "must be between LO and HI" of a range of counts.
+fn between(range: &RangeInclusive<usize>) -> String {
+    format!(
+        "must be between {} and {}",
+        grouped(*range.start()),
+        grouped(*range.end())
+    )
+}
+
 /// Finds the geodesic from q⁰ to N_P' of `s.start` by shooting.
 pub fn shoot<const N: usize>(
     arm: &Arm<N>,
@@ -235,67 +251,40 @@ pub fn shoot<const N: usize>(
     s: &GeodesicSettings,
 ) -> Result<Geodesic<N>, SimError> {
     let target = check_target(arm, "geodesic.target", s.target)?;
-    if !(10..=100_000).contains(&s.steps) {
+    if !STEPS.contains(&s.steps) {
         return Err(SimError::invalid(
             "geodesic.steps",
             s.steps as f64,
-            "must be between 10 and 100 000",
+            between(&STEPS),
         ));
     }
     let tolerance = require_positive("geodesic.tolerance", s.tolerance)?;
-    if !(1..=1000).contains(&s.max_iterations) {
+    if !ITERATIONS.contains(&s.max_iterations) {
         return Err(SimError::invalid(
             "geodesic.max_iterations",
             s.max_iterations as f64,
-            "must be between 1 and 1000",
+            between(&ITERATIONS),
         ));
     }
     check_state(arm, 0.0, q0, &SVector::zeros())?;
-    let j0 = arm.jacobian(q0);
-    let g0 = arm.mass_matrix(q0);
     let dx0 = target - arm.endpoint(q0);
-    let scale = dx0.norm().max(1e-3);
     let sh = Shooting {
         arm,
         q0: *q0,
         target,
         start: s.start,
         steps: s.steps,
-        jt0: j0.transpose(),
-        scale,
+        jt0: arm.jacobian(q0).transpose(),
+        scale: dx0.norm().max(1e-3),
     };
-    // First-order guesses: J w = Δx with w of least Euclidean norm in range Jᵀ
-    // (range-Jᵀ start), or of least G-norm, w = G⁻¹Jᵀ (J G⁻¹ Jᵀ)⁻¹ Δx (transversal).
-    let mut p = match s.start {
-        GeodesicStart::RangeJt => {
-            let lambda = (j0 * j0.transpose())
-                .try_inverse()
-                .ok_or_else(|| singular(q0, arm))?
-                * dx0;
-            DVector::from_column_slice(&[lambda.x, lambda.y])
-        }
-        GeodesicStart::Transversal => {
-            let ginv = g0.try_inverse().ok_or_else(|| SimError::Diverged {
-                t: 0.0,
-                what: "inertia matrix not invertible".into(),
-            })?;
-            let y = ginv * j0.transpose();
-            let m = (j0 * y).try_inverse().ok_or_else(|| singular(q0, arm))?;
-            let w = y * (m * dx0);
-            DVector::from_column_slice(w.as_slice())
-        }
-    };
+    let mut p = sh.first_guess()?;
     if dx0.norm() <= tolerance {
         // q⁰ is on N_P' already: the distance is zero.
-        return Ok(finish(
-            &sh,
-            &Flow {
-                q: vec![*q0; 2],
-                qd: vec![SVector::zeros(); 2],
-            },
-            0,
-            dx0.norm(),
-        ));
+        let rest = Flow {
+            q: vec![*q0; 2],
+            qd: vec![SVector::zeros(); 2],
+        };
+        return Ok(finish(&sh, &rest, 0, dx0.norm()));
     }
     let (mut r, mut flow) = sh.residual(&p)?;
     for iter in 0..=s.max_iterations {
@@ -306,45 +295,21 @@ pub fn shoot<const N: usize>(
         if iter == s.max_iterations {
             break;
         }
-        // Finite-difference Jacobian of r(p), forward differences.
-        let m = p.len();
-        let mut jac = DMatrix::zeros(r.len(), m);
-        let pn = p.norm().max(1e-3);
-        for c in 0..m {
-            let h = 1e-7 * pn;
-            let mut pp = p.clone();
-            pp[c] += h;
-            let (rp, _) = sh.residual(&pp)?;
-            jac.set_column(c, &((rp - &r) / h));
-        }
         // Gauss–Newton step (least squares by SVD), halved until ‖r‖ decreases.
-        let svd = jac.svd(true, true);
-        let step = svd
-            .solve(&(-&r), 1e-12)
-            .map_err(|e| SimError::NoConvergence {
-                what: format!("the geodesic shooting ({e})"),
-                iterations: iter,
-                residual: res,
-                tolerance,
-            })?;
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..12 {
-            let trial = &p + &step * alpha;
-            if let Ok((rt, ft)) = sh.residual(&trial)
-                && rt.norm() < r.norm()
-            {
-                p = trial;
-                r = rt;
-                flow = ft;
-                accepted = true;
-                break;
-            }
-            alpha *= 0.5;
-        }
-        if !accepted {
+        let jac = sh.residual_jacobian(&p, &r)?;
+        let step =
+            jac.svd(true, true)
+                .solve(&(-&r), 1e-12)
+                .map_err(|e| SimError::NoConvergence {
+                    what: format!("the geodesic shooting ({e})"),
+                    iterations: iter,
+                    residual: res,
+                    tolerance,
+                })?;
+        let Some((pt, rt, ft)) = sh.line_search(&p, &r, &step) else {
             break;
-        }
+        };
+        (p, r, flow) = (pt, rt, ft);
     }
     let res = (sh.arm.endpoint(&flow.q[flow.q.len() - 1]) - target).norm();
     Err(SimError::NoConvergence {
@@ -353,6 +318,76 @@ pub fn shoot<const N: usize>(
         residual: res,
         tolerance,
     })
+}
+
+impl<const N: usize> Shooting<'_, N> {
+    /// The first-order guess: J w = Δx with w of least Euclidean norm in range Jᵀ
+    /// (range-Jᵀ start), or of least G-norm, w = G⁻¹Jᵀ (J G⁻¹ Jᵀ)⁻¹ Δx (transversal).
+    fn first_guess(&self) -> Result<DVector<f64>, SimError> {
+        let (arm, q0) = (self.arm, &self.q0);
+        let j0 = arm.jacobian(q0);
+        let dx0 = self.target - arm.endpoint(q0);
+        Ok(match self.start {
+            GeodesicStart::RangeJt => {
+                let lambda = (j0 * j0.transpose())
+                    .try_inverse()
+                    .ok_or_else(|| singular(q0, arm))?
+                    * dx0;
+                DVector::from_column_slice(&[lambda.x, lambda.y])
+            }
+            GeodesicStart::Transversal => {
+                let g0 = arm.mass_matrix(q0);
+                let ginv = g0.try_inverse().ok_or_else(|| SimError::Diverged {
+                    t: 0.0,
+                    what: "inertia matrix not invertible".into(),
+                })?;
+                let y = ginv * j0.transpose();
+                let m = (j0 * y).try_inverse().ok_or_else(|| singular(q0, arm))?;
+                let w = y * (m * dx0);
+                DVector::from_column_slice(w.as_slice())
+            }
+        })
+    }
+
+    /// The Jacobian of r(p) at `p` (residual `r`) by forward differences.
+    fn residual_jacobian(
+        &self,
+        p: &DVector<f64>,
+        r: &DVector<f64>,
+    ) -> Result<DMatrix<f64>, SimError> {
+        let m = p.len();
+        let mut jac = DMatrix::zeros(r.len(), m);
+        let pn = p.norm().max(1e-3);
+        for c in 0..m {
+            let h = 1e-7 * pn;
+            let mut pp = p.clone();
+            pp[c] += h;
+            let (rp, _) = self.residual(&pp)?;
+            jac.set_column(c, &((rp - r) / h));
+        }
+        Ok(jac)
+    }
+
+    /// `p` moved along `step`, the step halved until ‖r‖ decreases (at most 12 times):
+    /// the new parameters, residual and flow, or `None`.
+    fn line_search(
+        &self,
+        p: &DVector<f64>,
+        r: &DVector<f64>,
+        step: &DVector<f64>,
+    ) -> Option<(DVector<f64>, DVector<f64>, Flow<N>)> {
+        let mut alpha = 1.0;
+        for _ in 0..12 {
+            let trial = p + step * alpha;
+            if let Ok((rt, ft)) = self.residual(&trial)
+                && rt.norm() < r.norm()
+            {
+                return Some((trial, rt, ft));
+            }
+            alpha *= 0.5;
+        }
+        None
+    }
 }
 
 /// The geodesic of a converged flow, reparametrised by arclength.

@@ -321,25 +321,19 @@ pub fn assemble(
     })
 }
 
-impl HandwritingTask {
-    /// Validates `settings` (every error names its field) and samples the target.
-    pub fn new(settings: &HandwritingSettings) -> Result<Self, SimError> {
-        let s = settings;
-        s.noise.check()?;
-        // The task integrates the true arm: the controller needs of it only J (the
-        // lengths, which a model error here leaves alone) and its gravity compensation,
-        // computed for the arm that moves.
-        let arm = if s.plant.is_exact() {
-            SpatialArm::new(&s.arm)?
-        } else {
-            let p = s.plant.error.true_spatial_params(&s.arm, s.plant.seed)?;
-            SpatialArm::new(&p).map_err(|e| SimError::Preset {
-                name: "plant.error".into(),
-                message: format!("the true arm is not an arm: {e}"),
-            })?
-        };
-        let surface: Arc<dyn Surface> = Arc::from(s.surface.build()?);
-        let g = &s.gains;
+/// The gains of eqs. (76)–(77), each checked.
+struct CheckedGains {
+    stiffness: f64,
+    damping_ratio: f64,
+    zeta0: f64,
+    /// Φ, positive semi-definite.
+    phi: Matrix3<f64>,
+    /// ψ, in (0, 1).
+    psi: f64,
+}
+
+impl CheckedGains {
+    fn new(g: &HandwritingGains) -> Result<Self, SimError> {
         let stiffness = require_positive("gains.stiffness", g.stiffness)?;
         let damping_ratio = require_positive("gains.damping_ratio", g.damping_ratio)?;
         let zeta0 = require_finite("gains.joint_damping_scale", g.joint_damping_scale)?;
@@ -375,6 +369,72 @@ impl HandwritingTask {
                 "ψ of eq. (77) must lie in (0, 1)",
             ));
         }
+        Ok(CheckedGains {
+            stiffness,
+            damping_ratio,
+            zeta0,
+            phi,
+            psi,
+        })
+    }
+}
+
+/// The arm the task integrates: the true one. The controller needs of it only J (the
+/// lengths, which a model error here leaves alone) and its gravity compensation, computed
+/// for the arm that moves.
+fn true_spatial_arm(s: &HandwritingSettings) -> Result<SpatialArm, SimError> {
+    if s.plant.is_exact() {
+        return SpatialArm::new(&s.arm);
+    }
+    let p = s.plant.error.true_spatial_params(&s.arm, s.plant.seed)?;
+    SpatialArm::new(&p).map_err(|e| SimError::Preset {
+        name: "plant.error".into(),
+        message: format!("the true arm is not an arm: {e}"),
+    })
+}
+
+/// q(0) of the task's posture, moved onto the curve's start `x0` when the task says so
+/// ([`assemble`]): the pen there, and J far from singular.
+fn start_posture(
+    arm: &SpatialArm,
+    t: &HandwritingTaskSettings,
+    x0: &Vector3<f64>,
+) -> Result<Vector4<f64>, SimError> {
+    let mut q0 = Vector4::from_fn(|i, _| t.initial_posture_deg[i].to_radians());
+    for (i, v) in t.initial_posture_deg.iter().enumerate() {
+        require_finite(&format!("task.initial_posture_deg[{i}]"), *v)?;
+    }
+    if t.assemble {
+        q0 = assemble(arm, q0, x0)?;
+    }
+    let miss = (arm.tip(&q0) - x0).norm();
+    if miss > START_TOLERANCE {
+        return Err(SimError::invalid(
+            "task.initial_posture_deg",
+            miss,
+            "the pen at q(0) is not at the curve's start x_d(0) on the surface (the value is the distance in m); \
+             set `task.assemble = true` to move it there (Newton steps through the pseudo-inverse of J)",
+        ));
+    }
+    let sigma = arm.jacobian_sigma_min(&q0);
+    if sigma < MIN_START_SIGMA {
+        return Err(SimError::SingularJacobian {
+            t: 0.0,
+            sigma_min: sigma,
+            limit: MIN_START_SIGMA,
+        });
+    }
+    Ok(q0)
+}
+
+impl HandwritingTask {
+    /// Validates `settings` (every error names its field) and samples the target.
+    pub fn new(settings: &HandwritingSettings) -> Result<Self, SimError> {
+        let s = settings;
+        s.noise.check()?;
+        let arm = true_spatial_arm(s)?;
+        let surface: Arc<dyn Surface> = Arc::from(s.surface.build()?);
+        let g = CheckedGains::new(&s.gains)?;
         let t = &s.task;
         let (steps, dt) = step_count("task.", t.duration, t.dt)?;
         let t_s = require_positive("task.stabilisation_time", t.stabilisation_time)?;
@@ -403,31 +463,7 @@ impl HandwritingTask {
         let target: Vec<SpacePoint> = (0..=2 * steps)
             .map(|j| curve.eval(j as f64 * 0.5 * dt))
             .collect();
-        let mut q0 = Vector4::from_fn(|i, _| t.initial_posture_deg[i].to_radians());
-        for (i, v) in t.initial_posture_deg.iter().enumerate() {
-            require_finite(&format!("task.initial_posture_deg[{i}]"), *v)?;
-        }
-        let x0 = target[0].x;
-        if t.assemble {
-            q0 = assemble(&arm, q0, &x0)?;
-        }
-        let miss = (arm.tip(&q0) - x0).norm();
-        if miss > START_TOLERANCE {
-            return Err(SimError::invalid(
-                "task.initial_posture_deg",
-                miss,
-                "the pen at q(0) is not at the curve's start x_d(0) on the surface (the value is the distance in m); \
-                 set `task.assemble = true` to move it there (Newton steps through the pseudo-inverse of J)",
-            ));
-        }
-        let sigma = arm.jacobian_sigma_min(&q0);
-        if sigma < MIN_START_SIGMA {
-            return Err(SimError::SingularJacobian {
-                t: 0.0,
-                sigma_min: sigma,
-                limit: MIN_START_SIGMA,
-            });
-        }
+        let q0 = start_posture(&arm, t, &target[0].x)?;
         let pressing_force = (0..=steps)
             .map(|i| t.pressing_force.at(i as f64 * dt))
             .collect();
@@ -446,11 +482,11 @@ impl HandwritingTask {
             target,
             pressing_force,
             target_normal,
-            stiffness,
-            damping_ratio,
-            zeta0,
-            learning_gain: phi,
-            force_gain: psi,
+            stiffness: g.stiffness,
+            damping_ratio: g.damping_ratio,
+            zeta0: g.zeta0,
+            learning_gain: g.phi,
+            force_gain: g.psi,
             stabilisation_time: t_s,
             compensation: s.gravity.compensation,
             initial_feedforward: s.gravity.initial_feedforward,

@@ -12,7 +12,8 @@ use crate::sim::mechanics::integrate::half_step_index;
 use crate::sim::tools::checks::posture_from_deg;
 
 use super::settings::{
-    Anchor, LearningGain, MAX_START_OFFSET, Settings, check_curve_geometry, step_count,
+    Anchor, Gains, LearningGain, MAX_START_OFFSET, Settings, TaskSettings, check_curve_geometry,
+    step_count,
 };
 
 /// The arm the simulation integrates when it is not the model.
@@ -51,101 +52,138 @@ pub struct Setup<const N: usize> {
     pub inked: Option<Vec<bool>>,
 }
 
+/// The task-space PD loop, ζ0 and Φ of the gains, each checked (Φ positive definite).
+fn checked_gains(g: &Gains) -> Result<(TaskPd, f64, Matrix2<f64>), SimError> {
+    let pd = TaskPd {
+        stiffness: require_positive("gains.stiffness", g.stiffness)?,
+        damping_ratio: require_positive("gains.damping_ratio", g.damping_ratio)?,
+    };
+    let zeta0 = require_positive("gains.joint_damping_scale", g.joint_damping_scale)?;
+    let phi = g.learning_gain.matrix();
+    for v in phi.iter() {
+        require_finite("gains.learning_gain", *v)?;
+    }
+    let sym = (phi + phi.transpose()) * 0.5;
+    if !(sym[(0, 0)] > 0.0 && sym.determinant() > 0.0) {
+        let value = match g.learning_gain {
+            LearningGain::Scalar(s) => s,
+            LearningGain::Matrix(_) => sym.symmetric_eigenvalues().min(),
+        };
+        return Err(SimError::invalid(
+            "gains.learning_gain",
+            value,
+            "Φ must be positive definite (a positive scalar, or a matrix whose symmetric part has positive eigenvalues)",
+        ));
+    }
+    Ok((pd, zeta0, phi))
+}
+
+/// q(0) of the task's posture in degrees.
+fn initial_posture<const N: usize>(task: &TaskSettings) -> Result<SVector<f64, N>, SimError> {
+    if task.initial_posture_deg.len() != N {
+        return Err(SimError::WrongLength {
+            field: "task.initial_posture_deg".into(),
+            got: task.initial_posture_deg.len(),
+            expected: N,
+        });
+    }
+    let mut q0 = SVector::<f64, N>::zeros();
+    for (i, d) in task.initial_posture_deg.iter().enumerate() {
+        q0[i] = require_finite(&format!("task.initial_posture_deg[{i}]"), *d)?.to_radians();
+    }
+    Ok(q0)
+}
+
+/// The true arm of the settings' plant error, `None` when it is the model.
+fn true_arm<const N: usize>(settings: &Settings) -> Result<Option<Arm<N>>, SimError> {
+    if settings.plant.is_exact() {
+        return Ok(None);
+    }
+    let p = settings
+        .plant
+        .error
+        .true_params(&settings.arm, settings.plant.seed)?;
+    let arm = Arm::<N>::new(&p).map_err(|e| SimError::Preset {
+        name: "plant.error".into(),
+        message: format!("the true arm is not an arm: {e}"),
+    })?;
+    Ok(Some(arm))
+}
+
+/// The task's curve over `duration`, anchored as the task says to the arm's endpoint
+/// `start` (shifted onto it, or checked to start there), and the offset of the curve
+/// the ideal signal follows.
+fn anchored_curve(
+    task: &TaskSettings,
+    duration: f64,
+    start: Vector2<f64>,
+    reach: f64,
+) -> Result<(Box<dyn Curve>, Vector2<f64>), SimError> {
+    let raw = task.curve.build(duration)?;
+    check_curve_geometry(raw.as_ref(), reach)?;
+    let x0 = raw.eval(0.0).x;
+    let offset = start - x0;
+    Ok(match task.anchor {
+        Anchor::Arm => (Box::new(Shifted { curve: raw, offset }), Vector2::zeros()),
+        Anchor::Curve => {
+            if offset.norm() > MAX_START_OFFSET {
+                return Err(SimError::CurveStart {
+                    x0: x0.x,
+                    y0: x0.y,
+                    ax: start.x,
+                    ay: start.y,
+                    distance_mm: offset.norm() * 1e3,
+                    tolerance_mm: MAX_START_OFFSET * 1e3,
+                });
+            }
+            (raw, offset)
+        }
+    })
+}
+
+/// x_d, ẋ_d, ẍ_d of `curve` at t = j·dt/2, j = 0..=2·steps, each inside the reach.
+fn sampled_target(
+    curve: &dyn Curve,
+    steps: usize,
+    dt: f64,
+    reach: f64,
+) -> Result<Vec<CurvePoint>, SimError> {
+    let mut target = Vec::with_capacity(2 * steps + 1);
+    for j in 0..=2 * steps {
+        let t = j as f64 * 0.5 * dt;
+        let p = curve.eval(t);
+        let r = p.x.norm();
+        // Also refuses a NaN radius.
+        if r.is_nan() || r >= reach {
+            return Err(SimError::OutsideWorkspace {
+                t,
+                x: p.x.x,
+                y: p.x.y,
+                radius: r,
+                reach,
+            });
+        }
+        target.push(p);
+    }
+    Ok(target)
+}
+
 impl<const N: usize> Setup<N> {
     /// Validates every setting and samples the target.
     pub fn new(settings: &Settings) -> Result<Self, SimError> {
         let arm = Arm::<N>::new(&settings.arm)?;
-        let g = &settings.gains;
-        let pd = TaskPd {
-            stiffness: require_positive("gains.stiffness", g.stiffness)?,
-            damping_ratio: require_positive("gains.damping_ratio", g.damping_ratio)?,
-        };
-        let zeta0 = require_positive("gains.joint_damping_scale", g.joint_damping_scale)?;
-        let phi = g.learning_gain.matrix();
-        for v in phi.iter() {
-            require_finite("gains.learning_gain", *v)?;
-        }
-        let sym = (phi + phi.transpose()) * 0.5;
-        if !(sym[(0, 0)] > 0.0 && sym.determinant() > 0.0) {
-            let value = match g.learning_gain {
-                LearningGain::Scalar(s) => s,
-                LearningGain::Matrix(_) => sym.symmetric_eigenvalues().min(),
-            };
-            return Err(SimError::invalid(
-                "gains.learning_gain",
-                value,
-                "Φ must be positive definite (a positive scalar, or a matrix whose symmetric part has positive eigenvalues)",
-            ));
-        }
+        let (pd, zeta0, phi) = checked_gains(&settings.gains)?;
         let task = &settings.task;
         let (steps, dt) = step_count("task.", task.duration, task.dt)?;
-        let duration = task.duration;
-        if task.initial_posture_deg.len() != N {
-            return Err(SimError::WrongLength {
-                field: "task.initial_posture_deg".into(),
-                got: task.initial_posture_deg.len(),
-                expected: N,
-            });
-        }
-        let mut q0 = SVector::<f64, N>::zeros();
-        for (i, d) in task.initial_posture_deg.iter().enumerate() {
-            q0[i] = require_finite(&format!("task.initial_posture_deg[{i}]"), *d)?.to_radians();
-        }
+        let q0 = initial_posture::<N>(task)?;
         settings.noise.check()?;
         settings.disturbance.check()?;
         settings.learning.check(task.dt)?;
-        let true_arm = if settings.plant.is_exact() {
-            None
-        } else {
-            let p = settings
-                .plant
-                .error
-                .true_params(&settings.arm, settings.plant.seed)?;
-            Some(Arm::<N>::new(&p).map_err(|e| SimError::Preset {
-                name: "plant.error".into(),
-                message: format!("the true arm is not an arm: {e}"),
-            })?)
-        };
+        let true_arm = true_arm::<N>(settings)?;
         // The curve is anchored where the arm's endpoint is: measured, so the true arm's.
         let start = true_arm.as_ref().unwrap_or(&arm).endpoint(&q0);
-        let raw = task.curve.build(duration)?;
-        check_curve_geometry(raw.as_ref(), arm.reach())?;
-        let x0 = raw.eval(0.0).x;
-        let offset = start - x0;
-        let (curve, ideal_offset): (Box<dyn Curve>, _) = match task.anchor {
-            Anchor::Arm => (Box::new(Shifted { curve: raw, offset }), Vector2::zeros()),
-            Anchor::Curve => {
-                if offset.norm() > MAX_START_OFFSET {
-                    return Err(SimError::CurveStart {
-                        x0: x0.x,
-                        y0: x0.y,
-                        ax: start.x,
-                        ay: start.y,
-                        distance_mm: offset.norm() * 1e3,
-                        tolerance_mm: MAX_START_OFFSET * 1e3,
-                    });
-                }
-                (raw, offset)
-            }
-        };
-        let reach = arm.reach();
-        let mut target = Vec::with_capacity(2 * steps + 1);
-        for j in 0..=2 * steps {
-            let t = j as f64 * 0.5 * dt;
-            let p = curve.eval(t);
-            let r = p.x.norm();
-            // Also refuses a NaN radius.
-            if r.is_nan() || r >= reach {
-                return Err(SimError::OutsideWorkspace {
-                    t,
-                    x: p.x.x,
-                    y: p.x.y,
-                    radius: r,
-                    reach,
-                });
-            }
-            target.push(p);
-        }
+        let (curve, ideal_offset) = anchored_curve(task, task.duration, start, arm.reach())?;
+        let target = sampled_target(curve.as_ref(), steps, dt, arm.reach())?;
         let inked = curve
             .has_pen_ups()
             .then(|| (0..=steps).map(|i| curve.inked(i as f64 * dt)).collect());
