@@ -20,6 +20,7 @@ use std::sync::Arc;
 use nalgebra::SVector;
 use svg::node::element::{Circle, Group, Polyline};
 
+use crate::experiments::compare::{CompareFigure, CompareOutcome};
 use crate::render::colour::{ARM_LINK, ARM_OUTLINE, ENDPOINT, TARGET};
 use crate::render::{Rgba, trial_colour};
 use crate::sim::{IdealSolution, PAPER_DOF, Setup, TrialMetrics, TrialRecord};
@@ -276,12 +277,29 @@ fn error(d: &FigureData<'_>, frame: [f64; 4]) -> Group {
     p.finish("clip-error")
 }
 
+/// Resolution of the comparison's PNG (`bernstein compare --png`) [dots per inch].
+const COMPARE_PNG_DPI: f64 = 200.0;
+
+/// What draws `bernstein compare --png | --svg`.
+impl CompareFigure for CompareOutcome {
+    fn figure_svg(&self) -> String {
+        compare_svg(self)
+    }
+
+    fn figure_png(svg: &str) -> Result<Vec<u8>, String> {
+        png(svg, COMPARE_PNG_DPI).map_err(|e| e.to_string())
+    }
+}
+
+/// The largest side of a PNG figure [px].
+pub const MAX_PNG_SIDE: u32 = 16384;
+
 /// Why a PNG could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum PngError {
     #[error("the figure's SVG does not parse: {0}")]
     Parse(String),
-    #[error("a {width}×{height} px image is out of range (1 ..= 16384 px a side)")]
+    #[error("a {width}×{height} px image is out of range (1 ..= {MAX_PNG_SIDE} px a side)")]
     Size { width: u32, height: u32 },
     #[error("PNG encoding failed: {0}")]
     Encode(String),
@@ -306,7 +324,7 @@ pub fn png(svg_text: &str, dpi: f64) -> Result<Vec<u8>, PngError> {
         (size.width() * scale).round() as u32,
         (size.height() * scale).round() as u32,
     );
-    if !(1..=16384).contains(&width) || !(1..=16384).contains(&height) {
+    if !(1..=MAX_PNG_SIDE).contains(&width) || !(1..=MAX_PNG_SIDE).contains(&height) {
         return Err(PngError::Size { width, height });
     }
     let mut pixmap =

@@ -23,12 +23,16 @@ use serde::Serialize;
 
 use super::contrast::{self, ContrastSettings};
 use super::ideal::IdealSolution;
-use super::reward::{Basis, PolicySearch, Reward, Rollouts, SearchSettings, floor};
+use super::reward::{
+    Basis, MAX_BASIS, MIN_BASIS, PolicySearch, Reward, Rollouts, SearchSettings, basis_range, floor,
+};
 use super::session::Session;
-use crate::sim::error::SimError;
+use crate::sim::error::{SimError, grouped};
 use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
+use crate::sim::tools::parallel;
+use crate::sim::tools::paths::every_nth;
 
 type Setup4 = Setup<4>;
 
@@ -121,6 +125,12 @@ impl Default for CompareSettings {
 }
 
 impl CompareSettings {
+    /// The smallest budget of the reward learners: one update, the mean policy, K
+    /// rollouts and the new mean (K + 2 rollouts).
+    pub fn least_budget(&self) -> usize {
+        self.search.rollouts_per_update + 2
+    }
+
     /// One line naming the first setting out of range.
     pub fn validate(&self) -> Result<(), SimError> {
         if self.learners.is_empty() {
@@ -134,20 +144,19 @@ impl CompareSettings {
             return Err(SimError::invalid(
                 "seeds (--seeds)",
                 self.seeds as f64,
-                "must be between 1 and 64",
+                format!("must be between 1 and {}", grouped(MAX_SEEDS)),
             ));
         }
         if !(1..=MAX_TRIALS).contains(&self.budget) {
             return Err(SimError::invalid(
                 "budget (--budget)",
                 self.budget as f64,
-                "must be between 1 and 10 000 rollouts",
+                format!("must be between 1 and {} rollouts", grouped(MAX_TRIALS)),
             ));
         }
         if self.learners.iter().any(|l| l.reward().is_some()) {
             self.search.validate()?;
-            let one_update = self.search.rollouts_per_update + 2;
-            if self.budget < one_update {
+            if self.budget < self.least_budget() {
                 return Err(SimError::invalid(
                     "budget (--budget)",
                     self.budget as f64,
@@ -155,11 +164,11 @@ impl CompareSettings {
                      rollouts and the new mean: K + 2 rollouts)",
                 ));
             }
-            if !(super::reward::MIN_BASIS..=super::reward::MAX_BASIS).contains(&self.basis) {
+            if !(MIN_BASIS..=MAX_BASIS).contains(&self.basis) {
                 return Err(SimError::invalid(
                     "basis (--basis)",
                     self.basis as f64,
-                    "the number of basis functions must be between 5 and 100",
+                    basis_range(),
                 ));
             }
         }
@@ -297,13 +306,7 @@ fn checkpoints(budget: usize) -> Vec<usize> {
 /// Every `n`-th point of a path, the last kept, at most about [`PATH_POINTS`].
 fn thin(x: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let step = x.len().div_ceil(PATH_POINTS).max(1);
-    let mut out: Vec<[f64; 2]> = x.iter().step_by(step).copied().collect();
-    if let Some(last) = x.last()
-        && out.last() != Some(last)
-    {
-        out.push(*last);
-    }
-    out
+    every_nth(x.len(), step).map(|i| x[i]).collect()
 }
 
 /// The settings of seed `s` (from 0): the world's noise and random force drawn anew.
@@ -551,19 +554,19 @@ impl CompareRun {
                 track.done = true;
             }
         };
-        let rest = &mut self.tracks[self.current..];
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            use rayon::prelude::*;
-            rest.par_iter_mut()
-                .filter(|(l, t)| *l == learner && !t.done)
-                .for_each(|(_, t)| advance(t));
-        }
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = learner;
-            advance(&mut rest[0].1);
-        }
+        // In the browser one track a slice (the current one).
+        let at_once = if parallel::ON_ALL_CORES {
+            usize::MAX
+        } else {
+            1
+        };
+        let mut todo: Vec<&mut Track> = self.tracks[self.current..]
+            .iter_mut()
+            .filter(|(l, t)| *l == learner && !t.done)
+            .map(|(_, t)| t)
+            .take(at_once)
+            .collect();
+        parallel::for_each(&mut todo, |t| advance(t));
         while self.tracks.get(self.current).is_some_and(|(_, t)| t.done) {
             self.current += 1;
         }
