@@ -57,7 +57,7 @@ pub struct JobView<M: JobModeView> {
     /// The 3-D scene of the mode's own canvas as last drawn, if it has one.
     shown_space: Option<Arc<SpaceScene>>,
     /// The Reality panel's state (modes that show it, [`JobModeView::shows_reality`]).
-    reality: crate::app::modes::learning::reality::RealityUi,
+    reality: ui::reality::RealityUi,
 }
 
 impl<M: JobModeView> JobView<M> {
@@ -199,7 +199,7 @@ impl<M: JobModeView> ModeView for JobView<M> {
             egui::CollapsingHeader::new("Reality: the true arm, noise, disturbances")
                 .id_salt(("mode_reality", key))
                 .show(ui, |ui| {
-                    crate::app::modes::learning::reality::show(ui, base, &mut self.reality);
+                    ui::reality::show(ui, base, &mut self.reality);
                 });
         }
         egui::CollapsingHeader::new("Results")
@@ -238,14 +238,17 @@ impl<M: JobModeView> ModeView for JobView<M> {
         for note in notes.into_iter().flatten() {
             ui.label(egui::RichText::new(note).small().color(ui::WARN));
         }
-        ui.label(
-            egui::RichText::new(
-                "Arm, q(0), κ and ζ0 defaults come from the learning settings \
-                 (Learning (α), Arm and task).",
-            )
-            .small()
-            .weak(),
-        );
+        // A mode with settings of its own (handwriting) reads none of the learning ones.
+        if !M::OWN_SETTINGS {
+            ui.label(
+                egui::RichText::new(
+                    "Arm, q(0), κ and ζ0 defaults come from the learning settings \
+                     (Learning (α), Arm and task).",
+                )
+                .small()
+                .weak(),
+            );
+        }
     }
 
     fn plots(&mut self, ui: &mut egui::Ui) {

@@ -9,7 +9,6 @@ use egui::Color32;
 use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
-use crate::app::modes::learning::plots::{labelled_log_mark, log_marks, mm_label};
 use crate::experiments::compare::{self, Compare, CompareOutcome, count};
 use crate::figures::learner_colour;
 use crate::palette::FLOOR_COLOUR;
@@ -19,6 +18,7 @@ use crate::sim::Settings;
 use crate::sim::paper::compare::{CompareSettings, Learner, MAX_SEEDS, THRESHOLDS};
 use crate::sim::paper::reward::{MAX_BASIS, MIN_BASIS, Schedule};
 use crate::ui::plot::caption;
+use crate::ui::plot::log_axis::{labelled_log_mark, log_marks, mm_label};
 use crate::ui::{Param, colour32, count_slider, mm, param_slider};
 use crate::view::modes::{empty_scene, joints, path};
 use crate::view::to_vec2;

@@ -9,7 +9,7 @@
 //! | `tour` | the greeting of a first open: the paper's trials played in turn |
 //! | `panels` | the left panel, the plots, the canvas, the status bar, the shortcuts |
 //! | `view` | [`LearningView`] as a [`ModeView`]: the frame's calls and the exports |
-//! | [`canvas`], [`history`], [`gains`], [`arm`], [`trials`], [`write`], [`open_file`], [`plots`], [`status`] | its canvas, trial history and panels |
+//! | [`canvas`], [`history`], [`gains`], [`arm`], [`trials`], [`write`], [`open_file`], [`plots`], [`status`] | its canvas, trial history and panels (the Reality panel, which other modes show too, is `crate::ui::reality`) |
 //!
 //! The view never runs the simulation itself: every setting change and trial request
 //! becomes a [`Command`] to the learning engine on the one runner, and the view draws
@@ -23,7 +23,6 @@ pub mod history;
 pub mod open_file;
 mod panels;
 pub mod plots;
-pub mod reality;
 mod session;
 pub mod status;
 mod tour;
@@ -49,13 +48,13 @@ use crate::experiments::learning::tour::{Tour, TourStep};
 use crate::figures::{self, Figure, FigureData};
 use crate::render::Scene;
 use crate::sim::{IdealSolution, PAPER_DOF, Session4, Settings, Setup, SimError};
+use crate::ui::reality::RealityUi;
 use crate::view::{CanvasInput, TrialPath, ViewOptions, canvas_scene, fit_camera};
 use arm::ArmUi;
 use canvas::{CanvasContent, CanvasState};
 use gains::GainsUi;
 use history::TrialHistory;
 use plots::PlotsUi;
-use reality::RealityUi;
 use status::RunnerState;
 use trials::{TrialsAction, TrialsInfo, TrialsUi};
 

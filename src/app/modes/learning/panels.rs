@@ -91,7 +91,7 @@ impl LearningView {
             .id_salt("reality_panel")
             .default_open(!settings.is_paper_world())
             .show(ui, |ui| {
-                changed |= reality::show(ui, settings, &mut self.reality_ui);
+                changed |= crate::ui::reality::show(ui, settings, &mut self.reality_ui);
             });
         egui::CollapsingHeader::new("Arm and task")
             .id_salt("arm_panel")

@@ -1,6 +1,9 @@
 //! What every mode's plots share (egui_plot): plots side by side below the canvas, each
-//! with a legend and axis labels, the colours of reference curves and joints, and the
-//! signal series simplified to the pixels they cover ([`series`]).
+//! with a legend and axis labels, the colours of reference curves and joints, the
+//! signal series simplified to the pixels they cover ([`series`]) and the log10 and
+//! trial-number axes ([`log_axis`]).
+
+pub mod log_axis;
 
 use egui::{Color32, Vec2};
 use egui_plot::{Legend, Plot, PlotPoints};
