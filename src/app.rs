@@ -122,6 +122,9 @@ pub struct BernsteinApp {
     export: export::ExportUi,
     #[cfg(not(target_arch = "wasm32"))]
     automation: Option<automation::Automation>,
+    /// The browser's URL fragment and frame timings as last published.
+    #[cfg(target_arch = "wasm32")]
+    web: web_state::WebState,
 }
 
 impl BernsteinApp {
@@ -178,6 +181,8 @@ impl BernsteinApp {
             export: export::ExportUi::default(),
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,
+            #[cfg(target_arch = "wasm32")]
+            web: web_state::WebState::default(),
         };
         app.learning_mut().notes = init.notes;
         if init.greet {
@@ -211,7 +216,7 @@ impl BernsteinApp {
             .unwrap_or_else(|| unreachable!("the registry has Learning (α)"))
     }
 
-    /// The view of type `V` (e.g. `JobView<Reach>`), if a mode has it.
+    /// The view of type `V` (e.g. `JobView<ReachView>`), if a mode has it.
     pub fn view_as<V: 'static>(&self) -> Option<&V> {
         self.views.iter().find_map(|v| {
             let any: &dyn Any = v.as_ref();

@@ -29,37 +29,37 @@ pub static MODES: &[ModeEntry] = &[
     ModeEntry {
         mode: &experiments::reach::Reach,
         #[cfg(feature = "app")]
-        view: crate::app::job_view::new_view::<experiments::reach::Reach>,
+        view: crate::app::job_view::new_view::<crate::app::modes::reach::ReachView>,
     },
     ModeEntry {
         mode: &experiments::geodesic::Geodesic,
         #[cfg(feature = "app")]
-        view: crate::app::job_view::new_view::<experiments::geodesic::Geodesic>,
+        view: crate::app::job_view::new_view::<crate::app::modes::geodesic::GeodesicView>,
     },
     ModeEntry {
         mode: &experiments::variability::Variability,
         #[cfg(feature = "app")]
-        view: crate::app::job_view::new_view::<experiments::variability::Variability>,
+        view: crate::app::job_view::new_view::<crate::app::modes::variability::VariabilityView>,
     },
     ModeEntry {
         mode: &experiments::contrast::Contrast,
         #[cfg(feature = "app")]
-        view: crate::app::job_view::new_view::<experiments::contrast::Contrast>,
+        view: crate::app::job_view::new_view::<crate::app::modes::contrast::ContrastView>,
     },
     ModeEntry {
         mode: &experiments::compare::Compare,
         #[cfg(feature = "app")]
-        view: crate::app::job_view::new_view::<experiments::compare::Compare>,
+        view: crate::app::job_view::new_view::<crate::app::modes::compare::CompareView>,
     },
     ModeEntry {
         mode: &experiments::handwriting::Handwriting,
         #[cfg(feature = "app")]
-        view: crate::app::job_view::new_view::<experiments::handwriting::Handwriting>,
+        view: crate::app::job_view::new_view::<crate::app::modes::handwriting::HandwritingView>,
     },
     ModeEntry {
         mode: &experiments::sweep::Sweep,
         #[cfg(feature = "app")]
-        view: crate::app::job_view::new_view::<experiments::sweep::Sweep>,
+        view: crate::app::job_view::new_view::<crate::app::modes::sweep::SweepView>,
     },
 ];
 
@@ -69,7 +69,7 @@ pub static MODES: &[ModeEntry] = &[
 static TEST_MODES: &[ModeEntry] = &[ModeEntry {
     mode: &experiments::dummy::Dummy,
     #[cfg(feature = "app")]
-    view: crate::app::job_view::new_view::<experiments::dummy::Dummy>,
+    view: crate::app::job_view::new_view::<crate::app::modes::dummy::DummyView>,
 }];
 
 /// The registered modes (with, in the crate's own unit tests, the test-only ones).

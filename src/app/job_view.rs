@@ -11,13 +11,13 @@ use std::sync::Arc;
 use egui::{Align2, Color32, FontId, Pos2, Sense, Vec2};
 use glam::UVec2;
 
-use crate::app::job_mode_view::JobModeView;
+use crate::app::job_mode_view::{JobModeView, Outcome, Params};
 use crate::app::legend::paint_rows;
 use crate::app::mode_view::{CsvText, ModeRequest, ModeView};
 use crate::app::navigate::{navigate, world_at};
 use crate::app::throttle::{LOAD_THROTTLE, Throttle};
 use crate::experiments::runner::{JobCommand, JobEngine, JobEvent, JobRunner, Runner};
-use crate::experiments::{DynMode, gravity_note, world_note};
+use crate::experiments::{DynMode, JobMode, gravity_note, world_note};
 use crate::render::colour::PAPER;
 use crate::render::space::SpaceScene;
 use crate::render::{Camera2d, CanvasCallback, Scene, viewport_for_rect};
@@ -25,24 +25,26 @@ use crate::sim::Settings;
 use crate::ui::{self, colour32};
 use crate::view::modes::{fit_camera, with_camera};
 
-/// The view of the job mode `M` (a [`crate::app::mode_view::MakeView`]).
-pub fn new_view<M: JobModeView>(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
-    Box::new(JobView::<M>::new(M::instance(), base, threaded))
+/// The view `V` of a job mode (a [`crate::app::mode_view::MakeView`]).
+pub fn new_view<V: JobModeView>(base: &Settings, threaded: bool) -> Box<dyn ModeView> {
+    Box::new(JobView::<V>::new(base, threaded))
 }
 
-/// The app's state of a [`JobMode`]: its parameters, the last result and error, the run
-/// in flight and the canvas camera.
-pub struct JobView<M: JobModeView> {
-    mode: &'static M,
-    pub params: M::Params,
-    outcome: Option<Arc<M::Outcome>>,
+/// The app's state of a [`JobMode`]: the mode's own view `V` (what it keeps between
+/// frames), its parameters, the last result and error, the run in flight and the canvas
+/// camera.
+pub struct JobView<V: JobModeView> {
+    /// The mode's app side and its state.
+    pub view: V,
+    pub params: Params<V>,
+    outcome: Option<Arc<Outcome<V>>>,
     error: Option<String>,
     /// Started when the mode first has work (see [`JobView::runner`]).
-    runner: Option<JobRunner<M>>,
+    runner: Option<JobRunner<V::Mode>>,
     /// Its work on a thread of its own (natively) rather than inside the frames.
     threaded: bool,
     /// The last job submitted (its number, the settings and parameters it ran with).
-    submitted: Option<(u64, Box<Settings>, M::Params)>,
+    submitted: Option<(u64, Box<Settings>, Params<V>)>,
     /// The number of the last job answered.
     answered: u64,
     progress: f64,
@@ -60,11 +62,12 @@ pub struct JobView<M: JobModeView> {
     reality: ui::reality::RealityUi,
 }
 
-impl<M: JobModeView> JobView<M> {
-    pub fn new(mode: &'static M, base: &Settings, threaded: bool) -> Self {
+impl<V: JobModeView> JobView<V> {
+    pub fn new(base: &Settings, threaded: bool) -> Self {
+        let view = V::default();
         JobView {
-            mode,
-            params: mode.initial_params(base),
+            params: view.initial_params(base),
+            view,
             outcome: None,
             error: None,
             runner: None,
@@ -83,12 +86,12 @@ impl<M: JobModeView> JobView<M> {
     }
 
     /// The mode's runner, started on first use.
-    fn runner(&mut self) -> &mut JobRunner<M> {
-        let (mode, threaded) = (self.mode, self.threaded);
+    fn runner(&mut self) -> &mut JobRunner<V::Mode> {
+        let threaded = self.threaded;
         self.runner.get_or_insert_with(|| {
-            let engine = JobEngine::new(mode);
+            let engine = JobEngine::new(V::MODE);
             if threaded {
-                Runner::spawn(engine, &format!("bernstein-{}", M::KEY))
+                Runner::spawn(engine, &format!("bernstein-{}", V::Mode::KEY))
             } else {
                 crate::app::frame_work::inline_runner(engine)
             }
@@ -101,7 +104,7 @@ impl<M: JobModeView> JobView<M> {
     }
 
     /// The last result.
-    pub fn outcome(&self) -> Option<&Arc<M::Outcome>> {
+    pub fn outcome(&self) -> Option<&Arc<Outcome<V>>> {
         self.outcome.as_ref()
     }
 
@@ -115,12 +118,12 @@ impl<M: JobModeView> JobView<M> {
     /// A click on the canvas at world point `p` [m]: the mode's parameters, or a
     /// request to learn (see [`JobModeView::learn_at`]).
     pub fn click(&mut self, p: [f64; 2]) -> bool {
-        let changed = self.mode.on_click(&mut self.params, p);
+        let changed = self.view.on_click(&mut self.params, p);
         if changed {
             self.note = None;
         }
         if let Some(o) = &self.outcome
-            && let Some((settings, trials)) = self.mode.learn_at(o, &self.params, p)
+            && let Some((settings, trials)) = self.view.learn_at(o, &self.params, p)
         {
             self.request = Some(ModeRequest::Learn {
                 settings: Box::new(settings),
@@ -137,7 +140,7 @@ impl<M: JobModeView> JobView<M> {
 
     /// Takes the result of a run: a success replaces the outcome and clears the error, a
     /// failure keeps the outcome and sets the error.
-    fn accept(&mut self, result: Result<Arc<M::Outcome>, crate::sim::SimError>) {
+    fn accept(&mut self, result: Result<Arc<Outcome<V>>, crate::sim::SimError>) {
         match result {
             Ok(o) => {
                 self.outcome = Some(o);
@@ -154,9 +157,9 @@ impl<M: JobModeView> JobView<M> {
     }
 }
 
-impl<M: JobModeView> ModeView for JobView<M> {
+impl<V: JobModeView> ModeView for JobView<V> {
     fn mode(&self) -> &'static dyn DynMode {
-        self.mode
+        V::MODE
     }
 
     fn poll(&mut self) {
@@ -184,18 +187,18 @@ impl<M: JobModeView> ModeView for JobView<M> {
     }
 
     fn panel(&mut self, ui: &mut egui::Ui, base: &mut Settings) {
-        let key = M::KEY;
+        let key = V::Mode::KEY;
         egui::CollapsingHeader::new("Parameters")
             .id_salt(("mode_params", key))
             .default_open(true)
             .show(ui, |ui| {
-                if self.mode.params_ui(ui, &mut self.params, &mut self.note) {
+                if self.view.params_ui(ui, &mut self.params, &mut self.note) {
                     // A typed change: show the result where the user is looking.
                     ui.ctx().request_repaint();
                 }
                 ui::show_note(ui, &self.note);
             });
-        if self.mode.shows_reality() {
+        if self.view.shows_reality() {
             egui::CollapsingHeader::new("Reality: the true arm, noise, disturbances")
                 .id_salt(("mode_reality", key))
                 .show(ui, |ui| {
@@ -224,22 +227,22 @@ impl<M: JobModeView> ModeView for JobView<M> {
                         ui.weak("no result yet");
                     }
                     None => {}
-                    Some(o) => self.mode.summary_ui(ui, o),
+                    Some(o) => self.view.summary_ui(ui, o),
                 }
             });
         ui.add_space(6.0);
         // What the learning settings hold that this experiment leaves out.
         let notes = [
-            world_note(M::RUNS_THE_WORLD, base)
+            world_note(V::Mode::RUNS_THE_WORLD, base)
                 .map(|n| format!("The learning settings' world is not the model; {n}.")),
-            gravity_note(M::LEAVES_GRAVITY_OUT, base)
+            gravity_note(V::Mode::LEAVES_GRAVITY_OUT, base)
                 .map(|n| format!("The learning settings put the arm in a vertical plane; {n}.")),
         ];
         for note in notes.into_iter().flatten() {
             ui.label(egui::RichText::new(note).small().color(ui::WARN));
         }
         // A mode with settings of its own (handwriting) reads none of the learning ones.
-        if !M::OWN_SETTINGS {
+        if !V::Mode::OWN_SETTINGS {
             ui.label(
                 egui::RichText::new(
                     "Arm, q(0), κ and ζ0 defaults come from the learning settings \
@@ -258,7 +261,7 @@ impl<M: JobModeView> ModeView for JobView<M> {
             None => {
                 ui.weak("The plots appear when the run has finished.");
             }
-            Some(o) => self.mode.plots_ui(ui, o),
+            Some(o) => self.view.plots_ui(ui, o),
         }
     }
 
@@ -282,15 +285,15 @@ impl<M: JobModeView> ModeView for JobView<M> {
             );
             return;
         };
-        let (rect, space) = self.mode.own_canvas(ui, full, &outcome, &self.params);
+        let (rect, space) = self.view.own_canvas(ui, full, &outcome, &self.params);
         self.shown_space = space;
         let resp = ui.interact(
             rect,
-            egui::Id::unique(("mode_canvas", M::KEY)),
+            egui::Id::unique(("mode_canvas", V::Mode::KEY)),
             Sense::click_and_drag(),
         );
         let mut scene = self
-            .mode
+            .view
             .scene(&outcome, &self.params, self.error.is_some());
         let camera = navigate(ui, &resp, rect, &mut self.camera, |vp| {
             fit_camera(&scene, vp)
@@ -308,9 +311,9 @@ impl<M: JobModeView> ModeView for JobView<M> {
         if let Some(pos) = resp.hover_pos() {
             let p = world_at(&camera, rect, ppp, pos);
             let p = [f64::from(p.x), f64::from(p.y)];
-            if self.mode.hovers(&outcome, p) {
+            if self.view.hovers(&outcome, p) {
                 resp.clone()
-                    .on_hover_ui_at_pointer(|ui| self.mode.hover_ui(ui, &outcome, p));
+                    .on_hover_ui_at_pointer(|ui| self.view.hover_ui(ui, &outcome, p));
             }
         }
         scene.camera = camera.with_viewport(viewport_for_rect(rect, ppp));
@@ -323,14 +326,14 @@ impl<M: JobModeView> ModeView for JobView<M> {
             let px = shown.world_to_screen(glam::Vec2::new(p[0] as f32, p[1] as f32));
             rect.min + Vec2::new(px.x, px.y) / ppp
         };
-        self.mode
+        self.view
             .overlay(&ui.painter_at(rect), &to_screen, &outcome, &self.params);
-        paint_rows(ui, full, &self.mode.legend(&outcome));
+        paint_rows(ui, full, &self.view.legend(&outcome));
         // The hint on a pale ground, so that no part of the scene (the 3-D arm's post)
         // hides it.
         let painter = ui.painter_at(full);
         let galley = painter.layout_no_wrap(
-            self.mode.canvas_hint().to_string(),
+            self.view.canvas_hint().to_string(),
             FontId::proportional(11.0),
             Color32::from_gray(110),
         );
@@ -345,7 +348,7 @@ impl<M: JobModeView> ModeView for JobView<M> {
 
     fn status(&self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
-            ui.label(M::LABEL);
+            ui.label(V::Mode::LABEL);
             ui.separator();
             if self.is_running() {
                 ui.label("running…");
@@ -392,17 +395,16 @@ impl<M: JobModeView> ModeView for JobView<M> {
     }
 
     fn timing(&self) -> Option<[f64; 2]> {
-        self.outcome.as_ref().and_then(|o| self.mode.timing(o))
+        self.outcome.as_ref().and_then(|o| self.view.timing(o))
     }
 
     fn default_scene(&self, base: &Settings, viewport: UVec2) -> Result<Scene, String> {
-        let params = self.mode.snapshot_params(base);
-        let outcome = self
-            .mode
-            .compute(base, &params)
-            .map_err(|e| e.to_string())?;
+        // The picture of the defaults: a fresh view's, whatever this one shows.
+        let view = V::default();
+        let params = view.snapshot_params(base);
+        let outcome = V::MODE.compute(base, &params).map_err(|e| e.to_string())?;
         Ok(with_camera(
-            self.mode.scene(&outcome, &params, false),
+            view.scene(&outcome, &params, false),
             None,
             viewport,
         ))
@@ -422,19 +424,19 @@ impl<M: JobModeView> ModeView for JobView<M> {
 
     fn export_csv(&self) -> Option<(String, CsvText<'_>)> {
         let o = self.outcome.as_ref()?;
-        let table = self.mode.table_csv()?;
+        let table = self.view.table_csv()?;
         Some((
-            format!("bernstein-{}.csv", M::KEY),
+            format!("bernstein-{}.csv", V::Mode::KEY),
             Box::new(move || table(&self.params, o)),
         ))
     }
 
     fn link_params(&self) -> Option<String> {
-        self.mode.params_link(&self.params)
+        self.view.params_link(&self.params)
     }
 
     fn set_link_params(&mut self, link: &str) -> bool {
-        match self.mode.params_from_link(link) {
+        match self.view.params_from_link(link) {
             Some(p) => {
                 self.params = p;
                 true
@@ -459,13 +461,13 @@ impl<M: JobModeView> ModeView for JobView<M> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiments::reach::Reach;
+    use crate::app::modes::reach::ReachView;
     use crate::sim::task::presets;
 
     #[test]
     fn a_link_the_mode_cannot_read_is_noted_in_the_mode() {
         let s = presets::paper();
-        let mut m = JobView::new(&Reach, &s, false);
+        let mut m = JobView::<ReachView>::new(&s, false);
         let before = m.params.clone();
         assert!(!ModeView::set_link_params(&mut m, "nonsense,1,2"));
         assert_eq!(m.params, before);
@@ -479,7 +481,7 @@ mod tests {
     #[test]
     fn a_mode_runs_once_per_change_and_a_bad_target_keeps_the_result() {
         let s = presets::paper();
-        let mut m = JobView::new(&Reach, &s, false);
+        let mut m = JobView::<ReachView>::new(&s, false);
         // No runner until the mode has work: a mode never opened costs no thread.
         m.poll();
         assert!(!m.has_runner() && !m.is_busy());

@@ -4,24 +4,19 @@
 //! are, frame time, the mode, whether its run is done, the keys of the registry's
 //! modes, where the Export menu is and its last note).
 
-use std::cell::RefCell;
-
 use super::BernsteinApp;
 use super::page::{ema, mark, now_ms};
 use crate::ui::probe;
 
+/// What the page's side of the app keeps between frames (a field of the app).
 #[derive(Default)]
-struct WebState {
+pub struct WebState {
     fragment: String,
     /// Smoothed interval between frames while the app repaints continuously [ms].
     frame_ms: f64,
     /// Smoothed time spent in our frame code [ms].
     cpu_ms: f64,
     started: f64,
-}
-
-thread_local! {
-    static STATE: RefCell<WebState> = RefCell::new(WebState::default());
 }
 
 fn rect_json(r: Option<egui::Rect>) -> String {
@@ -38,10 +33,12 @@ fn rect_json(r: Option<egui::Rect>) -> String {
 
 impl BernsteinApp {
     pub(super) fn web_frame_start(&mut self) {
-        STATE.with(|s| s.borrow_mut().started = now_ms());
+        self.web.started = now_ms();
     }
 
     pub(super) fn web_frame_end(&mut self, ctx: &egui::Context) {
+        // Taken out while the rest of the app is read, put back at the end.
+        let mut s = std::mem::take(&mut self.web);
         let learning = self.learning();
         let continuous = learning.has_queued() || learning.is_playing();
         let dt_ms = f64::from(ctx.input(|i| i.unstable_dt)) * 1e3;
@@ -54,8 +51,7 @@ impl BernsteinApp {
             .timing()
             .map_or("null".into(), |[w, c]| format!("[{w:.3},{c:.3}]"));
         let keys = self.mode_keys();
-        let json = STATE.with(|s| {
-            let mut s = s.borrow_mut();
+        let json = {
             let cpu = now_ms() - s.started;
             s.cpu_ms = ema(s.cpu_ms, cpu);
             if continuous && dt_ms > 0.0 && dt_ms < 1000.0 {
@@ -114,7 +110,8 @@ impl BernsteinApp {
                 self.export_ui().asked(),
                 self.export_ui().rendering_png(),
             )
-        });
+        };
+        self.web = s;
         if let Some(el) = web_sys::window()
             .and_then(|w| w.document())
             .and_then(|d| d.get_element_by_id("app-state"))

@@ -275,7 +275,7 @@ fn a_small_recording_off_the_ui_thread_has_a_frame_per_step() {
 #[test]
 fn a_job_mode_exports_its_own_table() {
     use bernstein::app::job_view::JobView;
-    use bernstein::experiments::variability::Variability;
+    use bernstein::app::modes::variability::VariabilityView;
     let tmp = tempfile::tempdir().unwrap();
     let mut h = harness(presets::paper(), 0, tmp.path());
     settle(&mut h);
@@ -283,7 +283,7 @@ fn a_job_mode_exports_its_own_table() {
     crate::common::app::settle_mode(&mut h, 400);
     let cases = h
         .state()
-        .view_as::<JobView<Variability>>()
+        .view_as::<JobView<VariabilityView>>()
         .and_then(|v| v.outcome().map(|o| o.result.initial_postures.len()))
         .expect("a result");
     export(&mut h, "Trial CSV").unwrap();

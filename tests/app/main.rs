@@ -8,5 +8,6 @@ mod common;
 
 mod export;
 mod glyphs;
+mod no_globals;
 mod snapshot;
 mod window;

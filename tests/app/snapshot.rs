@@ -12,9 +12,10 @@ use crate::common::app::{settle, settle_mode};
 use bernstein::app::job_mode_view::JobModeView;
 use bernstein::app::job_view::JobView;
 use bernstein::app::mode_view::ModeView;
+use bernstein::app::modes::handwriting::HandwritingView;
+use bernstein::app::modes::reach::ReachView;
+use bernstein::app::modes::sweep::SweepView;
 use bernstein::app::{AppInit, BernsteinApp};
-use bernstein::experiments::reach::Reach;
-use bernstein::experiments::sweep::Sweep;
 use bernstein::experiments::sweep::grid::{Axis, Param, Scale};
 use bernstein::render::snapshot::compare_or_update;
 use bernstein::render::viewport_for_rect;
@@ -255,9 +256,9 @@ fn a_relearn_that_fails_is_tried_again_after_the_next_change() {
 }
 
 /// Steps frames until the current mode has a finished run (at most `max` frames).
-fn reach_view<'a>(h: &'a Harness<'_, BernsteinApp>) -> &'a JobView<Reach> {
+fn reach_view<'a>(h: &'a Harness<'_, BernsteinApp>) -> &'a JobView<ReachView> {
     h.state()
-        .view_as::<JobView<Reach>>()
+        .view_as::<JobView<ReachView>>()
         .expect("the reaching mode")
 }
 
@@ -319,7 +320,7 @@ fn clicking_the_reaching_canvas_moves_the_target() {
     };
     let params = reach_view(&h).params.clone();
     let scene = with_camera(
-        Reach.scene(&outcome, &params, false),
+        ReachView.scene(&outcome, &params, false),
         None,
         viewport_for_rect(rect, ppp),
     );
@@ -477,7 +478,7 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     {
         let v = h
             .state_mut()
-            .view_as_mut::<JobView<Sweep>>()
+            .view_as_mut::<JobView<SweepView>>()
             .expect("the gain map mode");
         v.params.x = Axis::new(Param::Kappa, 5.0, 20.0, Scale::Log, 3);
         v.params.y = Axis::new(Param::Phi, 5.0, 20.0, Scale::Log, 2);
@@ -486,7 +487,7 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     h.get_by_label("Gain map").click();
     settle_mode(&mut h, 60);
     assert_eq!(h.state().mode(), "sweep");
-    let v = h.state().view_as::<JobView<Sweep>>().unwrap();
+    let v = h.state().view_as::<JobView<SweepView>>().unwrap();
     let outcome = v.outcome().cloned().expect("a map");
     assert!(outcome.is_complete());
     let params = v.params.clone();
@@ -494,7 +495,7 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     let rect = probe::get(&h.ctx, probe::MODE_CANVAS).expect("the canvas probe");
     let ppp = h.ctx.pixels_per_point();
     let scene = with_camera(
-        Sweep.scene(&outcome, &params, false),
+        SweepView.scene(&outcome, &params, false),
         None,
         viewport_for_rect(rect, ppp),
     );
@@ -529,11 +530,9 @@ fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     assert_eq!(rms, outcome.cell(2, 0).unwrap().rms_per_trial);
 }
 
-fn handwriting_view<'a>(
-    h: &'a Harness<'_, BernsteinApp>,
-) -> &'a JobView<bernstein::experiments::handwriting::Handwriting> {
+fn handwriting_view<'a>(h: &'a Harness<'_, BernsteinApp>) -> &'a JobView<HandwritingView> {
     h.state()
-        .view_as::<JobView<bernstein::experiments::handwriting::Handwriting>>()
+        .view_as::<JobView<HandwritingView>>()
         .expect("the handwriting mode")
 }
 

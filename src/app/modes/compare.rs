@@ -3,8 +3,6 @@
 //! interquartile range as a band, the model-based line and the basis's floor), and on the
 //! canvas every learner's endpoint path after the same number of rollouts (a slider).
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use egui::Color32;
 use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
 
@@ -22,9 +20,6 @@ use crate::ui::plot::log_axis::{labelled_log_mark, log_marks, mm_label};
 use crate::ui::{Param, colour32, count_slider, mm, param_slider};
 use crate::view::modes::{empty_scene, joints, path};
 use crate::view::to_vec2;
-
-/// The rollouts after which the canvas shows each learner's path; 0: after the last.
-static SHOWN: AtomicUsize = AtomicUsize::new(0);
 
 const BUDGET: Param = Param {
     label: "budget",
@@ -75,12 +70,21 @@ const DECAY: Param = Param {
     hover: "Decay: σ is multiplied by λ after each update. Adapt: the adapted σ stays above λ σ0.",
 };
 
-/// The rollouts shown on the canvas for an outcome.
-fn shown(o: &CompareOutcome) -> usize {
-    let budget = o.result.settings.budget;
-    match SHOWN.load(Ordering::Relaxed) {
-        0 => budget,
-        n => n.min(budget),
+/// The app side of the comparison: what it keeps between frames.
+#[derive(Debug, Default)]
+pub struct CompareView {
+    /// The rollouts after which the canvas shows each learner's path; 0: after the last.
+    shown: usize,
+}
+
+impl CompareView {
+    /// The rollouts shown on the canvas for an outcome.
+    fn shown(&self, o: &CompareOutcome) -> usize {
+        let budget = o.result.settings.budget;
+        match self.shown {
+            0 => budget,
+            n => n.min(budget),
+        }
     }
 }
 
@@ -127,7 +131,8 @@ fn error_text(metres: f64) -> String {
     }
 }
 
-fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
+/// The table, the timing and the slider of the rollouts `view` shows.
+fn summary(ui: &mut egui::Ui, o: &CompareOutcome, view: &mut CompareView) {
     let r = &o.result;
     let budget = r.settings.budget;
     egui::Grid::new("compare_table")
@@ -174,14 +179,14 @@ fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
         ));
     }
     ui.add_space(4.0);
-    let mut n = shown(o);
+    let mut n = view.shown(o);
     let r = ui.add(
         egui::Slider::new(&mut n, 1..=budget.max(1))
             .logarithmic(true)
             .text("paths after rollouts"),
     );
     if r.changed() {
-        SHOWN.store(if n >= budget { 0 } else { n }, Ordering::Relaxed);
+        view.shown = if n >= budget { 0 } else { n };
     }
 }
 
@@ -190,7 +195,8 @@ fn log_mm(v: f64) -> f64 {
     (v * 1e3).max(1e-9).log10()
 }
 
-fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
+/// The error against rollouts, with a mark at the `shown` rollouts.
+fn plots(ui: &mut egui::Ui, o: &CompareOutcome, shown: usize) {
     let r = &o.result;
     let budget = r.settings.budget.max(2) as f64;
     let mut items: Vec<(Color32, &str, bool)> = r
@@ -293,13 +299,13 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
                         .width(1.4),
                 );
             }
-            p.vline(VLine::new("", (shown(o) as f64).log10()).color(Color32::from_gray(120)));
+            p.vline(VLine::new("", (shown as f64).log10()).color(Color32::from_gray(120)));
         });
 }
 
-/// The canvas: the target, the floor's path, every learner's path after the shown number
-/// of rollouts and the arm at q(0).
-pub fn compare_scene(o: &CompareOutcome) -> Scene {
+/// The canvas: the target, the floor's path, every learner's path after `shown` rollouts
+/// and the arm at q(0).
+pub fn compare_scene(o: &CompareOutcome, shown: usize) -> Scene {
     let mut scene = empty_scene();
     let r = &o.result;
     scene
@@ -315,9 +321,8 @@ pub fn compare_scene(o: &CompareOutcome) -> Scene {
     scene
         .arms
         .push(ArmPose::new(joints(&o.arm, &o.q0)).ghost(0.3));
-    let n = shown(o);
     for l in &r.learners {
-        if let Some(p) = l.path_at(n) {
+        if let Some(p) = l.path_at(shown) {
             let c = learner_colour(l.learner);
             let width = if l.learner == Learner::Ilc { 2.4 } else { 1.6 };
             scene.polylines.push(Polyline::new(path(&p.x), c, width));
@@ -329,10 +334,9 @@ pub fn compare_scene(o: &CompareOutcome) -> Scene {
     scene
 }
 
-impl JobModeView for Compare {
-    fn instance() -> &'static Self {
-        &Compare
-    }
+impl JobModeView for CompareView {
+    type Mode = Compare;
+    const MODE: &'static Compare = &Compare;
 
     fn table_csv(&self) -> Option<TableCsv<Self>> {
         Some(|_, o| o.csv())
@@ -356,7 +360,7 @@ impl JobModeView for Compare {
     }
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         p: &mut CompareSettings,
         note: &mut Option<String>,
@@ -398,20 +402,20 @@ impl JobModeView for Compare {
         changed
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &CompareOutcome) {
-        summary(ui, o);
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &CompareOutcome) {
+        summary(ui, o, self);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &CompareOutcome) {
-        plots(ui, o);
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &CompareOutcome) {
+        plots(ui, o, self.shown(o));
     }
 
     fn scene(&self, o: &CompareOutcome, _p: &CompareSettings, _refused: bool) -> Scene {
-        compare_scene(o)
+        compare_scene(o, self.shown(o))
     }
 
     fn legend(&self, o: &CompareOutcome) -> Vec<LegendRow> {
-        let n = shown(o);
+        let n = self.shown(o);
         let mut rows: Vec<LegendRow> = o
             .result
             .learners

@@ -188,13 +188,16 @@ pub fn contrast_scene(c: &ContrastOutcome) -> Scene {
     scene
 }
 
-impl JobModeView for Contrast {
-    fn instance() -> &'static Self {
-        &Contrast
-    }
+/// The app side of the contrast with inverse kinematics (it keeps nothing between frames).
+#[derive(Debug, Default)]
+pub struct ContrastView;
+
+impl JobModeView for ContrastView {
+    type Mode = Contrast;
+    const MODE: &'static Contrast = &Contrast;
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         c: &mut ContrastParams,
         note: &mut Option<String>,
@@ -216,11 +219,11 @@ impl JobModeView for Contrast {
         changed
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &ContrastOutcome) {
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &ContrastOutcome) {
         contrast_summary(ui, o);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &ContrastOutcome) {
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &ContrastOutcome) {
         contrast(ui, o);
     }
 

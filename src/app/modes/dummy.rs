@@ -4,10 +4,13 @@
 use crate::app::job_mode_view::JobModeView;
 use crate::experiments::dummy::Dummy;
 
-impl JobModeView for Dummy {
-    fn instance() -> &'static Self {
-        &Dummy
-    }
+/// The app side of the test-only mode: nothing but the defaults.
+#[derive(Debug, Default)]
+pub struct DummyView;
+
+impl JobModeView for DummyView {
+    type Mode = Dummy;
+    const MODE: &'static Dummy = &Dummy;
 }
 
 #[cfg(test)]
@@ -20,7 +23,7 @@ mod tests {
     #[test]
     fn a_mode_with_nothing_but_defaults_has_a_view() {
         let s = presets::paper();
-        let mut v = crate::app::job_view::new_view::<Dummy>(&s, false);
+        let mut v = crate::app::job_view::new_view::<DummyView>(&s, false);
         assert_eq!(v.mode().key(), Dummy::KEY_STR);
         v.update(&s, 0.0, false);
         v.poll();

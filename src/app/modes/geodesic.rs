@@ -134,10 +134,13 @@ pub fn geodesic_scene(g: &GeodesicOutcome, refused: Option<[f64; 2]>) -> Scene {
     scene
 }
 
-impl JobModeView for Geodesic {
-    fn instance() -> &'static Self {
-        &Geodesic
-    }
+/// The app side of the geodesic (it keeps nothing between frames).
+#[derive(Debug, Default)]
+pub struct GeodesicView;
+
+impl JobModeView for GeodesicView {
+    type Mode = Geodesic;
+    const MODE: &'static Geodesic = &Geodesic;
 
     fn initial_params(&self, base: &Settings) -> GeodesicParams {
         GeodesicParams {
@@ -146,12 +149,12 @@ impl JobModeView for Geodesic {
                 stiffness_rise: APP_REACH_RISE,
                 ..ReachSettings::from_settings(base)
             },
-            ..self.default_params(base)
+            ..Self::MODE.default_params(base)
         }
     }
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         p: &mut GeodesicParams,
         note: &mut Option<String>,
@@ -161,11 +164,11 @@ impl JobModeView for Geodesic {
         changed
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &GeodesicOutcome) {
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &GeodesicOutcome) {
         geodesic_summary(ui, o);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &GeodesicOutcome) {
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &GeodesicOutcome) {
         geodesic(ui, o);
     }
 
@@ -181,7 +184,7 @@ impl JobModeView for Geodesic {
         ]
     }
 
-    fn on_click(&self, p: &mut GeodesicParams, at: [f64; 2]) -> bool {
+    fn on_click(&mut self, p: &mut GeodesicParams, at: [f64; 2]) -> bool {
         p.reach.target = at;
         true
     }

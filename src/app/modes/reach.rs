@@ -243,10 +243,13 @@ pub(crate) fn target_row() -> LegendRow {
     ("target x_d (ring)".into(), TARGET, false)
 }
 
-impl JobModeView for Reach {
-    fn instance() -> &'static Self {
-        &Reach
-    }
+/// The app side of reaching (it keeps nothing between frames).
+#[derive(Debug, Default)]
+pub struct ReachView;
+
+impl JobModeView for ReachView {
+    type Mode = Reach;
+    const MODE: &'static Reach = &Reach;
 
     fn initial_params(&self, base: &Settings) -> ReachSettings {
         ReachSettings {
@@ -257,7 +260,7 @@ impl JobModeView for Reach {
     }
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         p: &mut ReachSettings,
         note: &mut Option<String>,
@@ -265,11 +268,11 @@ impl JobModeView for Reach {
         reach_params(ui, p, note)
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &ReachOutcome) {
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &ReachOutcome) {
         reach_summary(ui, o);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &ReachOutcome) {
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &ReachOutcome) {
         reach(ui, o);
     }
 
@@ -289,7 +292,7 @@ impl JobModeView for Reach {
         ]
     }
 
-    fn on_click(&self, p: &mut ReachSettings, at: [f64; 2]) -> bool {
+    fn on_click(&mut self, p: &mut ReachSettings, at: [f64; 2]) -> bool {
         p.target = at;
         true
     }

@@ -197,10 +197,13 @@ pub fn variability_scene(v: &VariabilityOutcome) -> Scene {
     scene
 }
 
-impl JobModeView for Variability {
-    fn instance() -> &'static Self {
-        &Variability
-    }
+/// The app side of variability (it keeps nothing between frames).
+#[derive(Debug, Default)]
+pub struct VariabilityView;
+
+impl JobModeView for VariabilityView {
+    type Mode = Variability;
+    const MODE: &'static Variability = &Variability;
 
     fn table_csv(&self) -> Option<TableCsv<Self>> {
         Some(|_, o| o.cases_csv())
@@ -217,7 +220,7 @@ impl JobModeView for Variability {
     }
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         v: &mut VariabilitySettings,
         note: &mut Option<String>,
@@ -244,11 +247,11 @@ impl JobModeView for Variability {
         changed
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &VariabilityOutcome) {
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &VariabilityOutcome) {
         variability_summary(ui, o);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &VariabilityOutcome) {
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &VariabilityOutcome) {
         variability(ui, o);
     }
 

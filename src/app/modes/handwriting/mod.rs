@@ -441,13 +441,19 @@ pub fn paper_scene(o: &HandwritingOutcome, shown: usize) -> Scene {
     scene
 }
 
-impl JobModeView for Handwriting {
-    fn instance() -> &'static Self {
-        &Handwriting
-    }
+/// The app side of handwriting: what it keeps between frames.
+#[derive(Debug, Default)]
+pub struct HandwritingView {
+    /// The 3-D canvas's camera and the scene built for it.
+    orbit: space::Orbit,
+}
+
+impl JobModeView for HandwritingView {
+    type Mode = Handwriting;
+    const MODE: &'static Handwriting = &Handwriting;
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         p: &mut HandwritingParams,
         note: &mut Option<String>,
@@ -455,11 +461,11 @@ impl JobModeView for Handwriting {
         params_panel(ui, p, note)
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
         summary(ui, o);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
         plots(ui, o);
     }
 
@@ -472,7 +478,7 @@ impl JobModeView for Handwriting {
     }
 
     fn own_canvas(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         rect: egui::Rect,
         o: &std::sync::Arc<HandwritingOutcome>,
@@ -483,7 +489,7 @@ impl JobModeView for Handwriting {
     ) {
         let split = rect.min.x + (0.62 * rect.width()).round();
         let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.max.y));
-        let drawn = space::canvas(ui, left, o, usize::MAX);
+        let drawn = space::canvas(&mut self.orbit, ui, left, o, usize::MAX);
         ui.painter().vline(
             split,
             rect.y_range(),

@@ -186,11 +186,12 @@ pub fn fitted_camera(scene: &SpaceScene, viewport: UVec2) -> OrbitCamera {
     OrbitCamera::new(Vec3::ZERO, 1.0, viewport).fit(&scene.outline())
 }
 
-/// What the 3-D canvas keeps between frames (in egui's memory): the camera once the user
-/// moved it (`None`: the fitted one), the surface it was fitted to, and the scene built
-/// for the outcome shown with its fitted camera (rebuilt only when they change).
+/// What the 3-D canvas keeps between frames (a field of the handwriting view): the camera
+/// once the user moved it (`None`: the fitted one), the surface it was fitted to, and the
+/// scene built for the outcome shown with its fitted camera (rebuilt only when they
+/// change).
 #[derive(Clone, Debug, Default)]
-struct Orbit {
+pub struct Orbit {
     camera: Option<OrbitCamera>,
     surface: String,
     built: Option<Built>,
@@ -207,9 +208,10 @@ struct Built {
     fitted: OrbitCamera,
 }
 
-/// The 3-D canvas in `rect`, with its camera controls; returns the scene drawn (for the
-/// Export menu).
+/// The 3-D canvas in `rect`, with its camera controls moving `orbit`; returns the scene
+/// drawn (for the Export menu).
 pub fn canvas(
+    orbit: &mut Orbit,
     ui: &mut egui::Ui,
     rect: Rect,
     o: &Arc<HandwritingOutcome>,
@@ -219,9 +221,8 @@ pub fn canvas(
     let ppp = ui.ctx().pixels_per_point();
     let viewport = crate::render::viewport_for_rect(rect, ppp);
     let surface = o.run.task.settings.surface.kind().to_string();
-    let mut orbit: Orbit = ui.data(|d| d.get_temp(id)).unwrap_or_default();
     if orbit.surface != surface {
-        orbit = Orbit {
+        *orbit = Orbit {
             surface,
             ..Orbit::default()
         };
@@ -297,7 +298,6 @@ pub fn canvas(
         orbit.camera = Some(fitted.from_above().fit(&scene.outline()));
         ui.ctx().request_repaint();
     }
-    ui.data_mut(|d| d.insert_temp(id, orbit));
     scene
 }
 

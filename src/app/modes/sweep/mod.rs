@@ -216,10 +216,13 @@ fn cell_ui(ui: &mut egui::Ui, o: &SweepOutcome, c: &Cell) {
     ui.weak("click: learn with these gains in Learning (α)");
 }
 
-impl JobModeView for Sweep {
-    fn instance() -> &'static Self {
-        &Sweep
-    }
+/// The app side of the gain map (it keeps nothing between frames).
+#[derive(Debug, Default)]
+pub struct SweepView;
+
+impl JobModeView for SweepView {
+    type Mode = Sweep;
+    const MODE: &'static Sweep = &Sweep;
 
     /// One row per cell (the CLI's `--csv`).
     fn table_csv(&self) -> Option<TableCsv<Self>> {
@@ -235,7 +238,12 @@ impl JobModeView for Sweep {
         p
     }
 
-    fn params_ui(&self, ui: &mut egui::Ui, p: &mut SweepParams, note: &mut Option<String>) -> bool {
+    fn params_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        p: &mut SweepParams,
+        note: &mut Option<String>,
+    ) -> bool {
         let mut changed = axis_ui(ui, "x", &mut p.x, note);
         ui.separator();
         changed |= axis_ui(ui, "y", &mut p.y, note);
@@ -255,11 +263,11 @@ impl JobModeView for Sweep {
         changed
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &SweepOutcome) {
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &SweepOutcome) {
         summary_ui(ui, o);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &SweepOutcome) {
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &SweepOutcome) {
         // Every finished cell's learning curve, coloured by how it learnt.
         // Green: reached the threshold; blue: still learning; orange: transient growth;
         // red: diverging or failed.
@@ -333,7 +341,7 @@ impl JobModeView for Sweep {
         cell_at(&o.params, at).is_some_and(|(ix, iy)| o.cell(ix, iy).is_some())
     }
 
-    fn hover_ui(&self, ui: &mut egui::Ui, o: &SweepOutcome, at: [f64; 2]) {
+    fn hover_ui(&mut self, ui: &mut egui::Ui, o: &SweepOutcome, at: [f64; 2]) {
         if let Some(c) = cell_at(&o.params, at).and_then(|(ix, iy)| o.cell(ix, iy)) {
             cell_ui(ui, o, c);
         }

@@ -13,8 +13,8 @@ fn small() -> SweepParams {
 }
 
 /// The app's view of the small map, run to the end (inline).
-fn finished_view(s: &Settings) -> JobView<Sweep> {
-    let mut v = JobView::new(&Sweep, s, false);
+fn finished_view(s: &Settings) -> JobView<SweepView> {
+    let mut v = JobView::<SweepView>::new(s, false);
     v.params = small();
     v.update(s, 0.0, false);
     for _ in 0..20 {
@@ -41,8 +41,8 @@ fn a_click_on_a_cell_asks_to_learn_with_its_gains() {
     assert_eq!(*settings, o.settings_of(2, 1));
     assert_eq!(v.take_request(), None, "taken once");
     // Hover: the cell's numbers.
-    assert!(Sweep.hovers(&o, cell_centre(&o.params, 0, 0)));
-    assert!(!Sweep.hovers(&o, [W + 0.01, 0.1]));
+    assert!(SweepView.hovers(&o, cell_centre(&o.params, 0, 0)));
+    assert!(!SweepView.hovers(&o, [W + 0.01, 0.1]));
 }
 
 #[test]
@@ -54,8 +54,8 @@ fn changing_the_metric_recolours_without_running_again() {
     v.update(&s, 1.0, false);
     assert_eq!(v.submitted(), jobs);
     let o = v.outcome().cloned().unwrap();
-    let a = Sweep.scene(&o, &small(), false);
-    let b = Sweep.scene(&o, &v.params, false);
+    let a = SweepView.scene(&o, &small(), false);
+    let b = SweepView.scene(&o, &v.params, false);
     assert_ne!(a.polylines, b.polylines);
 }
 
@@ -64,9 +64,9 @@ fn the_grid_goes_into_the_link_and_back() {
     let mut p = small();
     p.metric = Metric::TrialsTo;
     p.threshold = 2.5e-5;
-    let link = Sweep.params_link(&p).unwrap();
+    let link = SweepView.params_link(&p).unwrap();
     assert!(!link.contains(['&', '=', '#', '%', ' ']), "{link}");
-    let back = Sweep.params_from_link(&link).unwrap();
+    let back = SweepView.params_from_link(&link).unwrap();
     assert_eq!(back, p);
     assert_eq!(back.metric, Metric::TrialsTo);
     for bad in [
@@ -74,7 +74,7 @@ fn the_grid_goes_into_the_link_and_back() {
         "kappa:1:2:log:3",
         "kappa:2:1:log:3,phi:1:2:log:3,10,0.0001,final",
     ] {
-        assert!(Sweep.params_from_link(bad).is_none(), "{bad}");
+        assert!(SweepView.params_from_link(bad).is_none(), "{bad}");
     }
     // Through the app's link: the fragment carries it, a view takes it.
     let s = presets::paper();
@@ -86,7 +86,7 @@ fn the_grid_goes_into_the_link_and_back() {
     let (settings, notes) = crate::urlstate::from_fragment(&frag);
     assert_eq!(settings, s);
     assert!(notes.is_empty(), "{notes:?}");
-    let mut v = JobView::new(&Sweep, &s, false);
+    let mut v = JobView::<SweepView>::new(&s, false);
     assert!(v.set_link_params(&link));
     assert_eq!(v.params, p);
     assert_eq!(v.link_params(), Some(link));
