@@ -97,8 +97,17 @@ impl TrialsUi {
     }
 }
 
-/// The trials panel.
+/// The trials panel: what to run, the trial shown and its animation.
 pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<TrialsAction> {
+    let out = run_controls(ui, st, info);
+    ui.separator();
+    trial_selector(ui, st, info.trials);
+    animation_controls(ui, st, info.duration);
+    out
+}
+
+/// Step, reset, run N, cancel and the re-learn toggle: what the user asked for.
+fn run_controls(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<TrialsAction> {
     let mut out = Vec::new();
     let learning = info.queued > 0;
     ui.horizontal_wrapped(|ui| {
@@ -149,10 +158,12 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
         "On: a changed setting starts a new session and runs as many trials as before. \
              Off: it starts a new session and waits for you to step.",
     );
+    out
+}
 
-    ui.separator();
+/// The trial shown among `n`: previous, a slider, next, and following the latest.
+fn trial_selector(ui: &mut egui::Ui, st: &mut TrialsUi, n: usize) {
     ui.horizontal(|ui| {
-        let n = info.trials;
         ui.add_enabled_ui(n > 0, |ui| {
             if ui
                 .small_button("<")
@@ -180,7 +191,10 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
         });
     });
     ui.checkbox(&mut st.follow_latest, "Follow the latest trial");
+}
 
+/// Play or pause, the time scrubber over 0..=`duration` [s] and the speed.
+fn animation_controls(ui: &mut egui::Ui, st: &mut TrialsUi, duration: f64) {
     ui.horizontal(|ui| {
         let label = if st.playing { "Pause" } else { "Play" };
         if ui
@@ -190,7 +204,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
         {
             st.playing = !st.playing;
         }
-        let t_max = info.duration.max(1e-3);
+        let t_max = duration.max(1e-3);
         let mut t = st.time.min(t_max);
         if ui
             .add(
@@ -223,7 +237,6 @@ pub fn show(ui: &mut egui::Ui, st: &mut TrialsUi, info: &TrialsInfo) -> Vec<Tria
             1.0
         };
     }
-    out
 }
 
 #[cfg(test)]
