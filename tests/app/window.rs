@@ -6,7 +6,6 @@
 //! (`mesa-vulkan-drivers`); `.ci/run` installs both.
 #![cfg(feature = "app")]
 
-use std::path::Path;
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_bernstein");
@@ -101,9 +100,12 @@ fn an_unwritable_screenshot_path_fails_before_the_window_opens() {
 }
 
 #[test]
-fn without_a_display_the_app_says_so() {
+fn without_a_display_the_app_says_so_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("x.png");
     let o = Command::new(BIN)
-        .args(["app", "--exit-after-frames", "1"])
+        .args(["app", "--exit-after-frames", "1", "--screenshot"])
+        .arg(&png)
         .env_remove("DISPLAY")
         .env_remove("WAYLAND_DISPLAY")
         .output()
@@ -112,7 +114,12 @@ fn without_a_display_the_app_says_so() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("no display"), "{}", text(&o));
     assert!(!err.contains("panicked"), "{}", text(&o));
-    assert!(!Path::new("x.png").exists());
+    // The screenshot asked for is not written, and its check leaves nothing behind.
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(left.is_empty(), "{left:?} in the screenshot's folder");
 }
 
 #[test]
