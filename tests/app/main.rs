@@ -9,5 +9,6 @@ mod common;
 mod export;
 mod glyphs;
 mod no_globals;
+mod plots;
 mod snapshot;
 mod window;

@@ -202,23 +202,6 @@ fn without_relearn_a_change_starts_an_empty_session() {
 }
 
 #[test]
-fn the_other_plot_tabs_draw() {
-    let mut h = harness(presets::paper(), 3);
-    settle(&mut h, 30);
-    for tab in [
-        "v over trials (Fig. 7)",
-        "q_k vs q_d",
-        "v_k vs v_d (Fig. 6)",
-    ] {
-        h.get_by_label(tab).click();
-        h.run_steps(3);
-    }
-    h.get_by_label("log k").click();
-    h.run_steps(3);
-    h.render().expect("renders");
-}
-
-#[test]
 fn cancel_drops_the_queued_trials() {
     let mut h = harness(presets::paper(), 0);
     settle(&mut h, 20);

@@ -4,7 +4,7 @@
 //! canvas every learner's endpoint path after the same number of rollouts (a slider).
 
 use egui::Color32;
-use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
+use egui_plot::{HLine, Line, LineStyle, PlotPoints, Polygon, VLine};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::compare::{self, Compare, CompareOutcome, count};
@@ -15,8 +15,7 @@ use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::Settings;
 use crate::sim::paper::compare::{CompareSettings, Learner, MAX_SEEDS, THRESHOLDS};
 use crate::sim::paper::reward::{MAX_BASIS, MIN_BASIS, Schedule};
-use crate::ui::plot::caption;
-use crate::ui::plot::log_axis::{labelled_log_mark, log_marks, mm_label};
+use crate::ui::plot::{CaptionItem, Chart};
 use crate::ui::{Param, colour32, count_slider, mm, param_slider};
 use crate::view::modes::{empty_scene, joints, path};
 use crate::view::to_vec2;
@@ -199,7 +198,7 @@ fn log_mm(v: f64) -> f64 {
 fn plots(ui: &mut egui::Ui, o: &CompareOutcome, shown: usize) {
     let r = &o.result;
     let budget = r.settings.budget.max(2) as f64;
-    let mut items: Vec<(Color32, &str, bool)> = r
+    let mut items: Vec<CaptionItem<'_>> = r
         .learners
         .iter()
         .map(|l| {
@@ -213,37 +212,22 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome, shown: usize) {
     if r.floor.is_some() {
         items.push((colour32(FLOOR_COLOUR), "floor of the basis", true));
     }
-    caption(ui, &items);
     let grey = Color32::from_gray(150);
-    Plot::new("compare_curves")
-        .x_axis_label("rollouts executed")
-        .y_axis_label("RMS endpoint error")
-        .x_grid_spacer(log_marks)
-        .y_grid_spacer(log_marks)
-        .x_axis_formatter(|m, _| {
-            if labelled_log_mark(&m) && m.value >= -1e-9 {
-                format!("{:.0}", 10f64.powf(m.value))
-            } else {
-                String::new()
-            }
-        })
-        .y_axis_formatter(|m, _| {
-            if labelled_log_mark(&m) {
-                mm_label(m.value)
-            } else {
-                String::new()
-            }
-        })
-        .y_axis_min_width(56.0)
-        .include_x(0.0)
-        .include_x(budget.log10())
-        .label_formatter(|pos| {
-            let (name, p) = crate::ui::plot::hovered(pos);
-            Some(format!(
-                "{name}\n{:.0} rollouts: {}",
-                10f64.powf(p.x),
-                error_text(10f64.powf(p.y) * 1e-3)
-            ))
+    Chart::new("compare_curves", "rollouts executed", "RMS endpoint error")
+        .x_log_count()
+        .y_log_mm()
+        .caption(&items)
+        .with(|p| {
+            p.include_x(0.0)
+                .include_x(budget.log10())
+                .label_formatter(|pos| {
+                    let (name, p) = crate::ui::plot::hovered(pos);
+                    Some(format!(
+                        "{name}\n{:.0} rollouts: {}",
+                        10f64.powf(p.x),
+                        error_text(10f64.powf(p.y) * 1e-3)
+                    ))
+                })
         })
         .show(ui, |p| {
             for (th, name) in THRESHOLDS.iter().zip(["1 mm", "0.1 mm"]) {

@@ -10,7 +10,7 @@ use crate::render::colour::{ENDPOINT, TARGET};
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::PAPER_DOF;
 use crate::ui::modes::{grid, list, row};
-use crate::ui::plot::{CaptionItem, INK, caption, plot_without_legend, side_by_side};
+use crate::ui::plot::{CaptionItem, Chart, INK, side_by_side};
 use crate::ui::plot::{JOINT, series};
 use crate::ui::{Param, param_slider};
 use crate::view::modes::{IK_MOTION, LEARNT_MOTION, empty_scene, joints, path, tinted};
@@ -84,8 +84,8 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
                 JOINT.iter().map(|&col| (col, "", false)).collect();
             items[PAPER_DOF - 1].1 = "q1 … q4 learnt (q_d)";
             items.push((INK, "IK q_ik (dashed, same colours)", true));
-            caption(ui, &items);
-            plot_without_legend("contrast_joints", "t [s]", "q [deg]").show(ui, |p| {
+            let chart = Chart::new("contrast_joints", "t [s]", "q [deg]").caption(&items);
+            chart.show(ui, |p| {
                 for (j, &col) in JOINT.iter().enumerate().take(PAPER_DOF) {
                     if let Some(id) = &c.ideal {
                         p.line(
@@ -113,8 +113,8 @@ fn contrast(ui: &mut egui::Ui, c: &ContrastOutcome) {
                 JOINT.iter().map(|&col| (col, "", false)).collect();
             items[PAPER_DOF - 1].1 = "u1 … u4 learnt J^T v_d";
             items.push((INK, "IK computed torque (dashed, same colours)", true));
-            caption(ui, &items);
-            plot_without_legend("contrast_torques", "t [s]", "u [N·m]").show(ui, |p| {
+            let chart = Chart::new("contrast_torques", "t [s]", "u [N·m]").caption(&items);
+            chart.show(ui, |p| {
                 for (j, &col) in JOINT.iter().enumerate().take(PAPER_DOF) {
                     if let Some(id) = &c.ideal {
                         p.line(

@@ -15,8 +15,8 @@ use crate::sim::Settings;
 use crate::sim::paper::reach::ReachSettings;
 use crate::ui::mm;
 use crate::ui::modes::{grid, row, straightness};
+use crate::ui::plot::{CaptionItem, Chart, side_by_side};
 use crate::ui::plot::{JOINT, series};
-use crate::ui::plot::{plot, side_by_side};
 use crate::ui::{Param, colour32, count_slider};
 use crate::view::modes::{
     GEODESIC_PATH, REACH_PATH, empty_scene, joints, path, refused_marker, target_marker, tinted,
@@ -72,29 +72,33 @@ fn geodesic(ui: &mut egui::Ui, g: &GeodesicOutcome) {
     let n = s.len();
     side_by_side(ui, 2, |ui, i| {
         if i == 0 {
-            plot("geodesic_energy", "s [√kg·m]", "kinetic energy [–]")
-                .include_y(0.0)
-                .include_y(0.6)
+            let name = "½ (dq/ds)^T G (dq/ds) along the geodesic";
+            let c = colour32(GEODESIC_PATH);
+            Chart::new("geodesic_energy", "s [√kg·m]", "kinetic energy [–]")
+                .caption(&[(c, name, false)])
+                .with(|p| p.include_y(0.0).include_y(0.6))
                 .show(ui, |p| {
                     p.line(
-                        Line::new(
-                            "½ (dq/ds)^T G (dq/ds) along the geodesic",
-                            series(p, s, n, |i| g.kinetic_energy[i]),
-                        )
-                        .color(colour32(GEODESIC_PATH))
-                        .width(2.0),
+                        Line::new(name, series(p, s, n, |i| g.kinetic_energy[i]))
+                            .color(c)
+                            .width(2.0),
                     );
                 });
         } else {
-            plot("geodesic_joints", "s [√kg·m]", "q [deg]").show(ui, |p| {
+            let names = ["q1", "q2", "q3", "q4"];
+            let caption: Vec<CaptionItem<'_>> = JOINT
+                .iter()
+                .zip(names)
+                .take(PAPER_DOF)
+                .map(|(&c, name)| (c, name, false))
+                .collect();
+            let chart = Chart::new("geodesic_joints", "s [√kg·m]", "q [deg]").caption(&caption);
+            chart.show(ui, |p| {
                 for (j, &c) in JOINT.iter().enumerate().take(PAPER_DOF) {
                     p.line(
-                        Line::new(
-                            format!("q{}", j + 1),
-                            series(p, s, n, |i| geo.q[i][j].to_degrees()),
-                        )
-                        .color(c)
-                        .width(1.8),
+                        Line::new(names[j], series(p, s, n, |i| geo.q[i][j].to_degrees()))
+                            .color(c)
+                            .width(1.8),
                     );
                 }
             });

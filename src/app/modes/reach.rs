@@ -13,7 +13,7 @@ use crate::sim::paper::reach::ReachSettings;
 use crate::ui::mm;
 use crate::ui::modes::{grid, row};
 use crate::ui::plot::series;
-use crate::ui::plot::{INK, plot, side_by_side};
+use crate::ui::plot::{Chart, INK, side_by_side};
 use crate::ui::{Param, colour32, param_slider};
 use crate::view::modes::{
     GEODESIC_PATH, REACH_PATH, REFERENCE, empty_scene, joints, path, refused_marker, target_marker,
@@ -164,28 +164,36 @@ fn reach(ui: &mut egui::Ui, r: &ReachOutcome) {
     let balance = r.energy_balance();
     side_by_side(ui, 3, |ui, i| match i {
         0 => {
-            plot("reach_speed", "t [s]", "|dx/dt| [m/s]").show(ui, |p| {
+            let name = "endpoint speed |dx/dt|";
+            let speed = Chart::new("reach_speed", "t [s]", "|dx/dt| [m/s]");
+            let c = colour32(REACH_PATH);
+            speed.caption(&[(c, name, false)]).show(ui, |p| {
                 p.line(
-                    Line::new("endpoint speed |dx/dt|", series(p, t, n, |i| run.speed[i]))
-                        .color(colour32(REACH_PATH))
+                    Line::new(name, series(p, t, n, |i| run.speed[i]))
+                        .color(c)
                         .width(2.0),
                 );
             });
         }
         1 => {
-            plot("reach_accel", "t [s]", "|d²x/dt²| [m/s²]").show(ui, |p| {
+            let name = "endpoint acceleration |d²x/dt²|";
+            let accel = Chart::new("reach_accel", "t [s]", "|d²x/dt²| [m/s²]");
+            let c = colour32(GEODESIC_PATH);
+            accel.caption(&[(c, name, false)]).show(ui, |p| {
                 p.line(
-                    Line::new(
-                        "endpoint acceleration |d²x/dt²|",
-                        series(p, t, n, |i| run.accel[i]),
-                    )
-                    .color(colour32(GEODESIC_PATH))
-                    .width(2.0),
+                    Line::new(name, series(p, t, n, |i| run.accel[i]))
+                        .color(c)
+                        .width(2.0),
                 );
             });
         }
         _ => {
-            plot("reach_energy", "t [s]", "E [J]").show(ui, |p| {
+            let caption = [
+                (INK, "E(t): kinetic + κ/2 |Δx|²", false),
+                (colour32(GEODESIC_PATH), "E(0) − ∫ dissipation (+ W)", true),
+            ];
+            let energy = Chart::new("reach_energy", "t [s]", "E [J]").caption(&caption);
+            energy.show(ui, |p| {
                 p.line(
                     Line::new(
                         "E(t): kinetic + κ/2 |Δx|²",

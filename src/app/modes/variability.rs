@@ -12,7 +12,7 @@ use crate::sim::paper::variability::{MAX_CASES, MAX_SPREAD_DEG, PerturbMode, Var
 use crate::ui::mm;
 use crate::ui::modes::{grid, row};
 use crate::ui::plot::series;
-use crate::ui::plot::{INK, caption, plot_without_legend, side_by_side};
+use crate::ui::plot::{Chart, INK, side_by_side};
 use crate::ui::{Param, colour32, count_slider, param_slider};
 use crate::view::modes::{
     GEODESIC_PATH, REACH_PATH, case_colour, empty_scene, fixed, joints, path, tinted,
@@ -99,14 +99,12 @@ fn variability(ui: &mut egui::Ui, v: &VariabilityOutcome) {
         if i == 0 {
             let m = r.ideal_series.joint_motion.len().min(n);
             let name = format!("joints q − q(0), trial {k}");
-            caption(
-                ui,
-                &[
-                    (colour32(REACH_PATH), &name, false),
-                    (INK, "ideal q_d − q_d(0)", true),
-                ],
-            );
-            plot_without_legend("variability_joint", "t [s]", "σ_q [deg]").show(ui, |p| {
+            let caption = [
+                (colour32(REACH_PATH), name.as_str(), false),
+                (INK, "ideal q_d − q_d(0)", true),
+            ];
+            let chart = Chart::new("variability_joint", "t [s]", "σ_q [deg]").caption(&caption);
+            chart.show(ui, |p| {
                 p.line(
                     Line::new(
                         format!("joints q − q(0), trial {k}"),
@@ -127,19 +125,17 @@ fn variability(ui: &mut egui::Ui, v: &VariabilityOutcome) {
             });
         } else {
             let name = format!("endpoint x − x(0), trial {k}");
-            caption(
-                ui,
-                &[
-                    (colour32(GEODESIC_PATH), &name, false),
-                    (
-                        colour32(REACH_PATH),
-                        "joint motion seen at the endpoint, σ_max(J) σ_q",
-                        true,
-                    ),
-                ],
-            );
-            plot_without_legend("variability_endpoint", "t [s]", "σ_x [mm]")
-                .include_y(0.0)
+            let caption = [
+                (colour32(GEODESIC_PATH), name.as_str(), false),
+                (
+                    colour32(REACH_PATH),
+                    "joint motion seen at the endpoint, σ_max(J) σ_q",
+                    true,
+                ),
+            ];
+            Chart::new("variability_endpoint", "t [s]", "σ_x [mm]")
+                .caption(&caption)
+                .with(|p| p.include_y(0.0))
                 .show(ui, |p| {
                     p.line(
                         Line::new(

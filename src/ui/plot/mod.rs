@@ -1,12 +1,16 @@
-//! What every mode's plots share (egui_plot): plots side by side below the canvas, each
-//! with a legend and axis labels, the colours of reference curves and joints, the
-//! signal series simplified to the pixels they cover ([`series`]) and the log10 and
-//! trial-number axes ([`log_axis`]).
+//! What every mode's plots share (egui_plot): each plot a [`Chart`] (axes with units and
+//! ticks, the legend a caption above the data, recorded for the tests), plots side by
+//! side below the canvas, the colours of reference curves and joints, the signal series
+//! simplified to the pixels they cover ([`series`]) and the marks and labels of linear,
+//! count and log10 axes ([`ticks`]).
 
-pub mod log_axis;
+pub mod chart;
+pub mod ticks;
+
+pub use chart::{CaptionItem, Chart};
 
 use egui::{Color32, Vec2};
-use egui_plot::{Legend, Plot, PlotPoints};
+use egui_plot::PlotPoints;
 
 /// The colour of reference curves.
 pub const INK: Color32 = Color32::from_rgb(0x20, 0x20, 0x24);
@@ -38,24 +42,6 @@ pub fn side_by_side(ui: &mut egui::Ui, n: usize, mut draw: impl FnMut(&mut egui:
     });
 }
 
-/// A plot with a legend at the top right and axis labels.
-pub fn plot(id: &str, x: &str, y: &str) -> Plot<'static> {
-    Plot::new(id.to_string())
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .x_axis_label(x.to_string())
-        .y_axis_label(y.to_string())
-        .y_axis_min_width(48.0)
-}
-
-/// A plot with axis labels and no legend of its own (see [`caption`]: for plots too narrow
-/// for a legend inside them).
-pub fn plot_without_legend(id: &str, x: &str, y: &str) -> Plot<'static> {
-    Plot::new(id.to_string())
-        .x_axis_label(x.to_string())
-        .y_axis_label(y.to_string())
-        .y_axis_min_width(48.0)
-}
-
 /// The name of the curve under the pointer (empty away from the data) and the point.
 pub fn hovered(pos: &egui_plot::HoverPosition<'_>) -> (String, egui_plot::PlotPoint) {
     match pos {
@@ -66,26 +52,6 @@ pub fn hovered(pos: &egui_plot::HoverPosition<'_>) -> (String, egui_plot::PlotPo
         } => (plot_name.to_string(), *position),
         egui_plot::HoverPosition::Elsewhere { position } => (String::new(), *position),
     }
-}
-
-/// One entry of a [`caption`]: the colour of the line, what it is, whether it is dashed.
-pub type CaptionItem<'a> = (Color32, &'a str, bool);
-
-/// The legend of a plot as a line of small text above it, outside the data: a line
-/// sample in each curve's colour (solid —, dashed - -) and its name.
-pub fn caption(ui: &mut egui::Ui, items: &[CaptionItem<'_>]) {
-    ui.horizontal_wrapped(|ui| {
-        ui.spacing_mut().item_spacing.x = 3.0;
-        for &(colour, name, dashed) in items {
-            let sample = if dashed { "- -" } else { "—" };
-            ui.label(egui::RichText::new(sample).small().strong().color(colour));
-            // An item without a name shares the next one's (one name for a colour ramp).
-            if !name.is_empty() {
-                ui.label(egui::RichText::new(name).small());
-                ui.add_space(4.0);
-            }
-        }
-    });
 }
 
 /// The (t, y) points of a signal as plot `p` draws them: the polyline simplified

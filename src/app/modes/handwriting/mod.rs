@@ -26,7 +26,7 @@ use crate::sim::task::handwriting::{LearningGain3, PressingForce};
 use crate::sim::tools::surface::SURFACE_NAMES;
 use crate::ui::modes::{grid, row};
 use crate::ui::plot::series;
-use crate::ui::plot::{INK, JOINT, caption, plot_without_legend, side_by_side};
+use crate::ui::plot::{Chart, INK, JOINT, side_by_side};
 use crate::ui::{Param, colour32, param_slider};
 use crate::view::modes::{case_colour, empty_scene};
 
@@ -225,29 +225,28 @@ fn force_plot(ui: &mut egui::Ui, run: &HandwritingRun, t: &[f64]) {
         colour32(case_colour(k.saturating_sub(1), k)),
     );
     let name = format!("f_1 … f_{k}");
-    caption(
-        ui,
-        &[
-            (first, "", false),
-            (last_colour, &name, false),
-            (INK, "f_d", true),
-        ],
-    );
-    plot_without_legend("hw_force", "t [s]", "f [N]").show(ui, |p| {
-        for (j, tr) in run.trials.iter().enumerate() {
+    let caption = [
+        (first, "", false),
+        (last_colour, name.as_str(), false),
+        (INK, "f_d", true),
+    ];
+    Chart::new("hw_force", "t [s]", "f [N]")
+        .caption(&caption)
+        .show(ui, |p| {
+            for (j, tr) in run.trials.iter().enumerate() {
+                p.line(
+                    Line::new(format!("f_{}", j + 1), series(p, t, n, |i| tr.force[i]))
+                        .color(colour32(case_colour(j, k)))
+                        .width(1.4),
+                );
+            }
             p.line(
-                Line::new(format!("f_{}", j + 1), series(p, t, n, |i| tr.force[i]))
-                    .color(colour32(case_colour(j, k)))
-                    .width(1.4),
+                Line::new("f_d", series(p, t, n, |i| run.task.pressing_force[i]))
+                    .color(INK)
+                    .style(LineStyle::dashed_loose())
+                    .width(2.0),
             );
-        }
-        p.line(
-            Line::new("f_d", series(p, t, n, |i| run.task.pressing_force[i]))
-                .color(INK)
-                .style(LineStyle::dashed_loose())
-                .width(2.0),
-        );
-    });
+        });
 }
 
 /// The last trial's σ_k − n^T v_k against σ_d.
@@ -255,28 +254,30 @@ fn sigma_plot(ui: &mut egui::Ui, run: &HandwritingRun, t: &[f64]) {
     let n = t.len();
     let k = run.trials.len();
     let c = colour32(case_colour(k.saturating_sub(1), k));
-    caption(ui, &[(c, "σ_k − n^T v_k", false), (INK, "σ_d", true)]);
-    plot_without_legend("hw_sigma", "t [s]", "σ [N]").show(ui, |p| {
-        if let Some(tr) = run.trials.last() {
+    let caption = [(c, "σ_k − n^T v_k", false), (INK, "σ_d", true)];
+    Chart::new("hw_sigma", "t [s]", "σ [N]")
+        .caption(&caption)
+        .show(ui, |p| {
+            if let Some(tr) = run.trials.last() {
+                p.line(
+                    Line::new(
+                        "σ_k − n^Tv_k",
+                        series(p, t, n, |i| {
+                            let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
+                            tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
+                        }),
+                    )
+                    .color(c)
+                    .width(1.8),
+                );
+            }
             p.line(
-                Line::new(
-                    "σ_k − n^Tv_k",
-                    series(p, t, n, |i| {
-                        let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
-                        tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
-                    }),
-                )
-                .color(c)
-                .width(1.8),
+                Line::new("σ_d", series(p, t, n, |i| run.ideal.sigma[i]))
+                    .color(INK)
+                    .style(LineStyle::dashed_loose())
+                    .width(2.0),
             );
-        }
-        p.line(
-            Line::new("σ_d", series(p, t, n, |i| run.ideal.sigma[i]))
-                .color(INK)
-                .style(LineStyle::dashed_loose())
-                .width(2.0),
-        );
-    });
+        });
 }
 
 /// The per-trial errors on a log scale, with the (1 − ψ)^k line of the force error.
@@ -288,15 +289,13 @@ fn errors_plot(ui: &mut egui::Ui, run: &HandwritingRun) {
             .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
             .collect::<Vec<_>>()
     };
-    caption(
-        ui,
-        &[
-            (JOINT[0], "RMS Δx_t [mm]", false),
-            (JOINT[1], "max |f − f_d| [N]", false),
-            (INK, "(1 − ψ)^k · RMS Δf_1", true),
-        ],
-    );
-    plot_without_legend("hw_errors", "trial k", "log10 error").show(ui, |p| {
+    let caption = [
+        (JOINT[0], "RMS Δx_t [mm]", false),
+        (JOINT[1], "max |f − f_d| [N]", false),
+        (INK, "(1 − ψ)^k · RMS Δf_1 [N]", true),
+    ];
+    let chart = Chart::new("hw_errors", "trial k", "error [mm], [N]");
+    chart.x_count().y_log().caption(&caption).show(ui, |p| {
         p.line(
             Line::new("RMS Δx_t [mm]", pts(&|m| m.rms_tangential_err * 1e3))
                 .color(JOINT[0])
@@ -331,73 +330,71 @@ fn errors_plot(ui: &mut egui::Ui, run: &HandwritingRun) {
 /// Fig. 6 in 3-D: the tangential part of the last trial's learned signal against v_d.
 fn signal_plot(ui: &mut egui::Ui, run: &HandwritingRun, t: &[f64]) {
     let n = t.len();
-    caption(
-        ui,
-        &[
-            (JOINT[0], "x", false),
-            (JOINT[1], "y", false),
-            (JOINT[2], "z: (P_t v_k)", false),
-            (INK, "v_d", true),
-        ],
-    );
-    plot_without_legend("hw_v", "t [s]", "P_t v [N]").show(ui, |p| {
-        let axes = ["x", "y", "z"];
-        for (j, axis) in axes.iter().enumerate() {
-            p.line(
-                Line::new(format!("v_d{axis}"), series(p, t, n, |i| run.ideal.v[i][j]))
-                    .color(INK)
-                    .style(LineStyle::dashed_loose()),
-            );
-            if let Some(tr) = run.trials.last() {
+    let caption = [
+        (JOINT[0], "x", false),
+        (JOINT[1], "y", false),
+        (JOINT[2], "z: (P_t v_k)", false),
+        (INK, "v_d", true),
+    ];
+    Chart::new("hw_v", "t [s]", "P_t v [N]")
+        .caption(&caption)
+        .show(ui, |p| {
+            let axes = ["x", "y", "z"];
+            for (j, axis) in axes.iter().enumerate() {
                 p.line(
-                    Line::new(
-                        format!("(P_t v_k){axis}"),
-                        series(p, t, n, |i| {
-                            let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
-                            let v = nalgebra::Vector3::from(tr.v_next[i]);
-                            (v - nn * nn.dot(&v))[j]
-                        }),
-                    )
-                    .color(JOINT[j])
-                    .width(1.6),
+                    Line::new(format!("v_d{axis}"), series(p, t, n, |i| run.ideal.v[i][j]))
+                        .color(INK)
+                        .style(LineStyle::dashed_loose()),
                 );
+                if let Some(tr) = run.trials.last() {
+                    p.line(
+                        Line::new(
+                            format!("(P_t v_k){axis}"),
+                            series(p, t, n, |i| {
+                                let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
+                                let v = nalgebra::Vector3::from(tr.v_next[i]);
+                                (v - nn * nn.dot(&v))[j]
+                            }),
+                        )
+                        .color(JOINT[j])
+                        .width(1.6),
+                    );
+                }
             }
-        }
-    });
+        });
 }
 
 /// The last trial's joint angles q_k(t) against q_d(t).
 fn joints_plot(ui: &mut egui::Ui, run: &HandwritingRun, t: &[f64]) {
     let n = t.len();
-    caption(
-        ui,
-        &[
-            (JOINT[0], "q_1", false),
-            (JOINT[1], "q_2", false),
-            (JOINT[2], "q_3", false),
-            (JOINT[3], "q_4", false),
-            (INK, "q_d", true),
-        ],
-    );
-    plot_without_legend("hw_q", "t [s]", "q [rad]").show(ui, |p| {
-        for (j, &colour) in JOINT.iter().enumerate() {
-            p.line(
-                Line::new(
-                    format!("q_d{}", j + 1),
-                    series(p, t, n, |i| run.ideal.q[i][j]),
-                )
-                .color(INK)
-                .style(LineStyle::dashed_loose()),
-            );
-            if let Some(tr) = run.trials.last() {
+    let caption = [
+        (JOINT[0], "q_1", false),
+        (JOINT[1], "q_2", false),
+        (JOINT[2], "q_3", false),
+        (JOINT[3], "q_4", false),
+        (INK, "q_d", true),
+    ];
+    Chart::new("hw_q", "t [s]", "q [rad]")
+        .caption(&caption)
+        .show(ui, |p| {
+            for (j, &colour) in JOINT.iter().enumerate() {
                 p.line(
-                    Line::new(format!("q_{}", j + 1), series(p, t, n, |i| tr.q[i][j]))
-                        .color(colour)
-                        .width(1.6),
+                    Line::new(
+                        format!("q_d{}", j + 1),
+                        series(p, t, n, |i| run.ideal.q[i][j]),
+                    )
+                    .color(INK)
+                    .style(LineStyle::dashed_loose()),
                 );
+                if let Some(tr) = run.trials.last() {
+                    p.line(
+                        Line::new(format!("q_{}", j + 1), series(p, t, n, |i| tr.q[i][j]))
+                            .color(colour)
+                            .width(1.6),
+                    );
+                }
             }
-        }
-    });
+        });
 }
 
 fn v2(p: [f64; 2]) -> Vec2 {

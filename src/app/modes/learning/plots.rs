@@ -5,14 +5,13 @@
 use std::sync::Arc;
 
 use egui::{Color32, Vec2};
-use egui_plot::{AxisHints, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
+use egui_plot::{Line, LineStyle, PlotPoints, VLine};
 
 use crate::render::trial_colour;
 use crate::sim::{IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
 
 use crate::ui::colour32;
-use crate::ui::plot::log_axis::{labelled_log_mark, log_marks, mm_label, trial_marks};
-use crate::ui::plot::{JOINT, series};
+use crate::ui::plot::{CaptionItem, Chart, JOINT, series, side_by_side};
 
 /// Which plot the right-hand side shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -109,39 +108,22 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
         .iter()
         .map(|m| [x_of(m.trial as f64), log_mm(m.max_pos_err)])
         .collect();
-    let x_axis = AxisHints::new_x()
-        .label("trial k")
-        .label_spacing(24.0..=40.0);
-    let x_axis = if log_trials {
-        x_axis.formatter(|mark, _| {
-            if labelled_log_mark(&mark) && mark.value >= -1e-9 {
-                format!("{:.0}", 10f64.powf(mark.value))
-            } else {
-                String::new()
-            }
-        })
+    let chart = Chart::new(
+        format!("error_per_trial_{log_trials}"),
+        "trial k",
+        "endpoint error",
+    );
+    let chart = if log_trials {
+        chart.x_log_count()
     } else {
-        x_axis.formatter(|mark, _| {
-            if mark.value >= 0.0 {
-                format!("{:.0}", mark.value)
-            } else {
-                String::new()
-            }
-        })
+        chart.x_count()
     };
-    let plot = Plot::new(("error_per_trial", log_trials))
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .y_grid_spacer(log_marks)
-        .y_axis_formatter(|mark, _| {
-            // Decades, and 2 and 5 within them when the minor marks show.
-            if labelled_log_mark(&mark) {
-                mm_label(mark.value)
-            } else {
-                String::new()
-            }
-        })
-        .custom_x_axes(vec![x_axis])
-        .label_formatter(move |pos| {
+    let caption = [
+        (COMPONENT[0], "RMS |x − x_d|", false),
+        (COMPONENT[1], "max |x − x_d|", false),
+    ];
+    let chart = chart.y_log_mm().caption(&caption).with(|p| {
+        p.label_formatter(move |pos| {
             let (name, p) = crate::ui::plot::hovered(pos);
             let k = if log_trials { 10f64.powf(p.x) } else { p.x };
             Some(format!(
@@ -150,13 +132,8 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
             ))
         })
         .include_x(x_of(1.0))
-        .y_axis_min_width(56.0);
-    let plot = if log_trials {
-        plot.x_grid_spacer(log_marks)
-    } else {
-        plot.x_grid_spacer(trial_marks)
-    };
-    plot.show(ui, |p| {
+    });
+    chart.show(ui, |p| {
         p.line(
             Line::new("RMS |x − x_d|", rms)
                 .color(COMPONENT[0])
@@ -203,97 +180,108 @@ fn signal_plots(ui: &mut egui::Ui, d: &PlotData<'_>) {
         return;
     }
     let Some(rec) = d.record else { return };
-    let k = rec.trial;
-    let w = (ui.available_width() - ui.spacing().item_spacing.x) / 2.0;
-    let h = ui.available_height();
-    ui.horizontal_top(|ui| {
-        for (c, name) in ["x", "y"].into_iter().enumerate() {
-            ui.allocate_ui_with_layout(
-                Vec2::new(w, h),
-                egui::Layout::top_down(egui::Align::Min),
-                |ui| {
-                    Plot::new(("signal", c))
-                        .legend(Legend::default().position(egui_plot::Corner::LeftTop))
-                        .x_axis_label("t [s]")
-                        .y_axis_label(format!("v_{name} [N]"))
-                        .y_axis_min_width(40.0)
-                        .show(ui, |p| {
-                            if let Some(id) = d.ideal {
-                                p.line(
-                                    Line::new(
-                                        format!("v_d,{name} (ideal)"),
-                                        series(p, &id.t, id.v.len(), |i| id.v[i][c]),
-                                    )
-                                    .color(IDEAL)
-                                    .style(LineStyle::dashed_dense())
-                                    .width(1.6),
-                                );
-                                // Section 6: the share of v_d that stands for gravity.
-                                if id.gravity_force.len() == id.t.len() {
-                                    let g = &id.gravity_force;
-                                    p.line(
-                                        Line::new(
-                                            format!("(J+)^T g_{name}: gravity's share of v_d"),
-                                            series(p, &id.t, g.len(), |i| g[i][c]),
-                                        )
-                                        .color(GRAVITY)
-                                        .style(LineStyle::dotted_dense())
-                                        .width(1.6),
-                                    );
-                                }
-                            }
-                            p.line(
-                                Line::new(
-                                    format!("v_{k},{name} (learned in trial {k})"),
-                                    series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
-                                )
-                                .color(COMPONENT[c])
-                                .width(2.0),
-                            );
-                            p.vline(VLine::new("", d.time).color(Color32::from_gray(170)));
-                        });
-                },
-            );
-        }
-    });
+    side_by_side(ui, 2, |ui, c| signal_plot(ui, d, rec, c));
 }
 
-fn over_trials_plot(ui: &mut egui::Ui, d: &PlotData<'_>, c: usize) {
-    if d.over_trials.is_empty() {
-        ui.weak("Step a trial to see its signals.");
-        return;
+/// Component `c` (0: x, 1: y) of v_k(t) learned in trial k against v_d(t) and, under
+/// gravity, the part of v_d that stands for it (Section 6).
+fn signal_plot(ui: &mut egui::Ui, d: &PlotData<'_>, rec: &TrialRecord<PAPER_DOF>, c: usize) {
+    let k = rec.trial;
+    let name = ["x", "y"][c];
+    let ideal_name = format!("v_d,{name} (ideal)");
+    let gravity_name = format!("(J+)^T g_{name}: gravity's share of v_d");
+    let learned_name = format!("v_{k},{name} (learned in trial {k})");
+    let gravity = d.ideal.filter(|id| id.gravity_force.len() == id.t.len());
+    let mut caption: Vec<CaptionItem<'_>> = Vec::new();
+    if d.ideal.is_some() {
+        caption.push((IDEAL, &ideal_name, true));
     }
-    let name = ["x", "y"][c.min(1)];
-    let n = d.over_trials.len();
-    Plot::new(("over_trials", c))
-        .legend(Legend::default().position(egui_plot::Corner::LeftTop))
-        .x_axis_label("t [s]")
-        .y_axis_label(format!("v_{name} [N]"))
-        .y_axis_min_width(40.0)
+    if gravity.is_some() {
+        caption.push((GRAVITY, &gravity_name, true));
+    }
+    caption.push((COMPONENT[c], &learned_name, false));
+    Chart::new(format!("signal_{name}"), "t [s]", &format!("v_{name} [N]"))
+        .caption(&caption)
         .show(ui, |p| {
-            for (j, rec) in d.over_trials.iter().enumerate() {
-                let col = colour32(trial_colour(j, n));
-                p.line(
-                    Line::new(
-                        format!("k = {}", rec.trial),
-                        series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c.min(1)]),
-                    )
-                    .color(col)
-                    .width(if j + 1 == n { 2.2 } else { 1.4 }),
-                );
-            }
             if let Some(id) = d.ideal {
                 p.line(
                     Line::new(
-                        "v_d (ideal)",
-                        series(p, &id.t, id.v.len(), |i| id.v[i][c.min(1)]),
+                        ideal_name.as_str(),
+                        series(p, &id.t, id.v.len(), |i| id.v[i][c]),
                     )
                     .color(IDEAL)
                     .style(LineStyle::dashed_dense())
                     .width(1.6),
                 );
             }
+            if let Some(id) = gravity {
+                let g = &id.gravity_force;
+                p.line(
+                    Line::new(
+                        gravity_name.as_str(),
+                        series(p, &id.t, g.len(), |i| g[i][c]),
+                    )
+                    .color(GRAVITY)
+                    .style(LineStyle::dotted_dense())
+                    .width(1.6),
+                );
+            }
+            p.line(
+                Line::new(
+                    learned_name.as_str(),
+                    series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
+                )
+                .color(COMPONENT[c])
+                .width(2.0),
+            );
+            p.vline(VLine::new("", d.time).color(Color32::from_gray(170)));
         });
+}
+
+fn over_trials_plot(ui: &mut egui::Ui, d: &PlotData<'_>, c: usize) {
+    let (Some(first), Some(last)) = (d.over_trials.first(), d.over_trials.last()) else {
+        ui.weak("Step a trial to see its signals.");
+        return;
+    };
+    let c = c.min(1);
+    let name = ["x", "y"][c];
+    let n = d.over_trials.len();
+    // One line sample per trial, the ramp named once.
+    let trials = format!("v_k,{name} for k = {} … {}", first.trial, last.trial);
+    let mut caption: Vec<CaptionItem<'_>> = (0..n)
+        .map(|j| (colour32(trial_colour(j, n)), "", false))
+        .collect();
+    caption[n - 1].1 = &trials;
+    if d.ideal.is_some() {
+        caption.push((IDEAL, "v_d (ideal)", true));
+    }
+    Chart::new(
+        format!("over_trials_{name}"),
+        "t [s]",
+        &format!("v_{name} [N]"),
+    )
+    .caption(&caption)
+    .show(ui, |p| {
+        for (j, rec) in d.over_trials.iter().enumerate() {
+            let col = colour32(trial_colour(j, n));
+            p.line(
+                Line::new(
+                    format!("k = {}", rec.trial),
+                    series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
+                )
+                .color(col)
+                .width(if j + 1 == n { 2.2 } else { 1.4 }),
+            );
+        }
+        if let Some(id) = d.ideal {
+            p.line(
+                Line::new("v_d (ideal)", series(p, &id.t, id.v.len(), |i| id.v[i][c]))
+                    .color(IDEAL)
+                    .style(LineStyle::dashed_dense())
+                    .width(1.6),
+            );
+        }
+    });
 }
 
 fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
@@ -302,11 +290,18 @@ fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
     }
     let Some(rec) = d.record else { return };
     let k = rec.trial;
-    Plot::new("joints")
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .x_axis_label("t [s]")
-        .y_axis_label("q [deg]")
-        .y_axis_min_width(40.0)
+    let learned = format!("q1 … q4 (trial {k})");
+    let mut caption: Vec<CaptionItem<'_>> = JOINT
+        .iter()
+        .take(PAPER_DOF)
+        .map(|&col| (col, "", false))
+        .collect();
+    caption[PAPER_DOF - 1].1 = &learned;
+    if d.ideal.is_some() {
+        caption.push((IDEAL, "q_d, ideal (dashed, same colours)", true));
+    }
+    Chart::new("joints", "t [s]", "q [deg]")
+        .caption(&caption)
         .show(ui, |p| {
             for (j, &colour) in JOINT.iter().enumerate().take(PAPER_DOF) {
                 p.line(

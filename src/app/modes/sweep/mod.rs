@@ -7,13 +7,12 @@
 mod map;
 
 use egui::{Color32, Pos2};
-use egui_plot::{Line, Plot, PlotPoints};
+use egui_plot::{Line, PlotPoints};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
 use crate::experiments::sweep::cell::{Cell, Verdict};
 use crate::experiments::sweep::colour::{FAILED, INK};
 use crate::experiments::sweep::grid::{Axis, MAX_COUNT, Param, Scale};
-use crate::experiments::sweep::png::number as tick_label;
 use crate::experiments::sweep::{
     Metric, Sweep, SweepOutcome, SweepParams, default_params, verdicts,
 };
@@ -21,6 +20,7 @@ use crate::render::Scene;
 use crate::sim::{Settings, task::presets};
 use crate::ui::mm;
 use crate::ui::modes::{grid, row};
+use crate::ui::plot::{CaptionItem, Chart};
 use crate::ui::{Param as UiParam, count_slider, param_slider};
 use map::rgba;
 pub use map::{cell_at, cell_centre, map_scene};
@@ -151,12 +151,23 @@ fn verdict_text(c: &Cell) -> &'static str {
     }
 }
 
-/// A plot of RMS error [mm] (log) against trial k.
-fn error_plot(id: &str) -> Plot<'static> {
-    Plot::new(id.to_string())
-        .x_axis_label("trial k")
-        .y_axis_label("RMS error [mm]")
-        .y_axis_formatter(|m, _| tick_label(10f64.powf(m.value)))
+/// The colour of a cell's learning curve by how it learnt: green reached the
+/// threshold, blue still learning, orange transient growth, red diverging or failed.
+fn verdict_colour(v: Verdict) -> Color32 {
+    match v {
+        Verdict::Reached => Color32::from_rgb(30, 140, 80),
+        Verdict::Learning => Color32::from_rgb(60, 90, 160),
+        Verdict::TransientGrowth => Color32::from_rgb(220, 140, 20),
+        Verdict::Diverging | Verdict::Failed => Color32::from_rgb(170, 30, 30),
+    }
+}
+
+/// A plot of RMS error [mm] (log) against trial k, with its legend.
+fn error_plot(id: &str, caption: &[CaptionItem<'_>]) -> Chart<'static> {
+    Chart::new(id, "trial k", "RMS error [mm]")
+        .x_count()
+        .y_log()
+        .caption(caption)
 }
 
 /// A cell's error per trial: (k, log10 of the RMS error in mm).
@@ -197,18 +208,27 @@ fn cell_ui(ui: &mut egui::Ui, o: &SweepOutcome, c: &Cell) {
         ui.label(format!("RMS |v_N − v_d| {v:.4} N"));
     }
     if !c.rms_per_trial.is_empty() {
-        error_plot("sweep_cell_curve")
-            .width(260.0)
-            .height(120.0)
-            .allow_drag(false)
-            .allow_zoom(false)
-            .allow_scroll(false)
+        let grey = Color32::from_gray(90);
+        let colour = verdict_colour(c.verdict());
+        let caption = [(colour, "RMS error", false), (grey, "threshold", true)];
+        error_plot("sweep_cell_curve", &caption)
+            .with(|p| {
+                p.width(260.0)
+                    .height(120.0)
+                    .allow_drag(false)
+                    .allow_zoom(false)
+                    .allow_scroll(false)
+            })
             .show(ui, |plot| {
-                plot.line(Line::new("RMS error", log_curve(c)).width(2.0));
+                plot.line(
+                    Line::new("RMS error", log_curve(c))
+                        .color(colour)
+                        .width(2.0),
+                );
                 let t = (p.threshold * 1e3).log10();
                 plot.line(
                     Line::new("threshold", vec![[1.0, t], [p.trials.max(2) as f64, t]])
-                        .color(Color32::from_gray(90))
+                        .color(grey)
                         .style(egui_plot::LineStyle::dashed_dense()),
                 );
             });
@@ -269,28 +289,37 @@ impl JobModeView for SweepView {
 
     fn plots_ui(&mut self, ui: &mut egui::Ui, o: &SweepOutcome) {
         // Every finished cell's learning curve, coloured by how it learnt.
-        // Green: reached the threshold; blue: still learning; orange: transient growth;
-        // red: diverging or failed.
-        error_plot("sweep_curves")
-            .y_axis_min_width(48.0)
-            .show(ui, |plot| {
-                for c in o.cells.iter().flatten() {
-                    if c.rms_per_trial.is_empty() {
-                        continue;
-                    }
-                    let colour = match c.verdict() {
-                        Verdict::Reached => Color32::from_rgb(30, 140, 80),
-                        Verdict::Learning => Color32::from_rgb(60, 90, 160),
-                        Verdict::TransientGrowth => Color32::from_rgb(220, 140, 20),
-                        Verdict::Diverging | Verdict::Failed => Color32::from_rgb(170, 30, 30),
-                    };
-                    plot.line(
-                        Line::new(format!("{:.3}, {:.3}", c.x, c.y), log_curve(c))
-                            .color(colour.gamma_multiply(0.6))
-                            .width(1.0),
-                    );
+        let caption = [
+            (
+                verdict_colour(Verdict::Reached),
+                "reached the threshold",
+                false,
+            ),
+            (verdict_colour(Verdict::Learning), "still learning", false),
+            (
+                verdict_colour(Verdict::TransientGrowth),
+                "transient growth",
+                false,
+            ),
+            (
+                verdict_colour(Verdict::Diverging),
+                "diverging or failed",
+                false,
+            ),
+        ];
+        error_plot("sweep_curves", &caption).show(ui, |plot| {
+            for c in o.cells.iter().flatten() {
+                if c.rms_per_trial.is_empty() {
+                    continue;
                 }
-            });
+                let colour = verdict_colour(c.verdict());
+                plot.line(
+                    Line::new(format!("{:.3}, {:.3}", c.x, c.y), log_curve(c))
+                        .color(colour.gamma_multiply(0.6))
+                        .width(1.0),
+                );
+            }
+        });
     }
 
     fn scene(&self, o: &SweepOutcome, p: &SweepParams, _refused: bool) -> Scene {

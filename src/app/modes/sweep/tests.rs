@@ -109,6 +109,7 @@ fn the_map_has_a_band_per_cell_the_bar_and_the_paper_ring() {
         cell_at(&o.params, cell_centre(&o.params, 1, 1)),
         Some((1, 1))
     );
+    let tick_label = crate::experiments::sweep::png::number;
     assert_eq!(tick_label(0.5), "0.5");
     assert_eq!(tick_label(100.0), "100");
     assert_eq!(tick_label(1e-5), "1e-5");
