@@ -13,9 +13,7 @@
 use bernstein::app::job_mode_view::JobModeView;
 use bernstein::app::job_view::JobView;
 use bernstein::app::modes::compare::CompareView;
-use bernstein::app::modes::sweep::SweepView;
 use bernstein::app::{AppInit, BernsteinApp};
-use bernstein::experiments::sweep::grid::{Axis, Param, Scale};
 use bernstein::registry;
 use bernstein::sim::task::presets;
 use bernstein::ui::plot::Chart;
@@ -230,15 +228,7 @@ fn every_plot_has_ticks_with_units_and_a_legend_that_hides_no_data() {
         .view_as_mut::<JobView<CompareView>>()
         .expect("the comparison")
         .params = compare;
-    {
-        let v = h
-            .state_mut()
-            .view_as_mut::<JobView<SweepView>>()
-            .expect("the gain map");
-        v.params.x = Axis::new(Param::Kappa, 5.0, 20.0, Scale::Log, 3);
-        v.params.y = Axis::new(Param::Phi, 5.0, 20.0, Scale::Log, 2);
-        v.params.trials = 2;
-    }
+    crate::snapshot::small_gain_map(&mut h);
     let mut modes = 0;
     for entry in registry::modes().filter(|e| e.mode.key() != registry::default_key()) {
         h.get_by_label(entry.mode.label()).click();

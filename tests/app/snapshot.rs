@@ -453,20 +453,23 @@ fn a_stroke_out_of_reach_is_refused_in_red_and_the_curve_kept() {
     assert_eq!(h.state().trial_count(), 1);
 }
 
+/// The gain map of `h` made small: 3 × 2 cells of 2 trials (a test build runs it in a
+/// few frames).
+pub fn small_gain_map(h: &mut Harness<'_, BernsteinApp>) {
+    let v = h
+        .state_mut()
+        .view_as_mut::<JobView<SweepView>>()
+        .expect("the gain map mode");
+    v.params.x = Axis::new(Param::Kappa, 5.0, 20.0, Scale::Log, 3);
+    v.params.y = Axis::new(Param::Phi, 5.0, 20.0, Scale::Log, 2);
+    v.params.trials = 2;
+}
+
 #[test]
 fn a_click_on_a_gain_map_cell_learns_with_its_gains() {
     let mut h = harness(presets::paper(), 0);
     settle(&mut h, 20);
-    // A small map: 3 × 2 cells of 2 trials.
-    {
-        let v = h
-            .state_mut()
-            .view_as_mut::<JobView<SweepView>>()
-            .expect("the gain map mode");
-        v.params.x = Axis::new(Param::Kappa, 5.0, 20.0, Scale::Log, 3);
-        v.params.y = Axis::new(Param::Phi, 5.0, 20.0, Scale::Log, 2);
-        v.params.trials = 2;
-    }
+    small_gain_map(&mut h);
     h.get_by_label("Gain map").click();
     settle_mode(&mut h, 60);
     assert_eq!(h.state().mode(), "sweep");

@@ -269,21 +269,24 @@ pub fn count_label(v: f64) -> String {
 mod tests {
     use super::*;
 
-    /// The marks of `marks` that carry a label at `px` pixels per unit (spaced at least
-    /// `label_px`), as egui_plot decides.
-    fn labelled(marks: &[GridMark], px: f64, label_px: f64) -> Vec<f64> {
-        marks
-            .iter()
-            .filter(|m| m.step_size * px >= label_px * (1.0 - 1e-9))
-            .map(|m| m.value)
-            .collect()
-    }
-
-    fn input(bounds: (f64, f64), px: f64) -> GridInput {
-        GridInput {
+    /// The labels egui_plot draws of the marks `spacer` gives for `bounds` at `px` pixels
+    /// per unit: of the marks more than `least` pixels apart, written by `label`.
+    fn drawn(
+        spacer: impl Fn(GridInput) -> Vec<GridMark>,
+        bounds: (f64, f64),
+        px: f64,
+        least: f64,
+        label: impl Fn(GridMark) -> String,
+    ) -> Vec<String> {
+        let input = GridInput {
             bounds,
             base_step_size: f64::from(GRID_MIN_PX) / px,
-        }
+        };
+        spacer(input)
+            .into_iter()
+            .filter(|m| m.step_size * px > least)
+            .map(label)
+            .collect()
     }
 
     #[test]
@@ -306,6 +309,8 @@ mod tests {
         assert_eq!(count_label(3.0), "3");
         assert_eq!(count_label(2.5), "");
         assert_eq!(count_label(-1.0), "");
+        assert_eq!(log_count_label(2f64.log10()), "2");
+        assert_eq!(log_count_label(1.5f64.log10()), "");
     }
 
     #[test]
@@ -313,81 +318,68 @@ mod tests {
         // Eleven decades on 150 px (the comparison with computed torque's 1 pm): 13.6 px
         // a decade, so every 3rd decade carries a label, 41 px apart.
         let px = 150.0 / 11.0;
-        let marks = log_marks(20.0..=30.0)(input((-9.5, 1.5), px));
-        assert_eq!(labelled(&marks, px, 30.0), vec![-9.0, -6.0, -3.0, 0.0]);
+        let all = drawn(log_marks(20.0..=30.0), (-9.5, 1.5), px, 0.0, |m| {
+            mm_label(m.value)
+        });
         // Every decade still has its grid line.
-        assert_eq!(marks.len(), 11);
+        assert_eq!(all.len(), 11);
+        let labelled = drawn(log_marks(20.0..=30.0), (-9.5, 1.5), px, 20.0, |m| {
+            mm_label(m.value)
+        });
+        assert_eq!(labelled, ["0.001 nm", "0.001 µm", "0.001 mm", "1 mm"]);
     }
 
     #[test]
     fn a_short_log_axis_labels_more_multiples() {
+        let log = |lo: f64, hi: f64| (lo.log10(), hi.log10());
+        let number = |m: GridMark| number_label(m.value);
+        let mm = |m: GridMark| mm_label(m.value);
         // 12 … 45 mm (0.57 decades) on 140 px: 1, 2, 3 and 5 times a decade are 43 px
         // apart at least: 20 and 30 carry labels.
-        let (lo, hi) = (12f64.log10(), 45f64.log10());
-        let px = 140.0 / (hi - lo);
-        let marks = log_marks(20.0..=30.0)(input((lo, hi), px));
-        let got: Vec<String> = labelled(&marks, px, 30.0)
-            .into_iter()
-            .map(number_label)
-            .collect();
-        assert_eq!(got, vec!["20", "30"]);
-        // A few decades on a tall axis: 1, 2 and 5.
-        let px = 120.0;
-        let marks = log_marks(20.0..=30.0)(input((-1.2, 1.1), px));
-        let got: Vec<String> = labelled(&marks, px, 30.0)
-            .into_iter()
-            .map(mm_label)
-            .collect();
-        assert_eq!(
-            got,
-            vec![
-                "0.1 mm", "0.2 mm", "0.5 mm", "1 mm", "2 mm", "5 mm", "10 mm"
-            ]
+        let (lo, hi) = log(12.0, 45.0);
+        let got = drawn(
+            log_marks(20.0..=30.0),
+            (lo, hi),
+            140.0 / (hi - lo),
+            20.0,
+            number,
         );
+        assert_eq!(got, ["20", "30"]);
+        // A few decades on a tall axis: 1, 2 and 5.
+        let got = drawn(log_marks(20.0..=30.0), (-1.2, 1.1), 120.0, 20.0, mm);
+        let want = [
+            "0.1 mm", "0.2 mm", "0.5 mm", "1 mm", "2 mm", "5 mm", "10 mm",
+        ];
+        assert_eq!(got, want);
         // 1.2 … 70 mm on 170 px (96 px a decade): the decades alone would label 10 mm
         // only; 2 and 5 times them are 29 px apart, still drawn.
-        let (lo, hi) = (1.2f64.log10(), 70f64.log10());
-        let px = 170.0 / (hi - lo);
-        let marks = log_marks(20.0..=30.0)(input((lo, hi), px));
-        let got: Vec<String> = labelled(&marks, px, 20.0)
-            .into_iter()
-            .map(mm_label)
-            .collect();
-        assert_eq!(got, vec!["2 mm", "5 mm", "10 mm", "20 mm", "50 mm"]);
+        let (lo, hi) = log(1.2, 70.0);
+        let got = drawn(
+            log_marks(20.0..=30.0),
+            (lo, hi),
+            170.0 / (hi - lo),
+            20.0,
+            mm,
+        );
+        assert_eq!(got, ["2 mm", "5 mm", "10 mm", "20 mm", "50 mm"]);
     }
 
     #[test]
     fn linear_axes_are_labelled_in_steps_of_one_two_or_five() {
+        let x = || linear_marks(30.0..=45.0, false);
         // 0 … 2.2 s on 125 px, labels 45 px apart at least: every 1 s (57 px).
-        let px = 125.0 / 2.2;
-        let marks = linear_marks(30.0..=45.0, false)(input((0.0, 2.2), px));
-        let major: Vec<String> = marks
-            .iter()
-            .filter(|m| m.step_size * px >= 45.0)
-            .map(|m| linear_label(*m))
-            .collect();
-        assert_eq!(major, vec!["0", "1", "2"]);
+        let got = drawn(x(), (0.0, 2.2), 125.0 / 2.2, 30.0, linear_label);
+        assert_eq!(got, ["0", "1", "2"]);
         // 60 … 130 deg on 130 px, 30 px apart: every 20 deg.
-        let px = 130.0 / 70.0;
-        let marks = linear_marks(20.0..=30.0, false)(input((60.0, 130.0), px));
-        let major: Vec<String> = marks
-            .iter()
-            .filter(|m| m.step_size * px >= 30.0)
-            .map(|m| linear_label(*m))
-            .collect();
-        assert_eq!(major, vec!["60", "80", "100", "120"]);
+        let y = linear_marks(20.0..=30.0, false);
+        let got = drawn(y, (60.0, 130.0), 130.0 / 70.0, 20.0, linear_label);
+        assert_eq!(got, ["60", "80", "100", "120"]);
         // Halves are written with their decimal; no "-0".
-        let px = 100.0;
-        let marks = linear_marks(30.0..=45.0, false)(input((-0.6, 1.1), px));
-        let major: Vec<String> = marks
-            .iter()
-            .filter(|m| m.step_size * px >= 45.0)
-            .map(|m| linear_label(*m))
-            .collect();
-        assert_eq!(major, vec!["-0.5", "0", "0.5", "1"]);
+        let got = drawn(x(), (-0.6, 1.1), 100.0, 30.0, linear_label);
+        assert_eq!(got, ["-0.5", "0", "0.5", "1"]);
         // A count: whole numbers only, also when the axis is stretched.
-        let marks = linear_marks(30.0..=45.0, true)(input((0.5, 3.5), 200.0));
-        assert!(marks.iter().all(|m| m.value.fract() == 0.0), "{marks:?}");
-        assert_eq!(marks.len(), 3);
+        let count = linear_marks(30.0..=45.0, true);
+        let got = drawn(count, (0.5, 3.5), 200.0, 0.0, |m| count_label(m.value));
+        assert_eq!(got, ["1", "2", "3"]);
     }
 }
