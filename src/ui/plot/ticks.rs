@@ -331,37 +331,26 @@ mod tests {
 
     #[test]
     fn a_short_log_axis_labels_more_multiples() {
-        let log = |lo: f64, hi: f64| (lo.log10(), hi.log10());
-        let number = |m: GridMark| number_label(m.value);
-        let mm = |m: GridMark| mm_label(m.value);
+        // The labels of a y axis from `lo` to `hi` [mm] on `height` px.
+        let y = |lo: f64, hi: f64, height: f64, label: fn(f64) -> String| {
+            let (lo, hi) = (lo.log10(), hi.log10());
+            let px = height / (hi - lo);
+            drawn(log_marks(20.0..=30.0), (lo, hi), px, 20.0, |m| {
+                label(m.value)
+            })
+        };
         // 12 … 45 mm (0.57 decades) on 140 px: 1, 2, 3 and 5 times a decade are 43 px
         // apart at least: 20 and 30 carry labels.
-        let (lo, hi) = log(12.0, 45.0);
-        let got = drawn(
-            log_marks(20.0..=30.0),
-            (lo, hi),
-            140.0 / (hi - lo),
-            20.0,
-            number,
-        );
-        assert_eq!(got, ["20", "30"]);
-        // A few decades on a tall axis: 1, 2 and 5.
-        let got = drawn(log_marks(20.0..=30.0), (-1.2, 1.1), 120.0, 20.0, mm);
+        assert_eq!(y(12.0, 45.0, 140.0, number_label), ["20", "30"]);
+        // A few decades on a tall axis (120 px a decade): 1, 2 and 5.
         let want = [
             "0.1 mm", "0.2 mm", "0.5 mm", "1 mm", "2 mm", "5 mm", "10 mm",
         ];
-        assert_eq!(got, want);
+        assert_eq!(y(10f64.powf(-1.2), 10f64.powf(1.1), 276.0, mm_label), want);
         // 1.2 … 70 mm on 170 px (96 px a decade): the decades alone would label 10 mm
         // only; 2 and 5 times them are 29 px apart, still drawn.
-        let (lo, hi) = log(1.2, 70.0);
-        let got = drawn(
-            log_marks(20.0..=30.0),
-            (lo, hi),
-            170.0 / (hi - lo),
-            20.0,
-            mm,
-        );
-        assert_eq!(got, ["2 mm", "5 mm", "10 mm", "20 mm", "50 mm"]);
+        let want = ["2 mm", "5 mm", "10 mm", "20 mm", "50 mm"];
+        assert_eq!(y(1.2, 70.0, 170.0, mm_label), want);
     }
 
     #[test]
