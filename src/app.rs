@@ -124,7 +124,7 @@ pub struct BernsteinApp {
     automation: Option<automation::Automation>,
     /// The browser's URL fragment and frame timings as last published.
     #[cfg(target_arch = "wasm32")]
-    web: web_state::WebState,
+    web: page::PageState,
 }
 
 impl BernsteinApp {
@@ -182,7 +182,7 @@ impl BernsteinApp {
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,
             #[cfg(target_arch = "wasm32")]
-            web: web_state::WebState::default(),
+            web: page::PageState::default(),
         };
         app.learning_mut().notes = init.notes;
         if init.greet {

@@ -1,6 +1,7 @@
 //! In the browser only: what the app asks of the page around it, with nothing of the app
 //! itself: the clock, start-up marks for the page (`window.bernsteinTimes`), smoothing of
-//! frame times, and the visitor's choices kept in the browser's storage.
+//! frame times (and what the app keeps of them, [`PageState`]), and the visitor's choices
+//! kept in the browser's storage.
 
 use wasm_bindgen::JsValue;
 
@@ -71,4 +72,17 @@ pub fn share_link(frag: &str) -> String {
         })
         .unwrap_or_default();
     format!("{base}#{frag}")
+}
+
+/// What the app keeps of the page between frames (a field of the app): the URL fragment
+/// last written and the frame times.
+#[derive(Default)]
+pub struct PageState {
+    pub fragment: String,
+    /// Smoothed interval between frames while the app repaints continuously [ms].
+    pub frame_ms: f64,
+    /// Smoothed time spent in our frame code [ms].
+    pub cpu_ms: f64,
+    /// When this frame's code started [ms].
+    pub started: f64,
 }

@@ -8,17 +8,6 @@ use super::BernsteinApp;
 use super::page::{ema, mark, now_ms};
 use crate::ui::probe;
 
-/// What the page's side of the app keeps between frames (a field of the app).
-#[derive(Default)]
-pub struct WebState {
-    fragment: String,
-    /// Smoothed interval between frames while the app repaints continuously [ms].
-    frame_ms: f64,
-    /// Smoothed time spent in our frame code [ms].
-    cpu_ms: f64,
-    started: f64,
-}
-
 fn rect_json(r: Option<egui::Rect>) -> String {
     r.map_or("null".into(), |r| {
         format!(
