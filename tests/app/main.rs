@@ -8,5 +8,7 @@ mod common;
 
 mod export;
 mod glyphs;
+mod no_globals;
+mod plots;
 mod snapshot;
 mod window;

@@ -3,13 +3,10 @@
 //! interquartile range as a band, the model-based line and the basis's floor), and on the
 //! canvas every learner's endpoint path after the same number of rollouts (a slider).
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use egui::Color32;
-use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Polygon, VLine};
+use egui_plot::{HLine, Line, LineStyle, PlotPoints, Polygon, VLine};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
-use crate::app::modes::learning::plots::{labelled_log_mark, log_marks, mm_label};
 use crate::experiments::compare::{self, Compare, CompareOutcome, count};
 use crate::figures::learner_colour;
 use crate::palette::FLOOR_COLOUR;
@@ -18,13 +15,10 @@ use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::Settings;
 use crate::sim::paper::compare::{CompareSettings, Learner, MAX_SEEDS, THRESHOLDS};
 use crate::sim::paper::reward::{MAX_BASIS, MIN_BASIS, Schedule};
-use crate::ui::plot::caption;
+use crate::ui::plot::{CaptionItem, Chart};
 use crate::ui::{Param, colour32, count_slider, mm, param_slider};
 use crate::view::modes::{empty_scene, joints, path};
 use crate::view::to_vec2;
-
-/// The rollouts after which the canvas shows each learner's path; 0: after the last.
-static SHOWN: AtomicUsize = AtomicUsize::new(0);
 
 const BUDGET: Param = Param {
     label: "budget",
@@ -75,12 +69,21 @@ const DECAY: Param = Param {
     hover: "Decay: σ is multiplied by λ after each update. Adapt: the adapted σ stays above λ σ0.",
 };
 
-/// The rollouts shown on the canvas for an outcome.
-fn shown(o: &CompareOutcome) -> usize {
-    let budget = o.result.settings.budget;
-    match SHOWN.load(Ordering::Relaxed) {
-        0 => budget,
-        n => n.min(budget),
+/// The app side of the comparison: what it keeps between frames.
+#[derive(Debug, Default)]
+pub struct CompareView {
+    /// The rollouts after which the canvas shows each learner's path; 0: after the last.
+    shown: usize,
+}
+
+impl CompareView {
+    /// The rollouts shown on the canvas for an outcome.
+    fn shown(&self, o: &CompareOutcome) -> usize {
+        let budget = o.result.settings.budget;
+        match self.shown {
+            0 => budget,
+            n => n.min(budget),
+        }
     }
 }
 
@@ -127,7 +130,8 @@ fn error_text(metres: f64) -> String {
     }
 }
 
-fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
+/// The table, the timing and the slider of the rollouts `view` shows.
+fn summary(ui: &mut egui::Ui, o: &CompareOutcome, view: &mut CompareView) {
     let r = &o.result;
     let budget = r.settings.budget;
     egui::Grid::new("compare_table")
@@ -174,14 +178,14 @@ fn summary(ui: &mut egui::Ui, o: &CompareOutcome) {
         ));
     }
     ui.add_space(4.0);
-    let mut n = shown(o);
+    let mut n = view.shown(o);
     let r = ui.add(
         egui::Slider::new(&mut n, 1..=budget.max(1))
             .logarithmic(true)
             .text("paths after rollouts"),
     );
     if r.changed() {
-        SHOWN.store(if n >= budget { 0 } else { n }, Ordering::Relaxed);
+        view.shown = if n >= budget { 0 } else { n };
     }
 }
 
@@ -190,10 +194,11 @@ fn log_mm(v: f64) -> f64 {
     (v * 1e3).max(1e-9).log10()
 }
 
-fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
+/// The error against rollouts, with a mark at the `shown` rollouts.
+fn plots(ui: &mut egui::Ui, o: &CompareOutcome, shown: usize) {
     let r = &o.result;
     let budget = r.settings.budget.max(2) as f64;
-    let mut items: Vec<(Color32, &str, bool)> = r
+    let mut items: Vec<CaptionItem<'_>> = r
         .learners
         .iter()
         .map(|l| {
@@ -207,37 +212,22 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
     if r.floor.is_some() {
         items.push((colour32(FLOOR_COLOUR), "floor of the basis", true));
     }
-    caption(ui, &items);
     let grey = Color32::from_gray(150);
-    Plot::new("compare_curves")
-        .x_axis_label("rollouts executed")
-        .y_axis_label("RMS endpoint error")
-        .x_grid_spacer(log_marks)
-        .y_grid_spacer(log_marks)
-        .x_axis_formatter(|m, _| {
-            if labelled_log_mark(&m) && m.value >= -1e-9 {
-                format!("{:.0}", 10f64.powf(m.value))
-            } else {
-                String::new()
-            }
-        })
-        .y_axis_formatter(|m, _| {
-            if labelled_log_mark(&m) {
-                mm_label(m.value)
-            } else {
-                String::new()
-            }
-        })
-        .y_axis_min_width(56.0)
-        .include_x(0.0)
-        .include_x(budget.log10())
-        .label_formatter(|pos| {
-            let (name, p) = crate::ui::plot::hovered(pos);
-            Some(format!(
-                "{name}\n{:.0} rollouts: {}",
-                10f64.powf(p.x),
-                error_text(10f64.powf(p.y) * 1e-3)
-            ))
+    Chart::new("compare_curves", "rollouts executed", "RMS endpoint error")
+        .x_log_count()
+        .y_log_mm()
+        .caption(&items)
+        .with(|p| {
+            p.include_x(0.0)
+                .include_x(budget.log10())
+                .label_formatter(|pos| {
+                    let (name, p) = crate::ui::plot::hovered(pos);
+                    Some(format!(
+                        "{name}\n{:.0} rollouts: {}",
+                        10f64.powf(p.x),
+                        error_text(10f64.powf(p.y) * 1e-3)
+                    ))
+                })
         })
         .show(ui, |p| {
             for (th, name) in THRESHOLDS.iter().zip(["1 mm", "0.1 mm"]) {
@@ -293,13 +283,13 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome) {
                         .width(1.4),
                 );
             }
-            p.vline(VLine::new("", (shown(o) as f64).log10()).color(Color32::from_gray(120)));
+            p.vline(VLine::new("", (shown as f64).log10()).color(Color32::from_gray(120)));
         });
 }
 
-/// The canvas: the target, the floor's path, every learner's path after the shown number
-/// of rollouts and the arm at q(0).
-pub fn compare_scene(o: &CompareOutcome) -> Scene {
+/// The canvas: the target, the floor's path, every learner's path after `shown` rollouts
+/// and the arm at q(0).
+pub fn compare_scene(o: &CompareOutcome, shown: usize) -> Scene {
     let mut scene = empty_scene();
     let r = &o.result;
     scene
@@ -315,9 +305,8 @@ pub fn compare_scene(o: &CompareOutcome) -> Scene {
     scene
         .arms
         .push(ArmPose::new(joints(&o.arm, &o.q0)).ghost(0.3));
-    let n = shown(o);
     for l in &r.learners {
-        if let Some(p) = l.path_at(n) {
+        if let Some(p) = l.path_at(shown) {
             let c = learner_colour(l.learner);
             let width = if l.learner == Learner::Ilc { 2.4 } else { 1.6 };
             scene.polylines.push(Polyline::new(path(&p.x), c, width));
@@ -329,10 +318,9 @@ pub fn compare_scene(o: &CompareOutcome) -> Scene {
     scene
 }
 
-impl JobModeView for Compare {
-    fn instance() -> &'static Self {
-        &Compare
-    }
+impl JobModeView for CompareView {
+    type Mode = Compare;
+    const MODE: &'static Compare = &Compare;
 
     fn table_csv(&self) -> Option<TableCsv<Self>> {
         Some(|_, o| o.csv())
@@ -356,7 +344,7 @@ impl JobModeView for Compare {
     }
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         p: &mut CompareSettings,
         note: &mut Option<String>,
@@ -388,7 +376,7 @@ impl JobModeView for Compare {
             changed = true;
         }
         // A budget smaller than one update of the reward learners: the smallest that is.
-        let least = p.search.rollouts_per_update + 2;
+        let least = p.least_budget();
         if p.learners.iter().any(|l| l.reward().is_some()) && p.budget < least {
             p.budget = least;
             *note = Some(format!(
@@ -398,20 +386,20 @@ impl JobModeView for Compare {
         changed
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &CompareOutcome) {
-        summary(ui, o);
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &CompareOutcome) {
+        summary(ui, o, self);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &CompareOutcome) {
-        plots(ui, o);
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &CompareOutcome) {
+        plots(ui, o, self.shown(o));
     }
 
     fn scene(&self, o: &CompareOutcome, _p: &CompareSettings, _refused: bool) -> Scene {
-        compare_scene(o)
+        compare_scene(o, self.shown(o))
     }
 
     fn legend(&self, o: &CompareOutcome) -> Vec<LegendRow> {
-        let n = shown(o);
+        let n = self.shown(o);
         let mut rows: Vec<LegendRow> = o
             .result
             .learners

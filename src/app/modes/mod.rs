@@ -32,31 +32,31 @@ pub static VIEWS: &[ViewEntry] = &[
     },
     ViewEntry {
         mode: &experiments::reach::Reach,
-        make: new_view::<experiments::reach::Reach>,
+        make: new_view::<reach::ReachView>,
     },
     ViewEntry {
         mode: &experiments::geodesic::Geodesic,
-        make: new_view::<experiments::geodesic::Geodesic>,
+        make: new_view::<geodesic::GeodesicView>,
     },
     ViewEntry {
         mode: &experiments::variability::Variability,
-        make: new_view::<experiments::variability::Variability>,
+        make: new_view::<variability::VariabilityView>,
     },
     ViewEntry {
         mode: &experiments::contrast::Contrast,
-        make: new_view::<experiments::contrast::Contrast>,
+        make: new_view::<contrast::ContrastView>,
     },
     ViewEntry {
         mode: &experiments::compare::Compare,
-        make: new_view::<experiments::compare::Compare>,
+        make: new_view::<compare::CompareView>,
     },
     ViewEntry {
         mode: &experiments::handwriting::Handwriting,
-        make: new_view::<experiments::handwriting::Handwriting>,
+        make: new_view::<handwriting::HandwritingView>,
     },
     ViewEntry {
         mode: &experiments::sweep::Sweep,
-        make: new_view::<experiments::sweep::Sweep>,
+        make: new_view::<sweep::SweepView>,
     },
 ];
 
@@ -64,7 +64,7 @@ pub static VIEWS: &[ViewEntry] = &[
 #[cfg(test)]
 static TEST_VIEWS: &[ViewEntry] = &[ViewEntry {
     mode: &experiments::dummy::Dummy,
-    make: new_view::<experiments::dummy::Dummy>,
+    make: new_view::<dummy::DummyView>,
 }];
 
 /// The views of every registered mode, in registry order (with, in the crate's own unit

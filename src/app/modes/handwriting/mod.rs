@@ -1,6 +1,7 @@
 //! The app side of handwriting: the surface and the gains in the panel, the numbers of the
-//! last trial, the plots (f_k against f_d, σ_k against σ_d, the per-trial errors on a log
-//! scale with the (1 − ψ)^k line, P_t v_k against v_d, q_k against q_d) and the canvas.
+//! last trial, the plots (`plots`: f_k against f_d, σ_k against σ_d, the per-trial errors
+//! on a log scale with the (1 − ψ)^k line, P_t v_k against v_d, q_k against q_d) and the
+//! canvas.
 //!
 //! The canvas shows two views side by side: on the left the **3-D canvas** ([`space`]:
 //! our depth pass, an orbit camera, the arm at 0 and T, the surface, the ink, the
@@ -9,9 +10,9 @@
 //! the writer). The ink is coloured per trial, its width follows the pressing force and
 //! it has gaps where f < 0 (the pen would lift).
 
+mod plots;
 pub mod space;
 
-use egui_plot::{Line, LineStyle};
 use glam::Vec2;
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
@@ -24,9 +25,7 @@ use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::task::handwriting::{LearningGain3, PressingForce};
 use crate::sim::tools::surface::SURFACE_NAMES;
 use crate::ui::modes::{grid, row};
-use crate::ui::plot::series;
-use crate::ui::plot::{INK, JOINT, caption, plot_without_legend, side_by_side};
-use crate::ui::{Param, colour32, param_slider};
+use crate::ui::{Param, param_slider};
 use crate::view::modes::{case_colour, empty_scene};
 
 const STIFFNESS: Param = Param {
@@ -202,187 +201,6 @@ fn summary(ui: &mut egui::Ui, o: &HandwritingOutcome) {
     });
 }
 
-fn plots(ui: &mut egui::Ui, o: &HandwritingOutcome) {
-    let run = &o.run;
-    let t = run.task.times();
-    let n = t.len();
-    let k = run.trials.len();
-    let psi = run.task.force_gain;
-    side_by_side(ui, 5, |ui, i| match i {
-        0 => {
-            let (first, last_colour) = (
-                colour32(case_colour(0, k)),
-                colour32(case_colour(k.saturating_sub(1), k)),
-            );
-            let name = format!("f_1 … f_{k}");
-            caption(
-                ui,
-                &[
-                    (first, "", false),
-                    (last_colour, &name, false),
-                    (INK, "f_d", true),
-                ],
-            );
-            plot_without_legend("hw_force", "t [s]", "f [N]").show(ui, |p| {
-                for (j, tr) in run.trials.iter().enumerate() {
-                    p.line(
-                        Line::new(format!("f_{}", j + 1), series(p, &t, n, |i| tr.force[i]))
-                            .color(colour32(case_colour(j, k)))
-                            .width(1.4),
-                    );
-                }
-                p.line(
-                    Line::new("f_d", series(p, &t, n, |i| run.task.pressing_force[i]))
-                        .color(INK)
-                        .style(LineStyle::dashed_loose())
-                        .width(2.0),
-                );
-            });
-        }
-        1 => {
-            let c = colour32(case_colour(k.saturating_sub(1), k));
-            caption(ui, &[(c, "σ_k − n^T v_k", false), (INK, "σ_d", true)]);
-            plot_without_legend("hw_sigma", "t [s]", "σ [N]").show(ui, |p| {
-                if let Some(tr) = run.trials.last() {
-                    p.line(
-                        Line::new(
-                            "σ_k − n^Tv_k",
-                            series(p, &t, n, |i| {
-                                let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
-                                tr.sigma_next[i] - nn.dot(&nalgebra::Vector3::from(tr.v_next[i]))
-                            }),
-                        )
-                        .color(c)
-                        .width(1.8),
-                    );
-                }
-                p.line(
-                    Line::new("σ_d", series(p, &t, n, |i| run.ideal.sigma[i]))
-                        .color(INK)
-                        .style(LineStyle::dashed_loose())
-                        .width(2.0),
-                );
-            });
-        }
-        2 => {
-            let m = run.metrics();
-            let pts = |f: &dyn Fn(&crate::sim::paper::handwriting::HandwritingMetrics) -> f64| {
-                m.iter()
-                    .map(|m| [m.trial as f64, f(m).max(1e-300).log10()])
-                    .collect::<Vec<_>>()
-            };
-            caption(
-                ui,
-                &[
-                    (JOINT[0], "RMS Δx_t [mm]", false),
-                    (JOINT[1], "max |f − f_d| [N]", false),
-                    (INK, "(1 − ψ)^k · RMS Δf_1", true),
-                ],
-            );
-            plot_without_legend("hw_errors", "trial k", "log10 error").show(ui, |p| {
-                p.line(
-                    Line::new("RMS Δx_t [mm]", pts(&|m| m.rms_tangential_err * 1e3))
-                        .color(JOINT[0])
-                        .width(2.0),
-                );
-                p.line(
-                    Line::new("max |f − f_d| [N]", pts(&|m| m.max_force_err))
-                        .color(JOINT[1])
-                        .width(2.0),
-                );
-                if let Some(f) = m.first() {
-                    let line: Vec<[f64; 2]> = m
-                        .iter()
-                        .map(|x| {
-                            [
-                                x.trial as f64,
-                                (f.rms_force_err * (1.0 - psi).powi(x.trial as i32 - 1))
-                                    .max(1e-300)
-                                    .log10(),
-                            ]
-                        })
-                        .collect();
-                    p.line(
-                        Line::new("(1 − ψ)^k · RMS Δf_1", line)
-                            .color(INK)
-                            .style(LineStyle::dashed_loose()),
-                    );
-                }
-            });
-        }
-        3 => {
-            // Fig. 6 in 3-D: the tangential part of the learned signal against v_d.
-            caption(
-                ui,
-                &[
-                    (JOINT[0], "x", false),
-                    (JOINT[1], "y", false),
-                    (JOINT[2], "z: (P_t v_k)", false),
-                    (INK, "v_d", true),
-                ],
-            );
-            plot_without_legend("hw_v", "t [s]", "P_t v [N]").show(ui, |p| {
-                let axes = ["x", "y", "z"];
-                for (j, axis) in axes.iter().enumerate() {
-                    p.line(
-                        Line::new(
-                            format!("v_d{axis}"),
-                            series(p, &t, n, |i| run.ideal.v[i][j]),
-                        )
-                        .color(INK)
-                        .style(LineStyle::dashed_loose()),
-                    );
-                    if let Some(tr) = run.trials.last() {
-                        p.line(
-                            Line::new(
-                                format!("(P_t v_k){axis}"),
-                                series(p, &t, n, |i| {
-                                    let nn = nalgebra::Vector3::from(run.ideal.normal[i]);
-                                    let v = nalgebra::Vector3::from(tr.v_next[i]);
-                                    (v - nn * nn.dot(&v))[j]
-                                }),
-                            )
-                            .color(JOINT[j])
-                            .width(1.6),
-                        );
-                    }
-                }
-            });
-        }
-        _ => {
-            caption(
-                ui,
-                &[
-                    (JOINT[0], "q_1", false),
-                    (JOINT[1], "q_2", false),
-                    (JOINT[2], "q_3", false),
-                    (JOINT[3], "q_4", false),
-                    (INK, "q_d", true),
-                ],
-            );
-            plot_without_legend("hw_q", "t [s]", "q [rad]").show(ui, |p| {
-                for (j, &colour) in JOINT.iter().enumerate() {
-                    p.line(
-                        Line::new(
-                            format!("q_d{}", j + 1),
-                            series(p, &t, n, |i| run.ideal.q[i][j]),
-                        )
-                        .color(INK)
-                        .style(LineStyle::dashed_loose()),
-                    );
-                    if let Some(tr) = run.trials.last() {
-                        p.line(
-                            Line::new(format!("q_{}", j + 1), series(p, &t, n, |i| tr.q[i][j]))
-                                .color(colour)
-                                .width(1.6),
-                        );
-                    }
-                }
-            });
-        }
-    });
-}
-
 fn v2(p: [f64; 2]) -> Vec2 {
     Vec2::new(p[0] as f32, p[1] as f32)
 }
@@ -441,13 +259,19 @@ pub fn paper_scene(o: &HandwritingOutcome, shown: usize) -> Scene {
     scene
 }
 
-impl JobModeView for Handwriting {
-    fn instance() -> &'static Self {
-        &Handwriting
-    }
+/// The app side of handwriting: what it keeps between frames.
+#[derive(Debug, Default)]
+pub struct HandwritingView {
+    /// The 3-D canvas's camera and the scene built for it.
+    orbit: space::Orbit,
+}
+
+impl JobModeView for HandwritingView {
+    type Mode = Handwriting;
+    const MODE: &'static Handwriting = &Handwriting;
 
     fn params_ui(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         p: &mut HandwritingParams,
         note: &mut Option<String>,
@@ -455,12 +279,12 @@ impl JobModeView for Handwriting {
         params_panel(ui, p, note)
     }
 
-    fn summary_ui(&self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
+    fn summary_ui(&mut self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
         summary(ui, o);
     }
 
-    fn plots_ui(&self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
-        plots(ui, o);
+    fn plots_ui(&mut self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
+        plots::plots(ui, o);
     }
 
     fn scene(&self, o: &HandwritingOutcome, _p: &HandwritingParams, _refused: bool) -> Scene {
@@ -472,7 +296,7 @@ impl JobModeView for Handwriting {
     }
 
     fn own_canvas(
-        &self,
+        &mut self,
         ui: &mut egui::Ui,
         rect: egui::Rect,
         o: &std::sync::Arc<HandwritingOutcome>,
@@ -483,7 +307,7 @@ impl JobModeView for Handwriting {
     ) {
         let split = rect.min.x + (0.62 * rect.width()).round();
         let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.max.y));
-        let drawn = space::canvas(ui, left, o, usize::MAX);
+        let drawn = space::canvas(&mut self.orbit, ui, left, o, usize::MAX);
         ui.painter().vline(
             split,
             rect.y_range(),

@@ -5,13 +5,13 @@
 use std::sync::Arc;
 
 use egui::{Color32, Vec2};
-use egui_plot::{AxisHints, GridInput, GridMark, Legend, Line, LineStyle, Plot, PlotPoints, VLine};
+use egui_plot::{Line, LineStyle, PlotPoints, VLine};
 
 use crate::render::trial_colour;
 use crate::sim::{IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
 
 use crate::ui::colour32;
-use crate::ui::plot::{JOINT, series};
+use crate::ui::plot::{CaptionItem, Chart, JOINT, series, side_by_side};
 
 /// Which plot the right-hand side shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -95,94 +95,6 @@ pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
     });
 }
 
-/// Marks of a log10 axis: decades, and 2…9 within them when few decades show.
-pub fn log_marks(input: GridInput) -> Vec<GridMark> {
-    let (lo, hi) = input.bounds;
-    if !(lo.is_finite() && hi.is_finite()) || hi <= lo || hi - lo > 60.0 {
-        return Vec::new();
-    }
-    let mut marks = Vec::new();
-    let minor = hi - lo < 4.0;
-    for e in (lo.floor() as i32)..=(hi.ceil() as i32) {
-        let e = f64::from(e);
-        marks.push(GridMark {
-            value: e,
-            step_size: 1.0,
-        });
-        if minor {
-            for m in 2..=9 {
-                // 2 and 5 are labelled: their spacing is about 0.35 decades.
-                let step_size = if m == 2 || m == 5 { 0.35 } else { 0.1 };
-                marks.push(GridMark {
-                    value: e + f64::from(m).log10(),
-                    step_size,
-                });
-            }
-        }
-    }
-    marks.retain(|m| m.value >= lo && m.value <= hi);
-    marks
-}
-
-/// Marks of the trial axis: whole trial numbers only, in steps of 1, 2, 5 × 10^n.
-fn trial_marks(input: GridInput) -> Vec<GridMark> {
-    let (lo, hi) = input.bounds;
-    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
-        return Vec::new();
-    }
-    let nice = |x: f64| {
-        let e = 10f64.powf(x.max(1.0).log10().floor());
-        [1.0, 2.0, 5.0, 10.0]
-            .into_iter()
-            .map(|m| m * e)
-            .find(|s| *s >= x)
-            .unwrap_or(10.0 * e)
-    };
-    let major = nice((hi - lo) / 6.0);
-    let minor = nice(major / 5.0).min(major);
-    let mut marks = Vec::new();
-    for (step, size) in [(minor, minor), (major, major)] {
-        let mut v = (lo / step).ceil() * step;
-        while v <= hi {
-            if size == major || (v / major).fract().abs() > 1e-9 {
-                marks.push(GridMark {
-                    value: v,
-                    step_size: size,
-                });
-            }
-            v += step;
-        }
-    }
-    marks
-}
-
-/// A length in mm written for an axis label (values are powers of ten or 2…9 × them).
-pub fn mm_label(log10_mm: f64) -> String {
-    let v = 10f64.powf(log10_mm);
-    if v >= 1e-3 {
-        format!("{} mm", fmt_sig(v))
-    } else {
-        format!("{} µm", fmt_sig(v * 1e3))
-    }
-}
-
-/// One significant digit for v < 1 (0.2, 0.05), whole numbers above.
-fn fmt_sig(v: f64) -> String {
-    if v >= 1.0 {
-        format!("{v:.0}")
-    } else {
-        let digits = (-v.log10() - 1e-9).ceil().max(0.0) as usize;
-        format!("{v:.digits$}")
-    }
-}
-
-/// Whether a log10 mark is a decade, or 2 or 5 times one (the labelled marks).
-pub fn labelled_log_mark(mark: &GridMark) -> bool {
-    let frac = mark.value - mark.value.floor();
-    let near = |x: f64| (frac - x).abs() < 1e-3;
-    mark.step_size >= 1.0 || near(0.0) || near(2f64.log10()) || near(5f64.log10())
-}
-
 fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
     let log_mm = |m: f64| (m * 1e3).max(1e-9).log10();
     let x_of = move |k: f64| if log_trials { k.log10() } else { k };
@@ -196,39 +108,22 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
         .iter()
         .map(|m| [x_of(m.trial as f64), log_mm(m.max_pos_err)])
         .collect();
-    let x_axis = AxisHints::new_x()
-        .label("trial k")
-        .label_spacing(24.0..=40.0);
-    let x_axis = if log_trials {
-        x_axis.formatter(|mark, _| {
-            if labelled_log_mark(&mark) && mark.value >= -1e-9 {
-                format!("{:.0}", 10f64.powf(mark.value))
-            } else {
-                String::new()
-            }
-        })
+    let chart = Chart::new(
+        format!("error_per_trial_{log_trials}"),
+        "trial k",
+        "endpoint error",
+    );
+    let chart = if log_trials {
+        chart.x_log_count()
     } else {
-        x_axis.formatter(|mark, _| {
-            if mark.value >= 0.0 {
-                format!("{:.0}", mark.value)
-            } else {
-                String::new()
-            }
-        })
+        chart.x_count()
     };
-    let plot = Plot::new(("error_per_trial", log_trials))
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .y_grid_spacer(log_marks)
-        .y_axis_formatter(|mark, _| {
-            // Decades, and 2 and 5 within them when the minor marks show.
-            if labelled_log_mark(&mark) {
-                mm_label(mark.value)
-            } else {
-                String::new()
-            }
-        })
-        .custom_x_axes(vec![x_axis])
-        .label_formatter(move |pos| {
+    let caption = [
+        (COMPONENT[0], "RMS |x − x_d|", false),
+        (COMPONENT[1], "max |x − x_d|", false),
+    ];
+    let chart = chart.y_log_mm().caption(&caption).with(|p| {
+        p.label_formatter(move |pos| {
             let (name, p) = crate::ui::plot::hovered(pos);
             let k = if log_trials { 10f64.powf(p.x) } else { p.x };
             Some(format!(
@@ -237,13 +132,8 @@ fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {
             ))
         })
         .include_x(x_of(1.0))
-        .y_axis_min_width(56.0);
-    let plot = if log_trials {
-        plot.x_grid_spacer(log_marks)
-    } else {
-        plot.x_grid_spacer(trial_marks)
-    };
-    plot.show(ui, |p| {
+    });
+    chart.show(ui, |p| {
         p.line(
             Line::new("RMS |x − x_d|", rms)
                 .color(COMPONENT[0])
@@ -290,97 +180,108 @@ fn signal_plots(ui: &mut egui::Ui, d: &PlotData<'_>) {
         return;
     }
     let Some(rec) = d.record else { return };
-    let k = rec.trial;
-    let w = (ui.available_width() - ui.spacing().item_spacing.x) / 2.0;
-    let h = ui.available_height();
-    ui.horizontal_top(|ui| {
-        for (c, name) in ["x", "y"].into_iter().enumerate() {
-            ui.allocate_ui_with_layout(
-                Vec2::new(w, h),
-                egui::Layout::top_down(egui::Align::Min),
-                |ui| {
-                    Plot::new(("signal", c))
-                        .legend(Legend::default().position(egui_plot::Corner::LeftTop))
-                        .x_axis_label("t [s]")
-                        .y_axis_label(format!("v_{name} [N]"))
-                        .y_axis_min_width(40.0)
-                        .show(ui, |p| {
-                            if let Some(id) = d.ideal {
-                                p.line(
-                                    Line::new(
-                                        format!("v_d,{name} (ideal)"),
-                                        series(p, &id.t, id.v.len(), |i| id.v[i][c]),
-                                    )
-                                    .color(IDEAL)
-                                    .style(LineStyle::dashed_dense())
-                                    .width(1.6),
-                                );
-                                // Section 6: the share of v_d that stands for gravity.
-                                if id.gravity_force.len() == id.t.len() {
-                                    let g = &id.gravity_force;
-                                    p.line(
-                                        Line::new(
-                                            format!("(J+)^T g_{name}: gravity's share of v_d"),
-                                            series(p, &id.t, g.len(), |i| g[i][c]),
-                                        )
-                                        .color(GRAVITY)
-                                        .style(LineStyle::dotted_dense())
-                                        .width(1.6),
-                                    );
-                                }
-                            }
-                            p.line(
-                                Line::new(
-                                    format!("v_{k},{name} (learned in trial {k})"),
-                                    series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
-                                )
-                                .color(COMPONENT[c])
-                                .width(2.0),
-                            );
-                            p.vline(VLine::new("", d.time).color(Color32::from_gray(170)));
-                        });
-                },
-            );
-        }
-    });
+    side_by_side(ui, 2, |ui, c| signal_plot(ui, d, rec, c));
 }
 
-fn over_trials_plot(ui: &mut egui::Ui, d: &PlotData<'_>, c: usize) {
-    if d.over_trials.is_empty() {
-        ui.weak("Step a trial to see its signals.");
-        return;
+/// Component `c` (0: x, 1: y) of v_k(t) learned in trial k against v_d(t) and, under
+/// gravity, the part of v_d that stands for it (Section 6).
+fn signal_plot(ui: &mut egui::Ui, d: &PlotData<'_>, rec: &TrialRecord<PAPER_DOF>, c: usize) {
+    let k = rec.trial;
+    let name = ["x", "y"][c];
+    let ideal_name = format!("v_d,{name} (ideal)");
+    let gravity_name = format!("(J+)^T g_{name}: gravity's share of v_d");
+    let learned_name = format!("v_{k},{name} (learned in trial {k})");
+    let gravity = d.ideal.filter(|id| id.gravity_force.len() == id.t.len());
+    let mut caption: Vec<CaptionItem<'_>> = Vec::new();
+    if d.ideal.is_some() {
+        caption.push((IDEAL, &ideal_name, true));
     }
-    let name = ["x", "y"][c.min(1)];
-    let n = d.over_trials.len();
-    Plot::new(("over_trials", c))
-        .legend(Legend::default().position(egui_plot::Corner::LeftTop))
-        .x_axis_label("t [s]")
-        .y_axis_label(format!("v_{name} [N]"))
-        .y_axis_min_width(40.0)
+    if gravity.is_some() {
+        caption.push((GRAVITY, &gravity_name, true));
+    }
+    caption.push((COMPONENT[c], &learned_name, false));
+    Chart::new(format!("signal_{name}"), "t [s]", &format!("v_{name} [N]"))
+        .caption(&caption)
         .show(ui, |p| {
-            for (j, rec) in d.over_trials.iter().enumerate() {
-                let col = colour32(trial_colour(j, n));
-                p.line(
-                    Line::new(
-                        format!("k = {}", rec.trial),
-                        series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c.min(1)]),
-                    )
-                    .color(col)
-                    .width(if j + 1 == n { 2.2 } else { 1.4 }),
-                );
-            }
             if let Some(id) = d.ideal {
                 p.line(
                     Line::new(
-                        "v_d (ideal)",
-                        series(p, &id.t, id.v.len(), |i| id.v[i][c.min(1)]),
+                        ideal_name.as_str(),
+                        series(p, &id.t, id.v.len(), |i| id.v[i][c]),
                     )
                     .color(IDEAL)
                     .style(LineStyle::dashed_dense())
                     .width(1.6),
                 );
             }
+            if let Some(id) = gravity {
+                let g = &id.gravity_force;
+                p.line(
+                    Line::new(
+                        gravity_name.as_str(),
+                        series(p, &id.t, g.len(), |i| g[i][c]),
+                    )
+                    .color(GRAVITY)
+                    .style(LineStyle::dotted_dense())
+                    .width(1.6),
+                );
+            }
+            p.line(
+                Line::new(
+                    learned_name.as_str(),
+                    series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
+                )
+                .color(COMPONENT[c])
+                .width(2.0),
+            );
+            p.vline(VLine::new("", d.time).color(Color32::from_gray(170)));
         });
+}
+
+fn over_trials_plot(ui: &mut egui::Ui, d: &PlotData<'_>, c: usize) {
+    let (Some(first), Some(last)) = (d.over_trials.first(), d.over_trials.last()) else {
+        ui.weak("Step a trial to see its signals.");
+        return;
+    };
+    let c = c.min(1);
+    let name = ["x", "y"][c];
+    let n = d.over_trials.len();
+    // One line sample per trial, the ramp named once.
+    let trials = format!("v_k,{name} for k = {} … {}", first.trial, last.trial);
+    let mut caption: Vec<CaptionItem<'_>> = (0..n)
+        .map(|j| (colour32(trial_colour(j, n)), "", false))
+        .collect();
+    caption[n - 1].1 = &trials;
+    if d.ideal.is_some() {
+        caption.push((IDEAL, "v_d (ideal)", true));
+    }
+    Chart::new(
+        format!("over_trials_{name}"),
+        "t [s]",
+        &format!("v_{name} [N]"),
+    )
+    .caption(&caption)
+    .show(ui, |p| {
+        for (j, rec) in d.over_trials.iter().enumerate() {
+            let col = colour32(trial_colour(j, n));
+            p.line(
+                Line::new(
+                    format!("k = {}", rec.trial),
+                    series(p, &rec.t, rec.v_next.len(), |i| rec.v_next[i][c]),
+                )
+                .color(col)
+                .width(if j + 1 == n { 2.2 } else { 1.4 }),
+            );
+        }
+        if let Some(id) = d.ideal {
+            p.line(
+                Line::new("v_d (ideal)", series(p, &id.t, id.v.len(), |i| id.v[i][c]))
+                    .color(IDEAL)
+                    .style(LineStyle::dashed_dense())
+                    .width(1.6),
+            );
+        }
+    });
 }
 
 fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
@@ -389,11 +290,18 @@ fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
     }
     let Some(rec) = d.record else { return };
     let k = rec.trial;
-    Plot::new("joints")
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .x_axis_label("t [s]")
-        .y_axis_label("q [deg]")
-        .y_axis_min_width(40.0)
+    let learned = format!("q1 … q4 (trial {k})");
+    let mut caption: Vec<CaptionItem<'_>> = JOINT
+        .iter()
+        .take(PAPER_DOF)
+        .map(|&col| (col, "", false))
+        .collect();
+    caption[PAPER_DOF - 1].1 = &learned;
+    if d.ideal.is_some() {
+        caption.push((IDEAL, "q_d, ideal (dashed, same colours)", true));
+    }
+    Chart::new("joints", "t [s]", "q [deg]")
+        .caption(&caption)
         .show(ui, |p| {
             for (j, &colour) in JOINT.iter().enumerate().take(PAPER_DOF) {
                 p.line(
@@ -418,25 +326,4 @@ fn joints_plot(ui: &mut egui::Ui, d: &PlotData<'_>) {
             }
             p.vline(VLine::new("", d.time).color(Color32::from_gray(170)));
         });
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn log_axis_labels() {
-        assert_eq!(mm_label(1.0), "10 mm");
-        assert_eq!(mm_label(0.0), "1 mm");
-        assert_eq!(mm_label(-1.0), "0.1 mm");
-        assert_eq!(mm_label(-2.0), "0.01 mm");
-        assert_eq!(mm_label(-4.0), "0.1 µm");
-        assert_eq!(mm_label(2f64.log10()), "2 mm");
-        let marks = log_marks(GridInput {
-            bounds: (-1.5, 1.2),
-            base_step_size: 0.01,
-        });
-        assert!(marks.iter().any(|m| m.value == 0.0 && m.step_size == 1.0));
-        assert!(marks.iter().all(|m| (-1.5..=1.2).contains(&m.value)));
-    }
 }
