@@ -89,7 +89,7 @@ fn world_parts(s: &Settings, parts: &mut Vec<String>) {
     }
     let d = &s.disturbance;
     if !d.is_off() {
-        parts.push(format!("dist={}", percent_encode(&d.spec())));
+        parts.push(format!("dist={}", percent_encode(&d.to_string())));
         if d.random != 0.0 {
             parts.push(format!("dseed={}", d.seed));
         }
@@ -258,7 +258,10 @@ pub fn from_fragment(fragment: &str) -> (Settings, Vec<String>) {
                 "nx" => parse_num(value).map(|v| s.noise.x = v),
                 "nxd" => parse_num(value).map(|v| s.noise.x_dot = v),
                 "nseed" => value.parse().ok().map(|n| s.noise.seed = n),
-                "dist" => s.disturbance.parse_spec(value).ok(),
+                "dist" => value
+                    .parse()
+                    .ok()
+                    .map(|d| s.disturbance = s.disturbance.with_forces_of(&d)),
                 "dseed" => value.parse().ok().map(|n| s.disturbance.seed = n),
                 "forget" => parse_num(value).map(|v| s.learning.forgetting = v),
                 "qf" => parse_num(value).map(|v| s.learning.q_filter_hz = Some(v)),
@@ -330,9 +333,7 @@ mod tests {
         s.noise.x = 1e-4;
         s.noise.x_dot = 2e-3;
         s.noise.seed = 9;
-        s.disturbance
-            .parse_spec("const=1,-0.5;curl=10;random=0.2")
-            .unwrap();
+        s.disturbance = "const=1,-0.5;curl=10;random=0.2".parse().unwrap();
         s.disturbance.seed = 3;
         s.learning.forgetting = 0.01;
         s.learning.q_filter_hz = Some(20.0);
@@ -341,7 +342,12 @@ mod tests {
         assert_eq!(back, s);
         // Typed by hand, with a bad spec noted and the rest kept.
         let (s, notes) = from_fragment("plant=mass=%2B20%25&nx=-1&dist=wind=3");
-        assert_eq!(s.plant.error.uniform("mass"), 0.2);
+        assert_eq!(
+            s.plant
+                .error
+                .uniform(crate::sim::task::reality::ErrorKind::Mass),
+            0.2
+        );
         assert_eq!(notes.len(), 2, "{notes:?}");
         assert!(
             notes[0].contains("noise.x") && notes[1].contains("dist"),

@@ -2,7 +2,7 @@
 
 use crate::sim::paper::handwriting::HandwritingRun;
 use crate::sim::task::handwriting_presets;
-use crate::sim::task::reality::PlantError;
+use crate::sim::task::reality::{ErrorKind, PlantError};
 use crate::sim::task::spec::CurveSpec;
 use crate::sim::task::written;
 use crate::sim::{Session4, Settings, SimError, task::presets};
@@ -59,10 +59,10 @@ pub const WORLDS: [(&str, World); 5] = [
         s.disturbance.constant = [1.0, 0.0]
     }),
     ("true arm mass +20 %", |s| {
-        s.plant.error = PlantError::of("mass", 0.2)
+        s.plant.error = PlantError::of(ErrorKind::Mass, 0.2)
     }),
     ("true arm lengths +1 % (the true arm's kernel)", |s| {
-        s.plant.error = PlantError::of("length", 0.01)
+        s.plant.error = PlantError::of(ErrorKind::Length, 0.01)
     }),
     ("curl field 10 N·s/m (the true arm's kernel)", |s| {
         s.disturbance.curl = 10.0

@@ -12,7 +12,7 @@ use clap::Args;
 
 use crate::experiments::sweep::grid::Param;
 use crate::sim::mechanics::gravity::Compensation;
-use crate::sim::task::reality::PlantError;
+use crate::sim::task::reality::{DisturbanceSettings, PlantError, SpecError};
 use crate::sim::{Settings, task::presets};
 
 /// Where the settings come from.
@@ -64,7 +64,7 @@ pub struct RealityArgs {
     /// How the true arm differs from the model, e.g. `mass=+20%,com=-5%,length=+1%`,
     /// `mass=[+20%,0,0,-10%]` or `random=0.2` (kinds: mass, com, inertia, damping,
     /// length; `none`: exact).
-    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = parse_plant_error)]
+    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = spec::<PlantError>)]
     pub plant_error: Option<PlantError>,
     /// The seed of `random=` in --plant-error.
     #[arg(long, help_heading = WORLD, value_name = "N")]
@@ -81,8 +81,8 @@ pub struct RealityArgs {
     /// A force on the endpoint: `const=FX,FY` [N], `curl=B` [N·s/m] (F = B (ẏ, −ẋ)),
     /// `random=SIGMA` [N] (a new constant force each trial), several joined by `;`, or
     /// `none`.
-    #[arg(long, help_heading = WORLD, value_name = "SPEC")]
-    pub disturbance: Option<String>,
+    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = spec::<DisturbanceSettings>)]
+    pub disturbance: Option<DisturbanceSettings>,
     /// The seed of `random=` in --disturbance.
     #[arg(long, help_heading = WORLD, value_name = "N")]
     pub disturbance_seed: Option<u64>,
@@ -94,13 +94,14 @@ pub struct RealityArgs {
     pub q_filter: Option<f64>,
 }
 
-fn parse_plant_error(s: &str) -> Result<PlantError, String> {
+/// A spec of the world (the grammar of `sim::task::reality::spec`).
+fn spec<T: std::str::FromStr<Err = SpecError>>(s: &str) -> Result<T, SpecError> {
     s.parse()
 }
 
 impl RealityArgs {
     /// Writes the options given into `s`.
-    pub fn apply(&self, s: &mut Settings) -> Result<()> {
+    pub fn apply(&self, s: &mut Settings) {
         if let Some(e) = &self.plant_error {
             s.plant.error = e.clone();
         }
@@ -120,9 +121,7 @@ impl RealityArgs {
             s.disturbance.seed = n;
         }
         if let Some(d) = &self.disturbance {
-            s.disturbance
-                .parse_spec(d)
-                .map_err(|e| anyhow::anyhow!("invalid value '{d}' for '--disturbance': {e}"))?;
+            s.disturbance = s.disturbance.with_forces_of(d);
         }
         if let Some(g) = self.forget {
             s.learning.forgetting = g;
@@ -130,7 +129,6 @@ impl RealityArgs {
         if let Some(hz) = self.q_filter {
             s.learning.q_filter_hz = Some(hz);
         }
-        Ok(())
     }
 }
 
@@ -181,7 +179,7 @@ impl SettingsArgs {
         if let Some(c) = self.compensation {
             s.gravity.compensation = c.into();
         }
-        self.reality.apply(&mut s)?;
+        self.reality.apply(&mut s);
         Ok(s)
     }
 }

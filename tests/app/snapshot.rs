@@ -676,7 +676,12 @@ fn a_reality_slider_changes_the_world_and_relearns() {
         .set_value_accesskit(20.0);
     settle(&mut h, 50);
     let s = h.state().settings().clone();
-    assert_eq!(s.plant.error.uniform("mass"), 0.2);
+    assert_eq!(
+        s.plant
+            .error
+            .uniform(bernstein::sim::task::reality::ErrorKind::Mass),
+        0.2
+    );
     assert_eq!(h.state().loads_sent(), 2);
     assert_eq!(h.state().trial_count(), 2);
     // Back to the paper's world in one click.

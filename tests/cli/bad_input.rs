@@ -91,7 +91,7 @@ const CASES: &[Case] = &[
     (
         &["run", "--plant-error", "weight=+5%"],
         2,
-        &["--plant-error", "unknown kind"],
+        &["--plant-error", "`weight` is not a kind of model error"],
     ),
     (
         &["run", "--plant-error", "mass=NaN%"],
@@ -107,12 +107,12 @@ const CASES: &[Case] = &[
     (&["run", "--noise-xdot", "NaN"], 1, &["noise.x_dot", "NaN"]),
     (
         &["run", "--disturbance", "wind=3"],
-        1,
-        &["--disturbance", "unknown disturbance"],
+        2,
+        &["--disturbance", "`wind` is not a kind of disturbance"],
     ),
     (
         &["run", "--disturbance", "const=1e9,0"],
-        1,
+        2,
         &["--disturbance", "100 N"],
     ),
     (

@@ -7,6 +7,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
+use crate::sim::task::reality::ErrorKind;
 use crate::sim::{LearningGain, Settings};
 
 /// Most values on one axis.
@@ -129,7 +130,7 @@ impl Param {
             },
             Param::Duration => s.task.duration,
             Param::Dt => s.task.dt,
-            Param::MassError => s.plant.error.uniform("mass"),
+            Param::MassError => s.plant.error.uniform(ErrorKind::Mass),
             Param::NoiseX => s.noise.x,
             Param::NoiseXDot => s.noise.x_dot,
             Param::Forget => s.learning.forgetting,
@@ -145,7 +146,7 @@ impl Param {
             Param::Phi => s.gains.learning_gain = LearningGain::Scalar(v),
             Param::Duration => s.task.duration = v,
             Param::Dt => s.task.dt = v,
-            Param::MassError => s.plant.error.set_uniform("mass", v),
+            Param::MassError => s.plant.error.set_uniform(ErrorKind::Mass, v),
             Param::NoiseX => s.noise.x = v,
             Param::NoiseXDot => s.noise.x_dot = v,
             Param::Forget => s.learning.forgetting = v,

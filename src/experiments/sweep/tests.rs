@@ -251,7 +251,12 @@ fn the_world_can_be_an_axis_and_its_domain_is_checked() {
     let a: Axis = parse_axis("mass_error=-0.2:0.2:lin:3").unwrap();
     let mut s = presets::paper();
     a.param.set(&mut s, 0.2);
-    assert_eq!(s.plant.error.uniform("mass"), 0.2);
+    assert_eq!(
+        s.plant
+            .error
+            .uniform(crate::sim::task::reality::ErrorKind::Mass),
+        0.2
+    );
     assert_eq!(a.param.get(&s), 0.2);
     for p in ["noise_x", "noise_xdot", "forget"] {
         let a = parse_axis(&format!("{p}=0:0.01:lin:2")).unwrap();

@@ -5,21 +5,20 @@
 //! all at zero is the paper's world.
 
 use crate::sim::Settings;
-use crate::sim::task::reality::{ERROR_KINDS, PlantError, Scale};
+use crate::sim::task::reality::{ErrorKind, PlantError, Scale};
 
 use crate::ui::{Param, param_slider, show_note};
 
 /// The error of one kind of parameter, in per cent.
-fn error_param(kind: usize) -> Param {
-    const LABELS: [&str; 5] = [
-        "masses error",
-        "centres of mass error",
-        "inertias error",
-        "joint damping error",
-        "link lengths error",
-    ];
+fn error_param(kind: ErrorKind) -> Param {
     Param {
-        label: LABELS[kind],
+        label: match kind {
+            ErrorKind::Mass => "masses error",
+            ErrorKind::Com => "centres of mass error",
+            ErrorKind::Inertia => "inertias error",
+            ErrorKind::Damping => "joint damping error",
+            ErrorKind::Length => "link lengths error",
+        },
         unit: " %",
         slider: -50.0..=50.0,
         accepted: -90.0..=90.0,
@@ -113,16 +112,16 @@ pub struct RealityUi {
 fn error_slider(
     ui: &mut egui::Ui,
     e: &mut PlantError,
-    k: usize,
+    k: ErrorKind,
     note: &mut Option<String>,
 ) -> bool {
-    if let Some(Scale::PerJoint(v)) = &e.scales[k] {
+    if let Some(Scale::PerJoint(v)) = e.scale(k) {
         let list: Vec<String> = v.iter().map(|f| format!("{:+.1} %", f * 100.0)).collect();
-        ui.weak(format!("{} per joint: {}", ERROR_KINDS[k], list.join(", ")));
+        ui.weak(format!("{} per joint: {}", k.name(), list.join(", ")));
     }
-    let mut pct = e.uniform(ERROR_KINDS[k]) * 100.0;
+    let mut pct = e.uniform(k) * 100.0;
     if param_slider(ui, &error_param(k), &mut pct, note) {
-        e.scales[k] = (pct != 0.0).then_some(Scale::All(pct / 100.0));
+        e.set_scale(k, (pct != 0.0).then_some(Scale::All(pct / 100.0)));
         true
     } else {
         false
@@ -134,7 +133,7 @@ pub fn show(ui: &mut egui::Ui, s: &mut Settings, st: &mut RealityUi) -> bool {
     let mut changed = false;
     let note = &mut st.note;
     ui.label("The true arm against the model");
-    for k in 0..ERROR_KINDS.len() {
+    for k in ErrorKind::ALL {
         changed |= error_slider(ui, &mut s.plant.error, k, note);
     }
     changed |= param_slider(ui, &RANDOM, &mut s.plant.error.random, note);
