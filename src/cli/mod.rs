@@ -81,8 +81,24 @@ fn values_may_start_with_a_hyphen(cmd: clap::Command) -> clap::Command {
     .mut_subcommands(values_may_start_with_a_hyphen)
 }
 
-/// Runs the command line `matches` (of [`command`]).
+/// Runs the command line `matches` (of [`command`]); an error of a setting an option gave
+/// names the option as it was typed (`--kappa`).
 pub fn dispatch(matches: &clap::ArgMatches) -> Result<()> {
+    use bernstein::experiments::settings_args::{DURATION_FIELD, OptionNames, Spelling};
+    dispatch_command(matches).map_err(|mut e| {
+        if let Some((name, sub)) = matches.subcommand() {
+            let own = match bernstein::registry::find(name) {
+                Some(entry) => entry.mode.option_fields(),
+                None if name == "run" => &[DURATION_FIELD],
+                None => &[],
+            };
+            OptionNames::of(sub, own, Spelling::CommandLine).name_in(&mut e);
+        }
+        e
+    })
+}
+
+fn dispatch_command(matches: &clap::ArgMatches) -> Result<()> {
     use clap::FromArgMatches;
     if let Some((name, sub)) = matches.subcommand()
         && let Some(entry) = bernstein::registry::find(name)

@@ -46,7 +46,7 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
         output::check_file("--json", Path::new(dest), &["json"])?;
     }
     // A mode's files (`--csv FILE`, `--png FILE`) and directory (`--csv DIR`), too, and
-    // no two of them the same file.
+    // no two of them the same path, none inside a file.
     let mut files: Vec<(&str, &Path)> = Vec::new();
     if let Some(dest) = json.as_deref().filter(|d| *d != "-") {
         files.push(("--json", Path::new(dest)));
@@ -57,12 +57,13 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
             files.push((option, p));
         }
     }
-    output::check_distinct(&files)?;
-    let mut csv_dir = match m
+    let dir = m
         .try_get_one::<std::path::PathBuf>("csv_dir")
         .ok()
-        .flatten()
-    {
+        .flatten();
+    let dirs: Vec<(&str, &Path)> = dir.iter().map(|d| ("--csv", d.as_path())).collect();
+    output::check_distinct(&files, &dirs)?;
+    let mut csv_dir = match dir {
         Some(dir) => {
             let force = m.try_get_one::<bool>("force").ok().flatten() == Some(&true);
             Some(output::CsvDir::check(
@@ -99,22 +100,23 @@ pub fn run(entry: &'static ModeEntry, m: &ArgMatches) -> Result<()> {
         r => r?,
     };
     let report = &run.report;
-    for n in &report.notes {
-        eprintln!("note: {n}");
-    }
+    // Standard output first, the notes (and the summary when the JSON takes standard
+    // output) on standard error after it: a failed write is then the one line said.
     let to_stdout = json.as_deref() == Some("-");
     if to_stdout {
-        eprint!("{}", report.summary);
+        stdout::println(&serde_json::to_string_pretty(&report.json)?)?;
     } else {
         stdout::print(&report.summary)?;
     }
-    if let Some(dest) = json {
+    for n in &report.notes {
+        eprintln!("note: {n}");
+    }
+    if to_stdout {
+        eprint!("{}", report.summary);
+    }
+    if let Some(dest) = json.filter(|_| !to_stdout) {
         let text = serde_json::to_string_pretty(&report.json)?;
-        if to_stdout {
-            stdout::println(&text)?;
-        } else {
-            output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
-        }
+        output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
     }
     if let Some(c) = &csv_dir {
         c.create()?;

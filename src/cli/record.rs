@@ -3,10 +3,12 @@
 //! rendered offscreen frame by frame ([`bernstein::view::record::Recording`], which the
 //! app's "Record GIF" shares) and encoded with the `gif` crate. The same input gives the
 //! same bytes; the path is checked before the work and the file written atomically; a
-//! progress bar shows on a terminal.
+//! progress bar shows on a terminal. Ctrl-C or SIGTERM stops after the frame in progress
+//! and writes the frames so far (the line printed says so; exit status 130).
 
 use super::stdout;
 use std::path::PathBuf;
+use std::sync::atomic::Ordering;
 
 use anyhow::{Context, Result};
 use clap::Args;
@@ -56,15 +58,33 @@ pub fn record(a: &RecordArgs) -> Result<()> {
     let frames = rec.frames();
     let mut renderer =
         OffscreenRenderer::new().context("cannot render without a graphics adapter")?;
+    let interrupted = super::run::interrupt_flag();
     let bar = super::run::progress_bar(frames, "{bar:20} {pos}/{len} frames  eta {eta}");
+    let mut stopped = false;
     while let Some(scene) = rec.next_scene()? {
         let image = renderer.render(&scene)?;
         rec.add_frame(image)?;
         bar.inc(1);
+        if interrupted.load(Ordering::SeqCst) {
+            stopped = true;
+            break;
+        }
     }
     bar.finish_and_clear();
+    let encoded = rec.encoded();
     let gif_bytes = rec.finish()?;
     output::write_file("--out", &a.out, |w| w.write_all(&gif_bytes))?;
+    if stopped {
+        // Cut short: the frames that finished are written, and the status says so.
+        stdout::println(&format!(
+            "wrote {} ({}×{}, interrupted after {encoded} of {frames} frames at {} fps)",
+            a.out.display(),
+            a.width,
+            a.height,
+            a.fps
+        ))?;
+        std::process::exit(130);
+    }
     stdout::println(&format!(
         "wrote {} ({}×{}, {} trials, {frames} frames at {} fps)",
         a.out.display(),

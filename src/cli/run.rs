@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -203,7 +203,9 @@ enum Stop {
 }
 
 pub fn run(a: &RunArgs) -> Result<()> {
-    run_checked(a).map_err(|e| anyhow!(short_numbers(&format!("{e:#}"))))
+    // The error keeps its type: the command line names the option of a field (main.rs
+    // prints its first line, numbers short).
+    run_checked(a)
 }
 
 fn run_checked(a: &RunArgs) -> Result<()> {
@@ -214,6 +216,9 @@ fn run_checked(a: &RunArgs) -> Result<()> {
     if let Some(p) = json_path {
         output::check_file("--json", p, &["json"])?;
     }
+    let json_file: Vec<(&str, &Path)> = json_path.map(|p| ("--json", p)).into_iter().collect();
+    let csv_dir: Vec<(&str, &Path)> = a.csv.iter().map(|d| ("--csv", d.as_path())).collect();
+    output::check_distinct(&json_file, &csv_dir)?;
     let mut csv = match &a.csv {
         Some(dir) => Some(CsvDir::check("--csv", dir, a.force, is_run_file)?),
         None => None,
@@ -254,8 +259,11 @@ fn run_checked(a: &RunArgs) -> Result<()> {
     bar.finish_and_clear();
     let exp = session.setup();
     let out = table(session.metrics());
+    // With the JSON on standard output, the table goes to standard error after it: a
+    // failed write is then the one line said.
+    let mut aside = String::new();
     if to_stdout {
-        eprint!("{out}");
+        aside.push_str(&out);
     } else {
         stdout::print(&out)?;
     }
@@ -276,7 +284,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
     if let Some(g) = &gravity {
         let text = gravity_lines(g);
         if to_stdout {
-            eprint!("{text}");
+            aside.push_str(&text);
         } else {
             stdout::print(&text)?;
         }
@@ -295,6 +303,7 @@ fn run_checked(a: &RunArgs) -> Result<()> {
             Some(p) => output::write_text("--json", p, &(text + "\n"))?,
         }
     }
+    eprint!("{aside}");
     match stop {
         Some(Stop::Failed(e)) => Err(e).context(format!(
             "trial {} failed ({done} trials finished)",

@@ -40,7 +40,7 @@ pub fn sweep_merge(a: &SweepMergeArgs) -> Result<()> {
     .filter_map(|(option, path, ext)| Some((option, path?, ext)))
     .map(|(option, path, ext)| output::check_file(option, path, &[ext]).map(|()| (option, path)))
     .collect::<Result<_, _>>()?;
-    output::check_distinct(&files)?;
+    output::check_distinct(&files, &[])?;
     let docs = a
         .shards
         .iter()

@@ -139,6 +139,9 @@ impl Cancel {
     }
 }
 
+/// Options that write a field of the settings: (clap id, the field's dotted path).
+pub type OptionFields = &'static [(&'static str, &'static str)];
+
 /// Why a run has no outcome.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunError {
@@ -180,6 +183,10 @@ pub trait JobMode: Send + Sync + 'static {
     /// noise, disturbances, the learning law's options); `false`: it runs the model's arm
     /// and leaves them out (with a note).
     const RUNS_THE_WORLD: bool = false;
+    /// The mode's own options that write a field of the settings (lists of clap id and
+    /// field path), besides the common ones ([`settings_args::OPTION_FIELDS`]): an error of
+    /// the field names the option.
+    const OPTION_FIELDS: &'static [OptionFields] = &[];
 
     /// Why a finished outcome is a failed run (the simulation stopped it), for the
     /// command line's exit status; `None`: it succeeded.
@@ -236,8 +243,8 @@ pub trait JobMode: Send + Sync + 'static {
 }
 
 /// Runs `steps` to the end (progress in [0, 1], stopping between slices when `cancel` is
-/// set). Cancelled with `keep_partial`, the partial outcome if the run has one
-/// ([`Steps::partial`]); the flag says whether the outcome is partial.
+/// set). Cancelled with `keep_partial`, the outcome so far if the run has one
+/// ([`Steps::so_far`]); the flag says whether the outcome is partial.
 pub(crate) fn drive<O>(
     mut steps: Box<dyn Steps<O>>,
     progress: &mut dyn FnMut(f64),
@@ -246,7 +253,7 @@ pub(crate) fn drive<O>(
 ) -> Result<(O, bool), RunError> {
     loop {
         if cancel.is_cancelled() {
-            return match steps.partial().filter(|_| keep_partial) {
+            return match steps.so_far().filter(|_| keep_partial) {
                 Some(o) => Ok((o, true)),
                 None => Err(RunError::Cancelled),
             };
@@ -341,6 +348,10 @@ pub trait DynMode: Send + Sync + 'static {
     fn own_settings(&self) -> bool {
         false
     }
+    /// See [`JobMode::OPTION_FIELDS`].
+    fn option_fields(&self) -> &'static [OptionFields] {
+        &[]
+    }
     /// Its CLI command, or `None` when the mode has a command of its own (learning:
     /// `run`).
     fn cli_command(&self) -> Option<clap::Command>;
@@ -386,6 +397,10 @@ impl<M: JobMode> DynMode for M {
 
     fn own_settings(&self) -> bool {
         M::OWN_SETTINGS
+    }
+
+    fn option_fields(&self) -> &'static [OptionFields] {
+        M::OPTION_FIELDS
     }
 
     fn cli_command(&self) -> Option<clap::Command> {

@@ -8,12 +8,123 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use clap::Args;
+use clap::{ArgMatches, Args};
 
 use crate::experiments::sweep::grid::Param;
+use crate::experiments::{CliError, OptionFields, RunError};
 use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::task::reality::{DisturbanceSettings, PlantError, SpecError};
-use crate::sim::{Settings, task::presets};
+use crate::sim::{Settings, SimError, task::presets};
+
+/// The options that write one field of the settings, by their clap id (`kappa`:
+/// `--kappa` on the command line, `kappa=` in Python) with the field's path: an error of
+/// that field names the option when the option gave its value ([`OptionNames`]), the
+/// field's path when a preset file or `--set` did.
+pub const OPTION_FIELDS: OptionFields = &[
+    ("kappa", "gains.stiffness"),
+    ("zeta1", "gains.damping_ratio"),
+    ("zeta0", "gains.joint_damping_scale"),
+    ("phi", "gains.learning_gain"),
+    ("dt", "task.dt"),
+    ("gravity", "gravity.acceleration"),
+    ("noise_x", "noise.x"),
+    ("noise_xdot", "noise.x_dot"),
+    ("forget", "learning.forgetting"),
+    ("q_filter", "learning.q_filter_hz"),
+];
+
+/// The option of `run` (and of Python's `run`) that writes `task.duration`.
+pub const DURATION_FIELD: OptionFields = &[("duration", "task.duration")];
+
+/// How the user wrote an option.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Spelling {
+    /// `--noise-x`.
+    CommandLine,
+    /// Python's keyword, `noise_x`.
+    Keyword,
+}
+
+/// The options of one command line that gave a field of the settings its value, as the
+/// user wrote them: what an error of that field names.
+#[derive(Debug, Clone, Default)]
+pub struct OptionNames(Vec<(String, &'static str)>);
+
+impl OptionNames {
+    /// The command's own `fields` (id, field; the first given of a field wins) and those
+    /// of [`OPTION_FIELDS`] given on the command line `m`.
+    pub fn of(m: &ArgMatches, fields: &[OptionFields], spelling: Spelling) -> Self {
+        let given = |id: &str| {
+            m.try_contains_id(id).unwrap_or(false)
+                && m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
+        };
+        OptionNames(
+            fields
+                .iter()
+                .copied()
+                .flatten()
+                .chain(OPTION_FIELDS)
+                .filter(|(id, _)| given(id))
+                .map(|(id, field)| {
+                    let name = match spelling {
+                        Spelling::CommandLine => format!("--{}", id.replace('_', "-")),
+                        Spelling::Keyword => id.to_string(),
+                    };
+                    (name, *field)
+                })
+                .collect(),
+        )
+    }
+
+    /// `e` naming the option when it is of a field an option gave (`` `--kappa`
+    /// (gains.stiffness) = -1: … ``); any other error as it is.
+    pub fn name(&self, e: SimError) -> SimError {
+        match e {
+            SimError::InvalidParameter {
+                field,
+                value,
+                reason,
+            } => match self.0.iter().find(|(_, f)| *f == field) {
+                Some((option, _)) => SimError::InvalidOption {
+                    option: option.clone(),
+                    field,
+                    value,
+                    reason,
+                },
+                None => SimError::InvalidParameter {
+                    field,
+                    value,
+                    reason,
+                },
+            },
+            e => e,
+        }
+    }
+
+    /// [`OptionNames::name`] on the simulation's error of a mode's run.
+    pub fn name_cli(&self, e: CliError) -> CliError {
+        match e {
+            CliError::Run(RunError::Sim(s)) => CliError::Run(RunError::Sim(self.name(s))),
+            e => e,
+        }
+    }
+
+    /// [`OptionNames::name`] on the simulation's error inside `e` (itself, under a
+    /// context, or a mode's run), in place.
+    pub fn name_in(&self, e: &mut anyhow::Error) {
+        let sim = if e.is::<SimError>() {
+            e.downcast_mut::<SimError>()
+        } else {
+            match e.downcast_mut::<CliError>() {
+                Some(CliError::Run(RunError::Sim(s))) => Some(s),
+                _ => None,
+            }
+        };
+        if let Some(s) = sim {
+            *s = self.name(s.clone());
+        }
+    }
+}
 
 /// Where the settings come from.
 #[derive(Debug, Args, Clone, Default)]

@@ -14,9 +14,16 @@ pub trait Steps<O>: Send {
     }
 
     /// The outcome as far as the run has come, for runs whose partial results mean
-    /// something (a map that fills cell by cell); `None` (the default): nothing to show
-    /// before the end. The runner sends it after each slice; a cancelled command-line run
-    /// keeps it.
+    /// something (the cells of a map, the curves of a comparison, the trials of a
+    /// handwriting run): a cancelled command-line run writes it, marked partial. `None`
+    /// (the default): nothing before the end.
+    fn so_far(&self) -> Option<O> {
+        None
+    }
+
+    /// The outcome so far for the runner to send after a slice, for a view that shows a
+    /// run filling in (a map cell by cell); runs whose outcome is large to copy give it
+    /// now and then only. `None` (the default): nothing to show this slice.
     fn partial(&self) -> Option<O> {
         None
     }

@@ -49,11 +49,22 @@ pub enum OutputError {
         count: usize,
         example: String,
     },
-    #[error("{option} and {other} both name {}: give each output a file of its own", .path.display())]
+    #[error("{option} and {other} both name {}: give each output a path of its own", .path.display())]
     SameFile {
         option: String,
         other: String,
         path: PathBuf,
+    },
+    #[error(
+        "{option} {} lies inside {other} {}, a file: give each output a path of its own",
+        .path.display(),
+        .other_path.display()
+    )]
+    InsideFile {
+        option: String,
+        path: PathBuf,
+        other: String,
+        other_path: PathBuf,
     },
     #[error("{option}: cannot write {}: {cause}", .path.display())]
     Write {
@@ -173,17 +184,36 @@ fn identity(path: &Path) -> PathBuf {
     }
 }
 
-/// Checks that no two of a command's outputs (option, path) are the same file, before any
-/// is written: `--json x --csv x` would leave only one of them.
-pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<(), OutputError> {
-    let ids: Vec<PathBuf> = outputs.iter().map(|(_, p)| identity(p)).collect();
-    for (i, a) in ids.iter().enumerate() {
-        if let Some(j) = ids[..i].iter().position(|b| b == a) {
-            return Err(OutputError::SameFile {
-                option: outputs[j].0.to_string(),
-                other: outputs[i].0.to_string(),
-                path: outputs[i].1.to_path_buf(),
-            });
+/// Checks, before any output is written, that no two of a command's outputs (option,
+/// path) name the same path and that none lies inside a file output: `--json x --csv x`
+/// would leave only one of them, `--json x.json --csv x.json/csv` fail after writing the
+/// JSON. `files` are file outputs, `dirs` directories of files (`--csv DIR`; a file may go
+/// into one).
+pub fn check_distinct(files: &[(&str, &Path)], dirs: &[(&str, &Path)]) -> Result<(), OutputError> {
+    let outputs: Vec<(&str, &Path, PathBuf, bool)> = files
+        .iter()
+        .map(|(o, p)| (*o, *p, identity(p), true))
+        .chain(dirs.iter().map(|(o, p)| (*o, *p, identity(p), false)))
+        .collect();
+    for (i, (option, path, id, _)) in outputs.iter().enumerate() {
+        for (other, _, other_id, _) in &outputs[..i] {
+            if id == other_id {
+                return Err(OutputError::SameFile {
+                    option: other.to_string(),
+                    other: option.to_string(),
+                    path: path.to_path_buf(),
+                });
+            }
+        }
+        for (other, other_path, other_id, other_is_file) in &outputs {
+            if *other_is_file && id != other_id && id.starts_with(other_id) {
+                return Err(OutputError::InsideFile {
+                    option: option.to_string(),
+                    path: path.to_path_buf(),
+                    other: other.to_string(),
+                    other_path: other_path.to_path_buf(),
+                });
+            }
         }
     }
     Ok(())
@@ -263,11 +293,37 @@ mod tests {
         let a = dir.path().join("a.json");
         let same = dir.path().join(".").join("a.json");
         let b = dir.path().join("b.csv");
-        assert!(check_distinct(&[("--json", &a), ("--csv", &b)]).is_ok());
-        let e = check_distinct(&[("--json", &a), ("--csv", &b), ("--png", &same)]).unwrap_err();
+        assert!(check_distinct(&[("--json", &a), ("--csv", &b)], &[]).is_ok());
+        let e =
+            check_distinct(&[("--json", &a), ("--csv", &b), ("--png", &same)], &[]).unwrap_err();
         assert!(matches!(e, OutputError::SameFile { .. }), "{e}");
         let text = e.to_string();
         assert!(text.contains("--json") && text.contains("--png"), "{text}");
+    }
+
+    #[test]
+    fn a_directory_output_is_neither_a_file_output_nor_inside_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let json = dir.path().join("r.json");
+        let csv = dir.path().join("csv");
+        // Apart, and a file inside the directory of files: fine.
+        assert!(check_distinct(&[("--json", &json)], &[("--csv", &csv)]).is_ok());
+        assert!(check_distinct(&[("--json", &csv.join("r.json"))], &[("--csv", &csv)]).is_ok());
+        // The same path, also written another way.
+        for same in [json.clone(), dir.path().join(".").join("r.json")] {
+            let e = check_distinct(&[("--json", &json)], &[("--csv", &same)]).unwrap_err();
+            let text = e.to_string();
+            assert!(matches!(e, OutputError::SameFile { .. }), "{text}");
+            assert!(text.contains("--json") && text.contains("--csv"), "{text}");
+        }
+        // The directory inside the file.
+        let e = check_distinct(&[("--json", &json)], &[("--csv", &json.join("csv"))]).unwrap_err();
+        let text = e.to_string();
+        assert!(matches!(e, OutputError::InsideFile { .. }), "{text}");
+        assert!(
+            text.starts_with("--csv ") && text.contains("inside --json"),
+            "{text}"
+        );
     }
 
     #[test]

@@ -12,6 +12,23 @@ pub enum SimError {
         value: f64,
         reason: &'static str,
     },
+    /// A parameter given by an option (`--kappa` on the command line, `kappa` in Python),
+    /// non-finite or outside its allowed range: named as the user wrote it, with its field.
+    #[error("`{option}` ({field}) = {value}: {reason}")]
+    InvalidOption {
+        option: String,
+        field: String,
+        value: f64,
+        reason: &'static str,
+    },
+    /// A run of a comparison stopped: which learner and seed (`who`), and what drove the
+    /// arm there (`note`: the disturbance, or nothing).
+    #[error("{who}: {error}{note}")]
+    Within {
+        who: String,
+        error: Box<SimError>,
+        note: String,
+    },
     /// A list parameter has the wrong number of entries.
     #[error("parameter `{field}` has {got} entries, expected {expected}")]
     WrongLength {

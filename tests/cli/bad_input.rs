@@ -123,7 +123,7 @@ const CASES: &[Case] = &[
     (
         &["run", "--q-filter", "1e6"],
         1,
-        &["learning.q_filter_hz", "Nyquist"],
+        &["`--q-filter` (learning.q_filter_hz) = 1000000", "Nyquist"],
     ),
     (
         &["sweep", "--x", "mass_error=-2:0.5:lin:3"],
@@ -143,7 +143,7 @@ const CASES: &[Case] = &[
     (
         &["handwriting", "--noise-force", "-1"],
         1,
-        &["noise.force", "negative"],
+        &["`--noise-force` (noise.force) = -1", "negative"],
     ),
     (
         &["run", "--text", "hi", "--fit", "0,0,0,0"],
@@ -172,6 +172,186 @@ const CASES: &[Case] = &[
         &["sweep", "--y", "dt=1e-9:1e-3:log:3"],
         1,
         &["--y", "dt = 0.000000001", "task.dt"],
+    ),
+    // An error of a field names the option the user typed, with the field; a field set
+    // by its path (`--set`, a preset file) is named by the path.
+    (
+        &["run", "--kappa", "-1"],
+        1,
+        &["`--kappa` (gains.stiffness) = -1: must be greater than zero"],
+    ),
+    (
+        &["run", "--zeta1", "-1"],
+        1,
+        &["`--zeta1` (gains.damping_ratio) = -1"],
+    ),
+    (
+        &["run", "--zeta0", "-1"],
+        1,
+        &["`--zeta0` (gains.joint_damping_scale) = -1"],
+    ),
+    (
+        &["run", "--phi", "nan"],
+        1,
+        &["`--phi` (gains.learning_gain) = NaN"],
+    ),
+    (&["run", "--dt", "-1"], 1, &["`--dt` (task.dt) = -1"]),
+    (
+        &["run", "--duration", "-1"],
+        1,
+        &["`--duration` (task.duration) = -1"],
+    ),
+    (
+        &["handwriting", "--kappa", "-1"],
+        1,
+        &["`--kappa` (gains.stiffness) = -1"],
+    ),
+    (
+        &["compare", "--zeta1", "-1"],
+        1,
+        &["`--zeta1` (gains.damping_ratio) = -1"],
+    ),
+    (
+        &["reach", "--kappa", "-1"],
+        1,
+        &["`--kappa` (reach.stiffness) = -1"],
+    ),
+    (
+        &["run", "--set", "gains.stiffness=-1"],
+        1,
+        &["invalid parameter `gains.stiffness` = -1"],
+    ),
+    // Two outputs on one path, or one inside the other, refused before any work.
+    (
+        &[
+            "run", "--trials", "1", "--json", "x.json", "--csv", "x.json",
+        ],
+        1,
+        &["--json and --csv both name x.json"],
+    ),
+    (
+        &[
+            "handwriting",
+            "--trials",
+            "1",
+            "--json",
+            "x.json",
+            "--csv",
+            "./x.json",
+        ],
+        1,
+        &["--json and --csv both name ./x.json"],
+    ),
+    (
+        &[
+            "run",
+            "--trials",
+            "1",
+            "--json",
+            "x.json",
+            "--csv",
+            "x.json/csv",
+        ],
+        1,
+        &["--csv x.json/csv lies inside --json x.json"],
+    ),
+    (
+        &[
+            "handwriting",
+            "--trials",
+            "1",
+            "--json",
+            "x.json",
+            "--csv",
+            "x.json/csv",
+        ],
+        1,
+        &["--csv x.json/csv lies inside --json x.json"],
+    ),
+    // A spec or a list that says nothing, or says it twice.
+    (
+        &["run", "--plant-error", ""],
+        2,
+        &["--plant-error", "empty: write `none`"],
+    ),
+    (
+        &["run", "--disturbance", ""],
+        2,
+        &["--disturbance", "empty: write `none`"],
+    ),
+    (
+        &["run", "--plant-error", "mass=20 %"],
+        2,
+        &["--plant-error", "`20 %` has a space inside the number"],
+    ),
+    (
+        &["run", "--plant-error", "mass=+1%,mass=+2%"],
+        2,
+        &["--plant-error", "`mass` is given twice"],
+    ),
+    (
+        &["run", "--disturbance", "const=1,0;const=2,0"],
+        2,
+        &["--disturbance", "`const` is given twice"],
+    ),
+    (
+        &["run", "--plant-error", "mass=+20%,"],
+        2,
+        &["--plant-error", "an empty item"],
+    ),
+    (
+        &["compare", "--learners", "ilc,"],
+        2,
+        &["--learners", "an empty learner name"],
+    ),
+    (
+        &["compare", "--learners", "ilc,,pi2"],
+        2,
+        &["--learners", "an empty learner name"],
+    ),
+    // What a field holds, not the name of a type.
+    (
+        &["run", "--set", "arm=1"],
+        1,
+        &["--set arm=1", "`arm` holds a table (", "lengths", "masses"],
+    ),
+    // A comparison stopped by its random force says which learner, which seed, and why.
+    (
+        &[
+            "compare",
+            "--disturbance",
+            "random=60",
+            "--budget",
+            "20",
+            "--seeds",
+            "2",
+            "--learners",
+            "ilc",
+        ],
+        1,
+        &[
+            "ilc: seed 1 of 2",
+            "singular",
+            "the disturbance drove it there",
+        ],
+    ),
+    // A gain map whose every cell would fail for what the settings are.
+    (
+        &[
+            "sweep",
+            "--preset",
+            "letter-a",
+            "--set",
+            "task.duration=0.5",
+            "--trials",
+            "1",
+            "--x",
+            "kappa=5:10:lin:2",
+            "--y",
+            "phi=5:10:lin:2",
+        ],
+        1,
+        &["too fast for T = 0.5 s", "task.duration"],
     ),
 ];
 
@@ -226,7 +406,14 @@ fn every_bad_input_names_its_option_in_one_short_line() {
         let line = stderr.lines().next().unwrap_or("");
         let missing: Vec<&&str> = words.iter().filter(|w| !line.contains(**w)).collect();
         let twice = line.starts_with("error: error:");
-        if out.status.code() != Some(*code) || !missing.is_empty() || line.len() > 300 || twice {
+        // A type's name is internal (`expected struct ArmParams`).
+        let internal = line.contains("struct ");
+        if out.status.code() != Some(*code)
+            || !missing.is_empty()
+            || line.chars().count() > 300
+            || twice
+            || internal
+        {
             failures.push(format!(
                 "{args:?}: exit {:?} (want {code}), first line {line:?}, missing {missing:?}",
                 out.status.code()

@@ -8,6 +8,7 @@ mod common;
 mod bad_input;
 mod commands;
 mod figure;
+mod interrupt;
 mod modes;
 mod no_adapter;
 mod output;

@@ -189,12 +189,7 @@ fn a_repeated_sigterm_mid_run_writes_the_finished_trials() {
     }
     // Twice at once, as `timeout` does (to the process and to its group): a repeated
     // SIGTERM still writes what finished.
-    let pid = child.id().to_string();
-    let killed = Command::new("kill")
-        .args(["-TERM", &pid, &pid])
-        .status()
-        .unwrap();
-    assert!(killed.success());
+    crate::common::sigterm_twice(child.id());
     let out = child.wait_with_output().unwrap();
     assert!(!out.status.success(), "an interrupted run exits non-zero");
     assert!(

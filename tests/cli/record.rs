@@ -13,7 +13,7 @@ fn bernstein(args: &[&str]) -> std::process::Output {
 }
 
 /// The frames of a GIF: (width, height, RGBA) of each, composed over the first.
-fn frames(bytes: &[u8]) -> (u16, u16, Vec<Vec<u8>>) {
+pub(crate) fn frames(bytes: &[u8]) -> (u16, u16, Vec<Vec<u8>>) {
     let mut opts = gif::DecodeOptions::new();
     opts.set_color_output(gif::ColorOutput::RGBA);
     let mut d = opts.read_info(bytes).unwrap();

@@ -1,6 +1,7 @@
 //! Standard output that fails: a reader that goes away (`bernstein run | head -1`) ends
 //! the printing quietly and the command still succeeds; a full disk (`/dev/full`) is one
-//! error line naming standard output and exit 1; never a panic.
+//! error line naming standard output, nothing else on standard error (no summary, no
+//! note before it), and exit 1; never a panic.
 
 use std::fs::File;
 use std::process::{Command, Stdio};
@@ -14,6 +15,16 @@ const PRINTING: &[&[&str]] = &[
     &["geodesic", "--json", "-"],
     &["contrast", "--json", "-"],
     &["handwriting", "--trials", "1", "--json", "-"],
+    &["handwriting", "--trials", "1"],
+    &[
+        "run",
+        "--preset",
+        "paper-alpha-gravity",
+        "--trials",
+        "1",
+        "--json",
+        "-",
+    ],
     &["variability", "--cases", "2", "--json", "-"],
     &[
         "sweep",
@@ -62,11 +73,12 @@ fn a_full_disk_is_one_error_line_naming_standard_output() {
         let o = bernstein(args, Stdio::from(full));
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
-        let line = stderr
-            .lines()
-            .find(|l| l.starts_with("error"))
-            .unwrap_or("");
-        assert!(line.contains("standard output"), "{args:?}: {stderr}");
+        let lines: Vec<&str> = stderr.lines().collect();
+        assert_eq!(lines.len(), 1, "{args:?}: {stderr}");
+        assert!(
+            lines[0].starts_with("error: cannot write to standard output"),
+            "{args:?}: {stderr}"
+        );
         assert_eq!(o.status.code(), Some(1), "{args:?}: {stderr}");
     }
 }

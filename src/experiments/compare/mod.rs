@@ -5,7 +5,9 @@
 //! JSON (`bernstein compare --json`): `{"learners": [{"key", "label", "settings", "seeds",
 //! "rollouts_to_1mm", "rollouts_to_0_1mm" (null: not within budget), "final_rms" [m],
 //! "floor" [m] (reward learners), "failed", "curve": [{"rollouts", "rms_median", "rms_q25",
-//! "rms_q75"} [m]]}], "budget", "floor" [m], "plant", "noise", "disturbance", "seconds"}`.
+//! "rms_q75"} [m]]}], "budget", "floor" [m], "plant", "noise", "disturbance", "seconds"}`;
+//! a run stopped before every learner finished (Ctrl-C) has `"partial": true` and the
+//! curves so far.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -177,6 +179,13 @@ impl Steps<CompareOutcome> for CompareSteps {
             return None;
         }
         self.partial_at.set(p);
+        self.so_far()
+    }
+
+    fn so_far(&self) -> Option<CompareOutcome> {
+        let Some(Ok(run)) = &self.run else {
+            return None;
+        };
         Some(outcome_of(run, self.clock.seconds(), self.compute))
     }
 }
@@ -190,18 +199,24 @@ pub enum ScheduleKind {
     Adapt,
 }
 
-/// Parses `ilc,pi2,pibb,model` (any of them, in any order).
+/// Parses `ilc,pi2,pibb,model` (any of them, in any order; an empty name is refused).
 fn parse_learners(s: &str) -> Result<LearnerList, String> {
     let mut out = Vec::new();
-    for k in s.split(',').map(str::trim).filter(|k| !k.is_empty()) {
+    if s.trim().is_empty() {
+        return Err("no learner given: expected some of ilc, pi2, pibb, model".into());
+    }
+    for k in s.split(',').map(str::trim) {
+        if k.is_empty() {
+            return Err(format!(
+                "`{s}`: an empty learner name (a comma too many); expected some of ilc, pi2, \
+                 pibb, model"
+            ));
+        }
         let l = Learner::parse(k)
             .ok_or_else(|| format!("`{k}` is not a learner: expected ilc, pi2, pibb or model"))?;
         if !out.contains(&l) {
             out.push(l);
         }
-    }
-    if out.is_empty() {
-        return Err("no learner given: expected some of ilc, pi2, pibb, model".into());
     }
     Ok(LearnerList(out))
 }
@@ -441,7 +456,7 @@ impl JobMode for Compare {
             })
             .collect();
         let s = base;
-        let json = json!({
+        let mut json = json!({
             "learners": learners,
             "budget": p.budget,
             "floor": r.floor.as_ref().map(|f| f.0),
@@ -455,6 +470,10 @@ impl JobMode for Compare {
             "seconds": o.seconds,
             "compute_seconds": o.compute_seconds,
         });
+        if o.partial {
+            // Stopped before every learner finished (Ctrl-C): the curves so far.
+            json["partial"] = json!(true);
+        }
         let mut summary = format!(
             "compare: budget {} rollouts, {} seeds, B = {}, K = {}, σ0 = {} N; {:.2} s\n",
             p.budget, p.seeds, p.basis, p.search.rollouts_per_update, p.search.sigma0, o.seconds
@@ -465,6 +484,7 @@ impl JobMode for Compare {
             .iter()
             .any(|l| l.learner == Learner::Ilc && l.seeds == 1)
             && p.seeds > 1
+            && !compare::world_is_random(base)
         {
             notes.push(
                 "ILC has nothing random in a world without noise or random force: it runs once"
@@ -589,5 +609,9 @@ mod tests {
         );
         assert!(parse_learners("ilc,ddpg").unwrap_err().contains("`ddpg`"));
         assert!(parse_learners(",").is_err());
+        assert!(parse_learners("").unwrap_err().contains("no learner"));
+        for bad in ["ilc,", "ilc,,pi2", ",ilc", "ilc, ,pi2"] {
+            assert!(parse_learners(bad).unwrap_err().contains("empty"), "{bad}");
+        }
     }
 }

@@ -171,6 +171,10 @@ impl JobMode for Contrast {
          torque, against the motion learnt without any index (q_d).";
     const ABOUT: &'static str =
         "Eqs. (9)-(10): pseudo-inverse IK + computed torque, against the learnt motion.";
+    const OPTION_FIELDS: &'static [super::OptionFields] = &[&[
+        ("centre_gain", "contrast.null_space.gain"),
+        ("bandwidth", "contrast.bandwidth"),
+    ]];
 
     fn default_params(&self, _base: &Settings) -> ContrastParams {
         ContrastParams::default()

@@ -168,6 +168,14 @@ impl JobMode for Geodesic {
          move the target.";
     const ABOUT: &'static str = "The geodesic from q(0) to N_P' = {q | x(q) = x_d}, eqs. (6), (18), (19): \
          the Riemannian distance, compared with the reaching motion.";
+    const OPTION_FIELDS: &'static [super::OptionFields] = &[
+        &[
+            ("steps", "geodesic.steps"),
+            ("tolerance", "geodesic.tolerance"),
+            ("max_iterations", "geodesic.max_iterations"),
+        ],
+        super::reach::REACH_FIELDS,
+    ];
 
     fn default_params(&self, base: &Settings) -> GeodesicParams {
         GeodesicParams {

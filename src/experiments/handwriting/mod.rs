@@ -13,7 +13,7 @@
 //! `trials` (per trial: `trial`, `rms_tangential_err`, `max_tangential_err` [m],
 //! `rms_force_err`, `max_force_err`, `min_force` [N], `lift_fraction` [–], `max_phi` [m],
 //! `rms_v_err`, `rms_sigma_err` [N], `rms_q_err` [rad]), `error` (a run stopped by the
-//! simulation keeps its trials so far; null otherwise).
+//! simulation, or interrupted, keeps its trials so far and says why; null otherwise).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -267,6 +267,14 @@ impl Steps<HandwritingOutcome> for TrialSteps {
         Some(Ok(HandwritingOutcome { run, error: None }))
     }
 
+    /// The trials so far, the run marked as interrupted at the next one.
+    fn so_far(&self) -> Option<HandwritingOutcome> {
+        self.run.as_ref().map(|run| HandwritingOutcome {
+            run: run.clone(),
+            error: Some(format!("interrupted at trial {}", run.trials.len() + 1)),
+        })
+    }
+
     fn progress(&self) -> f64 {
         self.run.as_ref().map_or(0.0, |r| {
             (1 + r.trials.len()) as f64 / (1 + self.trials).max(1) as f64
@@ -374,6 +382,11 @@ impl JobMode for Handwriting {
     /// settings' gravity is not "left out".
     const LEAVES_GRAVITY_OUT: bool = false;
     const OWN_SETTINGS: bool = true;
+    const OPTION_FIELDS: &'static [super::OptionFields] = &[&[
+        ("noise_force", "noise.force"),
+        ("force_gain", "gains.force_gain"),
+        ("pressing_force", "task.pressing_force"),
+    ]];
 
     fn default_params(&self, _base: &Settings) -> HandwritingParams {
         HandwritingParams::default()

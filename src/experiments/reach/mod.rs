@@ -62,6 +62,20 @@ pub fn reach(settings: &Settings, rs: &ReachSettings) -> Result<ReachOutcome, Si
     })
 }
 
+/// The options of the reaching movement with the field each writes (`--kappa` and `--zeta0`
+/// give κ and ζ0 when `--stiffness` and `--joint-damping-scale` do not): an error of the
+/// field names the option ([`JobMode::OPTION_FIELDS`]).
+pub const REACH_FIELDS: super::OptionFields = &[
+    ("stiffness", "reach.stiffness"),
+    ("kappa", "reach.stiffness"),
+    ("damping_ratio", "reach.damping_ratio"),
+    ("joint_damping_scale", "reach.joint_damping_scale"),
+    ("zeta0", "reach.joint_damping_scale"),
+    ("duration", "reach.duration"),
+    ("dt", "reach.dt"),
+    ("rise", "reach.stiffness_rise"),
+];
+
 /// Options of the reaching movement (shared by `reach` and `geodesic`).
 #[derive(Debug, Args, Clone, Default)]
 pub struct ReachCli {
@@ -193,6 +207,7 @@ impl JobMode for Reach {
          canvas to move the target.";
     const ABOUT: &'static str = "Reach a point by the virtual spring-damper, eqs. (13)-(15): speed and \
          acceleration profiles, straightness, the energy law.";
+    const OPTION_FIELDS: &'static [super::OptionFields] = &[REACH_FIELDS];
 
     fn default_params(&self, base: &Settings) -> ReachSettings {
         ReachSettings::from_settings(base)

@@ -135,10 +135,13 @@ impl SweepParams {
     /// The axes against the settings they change: the grid's four corners must be
     /// settings at all (T at most 3600 s, dt ≤ T and at most 2 000 000 steps, …), or every
     /// cell would fail; the first corner refused is named with its axis (a setting no axis
-    /// changes, refused in every cell alike, is named as it is). Cells that fail
-    /// inside a valid range (a diverging run) stay data.
+    /// changes, refused in every cell alike, is named as it is). A map whose four corners
+    /// are all refused for what the settings are (a curve too fast for T, outside the
+    /// workspace) is refused with the first corner's reason: every cell would fail. Cells
+    /// that fail inside a valid range (a diverging run) stay data.
     pub fn validate_on(&self, base: &Settings) -> Result<(), SimError> {
         let (x, y) = (&self.x, &self.y);
+        let mut refused = Vec::new();
         for (vx, vy) in [
             (x.min, y.min),
             (x.max, y.min),
@@ -146,11 +149,12 @@ impl SweepParams {
             (x.max, y.max),
         ] {
             let s = cell_settings(base, (x.param, vx), (y.param, vy));
+            let setup = crate::sim::Setup::<{ crate::sim::PAPER_DOF }>::new(&s);
             if let Err(SimError::InvalidParameter {
                 field,
                 value,
                 reason,
-            }) = crate::sim::Setup::<{ crate::sim::PAPER_DOF }>::new(&s)
+            }) = setup
             {
                 let (option, axis, v) = if field.starts_with(x.param.field()) {
                     ("--x", x, vx)
@@ -174,8 +178,15 @@ impl SweepParams {
                     ),
                 });
             }
+            if let Err(e) = setup {
+                refused.push(e);
+            }
         }
-        Ok(())
+        // Every corner refused: the first one's reason.
+        match (refused.len(), refused.into_iter().next()) {
+            (4, Some(first)) => Err(first),
+            _ => Ok(()),
+        }
     }
 
     /// The number of cells of the whole grid.
@@ -367,6 +378,10 @@ impl Steps<SweepOutcome> for SweepRun {
             return None;
         }
         self.partial_at.set(done);
+        self.so_far()
+    }
+
+    fn so_far(&self) -> Option<SweepOutcome> {
         Some(self.outcome.clone())
     }
 }

@@ -175,6 +175,11 @@ impl JobMode for Variability {
         "Section 8: perturbed initial postures, joint spread against endpoint spread.";
     /// Each case is a learning session with the learning settings, gravity included.
     const LEAVES_GRAVITY_OUT: bool = false;
+    const OPTION_FIELDS: &'static [super::OptionFields] = &[&[
+        ("cases", "variability.cases"),
+        ("spread", "variability.spread_deg"),
+        ("trials", "variability.trials"),
+    ]];
 
     fn default_params(&self, _base: &Settings) -> VariabilitySettings {
         VariabilitySettings::default()

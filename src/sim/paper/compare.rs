@@ -315,7 +315,7 @@ fn seeded(base: &Settings, s: usize) -> Settings {
 }
 
 /// The world draws something at random in each trial (noise, a random force).
-fn world_is_random(s: &Settings) -> bool {
+pub fn world_is_random(s: &Settings) -> bool {
     s.noise.x > 0.0 || s.noise.x_dot > 0.0 || s.disturbance.random > 0.0
 }
 
@@ -421,6 +421,35 @@ impl Track {
     }
 }
 
+/// `e` of `who` (a learner and its seed) in the world of `s`: with the disturbance that
+/// drove the arm there when one acts and the arm became singular or diverged.
+fn within(who: String, e: SimError, s: &Settings) -> SimError {
+    let d = &s.disturbance;
+    let driven = matches!(
+        e,
+        SimError::SingularJacobian { .. } | SimError::Diverged { .. }
+    );
+    let note = match (driven && !d.is_off(), d.random > 0.0) {
+        (false, _) => String::new(),
+        (true, false) => format!("; the disturbance drove it there ({d})"),
+        (true, true) => format!(
+            "; the disturbance drove it there ({d}: this seed's force, from disturbance.seed {})",
+            d.seed
+        ),
+    };
+    SimError::Within {
+        who,
+        error: Box::new(e),
+        note,
+    }
+}
+
+/// Why `track` (one of `seeds` of its learner) stopped.
+fn failure(track: &Track, seeds: usize, e: SimError) -> String {
+    let who = format!("seed {} of {seeds}", track.log.seed + 1);
+    within(who, e, &track.exp.settings).to_string()
+}
+
 /// The comparison, run a slice at a time.
 pub struct CompareRun {
     settings: CompareSettings,
@@ -453,7 +482,16 @@ impl CompareRun {
         };
         let floor = match (&basis, &ideal) {
             (Some(b), Some(id)) => {
-                let f = floor(&exp, &id.v, b)?;
+                let f = floor(&exp, &id.v, b).map_err(|e| {
+                    let rewarded: Vec<&str> = settings
+                        .learners
+                        .iter()
+                        .filter(|l| l.reward().is_some())
+                        .map(|l| l.key())
+                        .collect();
+                    let who = format!("{} (the floor of the basis), seed 1", rewarded.join(", "));
+                    within(who, e, base)
+                })?;
                 Some((f.rms, thin(&f.x)))
             }
             _ => None,
@@ -465,7 +503,10 @@ impl CompareRun {
         let mut session0 = Some(session0.with_record_limit(2));
         for &learner in &settings.learners {
             if learner == Learner::Model {
-                model = Some(model_result(&exp, ideal.as_deref())?);
+                model = Some(
+                    model_result(&exp, ideal.as_deref())
+                        .map_err(|e| within("model, seed 1".into(), e, base))?,
+                );
                 continue;
             }
             let seeds = if learner == Learner::Ilc && !random {
@@ -545,9 +586,10 @@ impl CompareRun {
         let Some(learner) = self.tracks.get(self.current).map(|(l, _)| *l) else {
             return;
         };
+        let seeds = self.tracks.iter().filter(|(l, _)| *l == learner).count();
         let advance = |track: &mut Track| {
             if let Err(e) = track.advance(budget) {
-                track.failed = Some(e.to_string());
+                track.failed = Some(failure(track, seeds, e));
                 track.done = true;
             }
         };

@@ -143,10 +143,39 @@ where
                 )
             })?;
         }
+        // What the field holds now: a table's keys, for a value given in its place.
+        let keys: Option<Vec<String>> = at
+            .get(*last)
+            .and_then(toml::Value::as_table)
+            .map(|t| t.keys().cloned().collect());
+        let is_table = value.is_table();
         at.insert(last.to_string(), value);
-        out = Some(read(&table, a)?);
+        out = Some(read(&table, a).map_err(|e| match e {
+            // serde's "expected struct ArmParams": say what the field holds instead.
+            SimError::Field { message, .. }
+                if !is_table && message.contains("expected struct ") =>
+            {
+                fail(a, holds_a_table(path, keys.as_deref()))
+            }
+            e => e,
+        })?);
     }
     out.map_or_else(|| read(&table, ""), Ok)
+}
+
+/// The message for a value given where a table belongs: `` `arm` holds a table (lengths,
+/// masses, …), not a value: set one of its fields, e.g. `--set arm.lengths=…` ``.
+fn holds_a_table(path: &str, keys: Option<&[String]>) -> String {
+    match keys {
+        Some([first, ..]) => format!(
+            "`{path}` holds a table ({}), not a value: set one of its fields, e.g. `--set \
+             {path}.{first}=…`",
+            keys.unwrap_or_default().join(", ")
+        ),
+        _ => format!(
+            "`{path}` holds a table, not a value: set one of its fields (`--set {path}.FIELD=…`)"
+        ),
+    }
 }
 
 /// Every field [`with_fields`] can set in `s`: [`field_paths`] with the fields of the
