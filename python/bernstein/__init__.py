@@ -10,11 +10,16 @@ task have the gain map's short names: ``kappa``, ``zeta1``, ``zeta0``, ``phi``,
 ``noise_xdot``, ``disturbance``, ``forget``, ``q_filter`` (and their seeds). Any other
 field of the preset goes by its name in the preset file when one field has it
 (``masses=[2.2, 1.1, 0.4, 0.03]`` is ``arm.masses``) or by its dotted path in ``set=``
-(``set={"task.curve.amplitude": [0.06, 0.09]}``): the command line's ``--set``. A wrong
-name or value raises ``ValueError`` naming it, as the command line does.
+(``set={"task.curve.amplitude": [0.06, 0.09]}``): the command line's ``--set``. A keyword
+given as ``None`` is left out: its default holds (``trials=None`` is ``trials=10``). A wrong
+name or value raises ``ValueError`` naming it as it was given (``kappa=-1`` says
+"`kappa` (gains.stiffness) = -1: …"), as the command line does; a ``progress`` that is not
+callable is a ``TypeError``.
 
 Calls release the GIL while they work, can be stopped with Ctrl-C (``KeyboardInterrupt``,
-whose ``partial`` attribute holds what finished: the trials, the gain map's cells) and report their progress in [0, 1] to ``progress=callable``. Results carry the command
+whose ``partial`` attribute holds what finished: the trials, the gain map's cells, the
+comparison's curves, the handwriting trials) and report their progress in [0, 1] to
+``progress=callable``. Results carry the command
 line's JSON (``.json``, the same schema as ``bernstein <command> --json``) and, where
 there are series, numpy arrays in SI units (see each result's ``units``).
 
@@ -52,6 +57,15 @@ __all__ = [
 ]
 
 Progress = Optional[Callable[[float], Any]]
+
+
+def _check_progress(progress: Progress) -> None:
+    """Refuses a ``progress`` that cannot be called, before any work."""
+    if progress is not None and not callable(progress):
+        raise TypeError(
+            f"progress: expected a callable taking the fraction done in [0, 1], or None; "
+            f"got {type(progress).__name__} {progress!r}"
+        )
 
 
 def _value(v: Any) -> str:
@@ -221,12 +235,15 @@ def run(
 ) -> Run:
     """Learns ``trials`` trials by eq. (41) (``bernstein run``).
 
-    ``preset``/``config``: the settings (default ``paper-alpha``); ``overrides``: the
-    command line's options (``kappa``, ``zeta1``, ``zeta0``, ``phi``, ``duration``, ``dt``,
-    ``gravity``, ``compensation``, ``plant_error``, ``noise_x``, …). ``series``: the trials
-    whose time series are kept, ``"all"``, ``"last"`` or ``"none"`` (metrics are kept for
-    every trial). Raises ``ValueError`` naming a wrong option or value.
+    ``preset``/``config``: the settings (default ``paper-alpha``); ``trials``: 1 ..= 10 000
+    (``None``: the default, 10); ``overrides``: the command line's options (``kappa``,
+    ``zeta1``, ``zeta0``, ``phi``, ``duration``, ``dt``, ``gravity``, ``compensation``,
+    ``plant_error``, ``noise_x``, …; ``None`` leaves one out). ``series``: the trials whose
+    time series are kept, ``"all"``, ``"last"`` or ``"none"`` (metrics are kept for every
+    trial). ``progress``: a callable given the fraction done. Raises ``ValueError`` naming
+    a wrong option or value, ``TypeError`` for a ``progress`` that cannot be called.
     """
+    _check_progress(progress)
     argv = _argv("run", {"preset": preset, "config": config, "trials": trials, **overrides})
     try:
         doc, arrays = _core.run(argv, series, progress)
@@ -321,6 +338,7 @@ class Compare(Result):
 
 
 def _experiment(cls: type, key: str, preset: Optional[str], config: Optional[str], progress: Progress, options: Dict[str, Any]) -> Any:
+    _check_progress(progress)
     argv = _argv(key, {"preset": preset, "config": config, **options})
     try:
         out = _core.experiment(key, argv, progress)

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use bernstein::experiments::learning::doc::run_json;
-use bernstein::experiments::settings_args::SettingsArgs;
+use bernstein::experiments::settings_args::{DURATION_FIELD, OptionNames, SettingsArgs, Spelling};
 use bernstein::experiments::{Cancel, CliError};
 use bernstein::registry;
 use bernstein::sim::paper::gravity_report;
@@ -184,13 +184,15 @@ fn run<'py>(
         }
     };
     let m = parse(RunOptions::augment_args(clap::Command::new("run")), &argv)?;
+    // An error of a field a keyword gave names the keyword (`kappa`).
+    let names = OptionNames::of(&m, &[DURATION_FIELD], Spelling::Keyword);
     let o = RunOptions::from_arg_matches(&m).map_err(value_error)?;
     let trials = check_trial_count(o.trials).map_err(value_error)?;
     let mut settings = o.settings.load().map_err(value_error)?;
     if let Some(t) = o.duration {
         settings.task.duration = t;
     }
-    let exp = Setup::<4>::new(&settings).map_err(value_error)?;
+    let exp = Setup::<4>::new(&settings).map_err(|e| value_error(names.name(e)))?;
     let ((session, records, stop), interrupted) =
         interruptible(py, progress, move |cancel, progress| {
             let mut session = Session4::from_setup(Arc::new(exp)).with_record_limit(2);
@@ -301,6 +303,7 @@ fn experiment<'py>(
         .cli_command()
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
     let m = parse(SettingsArgs::augment_args(command), &argv)?;
+    let names = OptionNames::of(&m, entry.mode.option_fields(), Spelling::Keyword);
     let base = if entry.mode.own_settings() {
         bernstein::sim::task::presets::paper()
     } else {
@@ -325,7 +328,7 @@ fn experiment<'py>(
                     .collect(),
             )),
             Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) => Err(None),
-            Err(e) => Err(Some(format!("{e:#}"))),
+            Err(e) => Err(Some(format!("{:#}", names.name_cli(e)))),
         }
     })?;
     let out = match run {

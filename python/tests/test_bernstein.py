@@ -156,8 +156,24 @@ def test_the_presets_fields_by_name_are_the_command_lines_set():
 def test_bad_keywords_and_values_raise_value_error_naming_them():
     with pytest.raises(ValueError, match="kapa"):
         bernstein.run(trials=1, kapa=10.0)
-    with pytest.raises(ValueError, match="stiffness"):
+    # A keyword is named as it was given, with the field it sets; a field by its path.
+    with pytest.raises(ValueError, match=r"^`kappa` \(gains.stiffness\) = -1: must be greater"):
         bernstein.run(trials=1, kappa=-1.0)
+    with pytest.raises(ValueError, match=r"`q_filter` \(learning.q_filter_hz\)"):
+        bernstein.run(trials=1, q_filter=1e6)
+    with pytest.raises(ValueError, match=r"`zeta1` \(gains.damping_ratio\)"):
+        bernstein.compare(zeta1=-1.0)
+    with pytest.raises(ValueError, match=r"`noise_force` \(noise.force\)"):
+        bernstein.handwriting(trials=1, noise_force=-1.0)
+    with pytest.raises(ValueError, match=r"invalid parameter `gains.stiffness` = -1"):
+        bernstein.run(trials=1, set={"gains.stiffness": -1.0})
+    # Specs and lists: an empty one is not "none".
+    with pytest.raises(ValueError, match="empty"):
+        bernstein.run(trials=1, plant_error="")
+    with pytest.raises(ValueError, match="empty"):
+        bernstein.run(trials=1, disturbance="")
+    with pytest.raises(ValueError, match="empty learner"):
+        bernstein.compare(learners="ilc,")
     with pytest.raises(ValueError, match="trials"):
         bernstein.run(trials=0)
     with pytest.raises(ValueError, match="budget"):
@@ -166,6 +182,19 @@ def test_bad_keywords_and_values_raise_value_error_naming_them():
         bernstein.reach(preset="no-such-preset")
     with pytest.raises(ValueError, match="noise"):
         bernstein.run(trials=1, noise_x=float("nan"))
+
+
+def test_a_progress_that_cannot_be_called_is_a_type_error_before_any_work():
+    for call in (
+        lambda: bernstein.run(trials=1, progress=3),
+        lambda: bernstein.sweep(progress="yes"),
+    ):
+        with pytest.raises(TypeError, match="progress"):
+            call()
+
+
+def test_none_leaves_a_keyword_out():
+    assert len(bernstein.run(trials=None, series="none").rms_pos_err) == 10
 
 
 def test_progress_reaches_one():
