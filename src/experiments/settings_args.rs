@@ -294,3 +294,56 @@ impl SettingsArgs {
         Ok(s)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::Setup;
+    use clap::FromArgMatches;
+
+    /// The error of setting up the settings of `argv` (the common options), named by
+    /// [`OptionNames`] as `spelling` writes them.
+    fn named(argv: &[&str], spelling: Spelling) -> String {
+        let m = SettingsArgs::augment_args(clap::Command::new("t"))
+            .try_get_matches_from(std::iter::once("t").chain(argv.iter().copied()))
+            .unwrap();
+        let s = SettingsArgs::from_arg_matches(&m).unwrap().load().unwrap();
+        let e = Setup::<4>::new(&s).unwrap_err();
+        OptionNames::of(&m, &[], spelling).name(e).to_string()
+    }
+
+    #[test]
+    fn an_error_names_the_option_that_gave_the_field_and_a_set_field_by_its_path() {
+        assert_eq!(
+            named(&["--kappa=-1"], Spelling::CommandLine),
+            "`--kappa` (gains.stiffness) = -1: must be greater than zero"
+        );
+        assert_eq!(
+            named(&["--noise-xdot=-1"], Spelling::Keyword),
+            "`noise_xdot` (noise.x_dot) = -1: a standard deviation must not be negative"
+        );
+        // The option wins over --set; without it the field's path is named.
+        assert!(
+            named(
+                &["--set", "gains.stiffness=-1", "--zeta1=-2"],
+                Spelling::CommandLine
+            )
+            .starts_with("invalid parameter `gains.stiffness` = -1")
+        );
+        assert!(
+            named(
+                &["--set", "gains.stiffness=3", "--kappa=-2"],
+                Spelling::CommandLine
+            )
+            .starts_with("`--kappa` (gains.stiffness) = -2")
+        );
+        // Every entry of the table is a field an option of the settings writes.
+        let ids: Vec<String> = SettingsArgs::augment_args(clap::Command::new("t"))
+            .get_arguments()
+            .map(|a| a.get_id().to_string())
+            .collect();
+        for (id, _) in OPTION_FIELDS {
+            assert!(ids.iter().any(|i| i == id), "{id}");
+        }
+    }
+}

@@ -268,6 +268,40 @@ const CASES: &[Case] = &[
         1,
         &["--csv x.json/csv lies inside --json x.json"],
     ),
+    // Every other command with two outputs: the files' extensions differ, so one path is
+    // a special file (standard output, here a pipe) named twice.
+    (
+        &[
+            "sweep",
+            "--x",
+            "kappa=5:10:lin:2",
+            "--y",
+            "phi=5:10:lin:2",
+            "--csv",
+            "/dev/stdout",
+            "--png",
+            "/dev/stdout",
+        ],
+        1,
+        &["--csv and --png both name /dev/stdout"],
+    ),
+    (
+        &["compare", "--json", "/dev/stdout", "--svg", "/dev/stdout"],
+        1,
+        &["--json and --svg both name /dev/stdout"],
+    ),
+    (
+        &[
+            "sweep-merge",
+            "a.json",
+            "--json",
+            "/dev/stdout",
+            "--csv",
+            "/dev/stdout",
+        ],
+        1,
+        &["--json and --csv both name /dev/stdout"],
+    ),
     // A spec or a list that says nothing, or says it twice.
     (
         &["run", "--plant-error", ""],
