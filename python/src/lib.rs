@@ -16,11 +16,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use bernstein::experiments::learning::run::{learn, setup_within_memory};
-use bernstein::experiments::settings_args::SettingsArgs;
+use bernstein::experiments::settings_args::{DURATION_FIELD, OptionNames, SettingsArgs, Spelling};
 use bernstein::experiments::{Cancel, CliError};
 use bernstein::registry;
-use bernstein::sim::TrialRecord;
 use bernstein::sim::paper::ilc::check_trial_count;
+use bernstein::sim::{SimError, TrialRecord};
 
 /// The allocator of the command line, so that the numbers are its.
 #[global_allocator]
@@ -184,13 +184,19 @@ fn run<'py>(
         }
     };
     let m = parse(RunOptions::augment_args(clap::Command::new("run")), &argv)?;
+    // An error of a field a keyword gave names the keyword (`kappa`).
+    let names = OptionNames::of(&m, &[DURATION_FIELD], Spelling::Keyword);
     let o = RunOptions::from_arg_matches(&m).map_err(value_error)?;
     let trials = check_trial_count(o.trials).map_err(value_error)?;
     let mut settings = o.settings.load().map_err(value_error)?;
     if let Some(t) = o.duration {
         settings.task.duration = t;
     }
-    let exp = setup_within_memory(&settings, (0, 0)).map_err(value_error)?;
+    let exp =
+        setup_within_memory(&settings, (0, 0)).map_err(|e| match e.downcast::<SimError>() {
+            Ok(e) => value_error(names.name(e)),
+            Err(e) => value_error(e),
+        })?;
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut kept = Vec::new();
         let run = learn::<Infallible>(exp, trials, cancel, |_, rec| {
@@ -298,6 +304,7 @@ fn experiment<'py>(
         .cli_command()
         .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
     let m = parse(SettingsArgs::augment_args(command), &argv)?;
+    let names = OptionNames::of(&m, mode.option_fields(), Spelling::Keyword);
     let base = SettingsArgs::from_arg_matches(&m)
         .map_err(value_error)?
         .base_for(mode.own_settings())
@@ -319,7 +326,7 @@ fn experiment<'py>(
                     .collect(),
             }),
             Err(CliError::Run(bernstein::experiments::RunError::Cancelled)) => Err(None),
-            Err(e) => Err(Some(format!("{e:#}"))),
+            Err(e) => Err(Some(format!("{:#}", names.name_cli(e)))),
         }
     })?;
     let out = match run {

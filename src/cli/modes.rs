@@ -43,7 +43,7 @@ pub fn subcommands() -> Vec<clap::Command> {
 pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
     let json = m.get_one::<String>("json").cloned();
     // The output paths are checked before the work: `--json` and the files and folders
-    // the mode's options name, no two of them the same file.
+    // the mode's options name, no two of them the same path, none inside a file.
     let json_file = json.as_deref().filter(|d| *d != "-").map(Path::new);
     let mut files: Vec<(&str, &Path)> = Vec::new();
     if let Some(dest) = json_file {
@@ -51,19 +51,23 @@ pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
         files.push(("--json", dest));
     }
     let outputs = mode.cli_outputs(m)?;
-    let mut csv_dir = None;
+    let mut dirs: Vec<(&str, &Path)> = Vec::new();
     for o in &outputs {
         match &o.kind {
             CliOutputKind::File { extensions } => {
                 output::check_file(o.option, &o.path, extensions)?;
                 files.push((o.option, &o.path));
             }
-            CliOutputKind::CsvDir { force, is_ours } => {
-                csv_dir = Some(output::CsvDir::check(o.option, &o.path, *force, *is_ours)?);
-            }
+            CliOutputKind::CsvDir { .. } => dirs.push((o.option, &o.path)),
         }
     }
-    output::check_distinct(&files)?;
+    output::check_distinct(&files, &dirs)?;
+    let mut csv_dir = None;
+    for o in &outputs {
+        if let CliOutputKind::CsvDir { force, is_ours } = &o.kind {
+            csv_dir = Some(output::CsvDir::check(o.option, &o.path, *force, *is_ours)?);
+        }
+    }
     let base = SettingsArgs::from_arg_matches(m)?.base_for(mode.own_settings())?;
     // Ctrl-C or SIGTERM stops the run between slices; a mode with partial results (the
     // gain map) still writes what had finished.
@@ -84,22 +88,23 @@ pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
         r => r?,
     };
     let report = &run.report;
-    for n in &report.notes {
-        eprintln!("note: {n}");
-    }
+    // Standard output first, the notes (and the summary when the JSON takes standard
+    // output) on standard error after it: a failed write is then the one line said.
     let to_stdout = json.as_deref() == Some("-");
     if to_stdout {
-        eprint!("{}", report.summary);
+        stdout::println(&serde_json::to_string_pretty(&report.json)?)?;
     } else {
         stdout::print(&report.summary)?;
     }
-    if let Some(dest) = json {
+    for n in &report.notes {
+        eprintln!("note: {n}");
+    }
+    if to_stdout {
+        eprint!("{}", report.summary);
+    }
+    if let Some(dest) = json.filter(|_| !to_stdout) {
         let text = serde_json::to_string_pretty(&report.json)?;
-        if to_stdout {
-            stdout::println(&text)?;
-        } else {
-            output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
-        }
+        output::write_text("--json", Path::new(&dest), &(text + "\n"))?;
     }
     if let Some(c) = &csv_dir {
         c.create()?;

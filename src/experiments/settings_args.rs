@@ -8,12 +8,123 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use clap::Args;
+use clap::{ArgMatches, Args};
 
 use crate::experiments::sweep::grid::Param;
+use crate::experiments::{CliError, OptionFields, RunError};
 use crate::sim::mechanics::gravity::Compensation;
-use crate::sim::task::reality::PlantError;
-use crate::sim::{Settings, task::presets};
+use crate::sim::task::reality::{DisturbanceSettings, PlantError, SpecError};
+use crate::sim::{Settings, SimError, task::presets};
+
+/// The options that write one field of the settings, by their clap id (`kappa`:
+/// `--kappa` on the command line, `kappa=` in Python) with the field's path: an error of
+/// that field names the option when the option gave its value ([`OptionNames`]), the
+/// field's path when a preset file or `--set` did.
+pub const OPTION_FIELDS: OptionFields = &[
+    ("kappa", "gains.stiffness"),
+    ("zeta1", "gains.damping_ratio"),
+    ("zeta0", "gains.joint_damping_scale"),
+    ("phi", "gains.learning_gain"),
+    ("dt", "task.dt"),
+    ("gravity", "gravity.acceleration"),
+    ("noise_x", "noise.x"),
+    ("noise_xdot", "noise.x_dot"),
+    ("forget", "learning.forgetting"),
+    ("q_filter", "learning.q_filter_hz"),
+];
+
+/// The option of `run` (and of Python's `run`) that writes `task.duration`.
+pub const DURATION_FIELD: OptionFields = &[("duration", "task.duration")];
+
+/// How the user wrote an option.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Spelling {
+    /// `--noise-x`.
+    CommandLine,
+    /// Python's keyword, `noise_x`.
+    Keyword,
+}
+
+/// The options of one command line that gave a field of the settings its value, as the
+/// user wrote them: what an error of that field names.
+#[derive(Debug, Clone, Default)]
+pub struct OptionNames(Vec<(String, &'static str)>);
+
+impl OptionNames {
+    /// The command's own `fields` (id, field; the first given of a field wins) and those
+    /// of [`OPTION_FIELDS`] given on the command line `m`.
+    pub fn of(m: &ArgMatches, fields: &[OptionFields], spelling: Spelling) -> Self {
+        let given = |id: &str| {
+            m.try_contains_id(id).unwrap_or(false)
+                && m.value_source(id) == Some(clap::parser::ValueSource::CommandLine)
+        };
+        OptionNames(
+            fields
+                .iter()
+                .copied()
+                .flatten()
+                .chain(OPTION_FIELDS)
+                .filter(|(id, _)| given(id))
+                .map(|(id, field)| {
+                    let name = match spelling {
+                        Spelling::CommandLine => format!("--{}", id.replace('_', "-")),
+                        Spelling::Keyword => id.to_string(),
+                    };
+                    (name, *field)
+                })
+                .collect(),
+        )
+    }
+
+    /// `e` naming the option when it is of a field an option gave (`` `--kappa`
+    /// (gains.stiffness) = -1: … ``); any other error as it is.
+    pub fn name(&self, e: SimError) -> SimError {
+        match e {
+            SimError::InvalidParameter {
+                field,
+                value,
+                reason,
+            } => match self.0.iter().find(|(_, f)| *f == field) {
+                Some((option, _)) => SimError::InvalidOption {
+                    option: option.clone(),
+                    field,
+                    value,
+                    reason,
+                },
+                None => SimError::InvalidParameter {
+                    field,
+                    value,
+                    reason,
+                },
+            },
+            e => e,
+        }
+    }
+
+    /// [`OptionNames::name`] on the simulation's error of a mode's run.
+    pub fn name_cli(&self, e: CliError) -> CliError {
+        match e {
+            CliError::Run(RunError::Sim(s)) => CliError::Run(RunError::Sim(self.name(s))),
+            e => e,
+        }
+    }
+
+    /// [`OptionNames::name`] on the simulation's error inside `e` (itself, under a
+    /// context, or a mode's run), in place.
+    pub fn name_in(&self, e: &mut anyhow::Error) {
+        let sim = if e.is::<SimError>() {
+            e.downcast_mut::<SimError>()
+        } else {
+            match e.downcast_mut::<CliError>() {
+                Some(CliError::Run(RunError::Sim(s))) => Some(s),
+                _ => None,
+            }
+        };
+        if let Some(s) = sim {
+            *s = self.name(s.clone());
+        }
+    }
+}
 
 /// Where the settings come from.
 #[derive(Debug, Args, Clone, Default)]
@@ -64,7 +175,7 @@ pub struct RealityArgs {
     /// How the true arm differs from the model, e.g. `mass=+20%,com=-5%,length=+1%`,
     /// `mass=[+20%,0,0,-10%]` or `random=0.2` (kinds: mass, com, inertia, damping,
     /// length; `none`: exact).
-    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = parse_plant_error)]
+    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = spec::<PlantError>)]
     pub plant_error: Option<PlantError>,
     /// The seed of `random=` in --plant-error.
     #[arg(long, help_heading = WORLD, value_name = "N")]
@@ -81,8 +192,8 @@ pub struct RealityArgs {
     /// A force on the endpoint: `const=FX,FY` [N], `curl=B` [N·s/m] (F = B (ẏ, −ẋ)),
     /// `random=SIGMA` [N] (a new constant force each trial), several joined by `;`, or
     /// `none`.
-    #[arg(long, help_heading = WORLD, value_name = "SPEC")]
-    pub disturbance: Option<String>,
+    #[arg(long, help_heading = WORLD, value_name = "SPEC", value_parser = spec::<DisturbanceSettings>)]
+    pub disturbance: Option<DisturbanceSettings>,
     /// The seed of `random=` in --disturbance.
     #[arg(long, help_heading = WORLD, value_name = "N")]
     pub disturbance_seed: Option<u64>,
@@ -94,13 +205,14 @@ pub struct RealityArgs {
     pub q_filter: Option<f64>,
 }
 
-fn parse_plant_error(s: &str) -> Result<PlantError, String> {
+/// A spec of the world (the grammar of `sim::task::reality::spec`).
+fn spec<T: std::str::FromStr<Err = SpecError>>(s: &str) -> Result<T, SpecError> {
     s.parse()
 }
 
 impl RealityArgs {
     /// Writes the options given into `s`.
-    pub fn apply(&self, s: &mut Settings) -> Result<()> {
+    pub fn apply(&self, s: &mut Settings) {
         if let Some(e) = &self.plant_error {
             s.plant.error = e.clone();
         }
@@ -120,9 +232,7 @@ impl RealityArgs {
             s.disturbance.seed = n;
         }
         if let Some(d) = &self.disturbance {
-            s.disturbance
-                .parse_spec(d)
-                .map_err(|e| anyhow::anyhow!("invalid value '{d}' for '--disturbance': {e}"))?;
+            s.disturbance = s.disturbance.with_forces_of(d);
         }
         if let Some(g) = self.forget {
             s.learning.forgetting = g;
@@ -130,7 +240,6 @@ impl RealityArgs {
         if let Some(hz) = self.q_filter {
             s.learning.q_filter_hz = Some(hz);
         }
-        Ok(())
     }
 }
 
@@ -181,7 +290,7 @@ impl SettingsArgs {
         if let Some(c) = self.compensation {
             s.gravity.compensation = c.into();
         }
-        self.reality.apply(&mut s)?;
+        self.reality.apply(&mut s);
         Ok(s)
     }
 
@@ -213,5 +322,58 @@ impl SettingsArgs {
             ..SettingsArgs::default()
         };
         Ok(presets::settings_field_paths(&only_source.load()?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::Setup;
+    use clap::FromArgMatches;
+
+    /// The error of setting up the settings of `argv` (the common options), named by
+    /// [`OptionNames`] as `spelling` writes them.
+    fn named(argv: &[&str], spelling: Spelling) -> String {
+        let m = SettingsArgs::augment_args(clap::Command::new("t"))
+            .try_get_matches_from(std::iter::once("t").chain(argv.iter().copied()))
+            .unwrap();
+        let s = SettingsArgs::from_arg_matches(&m).unwrap().load().unwrap();
+        let e = Setup::<4>::new(&s).unwrap_err();
+        OptionNames::of(&m, &[], spelling).name(e).to_string()
+    }
+
+    #[test]
+    fn an_error_names_the_option_that_gave_the_field_and_a_set_field_by_its_path() {
+        assert_eq!(
+            named(&["--kappa=-1"], Spelling::CommandLine),
+            "`--kappa` (gains.stiffness) = -1: must be greater than zero"
+        );
+        assert_eq!(
+            named(&["--noise-xdot=-1"], Spelling::Keyword),
+            "`noise_xdot` (noise.x_dot) = -1: a standard deviation must not be negative"
+        );
+        // The option wins over --set; without it the field's path is named.
+        assert!(
+            named(
+                &["--set", "gains.stiffness=-1", "--zeta1=-2"],
+                Spelling::CommandLine
+            )
+            .starts_with("invalid parameter `gains.stiffness` = -1")
+        );
+        assert!(
+            named(
+                &["--set", "gains.stiffness=3", "--kappa=-2"],
+                Spelling::CommandLine
+            )
+            .starts_with("`--kappa` (gains.stiffness) = -2")
+        );
+        // Every entry of the table is a field an option of the settings writes.
+        let ids: Vec<String> = SettingsArgs::augment_args(clap::Command::new("t"))
+            .get_arguments()
+            .map(|a| a.get_id().to_string())
+            .collect();
+        for (id, _) in OPTION_FIELDS {
+            assert!(ids.iter().any(|i| i == id), "{id}");
+        }
     }
 }

@@ -230,13 +230,13 @@ fn every_plot_has_ticks_with_units_and_a_legend_that_hides_no_data() {
         .params = compare;
     crate::snapshot::small_gain_map(&mut h);
     let mut modes = 0;
-    for entry in registry::modes().filter(|e| e.mode.key() != registry::default_key()) {
-        h.get_by_label(entry.mode.label()).click();
+    for entry in registry::modes().filter(|e| e.key() != registry::default_key()) {
+        h.get_by_label(entry.label()).click();
         settle_mode(&mut h, 600);
         h.run_steps(3);
-        let (p, n) = problems(&h.ctx, h.output(), entry.mode.key());
+        let (p, n) = problems(&h.ctx, h.output(), entry.key());
         if n == 0 {
-            found.push(format!("{}: no plots", entry.mode.key()));
+            found.push(format!("{}: no plots", entry.key()));
         }
         found.extend(p);
         modes += 1;

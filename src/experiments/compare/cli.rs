@@ -39,15 +39,21 @@ pub enum ScheduleKind {
 /// Parses `ilc,pi2,pibb,model` (any of them, in any order).
 pub(super) fn parse_learners(s: &str) -> Result<LearnerList, String> {
     let mut out = Vec::new();
-    for k in s.split(',').map(str::trim).filter(|k| !k.is_empty()) {
+    if s.trim().is_empty() {
+        return Err("no learner given: expected some of ilc, pi2, pibb, model".into());
+    }
+    for k in s.split(',').map(str::trim) {
+        if k.is_empty() {
+            return Err(format!(
+                "`{s}`: an empty learner name (a comma too many); expected some of ilc, pi2, \
+                 pibb, model"
+            ));
+        }
         let l = Learner::parse(k)
             .ok_or_else(|| format!("`{k}` is not a learner: expected ilc, pi2, pibb or model"))?;
         if !out.contains(&l) {
             out.push(l);
         }
-    }
-    if out.is_empty() {
-        return Err("no learner given: expected some of ilc, pi2, pibb, model".into());
     }
     Ok(LearnerList(out))
 }
@@ -194,5 +200,9 @@ mod tests {
         );
         assert!(parse_learners("ilc,ddpg").unwrap_err().contains("`ddpg`"));
         assert!(parse_learners(",").is_err());
+        assert!(parse_learners("").unwrap_err().contains("no learner"));
+        for bad in ["ilc,", "ilc,,pi2", ",ilc", "ilc, ,pi2"] {
+            assert!(parse_learners(bad).unwrap_err().contains("empty"), "{bad}");
+        }
     }
 }

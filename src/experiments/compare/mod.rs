@@ -5,7 +5,9 @@
 //! JSON (`bernstein compare --json`): `{"learners": [{"key", "label", "settings", "seeds",
 //! "rollouts_to_1mm", "rollouts_to_0_1mm" (null: not within budget), "final_rms" [m],
 //! "floor" [m] (reward learners), "failed", "curve": [{"rollouts", "rms_median", "rms_q25",
-//! "rms_q75"} [m]]}], "budget", "floor" [m], "plant", "noise", "disturbance", "seconds"}`.
+//! "rms_q75"} [m]]}], "budget", "floor" [m], "plant", "noise", "disturbance", "seconds"}`;
+//! a run stopped before every learner finished (Ctrl-C) has `"partial": true` and the
+//! curves so far.
 //!
 //! | file | what |
 //! |---|---|

@@ -129,7 +129,7 @@ fn json(p: &CompareSettings, o: &CompareOutcome) -> serde_json::Value {
             })
         })
         .collect();
-    json!({
+    let mut json = json!({
         "learners": learners,
         "budget": p.budget,
         "floor": r.floor.as_ref().map(|f| f.0),
@@ -142,7 +142,12 @@ fn json(p: &CompareSettings, o: &CompareOutcome) -> serde_json::Value {
         "disturbance": base.disturbance,
         "seconds": o.seconds,
         "compute_seconds": o.compute_seconds,
-    })
+    });
+    if o.partial {
+        // Stopped before every learner finished (Ctrl-C): the curves so far.
+        json["partial"] = json!(true);
+    }
+    json
 }
 
 /// The summary, the JSON and the notes of an outcome of `p`.
@@ -158,6 +163,7 @@ pub fn report(p: &CompareSettings, o: &CompareOutcome) -> Report {
         .iter()
         .any(|l| l.learner == Learner::Ilc && l.seeds == 1)
         && p.seeds > 1
+        && !crate::sim::paper::compare::world_is_random(&o.base)
     {
         notes.push(
             "ILC has nothing random in a world without noise or random force: it runs once".into(),

@@ -90,6 +90,10 @@ impl Stages for Tracks {
             return None;
         }
         self.partial_at.set(p);
+        self.so_far()
+    }
+
+    fn so_far(&self) -> Option<CompareOutcome> {
         Some(self.outcome())
     }
 
