@@ -12,7 +12,7 @@
 # parallel code generation), the same numbers in a fraction of the build time.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-CACHE="${BERNSTEIN_TOOLS:-${XDG_CACHE_HOME:-$HOME/.cache}/bernstein}"
+CACHE="${BERNSTEIN_TOOLS:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/bernstein}"
 VENV="$CACHE/python-venv"
 if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
