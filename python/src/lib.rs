@@ -19,8 +19,8 @@ use bernstein::experiments::learning::run::{learn, setup_within_memory};
 use bernstein::experiments::settings_args::{DURATION_FIELD, OptionNames, SettingsArgs, Spelling};
 use bernstein::experiments::{Cancel, CliError};
 use bernstein::registry;
+use bernstein::sim::TrialRecord;
 use bernstein::sim::paper::ilc::check_trial_count;
-use bernstein::sim::{SimError, TrialRecord};
 
 /// The allocator of the command line, so that the numbers are its.
 #[global_allocator]
@@ -192,11 +192,10 @@ fn run<'py>(
     if let Some(t) = o.duration {
         settings.task.duration = t;
     }
-    let exp =
-        setup_within_memory(&settings, (0, 0)).map_err(|e| match e.downcast::<SimError>() {
-            Ok(e) => value_error(names.name(e)),
-            Err(e) => value_error(e),
-        })?;
+    let exp = setup_within_memory(&settings, (0, 0)).map_err(|mut e| {
+        names.name_in(&mut e);
+        value_error(e)
+    })?;
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut kept = Vec::new();
         let run = learn::<Infallible>(exp, trials, cancel, |_, rec| {
@@ -313,7 +312,10 @@ fn experiment<'py>(
     // or why there is none (`None`: cancelled).
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
         let mut p = |f: f64| progress(f);
-        match mode.run_cli(&base, &m, &mut p, cancel) {
+        match mode
+            .parse_cli(&m)
+            .and_then(|c| c.run(&base, &mut p, cancel))
+        {
             Ok(run) => Ok::<ExperimentOut, Option<String>>(ExperimentOut {
                 doc: run.report.json.to_string(),
                 summary: run.report.summary,

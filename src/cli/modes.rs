@@ -50,7 +50,8 @@ pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
         output::check_file("--json", dest, &["json"])?;
         files.push(("--json", dest));
     }
-    let outputs = mode.cli_outputs(m)?;
+    let parsed = mode.parse_cli(m)?;
+    let outputs = parsed.outputs();
     let mut dirs: Vec<(&str, &Path)> = Vec::new();
     for o in &outputs {
         match &o.kind {
@@ -74,9 +75,8 @@ pub fn run(mode: &'static dyn DynMode, m: &ArgMatches) -> Result<()> {
     let cancel = Cancel::from_flag(super::run::interrupt_flag());
     let bar = super::run::progress_bar(1000, "{prefix} {bar:30} {percent:>3} %  eta {eta}");
     bar.set_prefix(mode.key());
-    let run = mode.run_cli(
+    let run = parsed.run(
         &base,
-        m,
         &mut |f| bar.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64),
         &cancel,
     );

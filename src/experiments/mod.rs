@@ -172,7 +172,7 @@ pub trait JobMode: Send + Sync + 'static {
     type Params: Clone + PartialEq + Debug + Send + Sync + 'static;
     type Outcome: Send + Sync + 'static;
     /// The command-line options of the mode (clap).
-    type Cli: clap::Args + clap::FromArgMatches;
+    type Cli: clap::Args + clap::FromArgMatches + 'static;
 
     /// The name in links (`mode=reach`), in `app --mode` and of the CLI command.
     const KEY: &'static str;
@@ -308,13 +308,17 @@ pub enum CliOutputKind {
 }
 
 impl CliOutput {
-    /// `option` names the file `path`, of one of `extensions`.
-    pub fn file(option: &'static str, path: &Path, extensions: &'static [&'static str]) -> Self {
-        CliOutput {
+    /// `option` names the file `path`, of one of `extensions`, when it was given.
+    pub fn file(
+        option: &'static str,
+        path: Option<&Path>,
+        extensions: &'static [&'static str],
+    ) -> Option<Self> {
+        path.map(|p| CliOutput {
             option,
-            path: path.to_path_buf(),
+            path: p.to_path_buf(),
             kind: CliOutputKind::File { extensions },
-        }
+        })
     }
 }
 
@@ -407,19 +411,10 @@ pub trait DynMode: Send + Sync + 'static {
     /// Its CLI command, or `None` when the mode has a command of its own (learning:
     /// `run`).
     fn cli_command(&self) -> Option<clap::Command>;
-    /// The files and folders the command line `matches` names besides `--json`
-    /// ([`JobMode::cli_outputs`]), for the command line to check before the work.
-    fn cli_outputs(&self, _matches: &clap::ArgMatches) -> Result<Vec<CliOutput>, CliError> {
-        Ok(Vec::new())
-    }
-    /// Runs the command line `matches` (of [`DynMode::cli_command`]) on `base`.
-    fn run_cli(
-        &'static self,
-        base: &Settings,
-        matches: &clap::ArgMatches,
-        progress: &mut dyn FnMut(f64),
-        cancel: &Cancel,
-    ) -> Result<CliRun, CliError>;
+    /// The command line `matches` (of [`DynMode::cli_command`]) read once: the files it
+    /// names, to check before the work, and its run.
+    fn parse_cli(&'static self, matches: &clap::ArgMatches)
+    -> Result<Box<dyn ParsedCli>, CliError>;
 }
 
 /// A command line a mode could not run.
@@ -466,24 +461,52 @@ impl<M: JobMode> DynMode for M {
         Some(<M::Cli as clap::Args>::augment_args(clap::Command::new(M::KEY)).about(M::ABOUT))
     }
 
-    fn cli_outputs(&self, matches: &clap::ArgMatches) -> Result<Vec<CliOutput>, CliError> {
+    fn parse_cli(
+        &'static self,
+        matches: &clap::ArgMatches,
+    ) -> Result<Box<dyn ParsedCli>, CliError> {
         let cli = <M::Cli as clap::FromArgMatches>::from_arg_matches(matches)?;
-        Ok(JobMode::cli_outputs(self, &cli))
+        Ok(Box::new(Parsed { mode: self, cli }))
+    }
+}
+
+/// A mode's command line, read: what [`DynMode::parse_cli`] gives.
+pub trait ParsedCli {
+    /// The files and folders its options name besides `--json` ([`JobMode::cli_outputs`]).
+    fn outputs(&self) -> Vec<CliOutput>;
+
+    /// Runs it on `base`.
+    fn run(
+        self: Box<Self>,
+        base: &Settings,
+        progress: &mut dyn FnMut(f64),
+        cancel: &Cancel,
+    ) -> Result<CliRun, CliError>;
+}
+
+/// The options of a [`JobMode`]'s command line, read.
+struct Parsed<M: JobMode> {
+    mode: &'static M,
+    cli: M::Cli,
+}
+
+impl<M: JobMode> ParsedCli for Parsed<M> {
+    fn outputs(&self) -> Vec<CliOutput> {
+        self.mode.cli_outputs(&self.cli)
     }
 
-    fn run_cli(
-        &'static self,
+    fn run(
+        self: Box<Self>,
         base: &Settings,
-        matches: &clap::ArgMatches,
         progress: &mut dyn FnMut(f64),
         cancel: &Cancel,
     ) -> Result<CliRun, CliError> {
-        let cli = <M::Cli as clap::FromArgMatches>::from_arg_matches(matches)?;
-        let params = self.cli_params(base, &cli);
-        let steps = self.start(base.clone(), params.clone());
+        let Parsed { mode, cli } = *self;
+        let params = mode.cli_params(base, &cli);
+        let steps = mode.start(base.clone(), params.clone());
         let (outcome, interrupted) = drive(steps, progress, cancel, true)?;
-        let mut report = self.report(&params, &outcome);
-        let failure = self.failure(&outcome);
+        let mut report = mode.report(&params, &outcome);
+        let failure = mode.failure(&outcome);
         if let Some(n) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
             report.notes.insert(0, n);
         }
@@ -495,8 +518,8 @@ impl<M: JobMode> DynMode for M {
                 .notes
                 .push("interrupted: the results that had finished are kept".into());
         }
-        let series = self.series(&outcome);
-        let files = self
+        let series = mode.series(&outcome);
+        let files = mode
             .cli_files(&cli, &params, &Arc::new(outcome))
             .map_err(CliError::Output)?;
         Ok(CliRun {

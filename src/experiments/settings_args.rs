@@ -102,11 +102,11 @@ impl OptionNames {
     }
 
     /// [`OptionNames::name`] on the simulation's error of a mode's run.
-    pub fn name_cli(&self, e: CliError) -> CliError {
-        match e {
-            CliError::Run(RunError::Sim(s)) => CliError::Run(RunError::Sim(self.name(s))),
-            e => e,
+    pub fn name_cli(&self, mut e: CliError) -> CliError {
+        if let Some(s) = sim_of(&mut e) {
+            *s = self.name(s.clone());
         }
+        e
     }
 
     /// [`OptionNames::name`] on the simulation's error inside `e` (itself, under a
@@ -115,14 +115,19 @@ impl OptionNames {
         let sim = if e.is::<SimError>() {
             e.downcast_mut::<SimError>()
         } else {
-            match e.downcast_mut::<CliError>() {
-                Some(CliError::Run(RunError::Sim(s))) => Some(s),
-                _ => None,
-            }
+            e.downcast_mut::<CliError>().and_then(sim_of)
         };
         if let Some(s) = sim {
             *s = self.name(s.clone());
         }
+    }
+}
+
+/// The simulation's error a mode's run failed with, if that is what `e` is.
+fn sim_of(e: &mut CliError) -> Option<&mut SimError> {
+    match e {
+        CliError::Run(RunError::Sim(s)) => Some(s),
+        _ => None,
     }
 }
 

@@ -30,8 +30,9 @@ pub trait Steps<O>: Send {
 }
 
 /// Runs `steps` slice by slice to its end: before each slice `go_on` may stop it with its
-/// error, after each `progress` hears how far it is (1 at the end). The one loop over a
-/// run's slices: the runner's command line ([`super::drive`]) and [`to_end`] use it.
+/// error, after each `progress` hears how far it is (1 at the end). The loop of a run
+/// driven to its end: the command line's ([`super::drive`]) and [`to_end`]'s; the app's
+/// runner steps a run itself, between its commands (`runner::JobEngine`).
 pub fn run_slices<O, E: From<SimError>>(
     steps: &mut (impl Steps<O> + ?Sized),
     progress: &mut dyn FnMut(f64),

@@ -190,13 +190,14 @@ fn identity(path: &Path) -> PathBuf {
 /// JSON. `files` are file outputs, `dirs` directories of files (`--csv DIR`; a file may go
 /// into one).
 pub fn check_distinct(files: &[(&str, &Path)], dirs: &[(&str, &Path)]) -> Result<(), OutputError> {
-    let outputs: Vec<(&str, &Path, PathBuf, bool)> = files
+    // The files first: `outputs[..files.len()]` are the ones nothing may lie inside.
+    let outputs: Vec<(&str, &Path, PathBuf)> = files
         .iter()
-        .map(|(o, p)| (*o, *p, identity(p), true))
-        .chain(dirs.iter().map(|(o, p)| (*o, *p, identity(p), false)))
+        .chain(dirs)
+        .map(|(o, p)| (*o, *p, identity(p)))
         .collect();
-    for (i, (option, path, id, _)) in outputs.iter().enumerate() {
-        for (other, _, other_id, _) in &outputs[..i] {
+    for (i, (option, path, id)) in outputs.iter().enumerate() {
+        for (other, _, other_id) in &outputs[..i] {
             if id == other_id {
                 return Err(OutputError::SameFile {
                     option: other.to_string(),
@@ -205,8 +206,8 @@ pub fn check_distinct(files: &[(&str, &Path)], dirs: &[(&str, &Path)]) -> Result
                 });
             }
         }
-        for (other, other_path, other_id, other_is_file) in &outputs {
-            if *other_is_file && id != other_id && id.starts_with(other_id) {
+        for (other, other_path, other_id) in &outputs[..files.len()] {
+            if id != other_id && id.starts_with(other_id) {
                 return Err(OutputError::InsideFile {
                     option: option.to_string(),
                     path: path.to_path_buf(),

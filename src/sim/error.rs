@@ -126,6 +126,11 @@ impl SimError {
     }
 }
 
+/// The reason of a count out of its range: "must be between 1 and 10 000".
+pub fn between(lo: usize, hi: usize) -> String {
+    format!("must be between {} and {}", grouped(lo), grouped(hi))
+}
+
 /// A count as the messages and the help write it: from 10 000 up, its digits grouped by
 /// three with a space (`1000`, `10 000`, `2 000 000`).
 pub fn grouped(n: usize) -> String {

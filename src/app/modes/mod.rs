@@ -77,16 +77,6 @@ pub fn views() -> impl Iterator<Item = &'static ViewEntry> {
     VIEWS.iter().chain(extra)
 }
 
-/// The view of the mode `key`.
-pub fn view_of(key: &str) -> Option<MakeView> {
-    views().find(|v| v.mode.key() == key).map(|v| v.make)
-}
-
-/// The keys of [`views`], in order (they are the registry's: see the tests).
-pub fn view_keys() -> Vec<&'static str> {
-    views().map(|v| v.mode.key()).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -94,7 +84,8 @@ mod tests {
 
     #[test]
     fn the_views_are_the_registrys_modes_in_its_order() {
-        assert_eq!(view_keys(), registry::keys());
+        let keys: Vec<&str> = views().map(|v| v.mode.key()).collect();
+        assert_eq!(keys, registry::keys());
     }
 
     #[test]

@@ -23,7 +23,6 @@ pub mod link;
 pub mod report;
 pub mod run;
 
-use std::path::PathBuf;
 use std::sync::Arc;
 
 use super::{CliOutput, JobMode, OutputFile, Report, Steps, to_end};
@@ -86,14 +85,10 @@ impl JobMode for Compare {
     }
 
     fn cli_outputs(&self, cli: &CompareCli) -> Vec<CliOutput> {
-        let file = |option, path: &Option<PathBuf>, extensions: &'static [&'static str]| {
-            path.as_deref()
-                .map(|p| CliOutput::file(option, p, extensions))
-        };
         [
-            file("--csv", &cli.csv, &["csv"]),
-            file("--png", &cli.png, &["png"]),
-            file("--svg", &cli.svg, &["svg"]),
+            CliOutput::file("--csv", cli.csv.as_deref(), &["csv"]),
+            CliOutput::file("--png", cli.png.as_deref(), &["png"]),
+            CliOutput::file("--svg", cli.svg.as_deref(), &["svg"]),
         ]
         .into_iter()
         .flatten()

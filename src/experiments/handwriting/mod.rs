@@ -28,7 +28,7 @@ use super::{
 };
 
 pub mod csv;
-use crate::sim::error::{SimError, grouped};
+use crate::sim::error::{SimError, between, grouped};
 use crate::sim::mechanics::gravity::Compensation;
 use crate::sim::paper::handwriting::{HandwritingRun, MAX_HANDWRITING_TRIALS};
 use crate::sim::task::handwriting::{HandwritingSettings, LearningGain3};
@@ -244,7 +244,7 @@ impl Trials {
                 return Err(SimError::invalid(
                     "trials",
                     p.trials as f64,
-                    format!("must be between 1 and {}", grouped(MAX_HANDWRITING_TRIALS)),
+                    between(1, MAX_HANDWRITING_TRIALS),
                 ));
             }
             Ok(Trials {

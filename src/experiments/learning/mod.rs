@@ -10,8 +10,7 @@ pub mod run;
 pub mod tour;
 pub use engine::{Command, Event, LearningEngine, LearningRunner};
 
-use super::{Cancel, CliError, CliRun, DynMode};
-use crate::sim::Settings;
+use super::{CliError, DynMode, ParsedCli};
 
 /// The learning experiment.
 pub struct Learning;
@@ -42,13 +41,10 @@ impl DynMode for Learning {
         None
     }
 
-    fn run_cli(
+    fn parse_cli(
         &'static self,
-        _base: &Settings,
         _matches: &clap::ArgMatches,
-        _progress: &mut dyn FnMut(f64),
-        _cancel: &Cancel,
-    ) -> Result<CliRun, CliError> {
+    ) -> Result<Box<dyn ParsedCli>, CliError> {
         Err(CliError::NoCommand(Self::KEY))
     }
 }

@@ -99,7 +99,7 @@ pub fn learn<E>(
     LearningRun { session, stop }
 }
 
-impl<E: Display> LearningRun<E> {
+impl<E> LearningRun<E> {
     /// How many trials finished.
     pub fn done(&self) -> usize {
         self.session.trial_count()
@@ -113,7 +113,9 @@ impl<E: Display> LearningRun<E> {
             Err(_) => Ok(None),
         }
     }
+}
 
+impl<E: Display> LearningRun<E> {
     /// Why the run stopped early, as the JSON's `error` says it.
     pub fn stop_text(&self) -> Option<String> {
         self.stop.as_ref().map(|s| match s {

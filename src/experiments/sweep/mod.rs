@@ -217,15 +217,13 @@ impl JobMode for Sweep {
     }
 
     fn cli_outputs(&self, cli: &SweepCli) -> Vec<CliOutput> {
-        let csv = cli
-            .csv
-            .as_deref()
-            .map(|p| CliOutput::file("--csv", p, &["csv"]));
-        let png = cli
-            .png
-            .as_deref()
-            .map(|p| CliOutput::file("--png", p, &["png"]));
-        csv.into_iter().chain(png).collect()
+        [
+            CliOutput::file("--csv", cli.csv.as_deref(), &["csv"]),
+            CliOutput::file("--png", cli.png.as_deref(), &["png"]),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
     }
 
     fn cli_files(

@@ -149,7 +149,7 @@ impl SweepParams {
     /// that fail inside a valid range (a diverging run) stay data.
     pub fn validate_on(&self, base: &Settings) -> Result<(), SimError> {
         let (x, y) = (&self.x, &self.y);
-        let mut refused = Vec::new();
+        let (mut refused, mut first) = (0, None);
         for (vx, vy) in [
             (x.min, y.min),
             (x.max, y.min),
@@ -158,11 +158,15 @@ impl SweepParams {
         ] {
             let s = cell_settings(base, (x.param, vx), (y.param, vy));
             let setup = crate::sim::Setup::<{ crate::sim::PAPER_DOF }>::new(&s);
-            if let Err(SimError::InvalidParameter {
+            let e = match setup {
+                Ok(_) => continue,
+                Err(e) => e,
+            };
+            if let SimError::InvalidParameter {
                 field,
                 value,
                 reason,
-            }) = setup
+            } = e
             {
                 let (option, axis, v) = if field.starts_with(x.param.field()) {
                     ("--x", x, vx)
@@ -186,13 +190,12 @@ impl SweepParams {
                     ),
                 });
             }
-            if let Err(e) = setup {
-                refused.push(e);
-            }
+            refused += 1;
+            first.get_or_insert(e);
         }
         // Every corner refused: the first one's reason.
-        match (refused.len(), refused.into_iter().next()) {
-            (4, Some(first)) => Err(first),
+        match first {
+            Some(e) if refused == 4 => Err(e),
             _ => Ok(()),
         }
     }

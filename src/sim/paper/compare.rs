@@ -27,7 +27,7 @@ use super::reward::{
     Basis, MAX_BASIS, MIN_BASIS, PolicySearch, Reward, Rollouts, SearchSettings, basis_range, floor,
 };
 use super::session::Session;
-use crate::sim::error::{SimError, grouped};
+use crate::sim::error::{SimError, between};
 use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
@@ -144,14 +144,14 @@ impl CompareSettings {
             return Err(SimError::invalid(
                 "seeds (--seeds)",
                 self.seeds as f64,
-                format!("must be between 1 and {}", grouped(MAX_SEEDS)),
+                between(1, MAX_SEEDS),
             ));
         }
         if !(1..=MAX_TRIALS).contains(&self.budget) {
             return Err(SimError::invalid(
                 "budget (--budget)",
                 self.budget as f64,
-                format!("must be between 1 and {} rollouts", grouped(MAX_TRIALS)),
+                format!("{} rollouts", between(1, MAX_TRIALS)),
             ));
         }
         if self.learners.iter().any(|l| l.reward().is_some()) {

@@ -31,7 +31,7 @@ use std::ops::RangeInclusive;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::sim::error::{SimError, grouped, require_positive};
+use crate::sim::error::{SimError, require_positive};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::mechanics::integrate::{State, rk4_step};
 use crate::sim::tools::checks::{check_state, check_target};
@@ -237,11 +237,7 @@ const ITERATIONS: RangeInclusive<usize> = 1..=1000;
 
 /// "must be between LO and HI" of a range of counts.
 fn between(range: &RangeInclusive<usize>) -> String {
-    format!(
-        "must be between {} and {}",
-        grouped(*range.start()),
-        grouped(*range.end())
-    )
+    crate::sim::error::between(*range.start(), *range.end())
 }
 
 /// Finds the geodesic from q⁰ to N_P' of `s.start` by shooting.
@@ -277,7 +273,7 @@ pub fn shoot<const N: usize>(
         jt0: arm.jacobian(q0).transpose(),
         scale: dx0.norm().max(1e-3),
     };
-    let mut p = sh.first_guess()?;
+    let mut p = sh.first_guess(dx0)?;
     if dx0.norm() <= tolerance {
         // q⁰ is on N_P' already: the distance is zero.
         let rest = Flow {
@@ -322,11 +318,11 @@ pub fn shoot<const N: usize>(
 
 impl<const N: usize> Shooting<'_, N> {
     /// The first-order guess: J w = Δx with w of least Euclidean norm in range Jᵀ
-    /// (range-Jᵀ start), or of least G-norm, w = G⁻¹Jᵀ (J G⁻¹ Jᵀ)⁻¹ Δx (transversal).
-    fn first_guess(&self) -> Result<DVector<f64>, SimError> {
+    /// (range-Jᵀ start), or of least G-norm, w = G⁻¹Jᵀ (J G⁻¹ Jᵀ)⁻¹ Δx (transversal);
+    /// `dx0` = x_d − x(q⁰).
+    fn first_guess(&self, dx0: Vector2<f64>) -> Result<DVector<f64>, SimError> {
         let (arm, q0) = (self.arm, &self.q0);
-        let j0 = arm.jacobian(q0);
-        let dx0 = self.target - arm.endpoint(q0);
+        let j0 = self.jt0.transpose();
         Ok(match self.start {
             GeodesicStart::RangeJt => {
                 let lambda = (j0 * j0.transpose())

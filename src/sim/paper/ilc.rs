@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ideal::IdealSolution;
 use super::world::TrialWorld;
-use crate::sim::error::{SimError, grouped};
+use crate::sim::error::{SimError, between};
 use crate::sim::mechanics::control::checks::check_state;
 use crate::sim::mechanics::control::dispatch::{KernelLoop, run_on_best_kernel};
 use crate::sim::mechanics::control::kernel::Kernel;
@@ -336,7 +336,7 @@ pub fn check_trial_count(n: usize) -> Result<usize, SimError> {
 
 /// What [`check_trial_count`] says of a count outside 1 ..= [`MAX_TRIALS`].
 pub fn trial_count_range() -> String {
-    format!("must be between 1 and {}", grouped(MAX_TRIALS))
+    between(1, MAX_TRIALS)
 }
 
 #[cfg(test)]

@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ilc::{check_trial_count, trial_count_range};
 use super::session::Session;
-use crate::sim::error::{SimError, grouped, require_finite};
+use crate::sim::error::{SimError, between, require_finite};
 use crate::sim::mechanics::arm::Arm;
 use crate::sim::task::settings::{Anchor, Settings};
 use crate::sim::task::setup::arm_and_start;
@@ -95,7 +95,7 @@ fn validate(s: &VariabilitySettings) -> Result<(), SimError> {
         return Err(SimError::invalid(
             "variability.cases",
             s.cases as f64,
-            format!("must be between 2 and {}", grouped(MAX_CASES)),
+            between(2, MAX_CASES),
         ));
     }
     let spread = require_finite("variability.spread_deg", s.spread_deg)?;

@@ -143,18 +143,18 @@ where
                 )
             })?;
         }
-        // What the field holds now: a table's keys, for a value given in its place.
-        let keys: Option<Vec<String>> = at
-            .get(*last)
-            .and_then(toml::Value::as_table)
-            .map(|t| t.keys().cloned().collect());
         let is_table = value.is_table();
-        at.insert(last.to_string(), value);
+        // What the field held: a table's keys name it, for a value given in its place.
+        let old = at.insert(last.to_string(), value);
         out = Some(read(&table, a).map_err(|e| match e {
             // serde's "expected struct ArmParams": say what the field holds instead.
             SimError::Field { message, .. }
                 if !is_table && message.contains("expected struct ") =>
             {
+                let keys: Option<Vec<&str>> = old
+                    .as_ref()
+                    .and_then(toml::Value::as_table)
+                    .map(|t| t.keys().map(String::as_str).collect());
                 fail(a, holds_a_table(path, keys.as_deref()))
             }
             e => e,
@@ -165,12 +165,12 @@ where
 
 /// The message for a value given where a table belongs: `` `arm` holds a table (lengths,
 /// masses, …), not a value: set one of its fields, e.g. `--set arm.lengths=…` ``.
-fn holds_a_table(path: &str, keys: Option<&[String]>) -> String {
+fn holds_a_table(path: &str, keys: Option<&[&str]>) -> String {
     match keys {
-        Some([first, ..]) => format!(
+        Some(all @ [first, ..]) => format!(
             "`{path}` holds a table ({}), not a value: set one of its fields, e.g. `--set \
              {path}.{first}=…`",
-            keys.unwrap_or_default().join(", ")
+            all.join(", ")
         ),
         _ => format!(
             "`{path}` holds a table, not a value: set one of its fields (`--set {path}.FIELD=…`)"

@@ -78,22 +78,6 @@ fn checked_gains(g: &Gains) -> Result<(TaskPd, f64, Matrix2<f64>), SimError> {
     Ok((pd, zeta0, phi))
 }
 
-/// q(0) of the task's posture in degrees.
-fn initial_posture<const N: usize>(task: &TaskSettings) -> Result<SVector<f64, N>, SimError> {
-    if task.initial_posture_deg.len() != N {
-        return Err(SimError::WrongLength {
-            field: "task.initial_posture_deg".into(),
-            got: task.initial_posture_deg.len(),
-            expected: N,
-        });
-    }
-    let mut q0 = SVector::<f64, N>::zeros();
-    for (i, d) in task.initial_posture_deg.iter().enumerate() {
-        q0[i] = require_finite(&format!("task.initial_posture_deg[{i}]"), *d)?.to_radians();
-    }
-    Ok(q0)
-}
-
 /// The true arm of the settings' plant error, `None` when it is the model.
 fn true_arm<const N: usize>(settings: &Settings) -> Result<Option<Arm<N>>, SimError> {
     if settings.plant.is_exact() {
@@ -110,16 +94,15 @@ fn true_arm<const N: usize>(settings: &Settings) -> Result<Option<Arm<N>>, SimEr
     Ok(Some(arm))
 }
 
-/// The task's curve over `duration`, anchored as the task says to the arm's endpoint
+/// The task's curve over its duration, anchored as the task says to the arm's endpoint
 /// `start` (shifted onto it, or checked to start there), and the offset of the curve
 /// the ideal signal follows.
 fn anchored_curve(
     task: &TaskSettings,
-    duration: f64,
     start: Vector2<f64>,
     reach: f64,
 ) -> Result<(Box<dyn Curve>, Vector2<f64>), SimError> {
-    let raw = task.curve.build(duration)?;
+    let raw = task.curve.build(task.duration)?;
     check_curve_geometry(raw.as_ref(), reach)?;
     let x0 = raw.eval(0.0).x;
     let offset = start - x0;
@@ -175,15 +158,16 @@ impl<const N: usize> Setup<N> {
         let (pd, zeta0, phi) = checked_gains(&settings.gains)?;
         let task = &settings.task;
         let (steps, dt) = step_count("task.", task.duration, task.dt)?;
-        let q0 = initial_posture::<N>(task)?;
+        let q0 = posture_from_deg::<N>("task.initial_posture_deg", &task.initial_posture_deg)?;
         settings.noise.check()?;
         settings.disturbance.check()?;
         settings.learning.check(task.dt)?;
         let true_arm = true_arm::<N>(settings)?;
         // The curve is anchored where the arm's endpoint is: measured, so the true arm's.
         let start = true_arm.as_ref().unwrap_or(&arm).endpoint(&q0);
-        let (curve, ideal_offset) = anchored_curve(task, task.duration, start, arm.reach())?;
-        let target = sampled_target(curve.as_ref(), steps, dt, arm.reach())?;
+        let reach = arm.reach();
+        let (curve, ideal_offset) = anchored_curve(task, start, reach)?;
+        let target = sampled_target(curve.as_ref(), steps, dt, reach)?;
         let inked = curve
             .has_pen_ups()
             .then(|| (0..=steps).map(|i| curve.inked(i as f64 * dt)).collect());

@@ -90,6 +90,8 @@ pub struct Chart<'a> {
 
 /// The width kept for the y axis's ticks and label [points].
 const Y_AXIS_WIDTH: f32 = 48.0;
+/// The same for a y axis of lengths, whose labels carry their unit ("20 µm") [points].
+const Y_MM_AXIS_WIDTH: f32 = 56.0;
 /// The screen spacing [points] over which an x axis's tick labels fade in (its numbers
 /// are short: 0.5, 1000); the spacers of [`super::ticks`] put labelled marks the end of it
 /// apart.
@@ -165,7 +167,7 @@ impl<'a> Chart<'a> {
         self.plot = self
             .plot
             .custom_y_axes(vec![
-                y_axis(&self.axes[1].label, |m| mm_label(m.value)).min_thickness(56.0),
+                y_axis(&self.axes[1].label, |m| mm_label(m.value)).min_thickness(Y_MM_AXIS_WIDTH),
             ])
             .y_grid_spacer(log_marks(Y_LABELS));
         self.axes[1].units = Units::Ticks;

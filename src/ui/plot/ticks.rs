@@ -34,7 +34,7 @@ fn grid_only(input: &GridInput) -> f64 {
     1.5 * input.base_step_size
 }
 
-/// The smallest step of 1, 2 or 5 × 10^n (at least `least`, when `whole`) that is at
+/// The smallest step of 1, 2 or 5 × 10^n (at least 1, when `whole`) that is at
 /// least `px` pixels on screen.
 fn nice_step(px_per_unit: f64, px: f64, whole: bool) -> f64 {
     let want = (px / px_per_unit).max(if whole { 1.0 } else { 0.0 });
@@ -155,6 +155,16 @@ pub fn log_marks(labels: RangeInclusive<f32>) -> impl Fn(GridInput) -> Vec<GridM
         }
         let (labelled, gap) = &sets[chosen];
         let grid: &[f64] = if hi - lo < 4.0 { &sets[3].0 } else { &[1.0] };
+        // The marks inside a decade, the same in every decade.
+        let is_labelled = |m: f64| labelled.iter().any(|l| (l - m).abs() < 1e-9);
+        let mut ms: Vec<f64> = labelled
+            .iter()
+            .chain(grid)
+            .copied()
+            .filter(|m| *m > 1.0)
+            .collect();
+        ms.sort_by(f64::total_cmp);
+        ms.dedup();
         let mut marks = Vec::new();
         for e in (lo.floor() as i32)..=(hi.ceil() as i32) {
             let decade = f64::from(e);
@@ -169,12 +179,7 @@ pub fn log_marks(labels: RangeInclusive<f32>) -> impl Fn(GridInput) -> Vec<GridM
             if every > 1 {
                 continue;
             }
-            let is_labelled = |m: f64| labelled.iter().any(|l| (l - m).abs() < 1e-9);
-            let within = labelled.iter().chain(grid).filter(|m| **m > 1.0);
-            let mut ms: Vec<f64> = within.copied().collect();
-            ms.sort_by(f64::total_cmp);
-            ms.dedup();
-            for m in ms {
+            for &m in &ms {
                 marks.push(GridMark {
                     value: decade + m.log10(),
                     step_size: if is_labelled(m) {
@@ -229,16 +234,8 @@ pub fn mm_label(log10_mm: f64) -> String {
 
 /// A number of a log axis (`log10` of a mark of [`log_marks`]): "0.05", "20", "1e-6".
 pub fn number_label(log10: f64) -> String {
-    let v = round_sig(10f64.powf(log10));
-    if (1e-3..1e5).contains(&v) {
-        short_number(v)
-    } else {
-        let s = format!("{v:e}");
-        match s.split_once('e') {
-            Some((m, e)) => format!("{}e{e}", short_number(m.parse().unwrap_or(1.0))),
-            None => s,
-        }
-    }
+    // Marks have at most two significant digits: the notes' short form writes them whole.
+    crate::ui::fmt_num(round_sig(10f64.powf(log10)))
 }
 
 /// `v` to 6 significant digits (10^0.30103 is 1.99999…).

@@ -45,7 +45,7 @@ impl NoiseSettings {
         self.x == 0.0 && self.x_dot == 0.0 && self.force == 0.0
     }
 
-    /// Checks the standard deviations: finite, ≥ 0 and below 0.1 m, 10 m/s, 100 N.
+    /// Checks the standard deviations: finite, ≥ 0 and at most 0.1 m, 10 m/s, 100 N.
     pub fn check(&self) -> Result<(), SimError> {
         check_sigma("noise.x", self.x, MAX_NOISE_X, "at most 0.1 m")?;
         check_sigma("noise.x_dot", self.x_dot, MAX_NOISE_X_DOT, "at most 10 m/s")?;
