@@ -13,6 +13,7 @@
 //! | [`job_mode_view`] | what a job mode says about itself in the app |
 //! | [`job_view`] | the generic view of a job mode |
 //! | [`modes`] | each mode's app side (Learning's whole view in `modes/learning/`) |
+//! | [`layout`] | the wide and the narrow layout (drawer, compact bar), the top bar |
 //! | [`navigate`], [`legend`], [`throttle`] | pan/zoom/fit, canvas legends, sending at most every so often |
 //! | [`export`] | the Export menu: canvas PNG/SVG, figures, CSV, settings, GIF |
 //! | [`automation`] | native only: `--exit-after-frames`, `--screenshot`, fps/RSS report |
@@ -24,6 +25,7 @@ pub mod export;
 pub mod frame_work;
 pub mod job_mode_view;
 pub mod job_view;
+pub mod layout;
 pub mod legend;
 pub mod mode_view;
 pub mod modes;
@@ -37,11 +39,9 @@ pub mod web_state;
 use std::any::Any;
 use std::time::Duration;
 
-use crate::experiments::DynMode;
 use crate::experiments::registry;
 use crate::render;
 use crate::sim::{Settings, task::presets};
-use crate::ui;
 use modes::learning::LearningView;
 use modes::learning::history::TrialHistory;
 use modes::learning::trials::TrialsUi;
@@ -120,6 +120,12 @@ pub struct BernsteinApp {
     frames: u64,
     /// The Export menu.
     export: export::ExportUi,
+    /// The narrow layout's drawer (the full panel) is open.
+    drawer_open: bool,
+    /// The width of the Export menu's part of the top bar as last drawn [points].
+    export_bar_width: f32,
+    /// The app's own style while the narrow layout's touch style is in place.
+    wide_style: Option<std::sync::Arc<egui::Style>>,
     #[cfg(not(target_arch = "wasm32"))]
     automation: Option<automation::Automation>,
     /// The browser's URL fragment and frame timings as last published.
@@ -179,6 +185,9 @@ impl BernsteinApp {
             current,
             frames: 0,
             export: export::ExportUi::default(),
+            drawer_open: false,
+            export_bar_width: 0.0,
+            wide_style: None,
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,
             #[cfg(target_arch = "wasm32")]
@@ -362,18 +371,8 @@ impl BernsteinApp {
             ctx.input(|i| (f64::from(i.stable_dt), i.time, i.pointer.any_down()));
 
         self.export.poll();
-        let modes: Vec<&'static dyn DynMode> = self.views.iter().map(|v| v.mode()).collect();
-        let mut asked = None;
-        egui::Panel::top("mode_bar")
-            .frame(panel_frame)
-            .resizable(false)
-            .show(ui, |ui| {
-                ui.horizontal(|ui| {
-                    ui::modes::picker(ui, &modes, &mut self.current);
-                    ui.separator();
-                    asked = self.export.bar(ui, self.views[self.current].as_ref());
-                });
-            });
+        let narrow = self.choose_layout(ui);
+        let asked = self.top_bar(ui, panel_frame, narrow);
         if let Some(what) = asked {
             let trials = self.learning().trial_count();
             self.export.apply(
@@ -383,47 +382,13 @@ impl BernsteinApp {
                 trials,
             );
         }
+        self.views[self.current].begin_frame(&ctx, dt);
+        if narrow {
+            self.narrow_panels(ui, panel_frame);
+        } else {
+            self.wide_panels(ui, panel_frame);
+        }
         let view = &mut self.views[self.current];
-        view.begin_frame(&ctx, dt);
-        egui::Panel::bottom("status_bar")
-            .frame(panel_frame)
-            .resizable(false)
-            .show(ui, |ui| view.status(ui));
-        let settings = &mut self.settings;
-        egui::Panel::left("controls")
-            .frame(panel_frame)
-            .resizable(true)
-            .default_size(340.0)
-            .min_size(260.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical()
-                    .auto_shrink([false, false])
-                    .show(ui, |ui| {
-                        ui.heading(view.heading());
-                        ui.label(egui::RichText::new(view.mode().blurb()).small());
-                        let copy = ui.small_button("Copy link").on_hover_text(
-                            "Copy a link that reopens the app with these settings \
-                             (web: the page URL; native: its # part)",
-                        );
-                        if copy.clicked() {
-                            let params = view.link_params();
-                            ui.ctx().copy_text(share_link(
-                                settings,
-                                view.mode().key(),
-                                params.as_deref(),
-                            ));
-                        }
-                        ui.separator();
-                        view.panel(ui, settings);
-                    });
-            });
-        egui::Panel::bottom("plots")
-            .frame(panel_frame)
-            .resizable(true)
-            .default_size(260.0)
-            .min_size(120.0)
-            .show(ui, |ui| view.plots(ui));
-        egui::CentralPanel::no_frame().show(ui, |ui| view.canvas(ui));
         view.update(&self.settings, now, pointer_down);
         if let Some(request) = view.take_request() {
             self.handle(request, now);
@@ -482,8 +447,10 @@ mod tests {
         assert!(app.set_mode(Dummy::KEY_STR));
         assert!(!app.set_mode("nope"));
         // Its frame lays out through the shared panels; its run goes through the runner.
-        let mut h =
-            egui_kittest::Harness::new_ui_state(|ui, app: &mut BernsteinApp| app.frame(ui), app);
+        // The wide layout (the narrow one has the heading in its drawer).
+        let mut h = egui_kittest::Harness::builder()
+            .with_size([1280.0, 800.0])
+            .build_ui_state(|ui, app: &mut BernsteinApp| app.frame(ui), app);
         h.run_steps(3);
         // In the picker and in the status bar.
         assert_eq!(h.get_all_by_label("Dummy").count(), 2);

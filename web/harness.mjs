@@ -30,15 +30,31 @@ export async function serve() {
   return { server, base: `http://127.0.0.1:${server.address().port}/` };
 }
 
-/// Headless chromium.
-export function launch() {
+/// Headless chromium, with `extra` command-line switches.
+export function launch(extra = []) {
   return chromium.launch({
     executablePath: "/usr/bin/chromium",
     headless: true,
     args: [
       "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
       "--disable-background-networking", "--disable-component-update", "--disable-sync",
-      "--no-first-run", "--disable-quic",
+      "--no-first-run", "--disable-quic", ...extra,
     ],
   });
 }
+
+/// Headless chromium as a phone's or a tablet's: 2 device pixels per CSS pixel. A context's
+/// emulated `deviceScaleFactor` alone is not enough: the canvas's device-pixel size (which
+/// eframe sizes its drawing by) stays the CSS one, and the app would be laid out for half
+/// the screen's width; the switch makes the scale the browser's own.
+export function launchHiDpi() {
+  return launch(["--force-device-scale-factor=2"]);
+}
+
+/// A phone's (390 × 844) and a portrait tablet's (820 × 1180) screen, both touch, and a
+/// landscape phone's, for `browser.newContext` of a [`launchHiDpi`] browser.
+export const devices = {
+  phone: { viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true },
+  tablet: { viewport: { width: 820, height: 1180 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true },
+  landscape: { viewport: { width: 844, height: 390 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true },
+};

@@ -67,6 +67,19 @@ pub trait JobModeView: Default + 'static {
         false
     }
 
+    /// The narrow layout's compact bar: the mode's main action (a button or two that
+    /// start a run, e.g. one more trial); returns whether it changed `params`. Record
+    /// the main button with `crate::ui::probe::MAIN_ACTION`. Nothing by default (a mode
+    /// whose main action is a tap on the canvas says so in its [`JobModeView::canvas_hint`]).
+    fn compact_ui(
+        &mut self,
+        _ui: &mut egui::Ui,
+        _params: &mut Params<Self>,
+        _note: &mut Option<String>,
+    ) -> bool {
+        false
+    }
+
     /// The numbers of an outcome.
     fn summary_ui(&mut self, ui: &mut egui::Ui, _outcome: &Outcome<Self>) {
         ui.label("done");

@@ -333,10 +333,17 @@ impl<V: JobModeView> ModeView for JobView<V> {
         // The hint on a pale ground, so that no part of the scene (the 3-D arm's post)
         // hides it.
         let painter = ui.painter_at(full);
-        let galley = painter.layout_no_wrap(
-            self.view.canvas_hint().to_string(),
+        let hint = self.view.canvas_hint();
+        let hint = if ui::layout::is_narrow(ui.ctx()) {
+            touch_hint(hint)
+        } else {
+            hint.to_string()
+        };
+        let galley = painter.layout(
+            hint,
             FontId::proportional(11.0),
             Color32::from_gray(110),
+            full.width() - 20.0,
         );
         let at = Pos2::new(full.min.x + 10.0, full.max.y - 8.0 - galley.size().y);
         painter.rect_filled(
@@ -363,6 +370,37 @@ impl<V: JobModeView> ModeView for JobView<V> {
                 ui.colored_label(ui::ERROR, e);
             }
         });
+    }
+
+    fn compact(&mut self, ui: &mut egui::Ui) {
+        if self.view.compact_ui(ui, &mut self.params, &mut self.note) {
+            ui.ctx().request_repaint();
+        }
+        if self.is_running() {
+            ui.spinner();
+            if self.progress > 0.0 {
+                ui.label(format!("running… {:.0} %", 100.0 * self.progress));
+            } else {
+                ui.label("running…");
+            }
+        }
+        if let Some(e) = &self.error {
+            ui.colored_label(ui::ERROR, egui::RichText::new(e).small());
+        }
+        ui::show_note(ui, &self.note);
+    }
+
+    fn summary(&mut self, ui: &mut egui::Ui) {
+        if let Some(o) = &self.outcome {
+            egui::CollapsingHeader::new("Results")
+                .id_salt(("mode_results_narrow", V::Mode::KEY))
+                .default_open(true)
+                .show(ui, |ui| self.view.summary_ui(ui, o));
+        }
+    }
+
+    fn runs(&self) -> u64 {
+        self.submitted()
     }
 
     fn update(&mut self, base: &Settings, now: f64, pointer_down: bool) {
@@ -459,10 +497,26 @@ impl<V: JobModeView> ModeView for JobView<V> {
     }
 }
 
+/// A canvas hint as a touch screen's user does it: a tap for a click, a pinch for the
+/// wheel.
+pub fn touch_hint(hint: &str) -> String {
+    hint.replace("double-click", "double-tap")
+        .replace("click", "tap")
+        .replace("wheel", "pinch")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::app::modes::reach::ReachView;
+
+    #[test]
+    fn a_touch_hint_says_tap_and_pinch() {
+        assert_eq!(
+            touch_hint("click: move the target · drag: pan · wheel: zoom · double-click: fit"),
+            "tap: move the target · drag: pan · pinch: zoom · double-tap: fit"
+        );
+    }
     use crate::sim::task::presets;
 
     #[test]

@@ -1,23 +1,42 @@
 //! Canvas legends: the translucent box behind them and rows of line samples with labels.
 
-use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, Vec2};
+use egui::{Color32, FontId, Pos2, Rect, Stroke, Vec2};
 
 use crate::app::job_mode_view::LegendRow;
 use crate::ui::colour32;
 
+/// The least width of a legend's box [points].
+const MIN_WIDTH: f32 = 250.0;
+/// Where a row's label starts, from the box's left edge [points].
+const LABEL_X: f32 = 40.0;
+
 /// The rows of a legend (line sample and label each), top left of `rect`; nothing when
-/// there are none.
+/// there are none. A label longer than the canvas leaves room for wraps onto more lines.
 pub fn paint_rows(ui: &egui::Ui, rect: Rect, rows: &[LegendRow]) {
     if rows.is_empty() {
         return;
     }
     let painter = ui.painter_at(rect);
     let font = FontId::proportional(12.0);
+    let ink = Color32::from_gray(40);
     let origin = rect.min + Vec2::new(10.0, 10.0);
-    let bg = Rect::from_min_size(origin, Vec2::new(250.0, 10.0 + 16.0 * rows.len() as f32));
-    legend_box(&painter, bg);
-    for (k, (label, colour, dashed)) in rows.iter().enumerate() {
-        let y = origin.y + 5.0 + 16.0 * k as f32 + 6.0;
+    let wrap = (rect.width() - 20.0 - LABEL_X - 8.0).max(60.0);
+    let galleys: Vec<_> = rows
+        .iter()
+        .map(|(label, _, _)| painter.layout(label.clone(), font.clone(), ink, wrap))
+        .collect();
+    let text_w = galleys.iter().map(|g| g.size().x).fold(0.0, f32::max);
+    let width = (LABEL_X + text_w + 8.0).max(MIN_WIDTH.min(rect.width() - 20.0));
+    let height: f32 = galleys.iter().map(|g| g.size().y.max(16.0)).sum();
+    legend_box(
+        &painter,
+        Rect::from_min_size(origin, Vec2::new(width, 10.0 + height)),
+    );
+    let mut top = origin.y + 5.0;
+    for ((_, colour, dashed), galley) in rows.iter().zip(galleys) {
+        let row_h = galley.size().y.max(16.0);
+        // The sample line beside the label's first line.
+        let y = top + 8.0;
         let x0 = origin.x + 8.0;
         let c = colour32(*colour);
         if *dashed {
@@ -35,13 +54,9 @@ pub fn paint_rows(ui: &egui::Ui, rect: Rect, rows: &[LegendRow]) {
                 Stroke::new(2.5, c),
             );
         }
-        painter.text(
-            Pos2::new(x0 + 32.0, y),
-            Align2::LEFT_CENTER,
-            label,
-            font.clone(),
-            Color32::from_gray(40),
-        );
+        let at = Pos2::new(origin.x + LABEL_X, top + 8.0 - galley.rows.first().map_or(7.0, |r| r.height() / 2.0));
+        painter.galley(at, galley, ink);
+        top += row_h;
     }
 }
 

@@ -44,6 +44,21 @@ pub trait ModeView: Any {
     /// The status bar's contents.
     fn status(&self, ui: &mut egui::Ui);
 
+    /// The narrow layout's compact bar under the canvas, in a row that wraps: the
+    /// controls a visitor needs (Learning: step, run 10, the trial shown, play/pause; a
+    /// job mode: its main action and its progress). Nothing by default.
+    fn compact(&mut self, _ui: &mut egui::Ui) {}
+
+    /// The narrow layout's numbers below the plots (the wide layout has them in the
+    /// panel). Nothing by default.
+    fn summary(&mut self, _ui: &mut egui::Ui) {}
+
+    /// The runs asked of the mode's runner so far (Learning: the sessions loaded; a job
+    /// mode: the jobs submitted), for the browser test to see that a control started one.
+    fn runs(&self) -> u64 {
+        0
+    }
+
     /// After the panels: sends work if what the mode would run changed.
     fn update(&mut self, base: &Settings, now: f64, pointer_down: bool);
 

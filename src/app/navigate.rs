@@ -33,12 +33,16 @@ pub fn navigate(
             *camera = Some(cam);
         }
     }
-    if resp.hovered() {
+    // Two fingers on the canvas: a pinch zooms about their middle (one finger drags).
+    let touch = ui
+        .input(|i| i.multi_touch())
+        .filter(|t| rect.contains(t.center_pos));
+    if resp.hovered() || touch.is_some() {
         let (scroll, pinch, pos) = ui.input(|i| {
             (
                 i.smooth_scroll_delta.y,
                 i.zoom_delta(),
-                i.pointer.hover_pos(),
+                touch.map(|t| t.center_pos).or(i.pointer.hover_pos()),
             )
         });
         let factor = (scroll * 0.0025).exp() * pinch;

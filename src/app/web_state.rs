@@ -2,7 +2,8 @@
 //! state) and publish the app's state as JSON in `#app-state` every frame, for the page
 //! and the browser test (frames, trials, κ, busy, where "Step one trial" and the κ slider
 //! are, frame time, the mode, whether its run is done, the keys of the registry's
-//! modes, where the Export menu is and its last note).
+//! modes, where the Export menu is and its last note; the layout, the drawer, the
+//! compact bar's main action, the canvas's zoom and the runs asked of the mode).
 
 use super::BernsteinApp;
 use super::page::{ema, mark, now_ms};
@@ -40,6 +41,12 @@ impl BernsteinApp {
             .timing()
             .map_or("null".into(), |[w, c]| format!("[{w:.3},{c:.3}]"));
         let keys = self.mode_keys();
+        // The canvas's zoom as drawn last (pixels per metre), and the 3-D view's (1 / its
+        // distance), for the browser test's pinch.
+        let zoom = view.export_scene().map(|s| s.camera.pixels_per_metre);
+        let zoom3d = view
+            .export_space_scene()
+            .map(|s| 1.0 / s.camera.distance.max(1e-6));
         let json = {
             let cpu = now_ms() - s.started;
             s.cpu_ms = ema(s.cpu_ms, cpu);
@@ -57,7 +64,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\",\"mode_timing\":{},\"export_menu\":{},\"export_asked\":{},\"png_busy\":{}}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\",\"mode_timing\":{},\"export_menu\":{},\"export_asked\":{},\"png_busy\":{},\"narrow\":{},\"drawer\":{},\"drawer_button\":{},\"main_action\":{},\"mode_menu\":{},\"zoom\":{},\"zoom3d\":{},\"runs\":{}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -98,6 +105,14 @@ impl BernsteinApp {
                 self.export_ui().menu_frames(ctx.cumulative_frame_nr()),
                 self.export_ui().asked(),
                 self.export_ui().rendering_png(),
+                crate::ui::layout::is_narrow(ctx),
+                self.drawer_open,
+                rect_json(probe::get(ctx, probe::DRAWER_BUTTON)),
+                rect_json(probe::get(ctx, probe::MAIN_ACTION)),
+                rect_json(probe::get(ctx, probe::MODE_MENU)),
+                zoom.map_or("null".into(), |z| format!("{z:.3}")),
+                zoom3d.map_or("null".into(), |z| format!("{z:.5}")),
+                view.runs(),
             )
         };
         self.web = s;

@@ -3,9 +3,11 @@
 //! ([`modes`]), the plots' layout, signal series and log axes ([`plot`]), the Reality
 //! panel of the learning settings' world ([`reality`], shown by Learning and by modes
 //! that run that world), the 3-D canvas's camera controls ([`orbit`]), and the probe
-//! that tells the tests where widgets are ([`probe`]). Each mode's own panels, summary and plots are in its app side
+//! that tells the tests where widgets are ([`probe`]), the wide and narrow layouts' sizes and
+//! touch style ([`layout`]). Each mode's own panels, summary and plots are in its app side
 //! (`crate::app::modes`; Learning's in `crate::app::modes::learning`).
 
+pub mod layout;
 pub mod modes;
 pub mod orbit;
 pub mod plot;

@@ -1,5 +1,5 @@
-//! The mode picker (the modes of [`crate::experiments::registry`]) and the small widgets the modes'
-//! panels share: the rows of a summary grid, the buttons that learn one or ten trials
+//! The mode picker (the modes of [`crate::experiments::registry`], a row or a menu) and the
+//! small widgets the modes' panels share: the rows of a summary grid, the buttons that learn one or ten trials
 //! more, the row of gravity compensations.
 
 use egui::RichText;
@@ -24,6 +24,57 @@ pub fn picker(ui: &mut egui::Ui, modes: &[&'static dyn DynMode], current: &mut u
     *current != before
 }
 
+/// The width [points] the row of [`picker`] takes in `ui`.
+pub fn picker_width(ui: &egui::Ui, modes: &[&'static dyn DynMode]) -> f32 {
+    let text = |t: &str, strong: bool| {
+        let mut r = RichText::new(t);
+        if strong {
+            r = r.strong();
+        }
+        egui::WidgetText::from(r)
+            .into_galley(
+                ui,
+                Some(egui::TextWrapMode::Extend),
+                f32::INFINITY,
+                egui::TextStyle::Button,
+            )
+            .size()
+            .x
+    };
+    let sp = ui.spacing();
+    let buttons: f32 = modes
+        .iter()
+        .map(|m| text(m.label(), false) + 2.0 * sp.button_padding.x)
+        .sum();
+    text("Experiment:", true) + buttons + sp.item_spacing.x * modes.len() as f32
+}
+
+/// The modes as a menu (for a bar too narrow for [`picker`]'s row): a button with the
+/// mode shown, opening the list; returns whether the mode changed.
+pub fn picker_menu(
+    ui: &mut egui::Ui,
+    modes: &[&'static dyn DynMode],
+    current: &mut usize,
+) -> bool {
+    let before = *current;
+    let label = modes.get(*current).map_or("Experiment", |m| m.label());
+    let (button, _) = egui::containers::menu::MenuButton::new(format!("{label} ▾")).ui(ui, |ui| {
+        for (i, m) in modes.iter().enumerate() {
+            if ui
+                .selectable_label(*current == i, m.label())
+                .on_hover_text(m.blurb())
+                .clicked()
+            {
+                *current = i;
+                ui.close();
+            }
+        }
+    });
+    let button = button.on_hover_text("The experiment shown: tap to pick another");
+    super::probe::record(ui.ctx(), super::probe::MODE_MENU, button.rect);
+    *current != before
+}
+
 /// Step, run and reset as in Learning, for a mode that learns `trials` trials in one
 /// deterministic run: learning one more re-runs the same trials and adds the next.
 /// Keeps `trials` in 1 ..= `max`; returns whether it changed.
@@ -31,11 +82,11 @@ pub fn trial_steps(ui: &mut egui::Ui, trials: &mut usize, max: usize) -> bool {
     let now = *trials;
     let mut wanted = now;
     ui.horizontal(|ui| {
-        if ui
+        let step = ui
             .button("Step one trial")
-            .on_hover_text("Learn one more trial.")
-            .clicked()
-        {
+            .on_hover_text("Learn one more trial.");
+        super::probe::record(ui.ctx(), super::probe::MAIN_ACTION, step.rect);
+        if step.clicked() {
             wanted = now + 1;
         }
         if ui

@@ -1,5 +1,5 @@
 //! The 3-D canvas's camera controls, shared by the modes that have one (handwriting, the
-//! arm): drag orbits, right-, middle- or shift-drag pans, the wheel zooms, a double-click
+//! arm): drag orbits, right-, middle- or shift-drag pans, the wheel or a pinch zooms, a double-click
 //! goes back to the first view.
 
 use egui::{Rect, Sense};
@@ -37,10 +37,15 @@ pub fn controls(
         }
         *moved = Some(camera);
     }
-    if resp.hovered() {
-        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-        if scroll != 0.0 {
-            camera.zoom((scroll / 200.0).exp());
+    // Two fingers over the view: a pinch zooms (one finger orbits).
+    let touch = ui
+        .input(|i| i.multi_touch())
+        .filter(|t| rect.contains(t.center_pos));
+    if resp.hovered() || touch.is_some() {
+        let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        let factor = (scroll / 200.0).exp() * pinch;
+        if (factor - 1.0).abs() > 1e-4 {
+            camera.zoom(factor);
             *moved = Some(camera);
         }
     }

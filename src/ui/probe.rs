@@ -43,3 +43,13 @@ pub const EXPORT_PNG: &str = "export_png";
 
 /// The Export menu's "Record GIF" item (while the menu is open, in Learning).
 pub const EXPORT_GIF: &str = "export_gif";
+
+/// The narrow layout's button that opens the drawer with the full panel.
+pub const DRAWER_BUTTON: &str = "drawer_button";
+
+/// The main action of the narrow layout's compact bar of a mode other than Learning
+/// (handwriting's "Step one trial", the variability's new cases), if it has one.
+pub const MAIN_ACTION: &str = "main_action";
+
+/// The mode picker's menu button (when the row of modes does not fit the top bar).
+pub const MODE_MENU: &str = "mode_menu";

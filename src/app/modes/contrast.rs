@@ -219,6 +219,27 @@ impl JobModeView for ContrastView {
         changed
     }
 
+    /// The null-space term: the other of the two.
+    fn compact_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        c: &mut ContrastParams,
+        _note: &mut Option<String>,
+    ) -> bool {
+        let (label, other) = match c.null_space {
+            NullSpace::None => ("ν = k (q(0) − q)", NullSpace::Centre),
+            NullSpace::Centre => ("ν = 0 (minimum norm)", NullSpace::None),
+        };
+        let b = ui
+            .button(label)
+            .on_hover_text("The null-space term ν of eq. (9) of the IK to compare with");
+        crate::ui::probe::record(ui.ctx(), crate::ui::probe::MAIN_ACTION, b.rect);
+        if b.clicked() {
+            c.null_space = other;
+        }
+        b.clicked()
+    }
+
     fn summary_ui(&mut self, ui: &mut egui::Ui, o: &ContrastOutcome) {
         contrast_summary(ui, o);
     }

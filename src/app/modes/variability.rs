@@ -243,6 +243,24 @@ impl JobModeView for VariabilityView {
         changed
     }
 
+    /// New random cases: the next seed.
+    fn compact_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        v: &mut VariabilitySettings,
+        _note: &mut Option<String>,
+    ) -> bool {
+        let b = ui
+            .button("New cases")
+            .on_hover_text("Draw other perturbations (the next seed)");
+        crate::ui::probe::record(ui.ctx(), crate::ui::probe::MAIN_ACTION, b.rect);
+        if b.clicked() {
+            v.seed = v.seed.wrapping_add(1);
+        }
+        ui.label(format!("seed {}", v.seed));
+        b.clicked()
+    }
+
     fn summary_ui(&mut self, ui: &mut egui::Ui, o: &VariabilityOutcome) {
         variability_summary(ui, o);
     }

@@ -203,7 +203,18 @@ impl<'a> Chart<'a> {
     /// Draws the caption and the plot, its items added by `build`, and records it.
     pub fn show<R>(self, ui: &mut egui::Ui, build: impl FnOnce(&mut PlotUi<'a>) -> R + 'a) -> R {
         let caption = (!self.caption.is_empty()).then(|| caption(ui, &self.caption));
-        let shown = ui.scope(|ui| self.plot.show(ui, build));
+        // The narrow layout's plots scroll with the page under a finger: a drag is the
+        // page's, and a long press shows the values (egui_plot's hover label).
+        let plot = if crate::ui::layout::is_narrow(ui.ctx()) {
+            self.plot
+                .allow_drag(false)
+                .allow_scroll(false)
+                .allow_zoom(false)
+                .allow_boxed_zoom(false)
+        } else {
+            self.plot
+        };
+        let shown = ui.scope(|ui| plot.show(ui, build));
         record(
             ui.ctx(),
             PlotRecord {

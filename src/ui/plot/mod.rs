@@ -28,20 +28,48 @@ pub const JOINT: [Color32; 4] = [
 /// Most samples of a signal [`series`] looks at (longer ones are subsampled evenly first).
 const MAX_POINTS: usize = 20_000;
 
-/// Lays out `n` plots side by side, each drawn by `draw(ui, i)`.
+/// The least width of a plot side by side with others [points]: narrower, the plots
+/// are stacked.
+pub const MIN_PLOT_WIDTH: f32 = 260.0;
+/// The height of a stacked plot [points], its axes and caption included.
+pub const STACKED_PLOT_HEIGHT: f32 = 230.0;
+
+/// Lays out `n` plots side by side, each drawn by `draw(ui, i)`; as many to a row as
+/// are [`MIN_PLOT_WIDTH`] wide, the rows one below the other (the narrow layout, whose
+/// plots scroll), each [`STACKED_PLOT_HEIGHT`] high.
 pub fn side_by_side(ui: &mut egui::Ui, n: usize, mut draw: impl FnMut(&mut egui::Ui, usize)) {
     let gap = ui.spacing().item_spacing.x;
-    let w = ((ui.available_width() - gap * (n as f32 - 1.0)) / n as f32).max(80.0);
-    let h = ui.available_height();
-    ui.horizontal_top(|ui| {
-        for i in 0..n {
-            ui.allocate_ui_with_layout(
-                Vec2::new(w, h),
-                egui::Layout::top_down(egui::Align::Min),
-                |ui| draw(ui, i),
-            );
-        }
-    });
+    let width = ui.available_width();
+    let per_row = (((width + gap) / (MIN_PLOT_WIDTH + gap)).floor() as usize).clamp(1, n.max(1));
+    if per_row >= n {
+        let w = ((width - gap * (n as f32 - 1.0)) / n as f32).max(80.0);
+        let h = ui.available_height();
+        ui.horizontal_top(|ui| {
+            for i in 0..n {
+                ui.allocate_ui_with_layout(
+                    Vec2::new(w, h),
+                    egui::Layout::top_down(egui::Align::Min),
+                    |ui| draw(ui, i),
+                );
+            }
+        });
+        return;
+    }
+    let w = (width - gap * (per_row as f32 - 1.0)) / per_row as f32;
+    for row in (0..n).collect::<Vec<_>>().chunks(per_row) {
+        ui.horizontal_top(|ui| {
+            for &i in row {
+                ui.allocate_ui_with_layout(
+                    Vec2::new(w, STACKED_PLOT_HEIGHT),
+                    egui::Layout::top_down(egui::Align::Min),
+                    |ui| {
+                        ui.set_min_height(STACKED_PLOT_HEIGHT);
+                        draw(ui, i);
+                    },
+                );
+            }
+        });
+    }
 }
 
 /// The name of the curve under the pointer (empty away from the data) and the point.

@@ -152,6 +152,8 @@ pub struct ArmView {
     anim: panel::Anim,
     /// The robot file being opened.
     files: panel::Files,
+    /// The 3-D view is above the task plane (a tall canvas) rather than beside it.
+    stacked: bool,
 }
 
 impl JobModeView for ArmView {
@@ -173,6 +175,15 @@ impl JobModeView for ArmView {
     ) -> bool {
         let duration = Some(p.settings.task.duration).filter(|d| d.is_finite() && *d > 0.0);
         panel::show(ui, p, note, &mut self.files, &mut self.anim, duration)
+    }
+
+    fn compact_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        p: &mut ArmParams,
+        _note: &mut Option<String>,
+    ) -> bool {
+        crate::ui::modes::trial_steps(ui, &mut p.trials, crate::sim::paper::ilc::MAX_TRIALS)
     }
 
     fn summary_ui(&mut self, ui: &mut egui::Ui, o: &ArmOutcome) {
@@ -200,25 +211,22 @@ impl JobModeView for ArmView {
         if self.anim.playing {
             ui.ctx().request_repaint();
         }
-        let split = rect.min.x + (0.62 * rect.width()).round();
-        let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.max.y));
-        let drawn = space::canvas(&mut self.orbit, ui, left, o, self.anim.t);
-        ui.painter().vline(
-            split,
-            rect.y_range(),
-            egui::Stroke::new(1.0, egui::Color32::from_gray(200)),
-        );
-        (
-            egui::Rect::from_min_max(egui::pos2(split + 1.0, rect.min.y), rect.max),
-            Some(drawn),
-        )
+        let (space_rect, plane, stacked) = crate::ui::layout::split_canvas(ui, rect);
+        self.stacked = stacked;
+        let drawn = space::canvas(&mut self.orbit, ui, space_rect, o, self.anim.t);
+        (plane, Some(drawn))
     }
 
     fn legend(&self, o: &ArmOutcome) -> Vec<LegendRow> {
         let k = o.session.paths().len();
         let mut rows = vec![
             (
-                "left: the arm in 3-D · right: the task plane".into(),
+                if self.stacked {
+                    "top: the arm in 3-D · below: the task plane"
+                } else {
+                    "left: the arm in 3-D · right: the task plane"
+                }
+                .into(),
                 [0.35, 0.35, 0.38, 0.8],
                 false,
             ),

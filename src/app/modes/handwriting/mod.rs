@@ -221,6 +221,8 @@ pub fn paper_scene(o: &HandwritingOutcome, shown: usize) -> Scene {
 pub struct HandwritingView {
     /// The 3-D canvas's camera and the scene built for it.
     orbit: space::Orbit,
+    /// The 3-D view is above the paper (a tall canvas) rather than beside it.
+    stacked: bool,
 }
 
 impl JobModeView for HandwritingView {
@@ -234,6 +236,15 @@ impl JobModeView for HandwritingView {
         note: &mut Option<String>,
     ) -> bool {
         params_panel(ui, p, note)
+    }
+
+    fn compact_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        p: &mut HandwritingParams,
+        _note: &mut Option<String>,
+    ) -> bool {
+        trial_steps(ui, &mut p.trials, *TRIALS.accepted.end() as usize)
     }
 
     fn summary_ui(&mut self, ui: &mut egui::Ui, o: &HandwritingOutcome) {
@@ -262,25 +273,22 @@ impl JobModeView for HandwritingView {
         egui::Rect,
         Option<std::sync::Arc<crate::render::space::SpaceScene>>,
     ) {
-        let split = rect.min.x + (0.62 * rect.width()).round();
-        let left = egui::Rect::from_min_max(rect.min, egui::pos2(split, rect.max.y));
-        let drawn = space::canvas(&mut self.orbit, ui, left, o, usize::MAX);
-        ui.painter().vline(
-            split,
-            rect.y_range(),
-            egui::Stroke::new(1.0, egui::Color32::from_gray(200)),
-        );
-        (
-            egui::Rect::from_min_max(egui::pos2(split + 1.0, rect.min.y), rect.max),
-            Some(drawn),
-        )
+        let (space_rect, plane, stacked) = crate::ui::layout::split_canvas(ui, rect);
+        self.stacked = stacked;
+        let drawn = space::canvas(&mut self.orbit, ui, space_rect, o, usize::MAX);
+        (plane, Some(drawn))
     }
 
     fn legend(&self, o: &HandwritingOutcome) -> Vec<LegendRow> {
         let k = o.run.trials.len();
         let mut rows = vec![
             (
-                "left: in 3-D, the arm at 0 (pale) and T · right: the unrolled paper".into(),
+                if self.stacked {
+                    "top: in 3-D, the arm at 0 (pale) and T · below: the unrolled paper"
+                } else {
+                    "left: in 3-D, the arm at 0 (pale) and T · right: the unrolled paper"
+                }
+                .into(),
                 [0.35, 0.35, 0.38, 0.8],
                 false,
             ),

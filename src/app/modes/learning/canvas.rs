@@ -203,6 +203,9 @@ fn dashed_row(painter: &egui::Painter, x0: f32, y: f32, label: &str, colour: Col
     legend_text(painter, x0, y, label);
 }
 
+/// Narrower than this [points], the canvas's view toggles are in a menu.
+const COMPACT_BELOW: f32 = 640.0;
+
 /// Fit button and view toggles, top right; a hint, bottom left.
 fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
     let area = Rect::from_min_max(
@@ -221,8 +224,16 @@ fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
             {
                 st.camera = None;
             }
-            ui.checkbox(&mut st.view.show_ghosts, "postures at 0 and T");
-            ui.checkbox(&mut st.view.show_ideal, "ideal path");
+            if rect.width() < COMPACT_BELOW {
+                // A narrow canvas: the toggles in a menu, beside the legend.
+                ui.menu_button("View ▾", |ui| {
+                    ui.checkbox(&mut st.view.show_ghosts, "postures at 0 and T");
+                    ui.checkbox(&mut st.view.show_ideal, "ideal path");
+                });
+            } else {
+                ui.checkbox(&mut st.view.show_ghosts, "postures at 0 and T");
+                ui.checkbox(&mut st.view.show_ideal, "ideal path");
+            }
             let draw = ui.toggle_value(&mut st.drawing, "Draw").on_hover_text(
                 "Write your own: press, drag and release on the canvas to draw a stroke \
                  (more strokes make one curve, the pen lifted between them); the arm \
@@ -231,10 +242,16 @@ fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
             crate::ui::probe::record(ui.ctx(), crate::ui::probe::DRAW_BUTTON, draw.rect);
         },
     );
+    let hint = "drag: pan · wheel: zoom · double-click: fit";
+    let hint = if crate::ui::layout::is_narrow(ui.ctx()) {
+        crate::app::job_view::touch_hint(hint)
+    } else {
+        hint.to_string()
+    };
     ui.painter_at(rect).text(
         Pos2::new(rect.min.x + 10.0, rect.max.y - 8.0),
         Align2::LEFT_BOTTOM,
-        "drag: pan · wheel: zoom · double-click: fit",
+        hint,
         FontId::proportional(11.0),
         Color32::from_gray(110),
     );

@@ -114,6 +114,50 @@ impl LearningView {
         }
     }
 
+    /// The narrow layout's compact bar: step, run 10, the trial shown (previous, next),
+    /// play or pause, and the greeting's stop while it plays.
+    pub(crate) fn compact_bar(&mut self, ui: &mut egui::Ui) {
+        let can_run = self.loaded.is_some();
+        let n = self.history.len();
+        let mut actions = Vec::new();
+        let step = ui.add_enabled(can_run, egui::Button::new("Step one trial"));
+        crate::ui::probe::record(ui.ctx(), crate::ui::probe::STEP_BUTTON, step.rect);
+        if step.clicked() {
+            actions.push(TrialsAction::Run(1));
+        }
+        if ui.add_enabled(can_run, egui::Button::new("Run 10")).clicked() {
+            actions.push(TrialsAction::Run(10));
+        }
+        ui.add_enabled_ui(n > 0, |ui| {
+            if ui.button("<").on_hover_text("Previous trial").clicked() {
+                let k = self.trials_ui.selected.saturating_sub(1);
+                self.trials_ui.select(k, n);
+            }
+            ui.label(format!("trial {} / {n}", self.trials_ui.selected));
+            if ui.button(">").on_hover_text("Next trial").clicked() {
+                let k = self.trials_ui.selected + 1;
+                self.trials_ui.select(k, n);
+            }
+        });
+        let play = if self.trials_ui.playing { "Pause" } else { "Play" };
+        if ui
+            .button(play)
+            .on_hover_text("Animate the arm along the trial shown")
+            .clicked()
+        {
+            self.trials_ui.playing = !self.trials_ui.playing;
+        }
+        if self.queued > 0 {
+            ui.spinner();
+        }
+        if self.tour.is_some() && ui.button("Stop the tour").clicked() {
+            self.end_tour();
+        }
+        for a in actions {
+            self.apply(a);
+        }
+    }
+
     pub(crate) fn duration(&self) -> f64 {
         self.loaded
             .as_ref()

@@ -11,7 +11,9 @@ use crate::render::trial_colour;
 use crate::sim::{IdealSolution, PAPER_DOF, TrialMetrics, TrialRecord};
 
 use crate::ui::colour32;
-use crate::ui::plot::{CaptionItem, Chart, JOINT, series, side_by_side};
+use crate::ui::plot::{
+    CaptionItem, Chart, JOINT, MIN_PLOT_WIDTH, STACKED_PLOT_HEIGHT, series, side_by_side,
+};
 
 /// Which plot the right-hand side shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -60,6 +62,10 @@ const COMPONENT: [Color32; 2] = [
 /// The bottom panel: the error plot on the left, the tabbed time plots on the right.
 pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
     let size = ui.available_size();
+    if size.x < 2.0 * MIN_PLOT_WIDTH + 220.0 {
+        stacked(ui, st, d);
+        return;
+    }
     let left = (size.x * 0.34).clamp(220.0, 520.0);
     ui.horizontal_top(|ui| {
         ui.allocate_ui_with_layout(
@@ -76,16 +82,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
         );
         ui.separator();
         ui.vertical(|ui| {
-            ui.horizontal(|ui| {
-                ui.selectable_value(&mut st.tab, PlotTab::Signal, "v_k vs v_d (Fig. 6)");
-                ui.selectable_value(&mut st.tab, PlotTab::OverTrials, "v over trials (Fig. 7)");
-                ui.selectable_value(&mut st.tab, PlotTab::Joints, "q_k vs q_d");
-                if st.tab == PlotTab::OverTrials {
-                    ui.separator();
-                    ui.selectable_value(&mut st.component, 0, "v_x");
-                    ui.selectable_value(&mut st.component, 1, "v_y");
-                }
-            });
+            ui.horizontal(|ui| tabs(ui, st));
             match st.tab {
                 PlotTab::Signal => signal_plots(ui, d),
                 PlotTab::OverTrials => over_trials_plot(ui, d, st.component),
@@ -93,6 +90,50 @@ pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
             }
         });
     });
+}
+
+/// The plots one below the other (a narrow window, whose plots scroll): the error per
+/// trial, then the tabs and the plot they choose.
+fn stacked(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Endpoint error per trial");
+        ui.checkbox(&mut st.log_trials, "log k");
+    });
+    ui.allocate_ui_with_layout(
+        Vec2::new(ui.available_width(), STACKED_PLOT_HEIGHT),
+        egui::Layout::top_down(egui::Align::Min),
+        |ui| error_plot(ui, d, st.log_trials),
+    );
+    ui.horizontal_wrapped(|ui| tabs(ui, st));
+    match st.tab {
+        PlotTab::Signal => signal_plots(ui, d),
+        PlotTab::OverTrials => ui
+            .allocate_ui_with_layout(
+                Vec2::new(ui.available_width(), STACKED_PLOT_HEIGHT),
+                egui::Layout::top_down(egui::Align::Min),
+                |ui| over_trials_plot(ui, d, st.component),
+            )
+            .inner,
+        PlotTab::Joints => ui
+            .allocate_ui_with_layout(
+                Vec2::new(ui.available_width(), STACKED_PLOT_HEIGHT),
+                egui::Layout::top_down(egui::Align::Min),
+                |ui| joints_plot(ui, d),
+            )
+            .inner,
+    }
+}
+
+/// The tabs of the time plots (and the component of Fig. 7's).
+fn tabs(ui: &mut egui::Ui, st: &mut PlotsUi) {
+    ui.selectable_value(&mut st.tab, PlotTab::Signal, "v_k vs v_d (Fig. 6)");
+    ui.selectable_value(&mut st.tab, PlotTab::OverTrials, "v over trials (Fig. 7)");
+    ui.selectable_value(&mut st.tab, PlotTab::Joints, "q_k vs q_d");
+    if st.tab == PlotTab::OverTrials {
+        ui.separator();
+        ui.selectable_value(&mut st.component, 0, "v_x");
+        ui.selectable_value(&mut st.component, 1, "v_y");
+    }
 }
 
 fn error_plot(ui: &mut egui::Ui, d: &PlotData<'_>, log_trials: bool) {

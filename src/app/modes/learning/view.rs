@@ -39,6 +39,14 @@ impl ModeView for LearningView {
         self.status_bar(ui);
     }
 
+    fn compact(&mut self, ui: &mut egui::Ui) {
+        self.compact_bar(ui);
+    }
+
+    fn runs(&self) -> u64 {
+        self.loads_sent
+    }
+
     fn update(&mut self, base: &Settings, now: f64, pointer_down: bool) {
         self.edited_duration = base.task.duration;
         if self.dirty && self.throttle.due(now, pointer_down) {
