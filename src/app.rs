@@ -122,8 +122,6 @@ pub struct BernsteinApp {
     export: export::ExportUi,
     /// The narrow layout's drawer (the full panel) is open.
     drawer_open: bool,
-    /// The width of the Export menu's part of the top bar as last drawn [points].
-    export_bar_width: f32,
     /// The app's own style while the narrow layout's touch style is in place.
     wide_style: Option<std::sync::Arc<egui::Style>>,
     #[cfg(not(target_arch = "wasm32"))]
@@ -186,7 +184,6 @@ impl BernsteinApp {
             frames: 0,
             export: export::ExportUi::default(),
             drawer_open: false,
-            export_bar_width: 0.0,
             wide_style: None,
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,

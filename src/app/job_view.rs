@@ -329,7 +329,10 @@ impl<V: JobModeView> ModeView for JobView<V> {
         };
         self.view
             .overlay(&ui.painter_at(rect), &to_screen, &outcome, &self.params);
-        paint_rows(ui, full, &self.view.legend(&outcome));
+        // The narrow layout's canvas is small: its legend is in the column below it.
+        if !ui::layout::is_narrow(ui.ctx()) {
+            paint_rows(ui, full, &self.view.legend(&outcome));
+        }
         // The hint on a pale ground, so that no part of the scene (the 3-D arm's post)
         // hides it.
         let painter = ui.painter_at(full);
@@ -392,9 +395,10 @@ impl<V: JobModeView> ModeView for JobView<V> {
 
     fn summary(&mut self, ui: &mut egui::Ui) {
         if let Some(o) = &self.outcome {
+            ui.scope(|ui| crate::app::legend::rows_ui(ui, &self.view.legend(o)));
             egui::CollapsingHeader::new("Results")
                 .id_salt(("mode_results_narrow", V::Mode::KEY))
-                .default_open(true)
+                .default_open(false)
                 .show(ui, |ui| self.view.summary_ui(ui, o));
         }
     }
@@ -498,11 +502,12 @@ impl<V: JobModeView> ModeView for JobView<V> {
 }
 
 /// A canvas hint as a touch screen's user does it: a tap for a click, a pinch for the
-/// wheel.
+/// wheel, a long press for a hover.
 pub fn touch_hint(hint: &str) -> String {
     hint.replace("double-click", "double-tap")
         .replace("click", "tap")
         .replace("wheel", "pinch")
+        .replace("hover", "long press")
 }
 
 #[cfg(test)]

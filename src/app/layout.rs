@@ -66,7 +66,7 @@ impl BernsteinApp {
                 ui.horizontal(|ui| {
                     if narrow {
                         let b = ui
-                            .button("☰ Settings")
+                            .button("Settings")
                             .on_hover_text("The full panel: gains, reality, arm and task, …");
                         ui::probe::record(ui.ctx(), ui::probe::DRAWER_BUTTON, b.rect);
                         if b.clicked() {
@@ -74,18 +74,25 @@ impl BernsteinApp {
                         }
                     }
                     let room = ui.available_width()
-                        - self.export_bar_width
+                        - self.export.bar_width(ui)
                         - 2.0 * ui.spacing().item_spacing.x
                         - 8.0;
-                    if !narrow && ui::modes::picker_width(ui, &modes) <= room {
-                        ui::modes::picker(ui, &modes, &mut self.current);
-                    } else {
-                        ui::modes::picker_menu(ui, &modes, &mut self.current);
-                    }
+                    // Each in a scope of its own id, so that the Export menu keeps its
+                    // state when the modes change from a row to a menu.
+                    let row = !narrow && ui::modes::picker_width(ui, &modes) <= room;
+                    ui.push_id("modes", |ui| {
+                        if row {
+                            ui::modes::picker(ui, &modes, &mut self.current);
+                        } else {
+                            ui::modes::picker_menu(ui, &modes, &mut self.current);
+                        }
+                    });
                     ui.separator();
-                    let bar = ui.scope(|ui| self.export.bar(ui, self.views[self.current].as_ref()));
-                    asked = bar.inner;
-                    self.export_bar_width = bar.response.rect.width();
+                    asked = ui
+                        .push_id("export", |ui| {
+                            self.export.bar(ui, self.views[self.current].as_ref())
+                        })
+                        .inner;
                 });
             });
         asked
@@ -162,8 +169,8 @@ impl BernsteinApp {
                             .id_salt("narrow_column")
                             .auto_shrink([false, false])
                             .show(ui, |ui| {
-                                view.plots(ui);
                                 view.summary(ui);
+                                view.plots(ui);
                             });
                     });
                 },

@@ -60,6 +60,34 @@ pub fn paint_rows(ui: &egui::Ui, rect: Rect, rows: &[LegendRow]) {
     }
 }
 
+/// The rows of a legend as widgets (the narrow layout's, below the canvas): a line
+/// sample and the label, which wraps.
+pub fn rows_ui(ui: &mut egui::Ui, rows: &[LegendRow]) {
+    // Rows of text, not controls: as high as their text.
+    ui.spacing_mut().interact_size.y = 16.0;
+    for (label, colour, dashed) in rows {
+        ui.horizontal(|ui| {
+            let (r, _) = ui.allocate_exact_size(Vec2::new(28.0, 14.0), egui::Sense::hover());
+            let c = colour32(*colour);
+            let y = r.center().y;
+            if *dashed {
+                let mut x = r.min.x;
+                while x < r.max.x {
+                    ui.painter().line_segment(
+                        [Pos2::new(x, y), Pos2::new((x + 5.0).min(r.max.x), y)],
+                        Stroke::new(2.0, c),
+                    );
+                    x += 8.0;
+                }
+            } else {
+                ui.painter()
+                    .line_segment([Pos2::new(r.min.x, y), Pos2::new(r.max.x, y)], Stroke::new(2.5, c));
+            }
+            ui.add(egui::Label::new(egui::RichText::new(label).small()).wrap());
+        });
+    }
+}
+
 /// The translucent box behind a canvas legend.
 pub fn legend_box(painter: &egui::Painter, rect: Rect) {
     painter.rect_filled(

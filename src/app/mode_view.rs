@@ -49,8 +49,8 @@ pub trait ModeView: Any {
     /// job mode: its main action and its progress). Nothing by default.
     fn compact(&mut self, _ui: &mut egui::Ui) {}
 
-    /// The narrow layout's numbers below the plots (the wide layout has them in the
-    /// panel). Nothing by default.
+    /// The narrow layout's legend and numbers above the plots (the wide layout has the
+    /// legend on the canvas and the numbers in the panel). Nothing by default.
     fn summary(&mut self, _ui: &mut egui::Ui) {}
 
     /// The runs asked of the mode's runner so far (Learning: the sessions loaded; a job

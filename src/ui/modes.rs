@@ -24,29 +24,29 @@ pub fn picker(ui: &mut egui::Ui, modes: &[&'static dyn DynMode], current: &mut u
     *current != before
 }
 
+/// The width [points] of `text` as a button's label in `ui`.
+fn text_width(ui: &egui::Ui, text: RichText) -> f32 {
+    egui::WidgetText::from(text)
+        .into_galley(
+            ui,
+            Some(egui::TextWrapMode::Extend),
+            f32::INFINITY,
+            egui::TextStyle::Button,
+        )
+        .size()
+        .x
+}
+
 /// The width [points] the row of [`picker`] takes in `ui`.
 pub fn picker_width(ui: &egui::Ui, modes: &[&'static dyn DynMode]) -> f32 {
-    let text = |t: &str, strong: bool| {
-        let mut r = RichText::new(t);
-        if strong {
-            r = r.strong();
-        }
-        egui::WidgetText::from(r)
-            .into_galley(
-                ui,
-                Some(egui::TextWrapMode::Extend),
-                f32::INFINITY,
-                egui::TextStyle::Button,
-            )
-            .size()
-            .x
-    };
     let sp = ui.spacing();
     let buttons: f32 = modes
         .iter()
-        .map(|m| text(m.label(), false) + 2.0 * sp.button_padding.x)
+        .map(|m| text_width(ui, RichText::new(m.label())) + 2.0 * sp.button_padding.x)
         .sum();
-    text("Experiment:", true) + buttons + sp.item_spacing.x * modes.len() as f32
+    text_width(ui, RichText::new("Experiment:").strong())
+        + buttons
+        + sp.item_spacing.x * modes.len() as f32
 }
 
 /// The modes as a menu (for a bar too narrow for [`picker`]'s row): a button with the
@@ -58,19 +58,20 @@ pub fn picker_menu(
 ) -> bool {
     let before = *current;
     let label = modes.get(*current).map_or("Experiment", |m| m.label());
-    let (button, _) = egui::containers::menu::MenuButton::new(format!("{label} ▾")).ui(ui, |ui| {
-        for (i, m) in modes.iter().enumerate() {
-            if ui
-                .selectable_label(*current == i, m.label())
-                .on_hover_text(m.blurb())
-                .clicked()
-            {
-                *current = i;
-                ui.close();
+    let width = modes
+        .iter()
+        .map(|m| text_width(ui, RichText::new(m.label())))
+        .fold(0.0, f32::max);
+    let r = egui::ComboBox::from_id_salt("mode_menu")
+        .selected_text(label)
+        .width(width + ui.spacing().icon_width + 2.0 * ui.spacing().button_padding.x)
+        .show_ui(ui, |ui| {
+            for (i, m) in modes.iter().enumerate() {
+                ui.selectable_value(current, i, m.label())
+                    .on_hover_text(m.blurb());
             }
-        }
-    });
-    let button = button.on_hover_text("The experiment shown: tap to pick another");
+        });
+    let button = r.response.on_hover_text("The experiment shown: tap to pick another");
     super::probe::record(ui.ctx(), super::probe::MODE_MENU, button.rect);
     *current != before
 }

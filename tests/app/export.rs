@@ -234,9 +234,9 @@ fn the_canvas_svg_holds_a_path_per_polyline_and_a_group_per_arm() {
 #[test]
 fn a_recording_shows_its_progress_and_cancels() {
     let tmp = tempfile::tempdir().unwrap();
-    // Wide enough for the top bar's modes, Export, the progress and its Cancel in one row
-    // (a narrower window cuts the row at its right edge).
-    let mut h = harness_of([1280.0, 720.0], presets::paper(), 1, tmp.path());
+    // The window of the other tests: the top bar makes room for the progress and its
+    // Cancel (the modes become a menu).
+    let mut h = harness(presets::paper(), 1, tmp.path());
     settle(&mut h);
     h.get_by_label("Export").click();
     h.run_steps(2);

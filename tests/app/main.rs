@@ -9,6 +9,7 @@ mod common;
 mod arm;
 mod export;
 mod glyphs;
+mod narrow;
 mod no_globals;
 mod plots;
 mod snapshot;

@@ -352,6 +352,29 @@ impl ExportUi {
         Ok(())
     }
 
+    /// The width [points] [`ExportUi::bar`] takes in `ui` this frame, its note left out
+    /// (the top bar makes room for the rest before it is drawn; the note is shortened to
+    /// what is left).
+    pub fn bar_width(&self, ui: &egui::Ui) -> f32 {
+        let text = |t: &str, style: egui::TextStyle| {
+            egui::WidgetText::from(t)
+                .into_galley(ui, Some(egui::TextWrapMode::Extend), f32::INFINITY, style)
+                .size()
+                .x
+        };
+        let sp = ui.spacing();
+        let mut w = text("Export", egui::TextStyle::Button) + 2.0 * sp.button_padding.x;
+        if self.gif.is_some() {
+            w += 120.0 + sp.item_spacing.x;
+            w += text("Cancel recording", egui::TextStyle::Small) + sp.item_spacing.x + 8.0;
+        }
+        if self.png.is_some() {
+            w += sp.interact_size.y + sp.item_spacing.x;
+        }
+        // The note is left out: it is shortened to the room left.
+        w
+    }
+
     /// The menu button, the recording's progress and the last note, in a row of the top
     /// bar; returns what was asked.
     pub fn bar(&mut self, ui: &mut egui::Ui, view: &dyn ModeView) -> Option<Export> {
@@ -397,10 +420,10 @@ impl ExportUi {
         }
         match &self.note {
             Some(Ok(n)) => {
-                ui.label(egui::RichText::new(n).small());
+                ui.add(egui::Label::new(egui::RichText::new(n).small()).truncate());
             }
             Some(Err(e)) => {
-                ui.colored_label(ui::ERROR, egui::RichText::new(e).small());
+                ui.add(egui::Label::new(egui::RichText::new(e).small().color(ui::ERROR)).truncate());
             }
             None => {}
         }

@@ -34,14 +34,14 @@ pub const MIN_PLOT_WIDTH: f32 = 260.0;
 /// The height of a stacked plot [points], its axes and caption included.
 pub const STACKED_PLOT_HEIGHT: f32 = 230.0;
 
-/// Lays out `n` plots side by side, each drawn by `draw(ui, i)`; as many to a row as
-/// are [`MIN_PLOT_WIDTH`] wide, the rows one below the other (the narrow layout, whose
-/// plots scroll), each [`STACKED_PLOT_HEIGHT`] high.
+/// Lays out `n` plots side by side, each drawn by `draw(ui, i)`; in the narrow layout
+/// (whose plots scroll) as many to a row as are [`MIN_PLOT_WIDTH`] wide, the rows one
+/// below the other, each [`STACKED_PLOT_HEIGHT`] high.
 pub fn side_by_side(ui: &mut egui::Ui, n: usize, mut draw: impl FnMut(&mut egui::Ui, usize)) {
     let gap = ui.spacing().item_spacing.x;
     let width = ui.available_width();
     let per_row = (((width + gap) / (MIN_PLOT_WIDTH + gap)).floor() as usize).clamp(1, n.max(1));
-    if per_row >= n {
+    if per_row >= n || !crate::ui::layout::is_narrow(ui.ctx()) {
         let w = ((width - gap * (n as f32 - 1.0)) / n as f32).max(80.0);
         let h = ui.available_height();
         ui.horizontal_top(|ui| {

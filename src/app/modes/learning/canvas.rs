@@ -226,7 +226,7 @@ fn overlay_controls(ui: &mut egui::Ui, rect: Rect, st: &mut CanvasState) {
             }
             if rect.width() < COMPACT_BELOW {
                 // A narrow canvas: the toggles in a menu, beside the legend.
-                ui.menu_button("View ▾", |ui| {
+                ui.menu_button("View", |ui| {
                     ui.checkbox(&mut st.view.show_ghosts, "postures at 0 and T");
                     ui.checkbox(&mut st.view.show_ideal, "ideal path");
                 });

@@ -62,7 +62,7 @@ const COMPONENT: [Color32; 2] = [
 /// The bottom panel: the error plot on the left, the tabbed time plots on the right.
 pub fn show(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
     let size = ui.available_size();
-    if size.x < 2.0 * MIN_PLOT_WIDTH + 220.0 {
+    if crate::ui::layout::is_narrow(ui.ctx()) && size.x < 2.0 * MIN_PLOT_WIDTH + 220.0 {
         stacked(ui, st, d);
         return;
     }

@@ -231,11 +231,9 @@ pub fn overlay(
             ink,
         );
     }
-    painter.text(
-        to_screen([BAR_X, H + 0.012]),
-        Align2::LEFT_BOTTOM,
-        metric.title(),
-        font,
-        ink,
-    );
+    // Moved left as far as it must to end inside the canvas (a phone's is narrow).
+    let galley = painter.layout_no_wrap(metric.title().to_string(), font, ink);
+    let at = to_screen([BAR_X, H + 0.012]);
+    let x = at.x.min(painter.clip_rect().max.x - galley.size().x - 4.0);
+    painter.galley(Pos2::new(x, at.y - galley.size().y), galley, ink);
 }
