@@ -3,7 +3,9 @@
 // chromium (WebGL2 on SwiftShader) launched the way this machine needs (no sandbox as
 // root, no background networking).
 import { createServer } from "node:http";
-import { readFile } from "node:fs/promises";
+import { readFile, writeFile, mkdir } from "node:fs/promises";
+import { existsSync } from "node:fs";
+import { PNG } from "pngjs";
 import { extname, join, dirname } from "node:path";
 import { fileURLToPath } from "node:url";
 import { chromium } from "playwright-core";
@@ -58,3 +60,42 @@ export const devices = {
   tablet: { viewport: { width: 820, height: 1180 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true },
   landscape: { viewport: { width: 844, height: 390 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true },
 };
+
+/// Compares the screenshot `shot` (a PNG object) with the reference `name`.png in `dir`
+/// (UPDATE_SNAPSHOTS=1 writes it instead): a pixel differs when a channel differs by more
+/// than 16, at most 1 % may. Calls `fail` with what differs (and writes name.actual.png
+/// and name.diff.png beside it); answers what it did, for the test's report.
+export async function matchesReference(shot, dir, name, fail) {
+  await mkdir(dir, { recursive: true });
+  const refPath = join(dir, name + ".png");
+  if (process.env.UPDATE_SNAPSHOTS === "1") {
+    await writeFile(refPath, PNG.sync.write(shot));
+    return "updated " + refPath;
+  }
+  if (!existsSync(refPath)) fail(`missing reference ${refPath} (run with UPDATE_SNAPSHOTS=1 and look at it)`);
+  const ref = PNG.sync.read(await readFile(refPath));
+  if (ref.width !== shot.width || ref.height !== shot.height) {
+    await writeFile(join(dir, name + ".actual.png"), PNG.sync.write(shot));
+    fail(`${name}: screenshot is ${shot.width}×${shot.height}, reference ${ref.width}×${ref.height}`);
+  }
+  let differing = 0;
+  const diff = new PNG({ width: ref.width, height: ref.height });
+  for (let i = 0; i < ref.data.length; i += 4) {
+    let d = 0;
+    for (let c = 0; c < 3; c++) d = Math.max(d, Math.abs(ref.data[i + c] - shot.data[i + c]));
+    const bad = d > 16;
+    if (bad) differing++;
+    diff.data[i] = bad ? 255 : ref.data[i] / 3 + 170;
+    diff.data[i + 1] = bad ? 0 : ref.data[i + 1] / 3 + 170;
+    diff.data[i + 2] = bad ? 0 : ref.data[i + 2] / 3 + 170;
+    diff.data[i + 3] = 255;
+  }
+  const frac = differing / (ref.width * ref.height);
+  if (frac > 0.01) {
+    await writeFile(join(dir, name + ".actual.png"), PNG.sync.write(shot));
+    await writeFile(join(dir, name + ".diff.png"), PNG.sync.write(diff));
+    fail(`${name} differs from ${refPath} in ${(frac * 100).toFixed(2)} % of pixels; ` +
+         `wrote ${name}.actual.png and ${name}.diff.png in ${dir}`);
+  }
+  return frac;
+}

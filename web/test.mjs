@@ -8,15 +8,16 @@
 // its link (#mode=reach, …) and waits for its run (handwriting: that its 3-D view is
 // drawn), opens the Panda in Your arm by its link and drops a robot file on it, draws a stroke with the mouse (Draw) and checks the arm learns it and its link
 // reopens it, opens an SVG through the page's file chooser, checks the greeting of a
-// plain first open, and fails on any console error or page error. Prints the numbers it
-// measured.
+// plain first open, checks every mode on a phone's and a tablet's screen (web/narrow.mjs:
+// the narrow layout, taps, a pinch, the drawer, web/snapshots/phone_*.png), and fails on
+// any console error or page error. Prints the numbers it measured.
 //
 // Usage: node web/test.mjs   (after web/build.sh; UPDATE_SNAPSHOTS=1 refreshes the reference)
-import { readFile, writeFile, mkdir } from "node:fs/promises";
-import { existsSync } from "node:fs";
+import { readFile, writeFile } from "node:fs/promises";
 import { join } from "node:path";
 import { PNG } from "pngjs";
-import { here, serve, launch } from "./harness.mjs";
+import { here, serve, launch, matchesReference } from "./harness.mjs";
+import { narrowChecks } from "./narrow.mjs";
 
 const snapshots = join(here, "snapshots");
 
@@ -147,40 +148,7 @@ try {
   await page.mouse.move(1, 1);
   await page.waitForTimeout(500);
   const shot = PNG.sync.read(await page.locator("#the_canvas_id").screenshot());
-  await mkdir(snapshots, { recursive: true });
-  const refPath = join(snapshots, "canvas.png");
-  if (process.env.UPDATE_SNAPSHOTS === "1") {
-    await writeFile(refPath, PNG.sync.write(shot));
-    results.snapshot = "updated " + refPath;
-  } else {
-    if (!existsSync(refPath)) fail(`missing reference ${refPath} (run with UPDATE_SNAPSHOTS=1 and look at it)`);
-    const ref = PNG.sync.read(await readFile(refPath));
-    if (ref.width !== shot.width || ref.height !== shot.height) {
-      await writeFile(join(snapshots, "canvas.actual.png"), PNG.sync.write(shot));
-      fail(`screenshot is ${shot.width}×${shot.height}, reference ${ref.width}×${ref.height}`);
-    }
-    // Tolerance: a pixel differs when a channel differs by more than 16; at most 1 % may.
-    let differing = 0;
-    const diff = new PNG({ width: ref.width, height: ref.height });
-    for (let i = 0; i < ref.data.length; i += 4) {
-      let d = 0;
-      for (let c = 0; c < 3; c++) d = Math.max(d, Math.abs(ref.data[i + c] - shot.data[i + c]));
-      const bad = d > 16;
-      if (bad) differing++;
-      diff.data[i] = bad ? 255 : ref.data[i] / 3 + 170;
-      diff.data[i + 1] = bad ? 0 : ref.data[i + 1] / 3 + 170;
-      diff.data[i + 2] = bad ? 0 : ref.data[i + 2] / 3 + 170;
-      diff.data[i + 3] = 255;
-    }
-    const frac = differing / (ref.width * ref.height);
-    results.snapshot_differing = frac;
-    if (frac > 0.01) {
-      await writeFile(join(snapshots, "canvas.actual.png"), PNG.sync.write(shot));
-      await writeFile(join(snapshots, "canvas.diff.png"), PNG.sync.write(diff));
-      fail(`canvas differs from ${refPath} in ${(frac * 100).toFixed(2)} % of pixels; ` +
-           `wrote canvas.actual.png and canvas.diff.png in ${snapshots}`);
-    }
-  }
+  results.snapshot_differing = await matchesReference(shot, snapshots, "canvas", fail);
 
   // Export: the menu's "Settings TOML" downloads the settings (a Blob and an anchor; the
   // download event of the page), the preset file of these settings.
@@ -469,6 +437,13 @@ try {
   s = await waitFor("the greeting's first trial", (s) => s.tour && s.selected === 1 && s.trials >= 1, 60000);
   s = await waitFor("the greeting's 10 trials, trial 2 shown", (s) => s.trials >= 10 && s.selected >= 2, 60000);
   results.greeting_ms = Date.now() - g0;
+
+  // Phones and tablets, in a browser of their own (web/narrow.mjs).
+  {
+    const n0 = Date.now();
+    await narrowChecks(base, browser, results, fail);
+    results.narrow_checks_ms = Date.now() - n0;
+  }
 
   // The app's own timing of the paper experiment in the page.
   await page.goto(base + "?backend=webgl&bench", { waitUntil: "load" });

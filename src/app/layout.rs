@@ -211,7 +211,12 @@ impl BernsteinApp {
                     .auto_shrink([false, false])
                     .show(ui, |ui| full_panel(ui, view.as_mut(), settings));
             });
-        if close || shown.should_close() {
+        // A tap beside the drawer (on the dimmed page) closes it.
+        let drawer = Rect::from_min_size(screen.min, Vec2::new(width, screen.height()));
+        let beside = ctx.input(|i| {
+            i.pointer.any_click() && i.pointer.interact_pos().is_some_and(|p| !drawer.contains(p))
+        });
+        if close || beside || shown.should_close() {
             self.drawer_open = false;
         }
     }

@@ -64,7 +64,7 @@ impl BernsteinApp {
                 s.fragment = frag.clone();
             }
             format!(
-                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\",\"mode_timing\":{},\"export_menu\":{},\"export_asked\":{},\"png_busy\":{},\"narrow\":{},\"drawer\":{},\"drawer_button\":{},\"main_action\":{},\"mode_menu\":{},\"zoom\":{},\"zoom3d\":{},\"runs\":{}}}",
+                "{{\"frames\":{},\"trials\":{},\"kappa\":{},\"busy\":{},\"error\":{},\"step_button\":{},\"kappa_slider\":{},\"frame_ms\":{:.2},\"cpu_ms\":{:.2},\"hash\":\"#{}\",\"mode\":\"{}\",\"mode_done\":{},\"mode_error\":{},\"modes\":{:?},\"tour\":{},\"selected\":{},\"draw_button\":{},\"canvas\":{},\"curve\":\"{}\",\"open_file_button\":{},\"mode_canvas\":{},\"export_button\":{},\"export_settings\":{},\"export_png\":{},\"export_gif\":{},\"gif_progress\":{},\"export_note\":{},\"plant\":\"{}\",\"mode_timing\":{},\"export_menu\":{},\"export_asked\":{},\"png_busy\":{},\"narrow\":{},\"drawer\":{},\"drawer_button\":{},\"main_action\":{},\"mode_menu\":{},\"zoom\":{},\"zoom3d\":{},\"runs\":{},\"mode_items\":{{{}}}}}",
                 self.frames(),
                 learning.trial_count(),
                 self.settings().gains.stiffness,
@@ -113,6 +113,11 @@ impl BernsteinApp {
                 zoom.map_or("null".into(), |z| format!("{z:.3}")),
                 zoom3d.map_or("null".into(), |z| format!("{z:.5}")),
                 view.runs(),
+                keys.iter()
+                    .filter_map(|k| probe::get(ctx, &probe::mode_item(k))
+                        .map(|r| format!("\"{k}\":{}", rect_json(Some(r)))))
+                    .collect::<Vec<_>>()
+                    .join(","),
             )
         };
         self.web = s;

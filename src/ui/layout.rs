@@ -49,6 +49,8 @@ pub fn touch_style(wide: &Style) -> Style {
     sp.icon_spacing = 6.0;
     sp.slider_rail_height = 10.0;
     sp.combo_height = 400.0;
+    // A popup's first pass is sized within this: a menu of every mode is taller than 400.
+    sp.default_area_size = Vec2::new(600.0, 900.0);
     sp.scroll.bar_width = 8.0;
     for (style, font) in s.text_styles.iter_mut() {
         let least = match style {

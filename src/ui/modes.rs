@@ -65,10 +65,14 @@ pub fn picker_menu(
     let r = egui::ComboBox::from_id_salt("mode_menu")
         .selected_text(label)
         .width(width + ui.spacing().icon_width + 2.0 * ui.spacing().button_padding.x)
+        // Every mode in view (a phone's screen has room for them all).
+        .height(ui.ctx().content_rect().height())
         .show_ui(ui, |ui| {
             for (i, m) in modes.iter().enumerate() {
-                ui.selectable_value(current, i, m.label())
+                let item = ui
+                    .selectable_value(current, i, m.label())
                     .on_hover_text(m.blurb());
+                super::probe::record(ui.ctx(), &super::probe::mode_item(m.key()), item.rect);
             }
         });
     let button = r.response.on_hover_text("The experiment shown: tap to pick another");

@@ -1,15 +1,21 @@
 //! Where some controls are on screen, for tests that drive the app from outside (the
 //! browser test clicks "Step one trial" and drags the κ slider by these rectangles).
-//! Recorded each frame in egui's temporary memory; costs a map insert per control.
+//! Recorded each frame in egui's temporary memory; costs a map insert per control. A
+//! control not drawn in the last frame has no rectangle.
 
 /// Records the rectangle of the control `name` for this frame.
 pub fn record(ctx: &egui::Context, name: &str, rect: egui::Rect) {
-    ctx.data_mut(|d| d.insert_temp(egui::Id::unique(("probe", name)), rect));
+    let pass = ctx.cumulative_pass_nr();
+    ctx.data_mut(|d| d.insert_temp(egui::Id::unique(("probe", name)), (rect, pass)));
 }
 
-/// The rectangle of the control `name` as last recorded.
+/// The rectangle of the control `name` as recorded in this pass or the one before (a
+/// control not drawn since, e.g. another mode's, has none).
 pub fn get(ctx: &egui::Context, name: &str) -> Option<egui::Rect> {
-    ctx.data(|d| d.get_temp(egui::Id::unique(("probe", name))))
+    let pass = ctx.cumulative_pass_nr();
+    ctx.data(|d| d.get_temp::<(egui::Rect, u64)>(egui::Id::unique(("probe", name))))
+        .filter(|(_, at)| at + 1 >= pass)
+        .map(|(r, _)| r)
 }
 
 /// Probe name of the "Step one trial" button.
@@ -53,3 +59,8 @@ pub const MAIN_ACTION: &str = "main_action";
 
 /// The mode picker's menu button (when the row of modes does not fit the top bar).
 pub const MODE_MENU: &str = "mode_menu";
+
+/// Probe name of the mode `key`'s item in the mode picker's menu (as last open).
+pub fn mode_item(key: &str) -> String {
+    format!("mode_item:{key}")
+}

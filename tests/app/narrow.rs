@@ -212,9 +212,18 @@ fn on_a_phone_a_tap_steps_a_pinch_zooms_and_the_drawer_changes_kappa() {
     h.run_steps(2);
     let changed = h.state().settings().gains.stiffness;
     assert!(changed > kappa, "κ {kappa} → {changed}");
+    // A tap beside the drawer closes it.
+    let beside = Pos2::new(SIZES[0][0] - 12.0, 0.5 * SIZES[0][1]);
+    h.drag_at(beside);
+    h.step();
+    h.drop_at(beside);
+    h.run_steps(3);
+    assert!(h.query_by_label("Gains").is_none(), "a tap beside the drawer closes it");
+    h.get_by_label("Settings").click();
+    h.run_steps(3);
     h.get_by_label("Close").click();
     h.run_steps(2);
-    assert!(h.query_by_label("Gains").is_none(), "the drawer closes");
+    assert!(h.query_by_label("Gains").is_none(), "Close closes the drawer");
 }
 
 #[test]
@@ -238,4 +247,31 @@ fn the_wide_top_bar_keeps_a_recording_inside_the_window() {
     assert!(cut.is_empty(), "{cut:?}");
     h.get_by_label("Cancel recording").click();
     h.run_steps(2);
+}
+
+#[test]
+fn the_menu_of_modes_picks_a_mode_after_the_drawer_closed() {
+    let mut h = harness(SIZES[0]);
+    settle(&mut h, 60);
+    let beside = Pos2::new(SIZES[0][0] - 12.0, 0.5 * SIZES[0][1]);
+    for key in ["reach", "geodesic"] {
+        h.get_by_label("Settings").click();
+        h.run_steps(3);
+        h.drag_at(beside);
+        h.step();
+        h.drop_at(beside);
+        h.run_steps(3);
+        assert!(h.query_by_label("Gains").is_none() && h.query_by_label("Parameters").is_none());
+        let menu = probe::get(&h.ctx, probe::MODE_MENU).expect("the menu of modes");
+        h.drag_at(menu.center());
+        h.step();
+        h.drop_at(menu.center());
+        h.run_steps(3);
+        let item = probe::get(&h.ctx, &probe::mode_item(key)).expect("the menu's item");
+        h.drag_at(item.center());
+        h.step();
+        h.drop_at(item.center());
+        h.run_steps(3);
+        assert_eq!(h.state().mode(), key);
+    }
 }
