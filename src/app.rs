@@ -122,6 +122,8 @@ pub struct BernsteinApp {
     export: export::ExportUi,
     /// The narrow layout's drawer (the full panel) is open.
     drawer_open: bool,
+    /// The last press while the drawer was open was beside it.
+    drawer_press_beside: bool,
     /// The app's own style while the narrow layout's touch style is in place.
     wide_style: Option<std::sync::Arc<egui::Style>>,
     #[cfg(not(target_arch = "wasm32"))]
@@ -184,6 +186,7 @@ impl BernsteinApp {
             frames: 0,
             export: export::ExportUi::default(),
             drawer_open: false,
+            drawer_press_beside: false,
             wide_style: None,
             #[cfg(not(target_arch = "wasm32"))]
             automation: None,

@@ -99,3 +99,28 @@ export async function matchesReference(shot, dir, name, fail) {
   }
   return frac;
 }
+
+/// The app's state probe of `page` (#app-state, written every frame): `probe()` reads it,
+/// `waitFor(what, pred, timeoutMs)` polls it until `pred` holds, calling `fail` on a
+/// console or page error collected in `problems` or at the time-out (after
+/// `onTimeout()`, e.g. a screenshot, which answers a note for the message).
+export function stateProbe(page, problems, fail, onTimeout = async () => "") {
+  const probe = async () => {
+    const t = await page.locator("#app-state").textContent();
+    return t ? JSON.parse(t) : null;
+  };
+  const waitFor = async (what, pred, timeoutMs) => {
+    const t0 = Date.now();
+    for (;;) {
+      const s = await probe();
+      if (s && pred(s)) return s;
+      if (problems.length) fail(problems.join("\n"));
+      if (Date.now() - t0 > timeoutMs) {
+        const note = await onTimeout();
+        fail(`timed out waiting for ${what}${note}; last state ${JSON.stringify(s)}`);
+      }
+      await page.waitForTimeout(50);
+    }
+  };
+  return { probe, waitFor };
+}

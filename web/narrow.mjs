@@ -1,8 +1,9 @@
 // The browser test's phones and tablets: a phone's screen (390 × 844, touch, 2 device pixels
 // per CSS pixel) and a portrait tablet's (820 × 1180, touch), each one page. In each, every
 // mode of the registry is checked through the app's state probe
-// (#app-state), each picked in the top bar's menu of modes: the narrow layout; the canvas
-// inside the viewport, covering at least a third of it; the step button (or the mode's main action) inside the viewport, and a tap on it
+// (#app-state) (the first picked in the top bar's menu of modes, whose items lie inside the
+// viewport; the others opened by their links): the narrow layout; the canvas inside the
+// viewport, covering at least a third of it; the step button (or the mode's main action) inside the viewport, and a tap on it
 // works (a trial appears, or the mode runs again; a tap on the gain map's canvas learns its
 // cell in Learning; the comparison, which has none, opens its drawer); no horizontal
 // overflow of the page; a two-finger pinch changes the canvas's zoom (the 3-D view's in
@@ -11,7 +12,7 @@
 // Learning and of Reaching against web/snapshots/phone_learning.png and phone_reach.png.
 import { PNG } from "pngjs";
 import { join } from "node:path";
-import { here, launchHiDpi, devices, matchesReference } from "./harness.mjs";
+import { here, launchHiDpi, devices, matchesReference, stateProbe } from "./harness.mjs";
 
 const snapshots = join(here, "snapshots");
 const centre = (r) => [r[0] + r[2] / 2, r[1] + r[3] / 2];
@@ -42,23 +43,10 @@ async function onDevice(browser, base, name, dev, results, fail) {
   const { width: W, height: H } = dev.viewport;
   const where = (what) => `${name} (${W} × ${H}), ${what}`;
 
-  const probe = async () => {
-    const t = await page.locator("#app-state").textContent();
-    return t ? JSON.parse(t) : null;
-  };
-  const waitFor = async (what, pred, timeoutMs) => {
-    const t0 = Date.now();
-    for (;;) {
-      const s = await probe();
-      if (s && pred(s)) return s;
-      if (problems.length) fail(where(problems.join("\n")));
-      if (Date.now() - t0 > timeoutMs) {
-        await page.screenshot({ path: join(snapshots, `${name}.fail.png`) });
-        fail(`${where(what)}: timed out (the page: ${name}.fail.png); last state ${JSON.stringify(s)}`);
-      }
-      await page.waitForTimeout(50);
-    }
-  };
+  const { probe, waitFor } = stateProbe(page, problems, (m) => fail(where(m)), async () => {
+    await page.screenshot({ path: join(snapshots, `${name}.fail.png`) });
+    return ` (the page: ${name}.fail.png)`;
+  });
   const inside = (r) => r && r[0] >= -0.5 && r[1] >= -0.5 && r[0] + r[2] <= W + 0.5 && r[1] + r[3] <= H + 0.5;
   // Fingers through the DevTools protocol (playwright taps, but instantly, and does not
   // pinch or drag).
@@ -71,8 +59,8 @@ async function onDevice(browser, base, name, dev, results, fail) {
     const before = (await probe()).frames;
     await touch("touchStart", [[x, y]]);
     const t0 = Date.now();
-    while ((await probe()).frames === before && Date.now() - t0 < 2000) await page.waitForTimeout(20);
-    await page.waitForTimeout(40);
+    while ((await probe()).frames < before + 2 && Date.now() - t0 < 2000) await page.waitForTimeout(20);
+    await page.waitForTimeout(60);
     await touch("touchEnd", []);
   };
   const tap = (r) => tapAt(...centre(r));
@@ -119,9 +107,10 @@ async function onDevice(browser, base, name, dev, results, fail) {
 
   // Picks `mode` in the top bar's menu of modes: taps the menu, then its item once the
   // menu has been drawn (its first frame only sizes it); a tap that did not reach the app
-  // is tried again, at most three times.
+  // is tried again, at most five times. Answers the state with the menu's items as they
+  // were drawn.
   const pickMode = async (mode, s) => {
-    for (let attempt = 1; attempt <= 3; attempt++) {
+    for (let attempt = 1; attempt <= 5; attempt++) {
       if (!inside(s.mode_menu)) fail(where(`the menu of modes ${JSON.stringify(s.mode_menu)} is not inside the viewport`));
       const frames = s.frames;
       await tap(s.mode_menu);
@@ -131,16 +120,17 @@ async function onDevice(browser, base, name, dev, results, fail) {
       const item = s.mode_items[mode];
       if (!item) continue;
       if (!inside(item)) fail(where(`${mode}'s item ${JSON.stringify(item)} is not inside the viewport`));
+      const items = s.mode_items;
       await tap(item);
       const t0 = Date.now();
       while (Date.now() - t0 < 3000) {
         s = await probe();
-        if (s.mode === mode) return s;
+        if (s.mode === mode) return { ...s, mode_items: items };
         await page.waitForTimeout(100);
       }
       results[`${name}_${mode}_menu_retries`] = attempt;
     }
-    fail(where(`${mode} was not picked in the menu of modes in 3 attempts`));
+    fail(where(`${mode} was not picked in the menu of modes in 5 attempts`));
   };
 
   // Learning: a still arm, as a visitor who chose not to be greeted.
@@ -169,12 +159,22 @@ async function onDevice(browser, base, name, dev, results, fail) {
   await tapAt(W - 12, H / 2);
   s = await waitFor("the drawer closed", (s) => !s.drawer, 20000);
 
-  // Every other mode, picked in the top bar's menu of modes (the same page).
+  // The top bar's menu of modes: every mode's item inside the viewport; the first other
+  // mode picked in it. The rest are opened by their links (a page load each: a tap in the
+  // menu is at times lost in headless chromium, and tried again; see pickMode).
   // NARROW_MODES=compare,handwriting checks only those (when looking into one).
   const only = process.env.NARROW_MODES ? process.env.NARROW_MODES.split(",") : null;
-  for (const mode of s.modes.filter((k) => k !== "learning" && (!only || only.includes(k)))) {
+  const others = s.modes.filter((k) => k !== "learning" && (!only || only.includes(k)));
+  s = await pickMode(others[0], s);
+  for (const k of s.modes) {
+    if (!inside(s.mode_items[k])) fail(where(`the menu's item of ${k} ${JSON.stringify(s.mode_items[k])} is not inside the viewport`));
+  }
+  for (const mode of others) {
     const m0 = Date.now();
-    s = await pickMode(mode, s);
+    if (s.mode !== mode) {
+      const p = mode === "sweep" ? "&p=kappa:1:100:log:6,phi:0.5:50:log:6,10,0.001,final" : "";
+      await page.goto(`${base}?backend=webgl&${name}=${mode}#mode=${mode}${p}`, { waitUntil: "load" });
+    }
     s = await waitFor(`the ${mode} run`, (s) => s.mode === mode && s.mode_done && s.zoom !== null, 180000);
     if (s.mode_error) fail(where(`${mode}: ${s.mode_error}`));
     c = await layout(s, mode);

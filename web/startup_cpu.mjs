@@ -2,11 +2,15 @@
 // of window.bernsteinTimes (the wasm started, the graphics ready, the canvas renderer and
 // the app made, the first frame laid out), the functions with the most self and inclusive
 // time. Usage: KEEP_NAMES=1 web/build.sh && node web/startup_cpu.mjs
-import { serve, launch } from "./harness.mjs";
+// (DEVICE=phone and CPU=4 as for web/startup_probe.mjs.)
+import { serve, launch, launchHiDpi, devices } from "./harness.mjs";
+const device = process.env.DEVICE ? devices[process.env.DEVICE] : null;
+const cpu = Number(process.env.CPU || 1);
 const { server, base } = await serve();
-const browser = await launch();
-const page = await browser.newPage({ viewport: { width: 1280, height: 720 }, deviceScaleFactor: 1 });
+const browser = await (device ? launchHiDpi() : launch());
+const page = await browser.newPage(device || { viewport: { width: 1280, height: 720 }, deviceScaleFactor: 1 });
 const cdp = await page.context().newCDPSession(page);
+if (cpu > 1) await cdp.send("Emulation.setCPUThrottlingRate", { rate: cpu });
 await cdp.send("Profiler.enable");
 await cdp.send("Profiler.setSamplingInterval", { interval: 200 });
 await cdp.send("Profiler.start");

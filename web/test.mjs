@@ -16,7 +16,7 @@
 import { readFile, writeFile } from "node:fs/promises";
 import { join } from "node:path";
 import { PNG } from "pngjs";
-import { here, serve, launch, matchesReference } from "./harness.mjs";
+import { here, serve, launch, matchesReference, stateProbe } from "./harness.mjs";
 import { narrowChecks } from "./narrow.mjs";
 
 const snapshots = join(here, "snapshots");
@@ -37,20 +37,7 @@ try {
   page.on("console", (m) => { if (m.type() === "error") problems.push("console error: " + m.text()); });
   page.on("pageerror", (e) => problems.push("page error: " + e.message));
 
-  const probe = async () => {
-    const t = await page.locator("#app-state").textContent();
-    return t ? JSON.parse(t) : null;
-  };
-  const waitFor = async (what, pred, timeoutMs) => {
-    const t0 = Date.now();
-    for (;;) {
-      const s = await probe();
-      if (s && pred(s)) return s;
-      if (problems.length) fail(problems.join("\n"));
-      if (Date.now() - t0 > timeoutMs) fail(`timed out waiting for ${what}; last state ${JSON.stringify(s)}`);
-      await page.waitForTimeout(50);
-    }
-  };
+  const { probe, waitFor } = stateProbe(page, problems, fail);
 
   const t0 = Date.now();
   // `notour`: a still arm, as a visitor who chose not to be greeted (the greeting of a

@@ -133,6 +133,16 @@ impl<V: JobModeView> JobView<V> {
         changed
     }
 
+    /// A spinner and "running…", with the progress when the run gives it.
+    fn running_ui(&self, ui: &mut egui::Ui) {
+        ui.spinner();
+        if self.progress > 0.0 {
+            ui.label(format!("running… {:.0} %", 100.0 * self.progress));
+        } else {
+            ui.label("running…");
+        }
+    }
+
     /// Jobs submitted so far.
     pub fn submitted(&self) -> u64 {
         self.submitted.as_ref().map_or(0, |s| s.0)
@@ -210,14 +220,7 @@ impl<V: JobModeView> ModeView for JobView<V> {
             .default_open(true)
             .show(ui, |ui| {
                 if self.is_running() {
-                    ui.horizontal(|ui| {
-                        ui.spinner();
-                        if self.progress > 0.0 {
-                            ui.label(format!("running… {:.0} %", 100.0 * self.progress));
-                        } else {
-                            ui.label("running…");
-                        }
-                    });
+                    ui.horizontal(|ui| self.running_ui(ui));
                 }
                 if let Some(e) = &self.error {
                     ui.colored_label(ui::ERROR, e);
@@ -380,12 +383,7 @@ impl<V: JobModeView> ModeView for JobView<V> {
             ui.ctx().request_repaint();
         }
         if self.is_running() {
-            ui.spinner();
-            if self.progress > 0.0 {
-                ui.label(format!("running… {:.0} %", 100.0 * self.progress));
-            } else {
-                ui.label("running…");
-            }
+            self.running_ui(ui);
         }
         if let Some(e) = &self.error {
             ui.colored_label(ui::ERROR, egui::RichText::new(e).small());

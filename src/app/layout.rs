@@ -101,10 +101,7 @@ impl BernsteinApp {
     /// The wide layout: the controls on the left, the plots below, the canvas between.
     pub(super) fn wide_panels(&mut self, ui: &mut egui::Ui, panel_frame: Frame) {
         let view = &mut self.views[self.current];
-        egui::Panel::bottom("status_bar")
-            .frame(panel_frame)
-            .resizable(false)
-            .show(ui, |ui| view.status(ui));
+        status_bar(ui, panel_frame, view.as_ref());
         let settings = &mut self.settings;
         egui::Panel::left("controls")
             .frame(panel_frame)
@@ -132,10 +129,7 @@ impl BernsteinApp {
     /// column that scrolls; the drawer over them when it is open.
     pub(super) fn narrow_panels(&mut self, ui: &mut egui::Ui, panel_frame: Frame) {
         let view = &mut self.views[self.current];
-        egui::Panel::bottom("status_bar")
-            .frame(panel_frame)
-            .resizable(false)
-            .show(ui, |ui| view.status(ui));
+        status_bar(ui, panel_frame, view.as_ref());
         egui::CentralPanel::no_frame().show(ui, |ui| {
             let full = ui.available_rect_before_wrap();
             let landscape = full.width() > 1.2 * full.height();
@@ -211,15 +205,41 @@ impl BernsteinApp {
                     .auto_shrink([false, false])
                     .show(ui, |ui| full_panel(ui, view.as_mut(), settings));
             });
-        // A tap beside the drawer (on the dimmed page) closes it.
+        // A tap beside the drawer (on the dimmed page) closes it: a press and its release
+        // both beside it, read from the events (a touch's release is followed by the
+        // pointer gone, in the same frame).
         let drawer = Rect::from_min_size(screen.min, Vec2::new(width, screen.height()));
-        let beside = ctx.input(|i| {
-            i.pointer.any_click() && i.pointer.interact_pos().is_some_and(|p| !drawer.contains(p))
+        let mut beside = false;
+        ctx.input(|i| {
+            for e in &i.events {
+                if let egui::Event::PointerButton {
+                    pos,
+                    button: egui::PointerButton::Primary,
+                    pressed,
+                    ..
+                } = e
+                {
+                    let out = !drawer.contains(*pos);
+                    if *pressed {
+                        self.drawer_press_beside = out;
+                    } else {
+                        beside |= out && std::mem::take(&mut self.drawer_press_beside);
+                    }
+                }
+            }
         });
         if close || beside || shown.should_close() {
             self.drawer_open = false;
         }
     }
+}
+
+/// The status bar at the bottom (both layouts).
+fn status_bar(ui: &mut egui::Ui, panel_frame: Frame, view: &dyn super::mode_view::ModeView) {
+    egui::Panel::bottom("status_bar")
+        .frame(panel_frame)
+        .resizable(false)
+        .show(ui, |ui| view.status(ui));
 }
 
 /// The mode's blurb, "Copy link" and its panel (the left panel's and the drawer's).
@@ -235,11 +255,8 @@ fn full_panel(
     );
     if copy.clicked() {
         let params = view.link_params();
-        ui.ctx().copy_text(share_link(
-            settings,
-            view.mode().key(),
-            params.as_deref(),
-        ));
+        ui.ctx()
+            .copy_text(share_link(settings, view.mode().key(), params.as_deref()));
     }
     ui.separator();
     view.panel(ui, settings);

@@ -54,7 +54,10 @@ pub fn paint_rows(ui: &egui::Ui, rect: Rect, rows: &[LegendRow]) {
                 Stroke::new(2.5, c),
             );
         }
-        let at = Pos2::new(origin.x + LABEL_X, top + 8.0 - galley.rows.first().map_or(7.0, |r| r.height() / 2.0));
+        let at = Pos2::new(
+            origin.x + LABEL_X,
+            top + 8.0 - galley.rows.first().map_or(7.0, |r| r.height() / 2.0),
+        );
         painter.galley(at, galley, ink);
         top += row_h;
     }
@@ -80,8 +83,10 @@ pub fn rows_ui(ui: &mut egui::Ui, rows: &[LegendRow]) {
                     x += 8.0;
                 }
             } else {
-                ui.painter()
-                    .line_segment([Pos2::new(r.min.x, y), Pos2::new(r.max.x, y)], Stroke::new(2.5, c));
+                ui.painter().line_segment(
+                    [Pos2::new(r.min.x, y), Pos2::new(r.max.x, y)],
+                    Stroke::new(2.5, c),
+                );
             }
             ui.add(egui::Label::new(egui::RichText::new(label).small()).wrap());
         });

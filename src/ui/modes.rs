@@ -51,11 +51,7 @@ pub fn picker_width(ui: &egui::Ui, modes: &[&'static dyn DynMode]) -> f32 {
 
 /// The modes as a menu (for a bar too narrow for [`picker`]'s row): a button with the
 /// mode shown, opening the list; returns whether the mode changed.
-pub fn picker_menu(
-    ui: &mut egui::Ui,
-    modes: &[&'static dyn DynMode],
-    current: &mut usize,
-) -> bool {
+pub fn picker_menu(ui: &mut egui::Ui, modes: &[&'static dyn DynMode], current: &mut usize) -> bool {
     let before = *current;
     let label = modes.get(*current).map_or("Experiment", |m| m.label());
     let width = modes
@@ -75,7 +71,9 @@ pub fn picker_menu(
                 super::probe::record(ui.ctx(), &super::probe::mode_item(m.key()), item.rect);
             }
         });
-    let button = r.response.on_hover_text("The experiment shown: tap to pick another");
+    let button = r
+        .response
+        .on_hover_text("The experiment shown: tap to pick another");
     super::probe::record(ui.ctx(), super::probe::MODE_MENU, button.rect);
     *current != before
 }

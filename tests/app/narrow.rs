@@ -64,7 +64,10 @@ fn problems(h: &Harness<'_, BernsteinApp>, what: &str) -> Vec<String> {
         );
         let cut = r.max.x > screen.max.x + 0.5 || r.min.x < screen.min.x - 0.5;
         if r.width() > 0.0 && r.height() > 0.0 && cut {
-            found.push(format!("{what}: {:?} at {r:?} is cut by the window's edge", n.accesskit_node().label()));
+            found.push(format!(
+                "{what}: {:?} at {r:?} is cut by the window's edge",
+                n.accesskit_node().label()
+            ));
         }
     }
     let mut small = Vec::new();
@@ -72,7 +75,10 @@ fn problems(h: &Harness<'_, BernsteinApp>, what: &str) -> Vec<String> {
         text_sizes(&c.shape, &mut small);
     }
     // The checks saw the frame: its widgets and its text.
-    assert!(h.query_all(By::new()).count() > 10, "{what}: hardly any widgets");
+    assert!(
+        h.query_all(By::new()).count() > 10,
+        "{what}: hardly any widgets"
+    );
     assert!(small.len() > 10, "{what}: hardly any text");
     for (size, text) in small {
         if size < layout::MIN_TEXT {
@@ -103,7 +109,10 @@ fn inside(r: Rect, screen: Rect) -> bool {
 fn probed_inside(h: &Harness<'_, BernsteinApp>, name: &str, what: &str) -> Rect {
     let r = probe::get(&h.ctx, name).unwrap_or_else(|| panic!("{what}: no {name} recorded"));
     let screen = h.ctx.content_rect();
-    assert!(inside(r, screen), "{what}: {name} at {r:?} is not inside {screen:?}");
+    assert!(
+        inside(r, screen),
+        "{what}: {name} at {r:?} is not inside {screen:?}"
+    );
     r
 }
 
@@ -160,15 +169,22 @@ fn every_mode_fits_a_phone_and_a_tablet() {
             };
             let c = probed_inside(&h, canvas, &what);
             let share = c.area() / screen.area();
-            assert!(share >= 1.0 / 3.0, "{what}: the canvas covers {share:.2} of the window");
+            assert!(
+                share >= 1.0 / 3.0,
+                "{what}: the canvas covers {share:.2} of the window"
+            );
             let action = if entry.key() == registry::default_key() {
                 Some(probe::STEP_BUTTON)
             } else {
-                h.query_by_label("Step one trial").map(|_| probe::MAIN_ACTION)
+                h.query_by_label("Step one trial")
+                    .map(|_| probe::MAIN_ACTION)
             };
             if let Some(a) = action {
                 let r = probed_inside(&h, a, &what);
-                assert!(r.height() >= layout::TOUCH_TARGET - 0.5, "{what}: {a} {r:?}");
+                assert!(
+                    r.height() >= layout::TOUCH_TARGET - 0.5,
+                    "{what}: {a} {r:?}"
+                );
             }
             probed_inside(&h, probe::DRAWER_BUTTON, &what);
             found.extend(problems(&h, &what));
@@ -190,7 +206,10 @@ fn on_a_phone_a_tap_steps_a_pinch_zooms_and_the_drawer_changes_kappa() {
     let before = zoom(&h);
     pinch(&mut h, canvas.center(), 40.0);
     let after = zoom(&h);
-    assert!(after > 1.2 * before, "a pinch apart zooms in: {before} → {after}");
+    assert!(
+        after > 1.2 * before,
+        "a pinch apart zooms in: {before} → {after}"
+    );
 
     // The full panel is in the drawer, closed at first.
     assert!(h.query_by_label("Gains").is_none());
@@ -205,7 +224,10 @@ fn on_a_phone_a_tap_steps_a_pinch_zooms_and_the_drawer_changes_kappa() {
     h.drag_at(Pos2::new(rail.min.x + 0.5 * rail.width(), y));
     h.step();
     for k in 1..=5 {
-        h.hover_at(Pos2::new(rail.min.x + rail.width() * (0.5 + 0.04 * k as f32), y));
+        h.hover_at(Pos2::new(
+            rail.min.x + rail.width() * (0.5 + 0.04 * k as f32),
+            y,
+        ));
         h.step();
     }
     h.drop_at(Pos2::new(rail.min.x + 0.7 * rail.width(), y));
@@ -218,12 +240,18 @@ fn on_a_phone_a_tap_steps_a_pinch_zooms_and_the_drawer_changes_kappa() {
     h.step();
     h.drop_at(beside);
     h.run_steps(3);
-    assert!(h.query_by_label("Gains").is_none(), "a tap beside the drawer closes it");
+    assert!(
+        h.query_by_label("Gains").is_none(),
+        "a tap beside the drawer closes it"
+    );
     h.get_by_label("Settings").click();
     h.run_steps(3);
     h.get_by_label("Close").click();
     h.run_steps(2);
-    assert!(h.query_by_label("Gains").is_none(), "Close closes the drawer");
+    assert!(
+        h.query_by_label("Gains").is_none(),
+        "Close closes the drawer"
+    );
 }
 
 #[test]

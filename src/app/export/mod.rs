@@ -423,7 +423,9 @@ impl ExportUi {
                 ui.add(egui::Label::new(egui::RichText::new(n).small()).truncate());
             }
             Some(Err(e)) => {
-                ui.add(egui::Label::new(egui::RichText::new(e).small().color(ui::ERROR)).truncate());
+                ui.add(
+                    egui::Label::new(egui::RichText::new(e).small().color(ui::ERROR)).truncate(),
+                );
             }
             None => {}
         }

@@ -125,7 +125,10 @@ impl LearningView {
         if step.clicked() {
             actions.push(TrialsAction::Run(1));
         }
-        if ui.add_enabled(can_run, egui::Button::new("Run 10")).clicked() {
+        if ui
+            .add_enabled(can_run, egui::Button::new("Run 10"))
+            .clicked()
+        {
             actions.push(TrialsAction::Run(10));
         }
         ui.add_enabled_ui(n > 0, |ui| {
@@ -139,7 +142,11 @@ impl LearningView {
                 self.trials_ui.select(k, n);
             }
         });
-        let play = if self.trials_ui.playing { "Pause" } else { "Play" };
+        let play = if self.trials_ui.playing {
+            "Pause"
+        } else {
+            "Play"
+        };
         if ui
             .button(play)
             .on_hover_text("Animate the arm along the trial shown")

@@ -107,20 +107,22 @@ fn stacked(ui: &mut egui::Ui, st: &mut PlotsUi, d: &PlotData<'_>) {
     ui.horizontal_wrapped(|ui| tabs(ui, st));
     match st.tab {
         PlotTab::Signal => signal_plots(ui, d),
-        PlotTab::OverTrials => ui
-            .allocate_ui_with_layout(
+        PlotTab::OverTrials => {
+            ui.allocate_ui_with_layout(
                 Vec2::new(ui.available_width(), STACKED_PLOT_HEIGHT),
                 egui::Layout::top_down(egui::Align::Min),
                 |ui| over_trials_plot(ui, d, st.component),
             )
-            .inner,
-        PlotTab::Joints => ui
-            .allocate_ui_with_layout(
+            .inner
+        }
+        PlotTab::Joints => {
+            ui.allocate_ui_with_layout(
                 Vec2::new(ui.available_width(), STACKED_PLOT_HEIGHT),
                 egui::Layout::top_down(egui::Align::Min),
                 |ui| joints_plot(ui, d),
             )
-            .inner,
+            .inner
+        }
     }
 }
 
