@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The Python package's tests: a virtual environment with the test dependencies from the
 # Python package registry (pin, mujoco and example-robot-data are the references of
-# tests/test_robot_references.py; pin is Pinocchio, the package named pinocchio is another),
+# tests/test_robot_references.py; pin is Pinocchio, the package named pinocchio is another;
+# cma is pycma, the reference of tests/test_cmaes.py),
 # the package installed from python/ the way a user installs it (`pip install ./python`,
 # built by maturin), then pytest, which also executes the example notebook. BERNSTEIN_BIN:
 # the command line the results are compared with (default target/debug/bernstein).
@@ -20,7 +21,7 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 PY="$VENV/bin/python"
 "$PY" -m pip install -q --disable-pip-version-check --upgrade pip
-"$PY" -m pip install -q --disable-pip-version-check "maturin>=1.7,<2" numpy pytest matplotlib \
+"$PY" -m pip install -q --disable-pip-version-check "maturin>=1.7,<2" numpy pytest matplotlib cma \
     nbclient nbformat ipykernel pin mujoco example-robot-data
 t0=$SECONDS
 CARGO_TARGET_DIR="$CACHE/python-target" MATURIN_PEP517_ARGS="--profile test-wheel" \

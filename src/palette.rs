@@ -31,17 +31,21 @@ pub fn viridis(t: f32) -> [f32; 4] {
     [ch(0), ch(1), ch(2), 1.0]
 }
 
-/// The colour of each learner of the comparison (ILC, PI², PI^BB, model-based), as
-/// opaque sRGB, the same in the app and the figures.
-pub const LEARNER_COLOURS: [[f32; 4]; 4] = [
+/// The colour of each learner of the comparison (ILC, PI², PI^BB, model-based, CMA-ES),
+/// as opaque sRGB, the same in the app and the figures.
+pub const LEARNER_COLOURS: [[f32; 4]; 5] = [
     [0.12, 0.44, 0.71, 1.0],
     [0.85, 0.35, 0.09, 1.0],
     [0.20, 0.60, 0.25, 1.0],
     [0.35, 0.35, 0.38, 1.0],
+    [0.80, 0.62, 0.05, 1.0],
 ];
 
-/// The colour of the floor of the reward learners' basis.
+/// The colour of the basis fit (v_d fitted in the reward learners' basis).
 pub const FLOOR_COLOUR: [f32; 4] = [0.55, 0.30, 0.62, 1.0];
+
+/// The colour of the basis optimum (the weights minimising the closed-loop error).
+pub const OPTIMUM_COLOUR: [f32; 4] = [0.80, 0.22, 0.45, 1.0];
 
 #[cfg(test)]
 mod tests {

@@ -48,6 +48,7 @@ __all__ = [
     "arm",
     "sweep",
     "compare",
+    "cmaes",
     "presets",
     "experiments",
     "Run",
@@ -434,3 +435,29 @@ def compare(preset: Optional[str] = None, config: Optional[str] = None, progress
     robot description with ``robot`` (``tip``, ``lock``, ``q0``; ``preset`` then names an
     arm preset, ``arm-panda``; no ``model`` there)."""
     return _experiment(Compare, "compare", preset, config, progress, options)
+
+
+def cmaes(
+    f: Any,
+    x0: Sequence[float],
+    sigma0: float,
+    seed: int = 1,
+    ftarget: Optional[float] = None,
+    max_evals: Optional[int] = None,
+) -> Dict[str, Any]:
+    """Minimises ``f`` by CMA-ES, the comparison's (Hansen's tutorial, arXiv:1604.00772:
+    full covariance, cumulative step-size adaptation, default population λ = 4 + ⌊3 ln n⌋
+    and weights), from ``x0`` with step size ``sigma0``, seeded by ``seed``.
+
+    ``f``: a callable taking a numpy array and returning a float, or the name of a
+    built-in test function (``"sphere"``, ``"ellipsoid"``, ``"rosenbrock"``, evaluated in
+    Rust). It stops at a value at or below ``ftarget`` or after ``max_evals`` evaluations
+    (default 1000 (n + 5)² / √λ, as pycma's). Returns a dict: ``x`` (the best point) and
+    ``f`` (its value), ``evaluations`` (up to the one that reached ``ftarget``),
+    ``generations``, ``reached``, the last ``mean`` and ``sigma``.
+
+    >>> r = bernstein.cmaes("sphere", [1.0] * 5, 0.5, ftarget=1e-10)
+    >>> r["reached"]
+    True
+    """
+    return dict(_core.cmaes(f, [float(v) for v in x0], float(sigma0), int(seed), ftarget, max_evals))

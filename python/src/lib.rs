@@ -404,6 +404,72 @@ fn experiments() -> Vec<(&'static str, &'static str, &'static str)> {
         .collect()
 }
 
+/// CMA-ES (`bernstein::sim::tools::cmaes`, Hansen's tutorial with its defaults) on `f`:
+/// a Python callable taking a numpy array and returning a float, or the name of a
+/// built-in test function (`sphere`, `ellipsoid`, `rosenbrock`, evaluated in Rust with the
+/// GIL released). Runs from `x0` with step size `sigma0` until a value at or below
+/// `ftarget` or `max_evals` evaluations (default 1000 (n + 5)² / √λ, pycma's). Returns
+/// the best point `x`, its value `f`, `evaluations` (up to the one that reached the
+/// target), `generations`, `reached`, the last `mean` and `sigma`.
+#[pyfunction]
+#[pyo3(signature = (f, x0, sigma0, seed=1, ftarget=None, max_evals=None))]
+fn cmaes<'py>(
+    py: Python<'py>,
+    f: &Bound<'py, PyAny>,
+    x0: Vec<f64>,
+    sigma0: f64,
+    seed: u64,
+    ftarget: Option<f64>,
+    max_evals: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use bernstein::sim::tools::cmaes::{Cmaes, minimize, test_function};
+    let n = x0.len() as f64;
+    let lambda = Cmaes::new(&x0, sigma0.abs().max(1e-300), seed)
+        .map_err(value_error)?
+        .population() as f64;
+    let max_evals = max_evals.unwrap_or((1000.0 * (n + 5.0).powi(2) / lambda.sqrt()) as usize);
+    let target = ftarget.unwrap_or(f64::NEG_INFINITY);
+    let m = if let Ok(name) = f.extract::<String>() {
+        let func = test_function(&name).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "cmaes: `{name}` is not a test function (sphere, ellipsoid, rosenbrock)"
+            ))
+        })?;
+        py.allow_threads(|| {
+            minimize(
+                |x| Ok::<_, Infallible>(func(x)),
+                &x0,
+                sigma0,
+                seed,
+                target,
+                max_evals,
+            )
+        })
+        .map_err(value_error)?
+        .map_err(|e| -> PyErr { match e {} })?
+    } else {
+        if !f.is_callable() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "cmaes: f must be a callable of a numpy array or a test function's name",
+            ));
+        }
+        let call = |x: &[f64]| -> PyResult<f64> {
+            py.check_signals()?;
+            f.call1((PyArray1::from_slice(py, x),))?.extract::<f64>()
+        };
+        minimize(call, &x0, sigma0, seed, target, max_evals).map_err(value_error)??
+    };
+    let d = PyDict::new(py);
+    d.set_item("x", PyArray1::from_vec(py, m.x))?;
+    d.set_item("f", m.f)?;
+    d.set_item("evaluations", m.evaluations)?;
+    d.set_item("generations", m.generations)?;
+    d.set_item("reached", m.reached)?;
+    d.set_item("mean", PyArray1::from_vec(py, m.mean))?;
+    d.set_item("sigma", m.sigma)?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
@@ -412,5 +478,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiments, m)?)?;
     m.add_function(wrap_pyfunction!(options, m)?)?;
     m.add_function(wrap_pyfunction!(fields, m)?)?;
+    m.add_function(wrap_pyfunction!(cmaes, m)?)?;
     Ok(())
 }

@@ -79,11 +79,12 @@ pub fn world_experiment(world: World, trials: usize) -> Result<f64, SimError> {
 }
 
 /// PI² on the paper's task with the comparison's defaults (1000 rollouts × 5 seeds, B =
-/// 20, K = 10); returns the median final RMS error [m].
+/// 20, K = 10), without the basis optimum; returns the median final RMS error [m].
 pub fn reward_experiment() -> Result<f64, SimError> {
     use crate::sim::paper::compare::{self, CompareSettings, Learner};
     let settings = CompareSettings {
         learners: vec![Learner::Pi2],
+        basis_optimum: false,
         ..CompareSettings::default()
     };
     let r = compare::run(&presets::paper(), &settings)?;

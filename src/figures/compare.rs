@@ -1,16 +1,22 @@
 //! The comparison's figure: the RMS endpoint error against the rollouts executed, log–log,
 //! for every learner (median over the seeds, the interquartile range as a band), the
-//! model-based error and the basis's floor as horizontal lines, and 1 mm and 0.1 mm marked.
+//! model-based error, v_d fitted in the basis and the basis optimum as horizontal lines,
+//! and 1 mm and 0.1 mm marked.
 
 use super::plot::{Axis, FRAME, Plot, document, text};
 use crate::experiments::compare::CompareOutcome;
-use crate::palette::{FLOOR_COLOUR, LEARNER_COLOURS};
+use crate::palette::{FLOOR_COLOUR, LEARNER_COLOURS, OPTIMUM_COLOUR};
 use crate::sim::paper::compare::{Learner, THRESHOLDS};
 
-/// The colour of a learner.
+/// The colour of a learner (each keeps the one it had before CMA-ES joined).
 pub fn learner_colour(l: Learner) -> [f32; 4] {
-    let i = Learner::ALL.iter().position(|k| *k == l).unwrap_or(0);
-    LEARNER_COLOURS[i]
+    LEARNER_COLOURS[match l {
+        Learner::Ilc => 0,
+        Learner::Pi2 => 1,
+        Learner::Pibb => 2,
+        Learner::Model => 3,
+        Learner::Cmaes => 4,
+    }]
 }
 
 /// The figure as an SVG document (160 × 110 mm).
@@ -27,7 +33,8 @@ pub fn compare_svg(o: &CompareOutcome) -> String {
                 .flat_map(|p| [p.rms_q25, p.rms_q75])
                 .chain([l.final_rms])
         })
-        .chain(r.floor.iter().map(|f| f.0))
+        .chain(r.basis_fit.iter().map(|f| f.0))
+        .chain(r.basis_optimum.iter().map(|f| f.0))
         .map(|v| v * 1e3)
         .filter(|v| v.is_finite() && *v > 0.0)
         .collect();
@@ -54,7 +61,8 @@ pub fn compare_svg(o: &CompareOutcome) -> String {
         let pts = |f: fn(&crate::sim::paper::compare::CurvePoint) -> f64| -> Vec<(f64, f64)> {
             l.curve
                 .iter()
-                .map(|q| (q.rollouts as f64, f(q) * 1e3))
+                // The first mean sits at 1 on the log axis when it is not counted.
+                .map(|q| ((q.rollouts as f64).max(1.0), f(q) * 1e3))
                 .collect()
         };
         if l.seeds > 1 {
@@ -62,15 +70,23 @@ pub fn compare_svg(o: &CompareOutcome) -> String {
         }
         p.curve(&pts(|q| q.rms_median), c, 0.55, false, l.learner.label());
     }
-    if let Some((f, _)) = &r.floor {
-        let y = f * 1e3;
-        p.curve(
-            &[(x0, y), (x1, y)],
+    let b = r.settings.basis;
+    for (line, colour, label) in [
+        (
+            &r.basis_fit,
             FLOOR_COLOUR,
-            0.35,
-            true,
-            &format!("floor of the basis (B = {})", r.settings.basis),
-        );
+            format!("v_d fitted in the basis (B = {b})"),
+        ),
+        (
+            &r.basis_optimum,
+            OPTIMUM_COLOUR,
+            format!("the basis optimum (B = {b})"),
+        ),
+    ] {
+        if let Some((f, _)) = line {
+            let y = f * 1e3;
+            p.curve(&[(x0, y), (x1, y)], colour, 0.35, true, &label);
+        }
     }
     let mut marks = svg::node::element::Group::new();
     for (th, label) in THRESHOLDS.iter().zip(["1 mm", "0.1 mm"]) {

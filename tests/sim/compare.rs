@@ -1,9 +1,10 @@
-//! Without reward: the comparison of ILC, PI², PI^BB and computed torque, through the
-//! public API — its ILC is the session's, rollouts are counted as executed, seeds make
-//! runs reproducible, the floor is the basis's, bad settings are refused by name.
+//! Without reward: the comparison of ILC, CMA-ES, PI², PI^BB and computed torque, through
+//! the public API — its ILC is the session's, rollouts are counted as executed, seeds make
+//! runs reproducible, the basis fit and optimum are the basis's, bad settings are refused
+//! by name.
 
 use bernstein::sim::Session4;
-use bernstein::sim::paper::compare::{self, CompareRun, CompareSettings, Learner};
+use bernstein::sim::paper::compare::{self, CompareRun, CompareSettings, Count, Learner};
 use bernstein::sim::paper::reward::{Schedule, SearchSettings};
 use bernstein::sim::task::presets;
 
@@ -18,6 +19,8 @@ fn settings(learners: &[Learner], budget: usize, seeds: usize) -> CompareSetting
             ..SearchSettings::default()
         },
         arm: None,
+        count: Count::All,
+        basis_optimum: false,
     }
 }
 
@@ -50,8 +53,9 @@ fn every_rollout_is_counted_and_the_budget_holds() {
         let counts: Vec<usize> = l.curve.iter().map(|p| p.rollouts).collect();
         assert_eq!(counts, [1, 6, 11, 16, 21, 26], "{:?}", l.learner);
         assert_eq!(l.seeds, 2);
-        // The floor is reported for both; the final error is the last point's.
-        assert_eq!(l.floor, r.floor.as_ref().map(|f| f.0));
+        // The basis fit is reported for both; the final error is the last point's.
+        assert_eq!(l.basis_fit, r.basis_fit.as_ref().map(|f| f.0));
+        assert!(l.basis_optimum.is_none() && r.basis_optimum.is_none());
         assert_eq!(l.final_rms, l.curve.last().unwrap().rms_median);
     }
 }
@@ -180,4 +184,29 @@ fn the_run_in_slices_reports_progress_and_partial_results() {
         }
     }
     assert_eq!(last, 1.0);
+}
+
+/// About 2 s in a debug build: the basis optimum of B = 5 (10 weights) first, then 12
+/// rollouts of PI^BB.
+#[test]
+fn the_basis_optimum_is_searched_first_and_lies_below_the_fit() {
+    let base = presets::paper();
+    let s = CompareSettings {
+        basis: 5,
+        basis_optimum: true,
+        ..settings(&[Learner::Pibb], 12, 1)
+    };
+    let mut run = CompareRun::new(&base, &s).unwrap();
+    run.step();
+    // The first slice is the optimum's: no learner has begun.
+    assert!(run.result().learners.is_empty());
+    while !run.is_done() {
+        run.step();
+    }
+    let r = run.result();
+    let (fit, optimum) = (r.basis_fit.unwrap().0, r.basis_optimum.unwrap().0);
+    assert!(optimum < fit, "optimum {optimum}, fit {fit}");
+    let l = &r.learners[0];
+    assert_eq!(l.basis_optimum, Some(optimum));
+    assert!(r.basis_optimum_failed.is_none());
 }

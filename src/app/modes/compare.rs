@@ -1,19 +1,20 @@
 //! The app side of "Without reward": the learners and their settings, the table of
 //! rollouts to 1 mm and 0.1 mm, the error against rollouts (log–log, the seeds'
-//! interquartile range as a band, the model-based line and the basis's floor), and on the
-//! canvas every learner's endpoint path after the same number of rollouts (a slider).
+//! interquartile range as a band, the model-based line, v_d fitted in the basis and the
+//! basis optimum as dotted lines), and on the canvas every learner's endpoint path after
+//! the same number of rollouts (a slider).
 
 use egui::Color32;
 use egui_plot::{HLine, Line, LineStyle, PlotPoints, Polygon, VLine};
 
 use crate::app::job_mode_view::{JobModeView, LegendRow, TableCsv};
-use crate::experiments::compare::{self, Compare, CompareOutcome, count};
+use crate::experiments::compare::{self, Compare, CompareOutcome, count, count_to};
 use crate::figures::learner_colour;
-use crate::palette::FLOOR_COLOUR;
+use crate::palette::{FLOOR_COLOUR, OPTIMUM_COLOUR};
 use crate::render::colour::TARGET;
 use crate::render::{ArmPose, Marker, Polyline, Scene};
 use crate::sim::Settings;
-use crate::sim::paper::compare::{CompareSettings, Learner, MAX_SEEDS, THRESHOLDS};
+use crate::sim::paper::compare::{CompareSettings, Count, Learner, MAX_SEEDS, THRESHOLDS};
 use crate::sim::paper::reward::{MAX_BASIS, MIN_BASIS, Schedule};
 use crate::ui::plot::{CaptionItem, Chart};
 use crate::ui::{Param, colour32, count_slider, mm, param_slider};
@@ -50,7 +51,8 @@ const K: Param = Param {
     slider: 2.0..=50.0,
     accepted: 2.0..=1000.0,
     logarithmic: false,
-    hover: "Perturbed rollouts of each update of PI² and PI^BB (plus one of the new mean).",
+    hover: "Perturbed rollouts of each update of PI² and PI^BB (plus one of the new mean); \
+            CMA-ES's population is Hansen's default, 4 + ⌊3 ln n⌋.",
 };
 const SIGMA0: Param = Param {
     label: "σ0 exploration",
@@ -58,7 +60,7 @@ const SIGMA0: Param = Param {
     slider: 0.01..=10.0,
     accepted: 1e-6..=1e3,
     logarithmic: true,
-    hover: "The initial spread of every basis weight's perturbation.",
+    hover: "The initial spread of every basis weight's perturbation (CMA-ES's initial step size).",
 };
 const DECAY: Param = Param {
     label: "λ",
@@ -68,6 +70,36 @@ const DECAY: Param = Param {
     logarithmic: false,
     hover: "Decay: σ is multiplied by λ after each update. Adapt: the adapted σ stays above λ σ0.",
 };
+const FINAL: Param = Param {
+    label: "σ at the last update",
+    unit: " σ0",
+    slider: 1e-3..=1.0,
+    accepted: 1e-6..=1.0,
+    logarithmic: true,
+    hover: "Fitted to the budget: σ decays by the λ at which it reaches this fraction of σ0 at \
+            the last update the budget allows.",
+};
+
+/// The basis fit's and the basis optimum's rows: (label, error, colour).
+fn basis_lines(o: &CompareOutcome) -> Vec<(String, f64, [f32; 4])> {
+    let r = &o.result;
+    let b = r.settings.basis;
+    [
+        (
+            format!("v_d fitted in the basis (B = {b})"),
+            &r.basis_fit,
+            FLOOR_COLOUR,
+        ),
+        (
+            format!("the basis optimum (B = {b})"),
+            &r.basis_optimum,
+            OPTIMUM_COLOUR,
+        ),
+    ]
+    .into_iter()
+    .filter_map(|(label, line, c)| line.as_ref().map(|(f, _)| (label, *f, c)))
+    .collect()
+}
 
 /// The app side of the comparison: what it keeps between frames.
 #[derive(Debug, Default)]
@@ -95,6 +127,7 @@ fn learners_ui(ui: &mut egui::Ui, p: &mut CompareSettings) -> bool {
             let mut on = p.learners.contains(&l);
             let name = match l {
                 Learner::Ilc => "ILC",
+                Learner::Cmaes => "CMA-ES",
                 Learner::Pi2 => "PI²",
                 Learner::Pibb => "PI^BB",
                 Learner::Model => "model-based",
@@ -148,7 +181,7 @@ fn summary(ui: &mut egui::Ui, o: &CompareOutcome, view: &mut CompareView) {
                         .color(colour32(learner_colour(l.learner))),
                 );
                 ui.label(count(l.rollouts_to[0], budget));
-                ui.label(count(l.rollouts_to[1], budget));
+                ui.label(count_to(l, 1, budget));
                 ui.label(error_text(l.final_rms));
                 ui.label(l.seeds.to_string());
                 ui.end_row();
@@ -157,17 +190,17 @@ fn summary(ui: &mut egui::Ui, o: &CompareOutcome, view: &mut CompareView) {
                     ui.end_row();
                 }
             }
-            if let Some((f, _)) = &r.floor {
-                ui.label(
-                    egui::RichText::new(format!("floor of the basis (B = {})", r.settings.basis))
-                        .color(colour32(FLOOR_COLOUR)),
-                );
+            for (label, f, c) in basis_lines(o) {
+                ui.label(egui::RichText::new(label).color(colour32(c)));
                 ui.label("");
                 ui.label("");
-                ui.label(mm(*f));
+                ui.label(mm(f));
                 ui.end_row();
             }
         });
+    if let Some(e) = &r.basis_optimum_failed {
+        ui.colored_label(crate::ui::ERROR, format!("the basis optimum: {e}"));
+    }
     ui.weak("rollouts to a threshold: the first point of the median curve at or below it");
     if o.partial {
         ui.weak("still learning: the curves grow as rollouts finish");
@@ -209,8 +242,9 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome, shown: usize) {
             )
         })
         .collect();
-    if r.floor.is_some() {
-        items.push((colour32(FLOOR_COLOUR), "floor of the basis", true));
+    let lines = basis_lines(o);
+    for (label, _, c) in &lines {
+        items.push((colour32(*c), label.as_str(), true));
     }
     let grey = Color32::from_gray(150);
     Chart::new("compare_curves", "rollouts executed", "RMS endpoint error")
@@ -249,7 +283,8 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome, shown: usize) {
                     );
                     continue;
                 }
-                let x = |n: usize| (n as f64).log10();
+                // The first mean sits at 1 when it is not counted (`--count perturbed`).
+                let x = |n: usize| (n.max(1) as f64).log10();
                 if l.seeds > 1 && l.curve.len() > 1 {
                     let band: Vec<[f64; 2]> = l
                         .curve
@@ -275,10 +310,10 @@ fn plots(ui: &mut egui::Ui, o: &CompareOutcome, shown: usize) {
                     .collect();
                 p.line(Line::new(l.learner.label(), median).color(c).width(2.0));
             }
-            if let Some((f, _)) = &r.floor {
+            for (label, f, c) in &lines {
                 p.hline(
-                    HLine::new("floor of the basis", log_mm(*f))
-                        .color(colour32(FLOOR_COLOUR))
+                    HLine::new(label.as_str(), log_mm(*f))
+                        .color(colour32(*c))
                         .style(LineStyle::dotted_dense())
                         .width(1.4),
                 );
@@ -295,12 +330,17 @@ pub fn compare_scene(o: &CompareOutcome, shown: usize) -> Scene {
     scene
         .polylines
         .push(Polyline::new(path(&r.target), TARGET, 1.4).dashed(7.0, 4.0));
-    if let Some((_, x)) = &r.floor {
-        let mut c = FLOOR_COLOUR;
-        c[3] = 0.6;
-        scene
-            .polylines
-            .push(Polyline::new(path(x), c, 1.2).dashed(3.0, 3.0));
+    for (line, colour) in [
+        (&r.basis_fit, FLOOR_COLOUR),
+        (&r.basis_optimum, OPTIMUM_COLOUR),
+    ] {
+        if let Some((_, x)) = line {
+            let mut c = colour;
+            c[3] = 0.6;
+            scene
+                .polylines
+                .push(Polyline::new(path(x), c, 1.2).dashed(3.0, 3.0));
+        }
     }
     scene
         .arms
@@ -352,35 +392,69 @@ impl JobModeView for CompareView {
         let mut changed = learners_ui(ui, p);
         changed |= count_slider(ui, &BUDGET, &mut p.budget, note);
         changed |= count_slider(ui, &SEEDS, &mut p.seeds, note);
-        ui.label("PI² and PI^BB");
+        ui.label("CMA-ES, PI² and PI^BB");
         changed |= count_slider(ui, &BASIS, &mut p.basis, note);
         changed |= count_slider(ui, &K, &mut p.search.rollouts_per_update, note);
         changed |= param_slider(ui, &SIGMA0, &mut p.search.sigma0, note);
-        let (mut adapt, mut lambda) = match p.search.schedule {
-            Schedule::Decay(l) => (false, l),
-            Schedule::Adapt { floor } => (true, floor),
+        // 0: decays as fitted to the budget, 1: decays by λ, 2: adapts.
+        let (mut kind, mut value) = match p.search.schedule {
+            Schedule::Fitted { fraction } => (0, fraction),
+            Schedule::Decay(l) => (1, l),
+            Schedule::Adapt { floor } => (2, floor),
         };
         let mut schedule_changed = false;
-        ui.horizontal(|ui| {
-            ui.label("exploration");
-            schedule_changed |= ui.radio_value(&mut adapt, false, "decays").changed();
-            schedule_changed |= ui.radio_value(&mut adapt, true, "adapts").changed();
+        ui.horizontal_wrapped(|ui| {
+            ui.label("PI², PI^BB exploration");
+            for (k, name) in [(0, "fits the budget"), (1, "decays by λ"), (2, "adapts")] {
+                if ui.radio_value(&mut kind, k, name).changed() {
+                    schedule_changed = true;
+                    value = match k {
+                        0 => crate::sim::paper::reward::DEFAULT_FINAL_FRACTION,
+                        1 => 0.98,
+                        _ => compare::cli::DEFAULT_ADAPT_FLOOR,
+                    };
+                }
+            }
         });
-        schedule_changed |= param_slider(ui, &DECAY, &mut lambda, note);
+        let slider = if kind == 0 { &FINAL } else { &DECAY };
+        schedule_changed |= param_slider(ui, slider, &mut value, note);
         if schedule_changed {
-            p.search.schedule = if adapt {
-                Schedule::Adapt { floor: lambda }
-            } else {
-                Schedule::Decay(lambda)
+            p.search.schedule = match kind {
+                0 => Schedule::Fitted { fraction: value },
+                1 => Schedule::Decay(value),
+                _ => Schedule::Adapt { floor: value },
             };
             changed = true;
         }
+        let mut perturbed = p.count == Count::Perturbed;
+        if ui
+            .checkbox(&mut perturbed, "count the perturbed rollouts only")
+            .on_hover_text(
+                "As PI² papers count: the mean policy's evaluations are executed but not \
+                 counted (ILC's trials all count).",
+            )
+            .changed()
+        {
+            p.count = if perturbed {
+                Count::Perturbed
+            } else {
+                Count::All
+            };
+            changed = true;
+        }
+        changed |= ui
+            .checkbox(&mut p.basis_optimum, "the basis optimum")
+            .on_hover_text(
+                "The weights minimising the closed-loop error, by Gauss–Newton on rollouts \
+                 (not counted): what no learner of the basis beats near it.",
+            )
+            .changed();
         // A budget smaller than one update of the reward learners: the smallest that is.
         let least = p.least_budget();
-        if p.learners.iter().any(|l| l.reward().is_some()) && p.budget < least {
+        if p.learners.iter().any(|l| l.searches()) && p.budget < least {
             p.budget = least;
             *note = Some(format!(
-                "budget raised to {least}: one update of the reward learners is K + 2 rollouts"
+                "budget raised to {least}: one update of the reward learners is K + 2 rollouts (CMA-ES λ + 2)"
             ));
         }
         changed
@@ -418,8 +492,8 @@ impl JobModeView for CompareView {
             })
             .collect();
         rows.push(("target x_d".into(), TARGET, true));
-        if o.result.floor.is_some() {
-            rows.push(("floor of the basis".into(), FLOOR_COLOUR, true));
+        for (label, _, c) in basis_lines(o) {
+            rows.push((label, c, true));
         }
         rows
     }

@@ -12,11 +12,11 @@ use crate::experiments::arm::{self, RobotOptions};
 use crate::experiments::cli::usage;
 use crate::experiments::{OutputFile, OutputPath};
 use crate::sim::error::grouped;
-use crate::sim::paper::compare::{self, CompareSettings, Learner};
+use crate::sim::paper::compare::{self, CompareSettings, Count, Learner};
 use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::paper::reward::{
-    MAX_BASIS, MAX_ROLLOUTS_PER_UPDATE, MIN_BASIS, MIN_ROLLOUTS_PER_UPDATE, Schedule,
-    SearchSettings,
+    DEFAULT_FINAL_FRACTION, MAX_BASIS, MAX_ROLLOUTS_PER_UPDATE, MIN_BASIS, MIN_ROLLOUTS_PER_UPDATE,
+    Schedule, SearchSettings,
 };
 
 /// What draws the comparison's figure (`--png`, `--svg`). The figures belong to a layer
@@ -33,27 +33,40 @@ pub trait CompareFigure {
 /// The exploration's schedule on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ScheduleKind {
-    /// σ ← λ σ after every update (`--decay`).
+    /// σ ← λ σ after every update: λ = `--decay`, or by default the λ at which σ reaches
+    /// `--final-sigma` × σ0 at the last update the budget allows.
     Decay,
-    /// σ from the weighted spread of the elite perturbations, kept above `--decay` × σ0.
+    /// σ from the weighted spread of the elite perturbations, kept above `--decay` × σ0
+    /// (default 0.1).
     Adapt,
 }
 
-/// Parses `ilc,pi2,pibb,model` (any of them, in any order).
+/// What the reward learners' curves count, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CountKind {
+    /// Every rollout executed, the mean policy's evaluations included.
+    All,
+    /// The perturbed rollouts only (K an update; CMA-ES's λ), as PI² papers count.
+    Perturbed,
+}
+
+/// The learners' keys, for the messages.
+const KEYS: &str = "ilc, cmaes, pi2, pibb, model";
+
+/// Parses `ilc,cmaes,pi2,pibb,model` (any of them, in any order).
 pub(super) fn parse_learners(s: &str) -> Result<LearnerList, String> {
     let mut out = Vec::new();
     if s.trim().is_empty() {
-        return Err("no learner given: expected some of ilc, pi2, pibb, model".into());
+        return Err(format!("no learner given: expected some of {KEYS}"));
     }
     for k in s.split(',').map(str::trim) {
         if k.is_empty() {
             return Err(format!(
-                "`{s}`: an empty learner name (a comma too many); expected some of ilc, pi2, \
-                 pibb, model"
+                "`{s}`: an empty learner name (a comma too many); expected some of {KEYS}"
             ));
         }
         let l = Learner::parse(k)
-            .ok_or_else(|| format!("`{k}` is not a learner: expected ilc, pi2, pibb or model"))?;
+            .ok_or_else(|| format!("`{k}` is not a learner: expected one of {KEYS}"))?;
         if !out.contains(&l) {
             out.push(l);
         }
@@ -65,21 +78,17 @@ pub(super) fn parse_learners(s: &str) -> Result<LearnerList, String> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct LearnerList(pub Vec<Learner>);
 
-/// The default decay λ of the exploration (as [`SearchSettings::default`]'s).
-fn default_decay() -> f64 {
-    match SearchSettings::default().schedule {
-        Schedule::Decay(l) => l,
-        Schedule::Adapt { floor } => floor,
-    }
-}
+/// The adapted exploration's default floor [σ0].
+pub const DEFAULT_ADAPT_FLOOR: f64 = 0.1;
 
 /// Options of `bernstein compare`.
 #[derive(Debug, Args, Clone)]
 pub struct CompareCli {
-    /// The learners, comma-separated: ilc (the paper's, no reward), pi2 (reward per
-    /// time step), pibb (reward per rollout), model (computed torque, no trials; the
-    /// planar arm's only, left out by default with --robot).
-    #[arg(long, value_parser = parse_learners, default_value = "ilc,pi2,pibb,model")]
+    /// The learners, comma-separated: ilc (the paper's, no reward), cmaes (CMA-ES, reward
+    /// per rollout), pi2 (reward per time step), pibb (reward per rollout), model
+    /// (computed torque, no trials; the planar arm's only, left out by default with
+    /// --robot).
+    #[arg(long, value_parser = parse_learners, default_value = "ilc,cmaes,pi2,pibb,model")]
     pub learners: LearnerList,
     /// Rollouts each learner may execute on the arm, per seed (≤ [`MAX_TRIALS`]).
     #[arg(long, default_value_t = compare::DEFAULT_BUDGET, help = format!(
@@ -103,15 +112,28 @@ pub struct CompareCli {
         "K, rollouts per update of the reward learners ({MIN_ROLLOUTS_PER_UPDATE} ..= {})",
         grouped(MAX_ROLLOUTS_PER_UPDATE)))]
     pub rollouts_per_update: usize,
-    /// σ0, the initial exploration of every basis weight [N].
+    /// σ0, the initial exploration of every basis weight [N] (CMA-ES's initial step size).
     #[arg(long, default_value_t = SearchSettings::default().sigma0)]
     pub sigma0: f64,
-    /// How the exploration changes from update to update.
+    /// How the exploration of PI² and PI^BB changes from update to update.
     #[arg(long, value_enum, default_value = "decay")]
     pub schedule: ScheduleKind,
-    /// λ: σ ← λ σ per update (decay), or the floor of the adapted σ in units of σ0.
-    #[arg(long, default_value_t = default_decay())]
-    pub decay: f64,
+    /// λ: σ ← λ σ per update (decay; default: fitted to the budget, see --final-sigma),
+    /// or the floor of the adapted σ in units of σ0 (adapt; default 0.1).
+    #[arg(long)]
+    pub decay: Option<f64>,
+    /// The fraction of σ0 the decayed σ reaches at the last update the budget allows,
+    /// when --decay is not given (λ = fraction^(1/updates)).
+    #[arg(long, value_name = "FRACTION", default_value_t = DEFAULT_FINAL_FRACTION)]
+    pub final_sigma: f64,
+    /// What the reward learners' curves count: all (every rollout, the mean policy's
+    /// evaluations included) or perturbed (K an update, as PI² papers count).
+    #[arg(long, value_enum, default_value = "all")]
+    pub count: CountKind,
+    /// Leave out the basis optimum (the weights minimising the closed-loop error, by
+    /// Gauss–Newton on rollouts; searched by default, a few per cent of the run).
+    #[arg(long)]
+    pub no_basis_optimum: bool,
     /// h, the eliteness of the path-integral weights exp(−h · normalised cost).
     #[arg(long, default_value_t = SearchSettings::default().eliteness)]
     pub eliteness: f64,
@@ -188,9 +210,14 @@ impl CompareArgs {
 impl CompareCli {
     /// The comparison's settings of these options.
     pub fn settings(&self) -> CompareSettings {
-        let schedule = match self.schedule {
-            ScheduleKind::Decay => Schedule::Decay(self.decay),
-            ScheduleKind::Adapt => Schedule::Adapt { floor: self.decay },
+        let schedule = match (self.schedule, self.decay) {
+            (ScheduleKind::Decay, Some(l)) => Schedule::Decay(l),
+            (ScheduleKind::Decay, None) => Schedule::Fitted {
+                fraction: self.final_sigma,
+            },
+            (ScheduleKind::Adapt, floor) => Schedule::Adapt {
+                floor: floor.unwrap_or(DEFAULT_ADAPT_FLOOR),
+            },
         };
         CompareSettings {
             learners: self.learners.0.clone(),
@@ -205,6 +232,11 @@ impl CompareCli {
                 seed: self.seed,
             },
             arm: None,
+            count: match self.count {
+                CountKind::All => Count::All,
+                CountKind::Perturbed => Count::Perturbed,
+            },
+            basis_optimum: !self.no_basis_optimum,
         }
     }
 
@@ -270,7 +302,7 @@ mod tests {
         assert_eq!(arm.robot.initial_posture, [20.0, 70.0, 80.0]);
         assert_eq!(
             a.settings().learners,
-            [Learner::Ilc, Learner::Pi2, Learner::Pibb]
+            [Learner::Ilc, Learner::Cmaes, Learner::Pi2, Learner::Pibb]
         );
         let typed = parsed(&["--robot", "planar3", "--learners", "ilc,model"]).unwrap();
         assert_eq!(typed.settings().learners, [Learner::Ilc, Learner::Model]);
@@ -278,6 +310,27 @@ mod tests {
         assert!(planar.arm.is_none() && planar.learners.contains(&Learner::Model));
         let e = parsed(&["--lock", "wrist"]).unwrap_err().to_string();
         assert!(e.contains("--robot"), "{e}");
+    }
+
+    #[test]
+    fn the_schedule_is_fitted_to_the_budget_unless_a_decay_is_given() {
+        let fitted = parsed(&["--final-sigma", "0.01"]).unwrap().settings();
+        assert_eq!(fitted.search.schedule, Schedule::Fitted { fraction: 0.01 });
+        let given = parsed(&["--decay", "0.98"]).unwrap().settings();
+        assert_eq!(given.search.schedule, Schedule::Decay(0.98));
+        let adapt = parsed(&["--schedule", "adapt"]).unwrap().settings();
+        assert_eq!(
+            adapt.search.schedule,
+            Schedule::Adapt {
+                floor: DEFAULT_ADAPT_FLOOR
+            }
+        );
+        let p = parsed(&["--count", "perturbed", "--no-basis-optimum"])
+            .unwrap()
+            .settings();
+        assert!(p.count == Count::Perturbed && !p.basis_optimum);
+        let d = parsed(&[]).unwrap().settings();
+        assert!(d.count == Count::All && d.basis_optimum);
     }
 
     #[test]

@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use super::CompareOutcome;
 
 impl CompareOutcome {
-    /// Every learner's curve as CSV: one row per point (the model and the floor at 0
-    /// rollouts, no spread) [m].
+    /// Every learner's curve as CSV: one row per point (the model, the basis fit and the
+    /// basis optimum at 0 rollouts, no spread) [m].
     pub fn csv(&self) -> String {
         let mut s = String::from("learner,rollouts,rms_median_m,rms_q25_m,rms_q75_m\n");
         for l in &self.result.learners {
@@ -26,8 +26,13 @@ impl CompareOutcome {
                 );
             }
         }
-        if let Some((f, _)) = &self.result.floor {
-            let _ = writeln!(s, "floor,0,{f},{f},{f}");
+        for (key, line) in [
+            ("basis_fit", &self.result.basis_fit),
+            ("basis_optimum", &self.result.basis_optimum),
+        ] {
+            if let Some((f, _)) = line {
+                let _ = writeln!(s, "{key},0,{f},{f},{f}");
+            }
         }
         s
     }

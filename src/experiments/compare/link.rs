@@ -1,9 +1,10 @@
 //! The comparison's settings in a link (`&p=…`): learners joined by `+`, then budget,
-//! seeds, B, K, σ0, the schedule (`decay:λ` or `adapt:floor`), h and the first seed,
-//! comma-separated.
+//! seeds, B, K, σ0, the schedule (`decay:λ`, `fitted:fraction` or `adapt:floor`), h, the
+//! first seed, what is counted (`all` or `perturbed`) and the basis optimum (`1` or `0`),
+//! comma-separated (a link without the last two: all, 1).
 
 use super::cli::parse_learners;
-use crate::sim::paper::compare::CompareSettings;
+use crate::sim::paper::compare::{CompareSettings, Count};
 use crate::sim::paper::reward::{Schedule, SearchSettings};
 
 /// The settings in a link.
@@ -13,9 +14,14 @@ pub fn link(p: &CompareSettings) -> String {
     let schedule = match s.schedule {
         Schedule::Decay(l) => format!("decay:{l}"),
         Schedule::Adapt { floor } => format!("adapt:{floor}"),
+        Schedule::Fitted { fraction } => format!("fitted:{fraction}"),
+    };
+    let count = match p.count {
+        Count::All => "all",
+        Count::Perturbed => "perturbed",
     };
     format!(
-        "{},{},{},{},{},{},{schedule},{},{}",
+        "{},{},{},{},{},{},{schedule},{},{},{count},{}",
         learners.join("+"),
         p.budget,
         p.seeds,
@@ -23,7 +29,8 @@ pub fn link(p: &CompareSettings) -> String {
         s.rollouts_per_update,
         s.sigma0,
         s.eliteness,
-        s.seed
+        s.seed,
+        u8::from(p.basis_optimum)
     )
 }
 
@@ -31,11 +38,31 @@ pub fn link(p: &CompareSettings) -> String {
 /// of range.
 pub fn from_link(text: &str) -> Option<CompareSettings> {
     let parts: Vec<&str> = text.split(',').collect();
-    let [learners, budget, seeds, basis, k, sigma0, schedule, h, seed] = parts.as_slice() else {
+    let (head, tail) = parts.split_at(parts.len().min(9));
+    let [learners, budget, seeds, basis, k, sigma0, schedule, h, seed] = head else {
         return None;
+    };
+    let (count, optimum) = match tail {
+        [] => (Count::All, true),
+        [count, optimum] => (
+            match *count {
+                "all" => Count::All,
+                "perturbed" => Count::Perturbed,
+                _ => return None,
+            },
+            match *optimum {
+                "1" => true,
+                "0" => false,
+                _ => return None,
+            },
+        ),
+        _ => return None,
     };
     let schedule = match schedule.split_once(':')? {
         ("decay", l) => Schedule::Decay(l.parse().ok()?),
+        ("fitted", f) => Schedule::Fitted {
+            fraction: f.parse().ok()?,
+        },
         ("adapt", f) => Schedule::Adapt {
             floor: f.parse().ok()?,
         },
@@ -54,6 +81,8 @@ pub fn from_link(text: &str) -> Option<CompareSettings> {
             seed: seed.parse().ok()?,
         },
         arm: None,
+        count,
+        basis_optimum: optimum,
     };
     p.validate().is_ok().then_some(p)
 }
@@ -71,7 +100,18 @@ mod tests {
         p.search.schedule = Schedule::Adapt { floor: 0.1 };
         p.search.sigma0 = 0.25;
         assert_eq!(from_link(&link(&p)), Some(p.clone()));
+        p.count = Count::Perturbed;
+        p.basis_optimum = false;
+        p.search.schedule = Schedule::Decay(0.99);
+        assert_eq!(from_link(&link(&p)), Some(p.clone()));
         assert!(!link(&p).contains(['&', '=', '#', '%', ' ']));
+        // A link of before: everything counted, the optimum searched.
+        let old = from_link("ilc+pi2,100,5,20,10,0.5,decay:0.95,10,1").unwrap();
+        assert!(old.count == Count::All && old.basis_optimum);
+        assert_eq!(
+            from_link("ilc,100,5,20,10,0.5,decay:0.95,10,1,some,1"),
+            None
+        );
         assert_eq!(from_link("ilc,0,5,20,10,0.5,decay:0.95,10,1"), None);
         assert_eq!(from_link("nope,100,5,20,10,0.5,decay:0.95,10,1"), None);
         assert_eq!(from_link("ilc,100"), None);

@@ -1,11 +1,13 @@
-//! Without reward: the paper's ILC beside two learners from a reward (PI², PI^BB) and the
-//! model-based contrast, on the same arm and task, counted in rollouts executed (see
-//! [`crate::sim::paper::compare`]).
+//! Without reward: the paper's ILC beside three learners from a reward (CMA-ES, PI²,
+//! PI^BB) and the model-based contrast, on the same arm and task, counted in rollouts
+//! executed (see [`crate::sim::paper::compare`]).
 //!
 //! JSON (`bernstein compare --json`): `{"learners": [{"key", "label", "settings", "seeds",
-//! "rollouts_to_1mm", "rollouts_to_0_1mm" (null: not within budget), "final_rms" [m],
-//! "floor" [m] (reward learners), "failed", "curve": [{"rollouts", "rms_median", "rms_q25",
-//! "rms_q75"} [m]]}], "budget", "floor" [m], "plant", "noise", "disturbance", "seconds"}`;
+//! "rollouts_to_1mm", "rollouts_to_0_1mm", "rollouts_to_basis_optimum" (the optimum +10 %;
+//! null: not within budget), "final_rms" [m], "basis_fit", "basis_optimum" [m] (reward
+//! learners), "failed", "curve": [{"rollouts", "rms_median", "rms_q25", "rms_q75"} [m]]}],
+//! "budget", "count" ("all" or "perturbed"), "basis_fit", "basis_optimum" [m],
+//! "basis_optimum_failed", "plant", "noise", "disturbance", "seconds"}`;
 //! a run stopped before every learner finished (Ctrl-C) has `"partial": true` and the
 //! curves so far. On an arm from a robot description (`--robot`, see
 //! [`crate::experiments::arm`]) it adds `robot` (as `bernstein arm`'s, without `limits`)
@@ -30,9 +32,9 @@ use std::sync::Arc;
 use super::{CliOutput, JobMode, OutputFile, Report, Steps, to_end};
 use crate::sim::paper::compare::CompareSettings;
 use crate::sim::{Settings, SimError};
-pub use cli::{CompareArgs, CompareCli, CompareFigure, LearnerList, ScheduleKind};
+pub use cli::{CompareArgs, CompareCli, CompareFigure, CountKind, LearnerList, ScheduleKind};
 pub use link::{from_link, link};
-pub use report::{count, error_after, table};
+pub use report::{after_columns, count, count_to, error_after, table};
 pub use run::CompareOutcome;
 use run::Tracks;
 
@@ -46,10 +48,11 @@ impl JobMode for Compare {
 
     const KEY: &'static str = "compare";
     const LABEL: &'static str = "Without reward";
-    const BLURB: &'static str = "ILC (eq. 41, no reward) beside PI² and PI^BB (learning from a \
-         reward) and computed torque (eqs. 9–10): the error against rollouts executed.";
+    const BLURB: &'static str = "ILC (eq. 41, no reward) beside CMA-ES, PI² and PI^BB \
+         (learning from a reward) and computed torque (eqs. 9–10): the error against \
+         rollouts executed.";
     const ABOUT: &'static str =
-        "ILC beside reward-based learners (PI², PI^BB) and the model-based contrast.";
+        "ILC beside reward-based learners (CMA-ES, PI², PI^BB) and the model-based contrast.";
     const RUNS_THE_WORLD: bool = true;
     /// Every learner starts from ILC's first feedforward, gravity's included.
     const LEAVES_GRAVITY_OUT: bool = false;

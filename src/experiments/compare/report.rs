@@ -6,7 +6,9 @@ use serde_json::json;
 
 use super::CompareOutcome;
 use crate::experiments::Report;
-use crate::sim::paper::compare::{CompareSettings, CurvePoint, Learner, LearnerResult};
+use crate::sim::paper::compare::{
+    CompareSettings, Count, CurvePoint, Learner, LearnerResult, THRESHOLDS, cmaes_population,
+};
 use crate::sim::paper::reward::Schedule;
 
 /// The median error after at most `rollouts` rollouts (the model's whatever the count).
@@ -21,12 +23,24 @@ pub fn error_after(l: &LearnerResult, rollouts: usize) -> Option<f64> {
         .map(|p| p.rms_median)
 }
 
+/// The task's axes of an outcome: 2 on the planar arm, the arm's otherwise.
+fn dims(o: &CompareOutcome) -> usize {
+    o.chain.as_ref().map_or(2, |c| c.space.dims)
+}
+
 /// A learner's settings for the JSON; ILC's from the arm's settings when it ran on one.
 fn learner_settings(p: &CompareSettings, l: Learner, o: &CompareOutcome) -> serde_json::Value {
     let s = &p.search;
     let schedule = match s.schedule {
         Schedule::Decay(l) => json!({"kind": "decay", "lambda": l}),
         Schedule::Adapt { floor } => json!({"kind": "adapt", "floor": floor}),
+        Schedule::Fitted { fraction } => {
+            let lambda = match s.fitted(p.updates(l, dims(o))).schedule {
+                Schedule::Decay(l) => l,
+                _ => 1.0,
+            };
+            json!({"kind": "fitted", "final_fraction": fraction, "lambda": lambda})
+        }
     };
     match l {
         Learner::Ilc => {
@@ -40,6 +54,12 @@ fn learner_settings(p: &CompareSettings, l: Learner, o: &CompareOutcome) -> serd
                 "q_filter_hz": learning.q_filter_hz,
             })
         }
+        Learner::Cmaes => json!({
+            "basis": p.basis,
+            "population": cmaes_population(dims(o) * p.basis),
+            "sigma0": s.sigma0,
+            "seed": s.seed,
+        }),
         Learner::Pi2 | Learner::Pibb => json!({
             "basis": p.basis,
             "rollouts_per_update": s.rollouts_per_update,
@@ -74,26 +94,61 @@ pub fn count(v: Option<usize>, budget: usize) -> String {
     v.map_or_else(|| format!("> {budget}"), |n| n.to_string())
 }
 
+/// What the column of `threshold` says of `l`: its rollouts, or "below the basis
+/// optimum" for a learner of the basis when that optimum is above the threshold (no
+/// learner of the basis can reach it: the column would measure the basis, not the
+/// learner), else "> budget".
+pub fn count_to(l: &LearnerResult, threshold: usize, budget: usize) -> String {
+    let th = THRESHOLDS[threshold];
+    match (l.rollouts_to[threshold], l.basis_optimum) {
+        (None, Some(o)) if o > th => "below the basis optimum".into(),
+        (v, _) => count(v, budget),
+    }
+}
+
+/// The rollout counts of the table's "after" columns: 10, 100, 1000 and 10 000 within
+/// the budget (10, 100 and 1000 always).
+pub fn after_columns(budget: usize) -> Vec<usize> {
+    [10, 100, 1000, 10_000]
+        .into_iter()
+        .filter(|&n| n <= budget.max(1000))
+        .collect()
+}
+
 /// The summary table of an outcome, one row per learner.
 pub fn table(o: &CompareOutcome) -> String {
     let r = &o.result;
     let budget = r.settings.budget;
+    let after = after_columns(budget);
     let mut out = String::new();
-    let _ = writeln!(
+    let _ = write!(
         out,
-        "{:28} {:>8} {:>9} {:>12} {:>12} {:>12} {:>12}",
-        "learner", "to 1 mm", "to 0.1 mm", "after 10", "after 100", "after 1000", "final"
+        "{:28} {:>8} {:>23} {:>9}",
+        "learner", "to 1 mm", "to 0.1 mm", "to opt.+10%"
     );
+    for n in &after {
+        let _ = write!(out, " {:>12}", format!("after {n}"));
+    }
+    let _ = writeln!(out, " {:>12}", "final");
     for l in &r.learners {
-        let _ = writeln!(
+        let to_optimum = match (l.learner.searches(), l.basis_optimum) {
+            (true, Some(_)) => count(l.rollouts_to_optimum, budget),
+            _ => "—".into(),
+        };
+        let _ = write!(
             out,
-            "{:28} {:>8} {:>9} {:>12} {:>12} {:>12} {:>12}{}",
+            "{:28} {:>8} {:>23} {:>9}",
             l.learner.label(),
             count(l.rollouts_to[0], budget),
-            count(l.rollouts_to[1], budget),
-            mm(error_after(l, 10)),
-            mm(error_after(l, 100)),
-            mm(error_after(l, 1000)),
+            count_to(l, 1, budget),
+            to_optimum,
+        );
+        for n in &after {
+            let _ = write!(out, " {:>12}", mm(error_after(l, *n)));
+        }
+        let _ = writeln!(
+            out,
+            " {:>12}{}",
             mm(Some(l.final_rms)),
             l.failed
                 .as_ref()
@@ -101,13 +156,19 @@ pub fn table(o: &CompareOutcome) -> String {
                 .unwrap_or_default()
         );
     }
-    if let Some((f, _)) = &r.floor {
+    let b = r.settings.basis;
+    if let Some((f, _)) = &r.basis_fit {
+        let _ = writeln!(out, "v_d fitted in the basis (B = {b}): {}", mm(Some(*f)));
+    }
+    if let Some((f, _)) = &r.basis_optimum {
         let _ = writeln!(
             out,
-            "floor of the basis (B = {}, v_d fitted): {}",
-            r.settings.basis,
+            "the basis optimum (B = {b}, Gauss–Newton on rollouts): {}",
             mm(Some(*f))
         );
+    }
+    if let Some(e) = &r.basis_optimum_failed {
+        let _ = writeln!(out, "the basis optimum: not found ({e})");
     }
     out
 }
@@ -127,8 +188,10 @@ fn json(p: &CompareSettings, o: &CompareOutcome) -> serde_json::Value {
                 "seeds": l.seeds,
                 "rollouts_to_1mm": l.rollouts_to[0],
                 "rollouts_to_0_1mm": l.rollouts_to[1],
+                "rollouts_to_basis_optimum": l.rollouts_to_optimum,
                 "final_rms": l.final_rms,
-                "floor": l.floor,
+                "basis_fit": l.basis_fit,
+                "basis_optimum": l.basis_optimum,
                 "failed": l.failed,
                 "curve": l.curve,
             })
@@ -137,7 +200,10 @@ fn json(p: &CompareSettings, o: &CompareOutcome) -> serde_json::Value {
     let mut json = json!({
         "learners": learners,
         "budget": p.budget,
-        "floor": r.floor.as_ref().map(|f| f.0),
+        "count": p.count,
+        "basis_fit": r.basis_fit.as_ref().map(|f| f.0),
+        "basis_optimum": r.basis_optimum.as_ref().map(|f| f.0),
+        "basis_optimum_failed": r.basis_optimum_failed,
         "plant": {
             "error": base.plant.error.to_string(),
             "seed": base.plant.seed,
@@ -177,6 +243,13 @@ pub fn report(p: &CompareSettings, o: &CompareOutcome) -> Report {
     );
     summary.push_str(&table(o));
     let mut notes = Vec::new();
+    if p.count == Count::Perturbed {
+        notes.push(
+            "counted: the perturbed rollouts only (--count perturbed); the mean policy's \
+             evaluations are executed but not counted"
+                .into(),
+        );
+    }
     if r.learners
         .iter()
         .any(|l| l.learner == Learner::Ilc && l.seeds == 1)

@@ -4,15 +4,20 @@
 //!
 //! * [`Basis`]: ψ_b = g_b / Σ_j g_j, g_b(t) = exp(−(t − c_b)² / (2 s²)), centres evenly over
 //!   [0, T] and the width s tied to their spacing; the least-squares fit of a signal (the
-//!   *floor*: the true arm's v_d in the basis, the best any learner of this form can reach).
-//! * [`PolicySearch`] with [`Reward::PerRollout`], PI^BB: black-box path-integral policy improvement (Stulp & Sigaud 2012, 2013): K
-//!   perturbed rollouts θ + ε_k, costs J_k = mean |x − x_d|², weights
+//!   *basis fit*: the true arm's v_d fitted in the basis in force and rolled out, an error
+//!   the basis can reach, not a bound: the *basis optimum*, `compare::optimum`, minimises
+//!   the closed-loop error itself and goes lower).
+//! * [`PolicySearch`] with [`Reward::PerRollout`], PI^BB: black-box path-integral policy
+//!   improvement (Stulp & Sigaud 2012, 2013): K perturbed rollouts θ + ε_k, costs
+//!   J_k = Σ_i |x̃(t_i) − x_d(t_i)|² (a sum over the time steps: the weights below are
+//!   invariant to its scale, so a sum and a mean weigh alike), weights
 //!   P_k ∝ exp(−h (J_k − min J) / (max J − min J)), θ ← θ + Σ P_k ε_k, and the exploration
-//!   decayed (σ ← λ σ) or adapted to the weighted ε (with a floor).
+//!   decayed (σ ← λ σ, λ given or fitted to the budget) or adapted to the weighted ε (with
+//!   a floor).
 //! * [`PolicySearch`] with [`Reward::PerStep`], PI² (Theodorou, Buchli & Schaal 2010): the same rollouts, but the cost per
 //!   time step and its cost-to-go S_k(t) weigh each time step's perturbation, projected on
 //!   the basis active then, and each weight's update is the time average of those, weighted
-//!   by (N − i) ψ_b(t_i).
+//!   by (N − i) ψ_b(t_i); the adapted exploration weighs each step's P_k(i) the same way.
 //!
 //! Every rollout goes through the same closed loop as a learning trial (eq. (45): the same
 //! arm, PD gains, integrator and world); [`Rollouts`] counts them, the evaluation of the
@@ -167,6 +172,10 @@ pub trait Arena: Sync {
     /// One rollout of the weights `w` (not counted); `index` numbers its world's draws
     /// (noise, random force) as a trial's number does.
     fn rollout(&self, w: &[f64], index: usize) -> Result<Rollout, SimError>;
+    /// The true endpoint error of a rollout of `w` (not counted) on each task axis at
+    /// every sample, [e_0(t_0), e_1(t_0), …, e_0(t_1), …] [m]: the residuals whose mean
+    /// square is the rollout's RMS² (the basis optimum's Gauss–Newton).
+    fn errors(&self, w: &[f64], index: usize) -> Result<Vec<f64>, SimError>;
 }
 
 /// The paper's planar arm as an [`Arena`]: the signal v_0 + Σ w ψ on its x and y axes.
@@ -186,6 +195,21 @@ impl<const N: usize> Arena for Plane<'_, N> {
 
     fn rollout(&self, w: &[f64], index: usize) -> Result<Rollout, SimError> {
         uncounted_rollout(self.exp, &self.basis.signal(w), index)
+    }
+
+    fn errors(&self, w: &[f64], index: usize) -> Result<Vec<f64>, SimError> {
+        let exp = self.exp;
+        let world = TrialWorld::draw(exp, index);
+        let rec = run_trial_in(exp, None, &self.basis.signal(w), index, world)?;
+        Ok(rec
+            .x
+            .iter()
+            .enumerate()
+            .flat_map(|(i, x)| {
+                let e = Vector2::from(*x) - exp.target_at(i).x;
+                [e.x, e.y]
+            })
+            .collect())
     }
 }
 
@@ -251,11 +275,19 @@ pub fn rms_of_costs(costs: &[f64]) -> f64 {
     (costs.iter().sum::<f64>() / costs.len().max(1) as f64).sqrt()
 }
 
+/// The default fraction of σ0 that a schedule fitted to the budget reaches at the last
+/// update (the best of the tuning grid, README "Without reward").
+pub const DEFAULT_FINAL_FRACTION: f64 = 0.02;
+
 /// How the exploration changes from update to update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Schedule {
     /// σ ← λ σ.
     Decay(f64),
+    /// σ ← λ σ with the λ at which σ reaches `fraction` × σ0 at the last update the
+    /// budget allows (λ = fraction^(1/U), U updates): a 10 000-rollout study is not run
+    /// with the schedule of 1000 rollouts. Resolved by [`SearchSettings::fitted`].
+    Fitted { fraction: f64 },
     /// σ² ← Σ_k P_k ε_k² per weight (the diagonal of the weighted covariance), low-passed
     /// with the old one (factor 0.5) and kept at least `floor` × σ0.
     Adapt { floor: f64 },
@@ -281,13 +313,28 @@ impl Default for SearchSettings {
             eliteness: 10.0,
             // The best of the tuning grid on the paper's task (README, "Without reward").
             sigma0: 0.5,
-            schedule: Schedule::Decay(0.98),
+            schedule: Schedule::Fitted {
+                fraction: DEFAULT_FINAL_FRACTION,
+            },
             seed: 1,
         }
     }
 }
 
 impl SearchSettings {
+    /// The settings for `updates` updates: a [`Schedule::Fitted`] becomes the decay
+    /// λ = fraction^(1/updates) (1 without an update); the others are kept.
+    pub fn fitted(&self, updates: usize) -> SearchSettings {
+        let schedule = match self.schedule {
+            Schedule::Fitted { fraction } if updates > 0 => {
+                Schedule::Decay(fraction.powf(1.0 / updates as f64))
+            }
+            Schedule::Fitted { .. } => Schedule::Decay(1.0),
+            s => s,
+        };
+        SearchSettings { schedule, ..*self }
+    }
+
     /// One line naming the first setting out of range.
     pub fn validate(&self) -> Result<(), SimError> {
         let k = self.rollouts_per_update;
@@ -318,6 +365,13 @@ impl SearchSettings {
                 floor,
                 "the floor of the adapted exploration must be in (0, 1] (times σ0)",
             )),
+            Schedule::Fitted { fraction } if !(fraction > 0.0 && fraction <= 1.0) => {
+                Err(SimError::invalid(
+                    "final fraction (--final-sigma)",
+                    fraction,
+                    "the fraction of σ0 reached at the last update must be in (0, 1]",
+                ))
+            }
             _ => Ok(()),
         }
     }
@@ -465,7 +519,8 @@ impl PolicySearch {
     /// PI²'s mean: at every time step t_i the path weights P_k(i) of the costs to go S_k(i),
     /// each perturbation projected on the basis active at t_i, δθ(i) = Σ_k P_k(i) M_i ε_k;
     /// θ ← θ + the average of the δθ(i) weighted by the steps to go and the activation
-    /// ψ(t_i). Returns the time average of the weighted ε² per weight.
+    /// ψ(t_i). Returns the weighted ε² per weight, averaged over time with the same
+    /// weights (N − i) ψ_b(t_i).
     fn improve_pi2(&mut self, basis: &Basis, eps: &[Vec<f64>], costs: &[Vec<f64>]) -> Vec<f64> {
         let k = eps.len();
         let n = self.theta.len();
@@ -491,7 +546,9 @@ impl PolicySearch {
         let psi_t = basis.psi.transpose();
         let mut num = vec![0.0; n];
         let mut den = vec![0.0; n];
-        let mut weight_sum = vec![0.0; k];
+        // Σ_i (N − i) ψ_b(t_i) P_k(i), per function b and rollout k: the weights of the
+        // ε_k² of the adapted exploration, as the mean's.
+        let mut weight_sum = DMatrix::<f64>::zeros(b, k);
         // The buffers of a time step, filled anew at each.
         let (mut sk, mut p) = (vec![0.0; k], Vec::with_capacity(k));
         for i in 0..steps {
@@ -514,15 +571,24 @@ impl PolicySearch {
                     den[axis * b + j] += g;
                 }
             }
-            for (total, pk) in weight_sum.iter_mut().zip(&p) {
-                *total += pk;
+            for (j, psi_j) in psi.iter().enumerate() {
+                let g = time_weight * psi_j;
+                for (kk, pk) in p.iter().enumerate() {
+                    weight_sum[(j, kk)] += g * pk;
+                }
             }
         }
-        // The time average of the weighted ε², Σ_k (Σ_i P_k(i) / N) ε_k².
+        // The weighted ε² averaged over time as the mean's update is:
+        // Σ_k (Σ_i (N − i) ψ_b(t_i) P_k(i) / Σ_i (N − i) ψ_b(t_i)) ε_{k,b}².
         let mut weighted_sq = vec![0.0; n];
-        for (total, e) in weight_sum.iter().zip(eps) {
-            for j in 0..n {
-                weighted_sq[j] += total / steps as f64 * e[j] * e[j];
+        for (j, sq) in weighted_sq.iter_mut().enumerate() {
+            if den[j] > 0.0 {
+                *sq = eps
+                    .iter()
+                    .enumerate()
+                    .map(|(kk, e)| weight_sum[(j % b, kk)] * e[j] * e[j])
+                    .sum::<f64>()
+                    / den[j];
             }
         }
         for j in 0..n {
@@ -538,6 +604,9 @@ impl PolicySearch {
     fn adapt_exploration(&mut self, weighted_sq: &[f64]) {
         match self.settings.schedule {
             Schedule::Decay(lambda) => self.sigma.iter_mut().for_each(|s| *s *= lambda),
+            // Resolved before the learner starts ([`SearchSettings::fitted`]); kept as is
+            // if it was not.
+            Schedule::Fitted { .. } => {}
             Schedule::Adapt { floor } => {
                 let min = floor * self.settings.sigma0;
                 for (s, w) in self.sigma.iter_mut().zip(weighted_sq) {
@@ -569,9 +638,10 @@ impl PolicySearch {
     }
 }
 
-/// The floor of a basis: the true arm's ideal signal fitted in it and rolled out (not
-/// counted: no learner executes it).
-pub fn floor<const N: usize>(
+/// The basis fit: the true arm's ideal signal v_d fitted in the basis by least squares
+/// in force and rolled out (not counted: no learner executes it). An error the basis can
+/// reach, not a bound (the basis optimum goes lower).
+pub fn basis_fit<const N: usize>(
     exp: &Setup<N>,
     ideal_v: &[[f64; 2]],
     basis: &Basis,
@@ -673,7 +743,7 @@ mod tests {
     }
 
     #[test]
-    fn the_floor_is_the_least_squares_projection_rolled_out_and_falls_as_the_basis_grows() {
+    fn the_basis_fit_is_the_least_squares_projection_rolled_out_and_falls_as_the_basis_grows() {
         let exp = paper();
         let id = ideal_signal(&exp).unwrap();
         let basis = Basis::new(&exp, 20).unwrap();
@@ -688,8 +758,8 @@ mod tests {
                 assert!(dot.abs() < 1e-9, "axis {axis}, ψ_{b}: {dot}");
             }
         }
-        // The floor is that signal on the arm, not counted.
-        let f = floor(&exp, &id.v, &basis).unwrap();
+        // The basis fit is that signal on the arm, not counted.
+        let f = basis_fit(&exp, &id.v, &basis).unwrap();
         assert_eq!(
             f.rms,
             run_trial(&exp, None, &v, 0).unwrap().metrics.rms_pos_err
@@ -697,7 +767,7 @@ mod tests {
         let f: Vec<f64> = [10, 20, 50]
             .iter()
             .map(|&b| {
-                floor(&exp, &id.v, &Basis::new(&exp, b).unwrap())
+                basis_fit(&exp, &id.v, &Basis::new(&exp, b).unwrap())
                     .unwrap()
                     .rms
             })

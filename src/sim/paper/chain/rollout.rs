@@ -52,7 +52,7 @@ impl ChainArena {
     }
 
     /// The weights closest to the ideal signal v_d in the least-squares sense, axis by
-    /// axis of the task space (the floor's).
+    /// axis of the task space (the basis fit's).
     pub fn fit(&self, ideal: &ChainIdeal) -> Result<Vec<f64>, SimError> {
         let axes = &self.setup.space.axes;
         self.basis
@@ -93,6 +93,22 @@ impl Arena for ChainArena {
             x: Vec::new(),
         })
     }
+
+    fn errors(&self, w: &[f64], index: usize) -> Result<Vec<f64>, SimError> {
+        let setup = &*self.setup;
+        let rec = run_trial(setup, None, &self.signal(w), index)?;
+        let axes = &setup.space.axes;
+        let dims = self.dims();
+        Ok(rec
+            .x
+            .iter()
+            .enumerate()
+            .flat_map(|(i, x)| {
+                let e = Vector3::from(*x) - setup.target[2 * i].x;
+                (0..dims).map(move |k| axes.column(k).dot(&e))
+            })
+            .collect())
+    }
 }
 
 #[cfg(test)]
@@ -129,5 +145,12 @@ mod tests {
         assert_eq!(r.rms, rec.metrics.rms_pos_err);
         let rms = crate::sim::paper::reward::rms_of_costs(&r.costs);
         assert!((rms - r.rms).abs() <= 1e-12 * r.rms, "{rms} {}", r.rms);
+        // Its errors on the task's axes are the costs' components.
+        let e = arena.errors(&w, 3).unwrap();
+        assert_eq!(e.len(), arena.dims() * r.costs.len());
+        for (c, e) in r.costs.iter().zip(e.chunks(arena.dims())) {
+            let sq: f64 = e.iter().map(|v| v * v).sum();
+            assert!((sq - c).abs() <= 1e-12 * c.max(1e-12), "{sq} {c}");
+        }
     }
 }

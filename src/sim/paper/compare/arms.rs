@@ -8,7 +8,7 @@ use std::sync::Arc;
 use crate::sim::error::SimError;
 use crate::sim::paper::chain::rollout::ChainArena;
 use crate::sim::paper::chain::{ChainRecord, ChainSession};
-use crate::sim::paper::reward::{Arena, Basis, Plane, Rollout, floor};
+use crate::sim::paper::reward::{Arena, Basis, Plane, Rollout};
 use crate::sim::paper::session::Session;
 use crate::sim::task::chain::{ChainSettings, ChainSetup};
 use crate::sim::task::settings::Settings;
@@ -66,6 +66,14 @@ impl Arena for PlaneArena {
         }
         .rollout(w, index)
     }
+
+    fn errors(&self, w: &[f64], index: usize) -> Result<Vec<f64>, SimError> {
+        Plane {
+            exp: &self.exp,
+            basis: &self.basis,
+        }
+        .errors(w, index)
+    }
 }
 
 /// What a failure says of the force on the arm: whether one acts, whether it is drawn
@@ -93,9 +101,10 @@ pub trait Subject {
     fn arena(&self, seed: usize, basis: Arc<Basis>) -> Result<Box<dyn Arena + Send>, SimError>;
     /// The force of seed `seed`, for the notes of a failure.
     fn force(&self, seed: usize) -> ForceNote;
-    /// The floor of `basis`: the ideal signal v_d fitted and rolled out, uncounted
-    /// (`None` without an ideal signal).
-    fn floor(&self, basis: &Arc<Basis>) -> Option<Result<Rollout, SimError>>;
+    /// The basis fit of `basis`: the ideal signal v_d fitted in force, its weights and
+    /// its rollout (uncounted, seed 0's world, the world's draws of index 0); `None`
+    /// without an ideal signal.
+    fn basis_fit(&self, basis: &Arc<Basis>) -> Option<Result<(Vec<f64>, Rollout), SimError>>;
 }
 
 /// The world draws something at random in each trial (noise, a random force).
@@ -188,12 +197,20 @@ impl Subject for PlanarSubject {
         }
     }
 
-    fn floor(&self, basis: &Arc<Basis>) -> Option<Result<Rollout, SimError>> {
+    fn basis_fit(&self, basis: &Arc<Basis>) -> Option<Result<(Vec<f64>, Rollout), SimError>> {
         let ideal = match &self.session0 {
             Some(s) => s.ideal().ok().cloned(),
             None => Session::from_setup(self.exp.clone()).ideal().ok().cloned(),
         }?;
-        Some(floor(&self.exp, &ideal.v, basis))
+        let plane = Plane {
+            exp: &self.exp,
+            basis,
+        };
+        Some(
+            basis
+                .fit(&ideal.v)
+                .and_then(|w| plane.rollout(&w, 0).map(|r| (w, r))),
+        )
     }
 }
 
@@ -275,9 +292,13 @@ impl Subject for ChainSubject {
         }
     }
 
-    fn floor(&self, basis: &Arc<Basis>) -> Option<Result<Rollout, SimError>> {
+    fn basis_fit(&self, basis: &Arc<Basis>) -> Option<Result<(Vec<f64>, Rollout), SimError>> {
         let ideal = self.session0.ideal().ok()?;
         let arena = ChainArena::new(self.setup().clone(), basis.clone());
-        Some(arena.fit(ideal).and_then(|w| arena.rollout(&w, 0)))
+        Some(
+            arena
+                .fit(ideal)
+                .and_then(|w| arena.rollout(&w, 0).map(|r| (w, r))),
+        )
     }
 }

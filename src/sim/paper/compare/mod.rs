@@ -1,14 +1,19 @@
 //! Learning without a reward beside learning from one, on the same arm and the same task:
-//! the paper's ILC (eq. (41)), PI² and PI^BB (see [`super::reward`]) and the model-based
-//! contrast (eqs. (9)–(10)), each counted in rollouts executed on the arm.
+//! the paper's ILC (eq. (41)), CMA-ES (`tools::cmaes`), PI² and PI^BB (see
+//! [`super::reward`]) and the model-based contrast (eqs. (9)–(10)), each counted in
+//! rollouts executed on the arm.
 //!
 //! * ILC: trial k is rollout k; its error is the true RMS endpoint error of that trial
 //!   (exactly what `run` reports).
-//! * PI², PI^BB: rollout 1 is the mean policy θ = 0 (the feedforward of ILC's first
-//!   trial); then each update executes K perturbed rollouts and one rollout of the new mean
-//!   policy, whose true RMS endpoint error is the curve's next point. Every rollout counts.
-//! * The floor of the basis: the true arm's ideal signal v_d fitted by least squares and
-//!   rolled out, the best a learner of the basis can reach.
+//! * CMA-ES, PI², PI^BB: rollout 1 is the mean policy θ = 0 (the feedforward of ILC's
+//!   first trial); then each update executes K perturbed rollouts (CMA-ES: its population
+//!   λ) and one rollout of the new mean policy, whose true RMS endpoint error is the
+//!   curve's next point. Every rollout counts ([`Count::All`]); [`Count::Perturbed`]
+//!   leaves the mean's rollouts out (what PI² papers count).
+//! * The basis fit: the true arm's ideal signal v_d fitted by least squares in force and
+//!   rolled out, an error the basis can reach; the basis optimum ([`optimum`]): the
+//!   weights that minimise the closed-loop error itself, what no learner of the basis
+//!   beats near it.
 //! * Model-based: computed torque with the nominal model on the true arm, no trials.
 //!
 //! The arm is the paper's planar one ([`CompareRun::new`]) or one from a robot description
@@ -36,11 +41,13 @@ use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::task::chain::{ChainSettings, ChainSetup};
 use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
+use crate::sim::tools::cmaes::Cmaes;
 use crate::sim::tools::parallel;
 use crate::sim::tools::paths::every_nth;
 use arms::{ChainSubject, ForceNote, IlcTrials, PlanarSubject, Subject};
 
 pub mod arms;
+pub mod optimum;
 
 pub use arms::world_is_random;
 
@@ -66,18 +73,26 @@ const CHECKPOINTS: usize = 48;
 #[serde(rename_all = "lowercase")]
 pub enum Learner {
     Ilc,
+    Cmaes,
     Pi2,
     Pibb,
     Model,
 }
 
 impl Learner {
-    pub const ALL: [Learner; 4] = [Learner::Ilc, Learner::Pi2, Learner::Pibb, Learner::Model];
+    pub const ALL: [Learner; 5] = [
+        Learner::Ilc,
+        Learner::Cmaes,
+        Learner::Pi2,
+        Learner::Pibb,
+        Learner::Model,
+    ];
 
     /// The key of the command line and the JSON.
     pub fn key(self) -> &'static str {
         match self {
             Learner::Ilc => "ilc",
+            Learner::Cmaes => "cmaes",
             Learner::Pi2 => "pi2",
             Learner::Pibb => "pibb",
             Learner::Model => "model",
@@ -87,10 +102,16 @@ impl Learner {
     pub fn label(self) -> &'static str {
         match self {
             Learner::Ilc => "ILC, no reward (eq. 41)",
+            Learner::Cmaes => "CMA-ES, reward per rollout",
             Learner::Pi2 => "PI², reward per time step",
             Learner::Pibb => "PI^BB, reward per rollout",
             Learner::Model => "model-based (eqs. 9–10)",
         }
+    }
+
+    /// The learner searches the basis weights from a reward (CMA-ES, PI², PI^BB).
+    pub fn searches(self) -> bool {
+        matches!(self, Learner::Cmaes | Learner::Pi2 | Learner::Pibb)
     }
 
     /// The learner of a key.
@@ -104,6 +125,27 @@ impl Learner {
             Learner::Pi2 => Some(Reward::PerStep),
             Learner::Pibb => Some(Reward::PerRollout),
             _ => None,
+        }
+    }
+}
+
+/// What the reward learners' curves count as rollouts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Count {
+    /// Every rollout executed on the arm, the mean policy's evaluations included.
+    #[default]
+    All,
+    /// The perturbed rollouts only (K an update, CMA-ES's λ): what PI² papers count.
+    Perturbed,
+}
+
+impl Count {
+    /// Rollouts an evaluation of the mean adds to the count.
+    pub fn per_evaluation(self) -> usize {
+        match self {
+            Count::All => 1,
+            Count::Perturbed => 0,
         }
     }
 }
@@ -123,6 +165,10 @@ pub struct CompareSettings {
     /// The arm from a robot description to run on (`None`: the paper's planar arm of the
     /// learning settings).
     pub arm: Option<ChainSettings>,
+    /// What the reward learners' curves count.
+    pub count: Count,
+    /// Search the basis optimum (Gauss–Newton on rollouts, [`optimum`]) beside the fit.
+    pub basis_optimum: bool,
 }
 
 impl Default for CompareSettings {
@@ -134,15 +180,51 @@ impl Default for CompareSettings {
             basis: DEFAULT_BASIS,
             search: SearchSettings::default(),
             arm: None,
+            count: Count::All,
+            basis_optimum: true,
         }
     }
 }
 
+/// CMA-ES's population for `weights` weights (Hansen's default, 4 + ⌊3 ln n⌋).
+pub fn cmaes_population(weights: usize) -> usize {
+    4 + (3.0 * (weights.max(1) as f64).ln()) as usize
+}
+
 impl CompareSettings {
+    /// The rollouts one update counts: K (CMA-ES: its population for `dims` axes of B
+    /// weights) and the new mean's evaluation when it counts.
+    pub fn per_update(&self, learner: Learner, dims: usize) -> usize {
+        let k = match learner {
+            Learner::Cmaes => cmaes_population(dims * self.basis),
+            _ => self.search.rollouts_per_update,
+        };
+        k + self.count.per_evaluation()
+    }
+
+    /// The updates within the budget: after the first mean's evaluation (when it
+    /// counts), whole updates.
+    pub fn updates(&self, learner: Learner, dims: usize) -> usize {
+        let first = self.count.per_evaluation();
+        self.budget.saturating_sub(first) / self.per_update(learner, dims).max(1)
+    }
+
     /// The smallest budget of the reward learners: one update, the mean policy, K
-    /// rollouts and the new mean (K + 2 rollouts).
+    /// rollouts and the new mean (K + 2 rollouts; CMA-ES's λ + 2 on the planar arm's 2B
+    /// weights); with [`Count::Perturbed`] K.
     pub fn least_budget(&self) -> usize {
-        self.search.rollouts_per_update + 2
+        self.settings_least(2)
+    }
+
+    /// [`Self::least_budget`] for `dims` task axes.
+    pub fn settings_least(&self, dims: usize) -> usize {
+        let first = self.count.per_evaluation();
+        self.learners
+            .iter()
+            .filter(|l| l.searches())
+            .map(|&l| first + self.per_update(l, dims))
+            .max()
+            .unwrap_or(1)
     }
 
     /// One line naming the first setting out of range.
@@ -151,7 +233,7 @@ impl CompareSettings {
             return Err(SimError::invalid(
                 "learners (--learners)",
                 0.0,
-                "name at least one of ilc, pi2, pibb, model",
+                "name at least one of ilc, cmaes, pi2, pibb, model",
             ));
         }
         if !(1..=MAX_SEEDS).contains(&self.seeds) {
@@ -168,14 +250,17 @@ impl CompareSettings {
                 format!("{} rollouts", between(1, MAX_TRIALS)),
             ));
         }
-        if self.learners.iter().any(|l| l.reward().is_some()) {
+        if self.learners.iter().any(|l| l.searches()) {
             self.search.validate()?;
             if self.budget < self.least_budget() {
                 return Err(SimError::invalid(
                     "budget (--budget)",
                     self.budget as f64,
-                    "smaller than one update of the reward learners (the mean policy, K \
-                     rollouts and the new mean: K + 2 rollouts)",
+                    format!(
+                        "smaller than one update of the reward learners (the mean policy, K \
+                         rollouts and the new mean: K + 2 rollouts; CMA-ES λ + 2): at least {}",
+                        self.least_budget()
+                    ),
                 ));
             }
             if !(MIN_BASIS..=MAX_BASIS).contains(&self.basis) {
@@ -228,10 +313,15 @@ pub struct LearnerResult {
     /// Rollouts to 1 mm and to 0.1 mm on the median curve (`None`: not within budget; 0
     /// for the model, which needs none, when it is that good).
     pub rollouts_to: [Option<usize>; 2],
+    /// Rollouts to the basis optimum + 10 % on the median curve (reward learners, when
+    /// the optimum was searched).
+    pub rollouts_to_optimum: Option<usize>,
     /// The median error at the end [m].
     pub final_rms: f64,
-    /// The floor of the basis [m] (reward learners).
-    pub floor: Option<f64>,
+    /// The basis fit [m] (reward learners): v_d fitted in the basis, rolled out.
+    pub basis_fit: Option<f64>,
+    /// The basis optimum [m] (reward learners, when searched).
+    pub basis_optimum: Option<f64>,
     /// The first seed's paths at log-spaced rollout counts, the last one included.
     #[serde(skip)]
     pub paths: Vec<PathAt>,
@@ -255,8 +345,14 @@ impl LearnerResult {
 pub struct CompareResult {
     pub settings: CompareSettings,
     pub learners: Vec<LearnerResult>,
-    /// The floor of the basis, its path [m] (`None` without an ideal signal).
-    pub floor: Option<(f64, Vec<[f64; 2]>)>,
+    /// The basis fit (v_d fitted in the basis), its RMS error and path [m] (`None`
+    /// without an ideal signal).
+    pub basis_fit: Option<(f64, Vec<[f64; 2]>)>,
+    /// The basis optimum, its RMS error and path [m] (`None`: not searched, or not yet
+    /// found).
+    pub basis_optimum: Option<(f64, Vec<[f64; 2]>)>,
+    /// Why the search for the basis optimum stopped, if the simulation stopped it.
+    pub basis_optimum_failed: Option<String>,
     /// The target curve [m].
     pub target: Vec<[f64; 2]>,
 }
@@ -295,6 +391,9 @@ pub fn aggregate(runs: &[Vec<Point>]) -> Vec<CurvePoint> {
         .collect()
 }
 
+/// The margin over the basis optimum of "rollouts to the basis optimum".
+pub const OPTIMUM_MARGIN: f64 = 1.1;
+
 /// The first point of `curve` whose median is at most `threshold`.
 pub fn rollouts_to(curve: &[CurvePoint], threshold: f64) -> Option<usize> {
     curve
@@ -326,12 +425,35 @@ fn thin(x: &[[f64; 2]]) -> Vec<[f64; 2]> {
 /// The trials of ILC per slice.
 const ILC_TRIALS_PER_SLICE: usize = 20;
 
+/// A reward learner's rollouts: executed (the world's draws are numbered by them), and
+/// the evaluations of the mean among them.
+struct Counter {
+    executed: Rollouts,
+    evaluations: usize,
+    count: Count,
+}
+
+impl Counter {
+    /// The rollouts the curve counts.
+    fn counted(&self) -> usize {
+        match self.count {
+            Count::All => self.executed.0,
+            Count::Perturbed => self.executed.0 - self.evaluations,
+        }
+    }
+}
+
 enum Engine {
     Ilc(Box<dyn IlcTrials>),
     Search {
         search: PolicySearch,
         arena: Box<dyn Arena + Send>,
-        count: Rollouts,
+        count: Counter,
+    },
+    Cmaes {
+        es: Box<Cmaes>,
+        arena: Box<dyn Arena + Send>,
+        count: Counter,
     },
 }
 
@@ -409,21 +531,59 @@ impl Track {
                 count,
             } => {
                 // The mean policy first (rollout 1), then an update and the new mean a slice.
-                let k = search.settings.rollouts_per_update;
-                if count.0 > 0 {
-                    if count.0 + k + 1 > budget {
+                let per = search.settings.rollouts_per_update + count.count.per_evaluation();
+                if count.executed.0 > 0 {
+                    if count.counted() + per > budget {
                         self.done = true;
                         return Ok(());
                     }
-                    search.update_in(arena.as_ref(), count)?;
+                    search.update_in(arena.as_ref(), &mut count.executed)?;
                 }
-                let r = search.evaluate_in(arena.as_ref(), count)?;
-                let n = count.0;
-                log.record(n, r.rms, &r.x, budget, n + k + 1 > budget);
+                let r = search.evaluate_in(arena.as_ref(), &mut count.executed)?;
+                count.evaluations += 1;
+                let n = count.counted();
+                log.record(n, r.rms, &r.x, budget, n + per > budget);
+                Ok(())
+            }
+            Engine::Cmaes { es, arena, count } => {
+                let per = es.population() + count.count.per_evaluation();
+                if count.executed.0 > 0 {
+                    if count.counted() + per > budget {
+                        self.done = true;
+                        return Ok(());
+                    }
+                    cmaes_generation(es, arena.as_ref(), &mut count.executed)?;
+                }
+                let r = arena.rollout(es.mean(), 1 + count.executed.0)?;
+                count.executed.0 += 1;
+                count.evaluations += 1;
+                let n = count.counted();
+                log.record(n, r.rms, &r.x, budget, n + per > budget);
                 Ok(())
             }
         }
     }
+}
+
+/// One generation of CMA-ES: its λ candidates rolled out (in parallel natively, counted
+/// in `count`), each ranked by its rollout's total cost Σ_i |x̃(t_i) − x_d(t_i)|² (the
+/// reward PI^BB sees), and the update.
+fn cmaes_generation(
+    es: &mut Cmaes,
+    arena: &dyn Arena,
+    count: &mut Rollouts,
+) -> Result<(), SimError> {
+    let xs = es.ask();
+    let first = 1 + count.0;
+    let jobs: Vec<(usize, &Vec<f64>)> =
+        xs.iter().enumerate().map(|(k, x)| (first + k, x)).collect();
+    let runs = parallel::map(&jobs, |(index, w)| arena.rollout(w, *index));
+    count.0 += runs.len();
+    let costs = runs
+        .into_iter()
+        .map(|r| r.map(|r| r.costs.iter().sum::<f64>()))
+        .collect::<Result<Vec<_>, _>>()?;
+    es.tell(&costs)
 }
 
 /// `e` of `who` (a learner and its seed) under the force `d`: with the disturbance that
@@ -466,7 +626,12 @@ pub struct CompareRun {
     /// The tracks not yet finished, in order.
     current: usize,
     model: Option<LearnerResult>,
-    floor: Option<(f64, Vec<[f64; 2]>)>,
+    basis_fit: Option<(f64, Vec<[f64; 2]>)>,
+    /// The search for the basis optimum (stepped before the tracks), and what it found.
+    optimum: Option<optimum::Optimum>,
+    basis_optimum: Option<(f64, Vec<[f64; 2]>)>,
+    /// Why the search for the basis optimum stopped, if the simulation stopped it.
+    optimum_failed: Option<String>,
     target: Vec<[f64; 2]>,
     /// Rollouts of all tracks, for the progress.
     total: usize,
@@ -477,36 +642,47 @@ fn rewarded(settings: &CompareSettings) -> String {
     let keys: Vec<&str> = settings
         .learners
         .iter()
-        .filter(|l| l.reward().is_some())
+        .filter(|l| l.searches())
         .map(|l| l.key())
         .collect();
     keys.join(", ")
 }
 
-/// What every arm's comparison has once prepared: the tracks and the floor.
+/// What every arm's comparison has once prepared: the tracks, the basis fit and the
+/// search for the basis optimum.
 struct Prepared {
     tracks: Vec<(Learner, Track)>,
-    floor: Option<(f64, Vec<[f64; 2]>)>,
+    basis_fit: Option<(f64, Vec<[f64; 2]>)>,
+    optimum: Option<optimum::Optimum>,
 }
 
-/// The floor and one track per learner (but the model) and seed on `arm`.
+/// The basis fit, the search for the basis optimum (when asked) and one track per
+/// learner (but the model) and seed on `arm`.
 fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared, SimError> {
-    let wants_basis = settings.learners.iter().any(|l| l.reward().is_some());
+    let wants_basis = settings.learners.iter().any(|l| l.searches());
     let basis = if wants_basis {
         Some(Arc::new(arm.basis(settings.basis)?))
     } else {
         None
     };
-    let floor = match basis.as_ref().and_then(|b| arm.floor(b)) {
+    let mut optimum = None;
+    let basis_fit = match basis.as_ref().and_then(|b| arm.basis_fit(b)) {
         Some(f) => {
-            let f = f.map_err(|e| {
-                let who = format!("{} (the floor of the basis), seed 1", rewarded(settings));
-                within(who, e, &arm.force(0))
-            })?;
+            let who = || format!("{} (the basis fit), seed 1", rewarded(settings));
+            let (w, f) = f.map_err(|e| within(who(), e, &arm.force(0)))?;
+            if settings.basis_optimum
+                && let Some(b) = &basis
+            {
+                let arena = arm.arena(0, b.clone())?;
+                optimum = Some(
+                    optimum::Optimum::new(arena, w).map_err(|e| within(who(), e, &arm.force(0)))?,
+                );
+            }
             Some((f.rms, thin(&f.x)))
         }
         None => None,
     };
+    let dims = arm.dims();
     let random = arm.random();
     let mut tracks = Vec::new();
     let checkpoints = checkpoints(settings.budget);
@@ -520,16 +696,37 @@ fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared
             settings.seeds
         };
         for seed in 0..seeds {
-            let engine = match (learner.reward(), &basis) {
-                (Some(reward), Some(basis)) => {
+            let counter = || Counter {
+                executed: Rollouts::default(),
+                evaluations: 0,
+                count: settings.count,
+            };
+            // Each track's seed from the settings and its seed index only.
+            let seed_of = settings.search.seed.wrapping_add(seed as u64);
+            let engine = match (learner, learner.reward(), &basis) {
+                (Learner::Cmaes, _, Some(basis)) => {
+                    let n = dims * basis.count();
+                    let es = Cmaes::with_population(
+                        &vec![0.0; n],
+                        settings.search.sigma0,
+                        seed_of,
+                        cmaes_population(n),
+                    )?;
+                    Engine::Cmaes {
+                        es: Box::new(es),
+                        arena: arm.arena(seed, basis.clone())?,
+                        count: counter(),
+                    }
+                }
+                (_, Some(reward), Some(basis)) => {
                     let search = SearchSettings {
-                        seed: settings.search.seed.wrapping_add(seed as u64),
-                        ..settings.search
+                        seed: seed_of,
+                        ..settings.search.fitted(settings.updates(learner, dims))
                     };
                     Engine::Search {
-                        search: PolicySearch::with_dims(reward, basis, arm.dims(), search)?,
+                        search: PolicySearch::with_dims(reward, basis, dims, search)?,
                         arena: arm.arena(seed, basis.clone())?,
-                        count: Rollouts::default(),
+                        count: counter(),
                     }
                 }
                 _ => Engine::Ilc(arm.ilc(seed)?),
@@ -552,7 +749,11 @@ fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared
             ));
         }
     }
-    Ok(Prepared { tracks, floor })
+    Ok(Prepared {
+        tracks,
+        basis_fit,
+        optimum,
+    })
 }
 
 impl CompareRun {
@@ -620,7 +821,10 @@ impl CompareRun {
             tracks: p.tracks,
             current: 0,
             model,
-            floor: p.floor,
+            basis_fit: p.basis_fit,
+            optimum: p.optimum,
+            basis_optimum: None,
+            optimum_failed: None,
             target,
         }
     }
@@ -637,13 +841,54 @@ impl CompareRun {
     }
 
     pub fn is_done(&self) -> bool {
-        self.current >= self.tracks.len()
+        self.optimum.is_none() && self.current >= self.tracks.len()
     }
 
-    /// One slice: ILC's next trials or one update of a reward learner; natively every
-    /// seed of the current learner at once, on all cores. A learner the simulation stops
-    /// is kept with its failure; the others go on.
+    /// Why the search for the basis optimum stopped early, if it did.
+    pub fn optimum_failed(&self) -> Option<&str> {
+        self.optimum_failed.as_deref()
+    }
+
+    /// A slice of the search for the basis optimum; once found, its error and path.
+    fn step_optimum(&mut self) {
+        let Some(o) = &mut self.optimum else {
+            return;
+        };
+        let stepped = o.step().and_then(|()| {
+            if o.is_done() {
+                o.rollout().map(Some)
+            } else {
+                Ok(None)
+            }
+        });
+        match stepped {
+            Ok(None) => {}
+            Ok(Some(r)) => {
+                self.basis_optimum = Some((r.rms, thin(&r.x)));
+                self.optimum = None;
+            }
+            Err(e) => {
+                let who = format!("{} (the basis optimum), seed 1", rewarded(&self.settings));
+                let e = SimError::Within {
+                    who,
+                    error: Box::new(e),
+                    note: String::new(),
+                };
+                self.optimum_failed = Some(e.to_string());
+                self.optimum = None;
+            }
+        }
+    }
+
+    /// One slice: a slice of the search for the basis optimum (first), ILC's next trials
+    /// or one update of a reward learner; natively every seed of the current learner at
+    /// once, on all cores. A learner the simulation stops is kept with its failure; the
+    /// others go on.
     pub fn step(&mut self) {
+        if self.optimum.is_some() {
+            self.step_optimum();
+            return;
+        }
         let budget = self.settings.budget;
         let Some(learner) = self.tracks.get(self.current).map(|(l, _)| *l) else {
             return;
@@ -673,7 +918,8 @@ impl CompareRun {
         }
     }
 
-    /// How far the run is, in [0, 1].
+    /// How far the run is, in [0, 1] (the tracks' rollouts; the basis optimum's search
+    /// comes first and is not counted in them).
     pub fn progress(&self) -> f64 {
         let done: usize = self
             .tracks
@@ -709,12 +955,23 @@ impl CompareRun {
             let runs: Vec<Vec<Point>> = tracks.iter().map(|t| t.log.curve.clone()).collect();
             let curve = aggregate(&runs);
             let first = tracks.iter().find(|t| t.log.seed == 0);
+            let optimum = self
+                .basis_optimum
+                .as_ref()
+                .map(|f| f.0)
+                .filter(|_| l.searches());
             learners.push(LearnerResult {
                 learner: l,
                 seeds: runs.len(),
                 rollouts_to: THRESHOLDS.map(|th| rollouts_to(&curve, th)),
+                rollouts_to_optimum: optimum.and_then(|o| rollouts_to(&curve, OPTIMUM_MARGIN * o)),
                 final_rms: curve.last().map_or(f64::NAN, |p| p.rms_median),
-                floor: l.reward().and(self.floor.as_ref().map(|f| f.0)),
+                basis_fit: self
+                    .basis_fit
+                    .as_ref()
+                    .map(|f| f.0)
+                    .filter(|_| l.searches()),
+                basis_optimum: optimum,
                 paths: first.map(|t| t.log.paths.clone()).unwrap_or_default(),
                 failed: tracks.iter().find_map(|t| t.failed.clone()),
                 curve,
@@ -724,7 +981,9 @@ impl CompareRun {
         CompareResult {
             settings: self.settings.clone(),
             learners,
-            floor: self.floor.clone(),
+            basis_fit: self.basis_fit.clone(),
+            basis_optimum: self.basis_optimum.clone(),
+            basis_optimum_failed: self.optimum_failed.clone(),
             target: self.target.clone(),
         }
     }
@@ -740,8 +999,10 @@ fn model_result(exp: &Setup4, ideal: Option<&IdealSolution<4>>) -> Result<Learne
         runs: Vec::new(),
         curve: Vec::new(),
         rollouts_to: THRESHOLDS.map(|th| (rms <= th).then_some(0)),
+        rollouts_to_optimum: None,
         final_rms: rms,
-        floor: None,
+        basis_fit: None,
+        basis_optimum: None,
         paths: vec![PathAt {
             rollouts: 0,
             x: thin(&r.x_arm),

@@ -43,6 +43,8 @@ fn on(arm: ChainSettings, learners: &[Learner], budget: usize, seeds: usize) -> 
             ..SearchSettings::default()
         },
         arm: Some(arm),
+        count: Count::All,
+        basis_optimum: false,
     }
 }
 
@@ -78,9 +80,9 @@ fn on_an_arm_from_a_file_the_ilc_curve_is_the_arm_session_and_every_rollout_coun
     assert_eq!(counts, [1, 6, 11, 16]);
     assert_eq!(pibb.curve[0].rms_median, rms[0]);
     assert!(pibb.failed.is_none() && ilc.failed.is_none());
-    // The floor is the ideal signal's in the basis, on the arm.
-    let floor = pibb.floor.unwrap();
-    assert!(floor > 0.0 && floor < rms[0], "{floor} {}", rms[0]);
+    // The basis fit is the ideal signal's in the basis, on the arm.
+    let fit = pibb.basis_fit.unwrap();
+    assert!(fit > 0.0 && fit < rms[0], "{fit} {}", rms[0]);
     assert!(r.target.is_empty() && pibb.paths.is_empty());
 }
 
@@ -120,4 +122,71 @@ fn thinning_keeps_the_ends() {
     assert!(t.len() <= PATH_POINTS + 1);
     assert_eq!(t.first(), x.first());
     assert_eq!(t.last(), x.last());
+}
+
+#[test]
+fn cmaes_counts_its_population_and_the_mean_and_perturbed_counting_leaves_the_mean_out() {
+    let arm = chain("arm-planar3");
+    let mut s = on(arm, &[Learner::Cmaes, Learner::Pi2], 60, 1);
+    let lambda = cmaes_population(2 * s.basis);
+    let r = run(&presets::paper(), &s).unwrap();
+    let cmaes = r.learner(Learner::Cmaes).unwrap();
+    assert!(cmaes.failed.is_none(), "{:?}", cmaes.failed);
+    let counts: Vec<usize> = cmaes.curve.iter().map(|p| p.rollouts).collect();
+    let expected: Vec<usize> = (0..)
+        .map(|u| 1 + u * (lambda + 1))
+        .take_while(|n| *n <= 60)
+        .collect();
+    assert_eq!(counts, expected);
+    // PI² and CMA-ES start where ILC does (θ = 0), from the same first rollout.
+    let pi2 = r.learner(Learner::Pi2).unwrap();
+    assert_eq!(pi2.curve[0].rms_median, cmaes.curve[0].rms_median);
+    // Counting the perturbed rollouts only: K an update (λ for CMA-ES), the first mean at 0.
+    s.count = Count::Perturbed;
+    let r = run(&presets::paper(), &s).unwrap();
+    let k = s.search.rollouts_per_update;
+    let pi2: Vec<usize> = r
+        .learner(Learner::Pi2)
+        .unwrap()
+        .curve
+        .iter()
+        .map(|p| p.rollouts)
+        .collect();
+    assert_eq!(pi2, (0..=60 / k).map(|u| u * k).collect::<Vec<_>>());
+    let cm: Vec<usize> = r
+        .learner(Learner::Cmaes)
+        .unwrap()
+        .curve
+        .iter()
+        .map(|p| p.rollouts)
+        .collect();
+    assert_eq!(
+        cm,
+        (0..=60 / lambda).map(|u| u * lambda).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn the_schedule_fitted_to_the_budget_reaches_its_fraction_of_sigma0_at_the_last_update() {
+    use crate::sim::paper::reward::Schedule;
+    let arm = chain("arm-planar3");
+    let mut s = on(arm.clone(), &[Learner::Pibb], 0, 1);
+    s.search.schedule = Schedule::Fitted { fraction: 0.05 };
+    let k = s.search.rollouts_per_update;
+    // 7 updates and a remainder too small for an eighth.
+    s.budget = 1 + 7 * (k + 1) + k;
+    assert_eq!(s.updates(Learner::Pibb, 2), 7);
+    let setup = Arc::new(ChainSetup::new(&arm).unwrap());
+    let mut run = CompareRun::on_chain(setup, &s).unwrap();
+    while !run.is_done() {
+        run.step();
+    }
+    let Engine::Search { search, count, .. } = &run.tracks[0].1.engine else {
+        panic!("PI^BB searches the basis weights");
+    };
+    assert_eq!(count.evaluations, 8);
+    let target = 0.05 * s.search.sigma0;
+    for sigma in &search.sigma {
+        assert!((sigma - target).abs() < 1e-12 * target, "{sigma} {target}");
+    }
 }
