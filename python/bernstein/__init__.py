@@ -329,9 +329,11 @@ class Sweep(Result):
 
 
 class Compare(Result):
-    """ILC beside PI², PI^BB and computed torque (``bernstein compare``): ``learners``, a
-    dict by key (``ilc``, ``pi2``, ``pibb``, ``model``) of dicts with ``rollouts`` and
-    ``rms_median``, ``rms_q25``, ``rms_q75`` [m] as arrays, and the JSON's other fields."""
+    """ILC beside CMA-ES, PI², PI^BB and computed torque (``bernstein compare``):
+    ``learners``, a dict by key (``ilc``, ``cmaes``, ``pi2``, ``pibb``, ``model``) of dicts
+    with ``rollouts`` and ``rms_median``, ``rms_q25``, ``rms_q75`` [m] as arrays, and the
+    JSON's other fields (``basis_fit``, v_d fitted in the basis, and ``basis_optimum``, the
+    weights minimising the closed-loop error, [m])."""
 
     def __init__(self, *a: Any, **kw: Any):
         super().__init__(*a, **kw)
@@ -429,11 +431,12 @@ def sweep(preset: Optional[str] = None, config: Optional[str] = None, progress: 
 
 
 def compare(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Compare:
-    """Without reward (``bernstein compare``): ``learners="ilc,pi2,pibb,model"``,
+    """Without reward (``bernstein compare``): ``learners="ilc,cmaes,pi2,pibb,model"``,
     ``budget``, ``seeds``, ``basis``, ``rollouts_per_update``, ``sigma0``, ``schedule``,
-    ``decay``, and the world's options (``plant_error="mass=+20%"``, …); on an arm from a
-    robot description with ``robot`` (``tip``, ``lock``, ``q0``; ``preset`` then names an
-    arm preset, ``arm-panda``; no ``model`` there)."""
+    ``decay`` (default: fitted to the budget, ``final_sigma``), ``count="perturbed"``,
+    ``no_basis_optimum=True``, and the world's options (``plant_error="mass=+20%"``, …);
+    on an arm from a robot description with ``robot`` (``tip``, ``lock``, ``q0``;
+    ``preset`` then names an arm preset, ``arm-panda``; no ``model`` there)."""
     return _experiment(Compare, "compare", preset, config, progress, options)
 
 

@@ -82,8 +82,8 @@ def test_series_keeps_the_trials_asked_for():
         ),
         (
             "compare",
-            {"budget": 12, "seeds": 2, "rollouts_per_update": 4, "basis": 10},
-            ["--budget", "12", "--seeds", "2", "--rollouts-per-update", "4", "--basis", "10"],
+            {"budget": 14, "seeds": 2, "rollouts_per_update": 4, "basis": 10},
+            ["--budget", "14", "--seeds", "2", "--rollouts-per-update", "4", "--basis", "10"],
         ),
     ],
 )

@@ -2,8 +2,12 @@
 implementation of Hansen's tutorial: on the sphere, the ellipsoid (condition 1e6) and
 Rosenbrock's function in 10 and 40 dimensions, the median number of evaluations to
 f ≤ 1e-8 over 10 seeds lies within ±25 % of pycma's with its default settings (the same
-start and step size). About a minute, most of it pycma's.
+start and step size). Slow: several minutes, nearly all of it pycma's 40-D ellipsoid and
+Rosenbrock (its seeds run in parallel, one process a core); ours take seconds.
 """
+
+import os
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -52,7 +56,8 @@ def ours(name, n, seed):
 @pytest.mark.parametrize("name", ["sphere", "ellipsoid", "rosenbrock"])
 def test_evaluations_to_1e_8_are_pycma_s_within_a_quarter(name, n):
     mine = np.median([ours(name, n, s) for s in SEEDS])
-    theirs = np.median([pycma_evaluations(name, n, s) for s in SEEDS])
+    with ProcessPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        theirs = np.median(list(pool.map(pycma_evaluations, [name] * len(SEEDS), [n] * len(SEEDS), SEEDS)))
     assert np.isfinite(theirs), f"pycma did not reach {TARGET} on {name} in {n}-D"
     assert 0.75 * theirs <= mine <= 1.25 * theirs, f"{name} {n}-D: ours {mine}, pycma {theirs}"
 

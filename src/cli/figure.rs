@@ -25,7 +25,7 @@ pub struct FigureArgs {
     pub settings: SettingsArgs,
     /// Which figure: 5 (endpoint paths and postures), 6 (v_k vs v_d), 7 (v_x over the
     /// trials), error (the endpoint error per trial) or compare (the error against
-    /// rollouts of ILC, PI², PI^BB and computed torque, with `bernstein compare`'s
+    /// rollouts of ILC, CMA-ES, PI², PI^BB and computed torque, with `bernstein compare`'s
     /// defaults; that command draws it with any of its options: `--png`, `--svg`).
     #[arg(long, value_enum)]
     pub fig: FigureArg,

@@ -16,7 +16,7 @@
 //! | [`reach`] | reaching by the virtual spring-damper, eqs. (13)–(15) |
 //! | [`geodesic`] | the geodesic from q(0) to N_P', eqs. (6), (18), (19) |
 //! | [`variability`] | perturbed initial postures, Section 8 |
-//! | [`compare`] | without reward: ILC beside PI², PI^BB and computed torque, in rollouts |
+//! | [`compare`] | without reward: ILC beside CMA-ES, PI², PI^BB and computed torque, in rollouts |
 //! | [`contrast`] | pseudo-inverse IK + computed torque, eqs. (9)–(10) |
 //! | [`handwriting`] | handwriting on a 3-D surface with pressing-force learning, Sections 7–8 |
 //! | [`sweep`] | the gain map: a grid of whole learning experiments over two gains |

@@ -333,6 +333,39 @@ mod tests {
         assert!(d.count == Count::All && d.basis_optimum);
     }
 
+    /// The integer assigned to `name` in the tuning script (`NAME = 101`).
+    fn script_value(script: &str, name: &str) -> u64 {
+        script
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("{name} = ")))
+            .and_then(|v| v.trim().parse().ok())
+            .unwrap_or_else(|| panic!("scripts/compare-tuning sets no {name}"))
+    }
+
+    #[test]
+    fn the_tuning_seeds_are_not_the_reported_ones() {
+        let script = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scripts/compare-tuning"
+        ))
+        .unwrap();
+        let tuned = script_value(&script, "TUNING_SEED");
+        let tuned = tuned..tuned + script_value(&script, "TUNING_SEEDS");
+        // The reported seeds are the command line's defaults, and the script says so.
+        let d = parsed(&[]).unwrap().settings();
+        let reported = d.search.seed..d.search.seed + d.seeds as u64;
+        assert_eq!(script_value(&script, "REPORTED_SEED"), reported.start);
+        assert_eq!(script_value(&script, "REPORTED_SEEDS"), d.seeds as u64);
+        assert!(!tuned.is_empty() && !reported.is_empty());
+        assert!(
+            tuned.clone().all(|s| !reported.contains(&s)),
+            "{tuned:?} {reported:?}"
+        );
+        // Every run of the script is on the tuning seeds.
+        assert!(script.contains(r#""--seed", str(TUNING_SEED), "--seeds", str(TUNING_SEEDS)"#));
+        assert_eq!(script.matches("\"--seed\"").count(), 1);
+    }
+
     #[test]
     fn learners_parse_by_key_and_name_what_is_wrong() {
         assert_eq!(

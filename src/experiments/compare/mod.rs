@@ -4,7 +4,7 @@
 //!
 //! JSON (`bernstein compare --json`): `{"learners": [{"key", "label", "settings", "seeds",
 //! "rollouts_to_1mm", "rollouts_to_0_1mm", "rollouts_to_basis_optimum" (the optimum +10 %;
-//! null: not within budget), "final_rms" [m], "basis_fit", "basis_optimum" [m] (reward
+//! null: not within budget), "seeds_rollouts_to_1mm" (each seed's), "final_rms" [m], "basis_fit", "basis_optimum" [m] (reward
 //! learners), "failed", "curve": [{"rollouts", "rms_median", "rms_q25", "rms_q75"} [m]]}],
 //! "budget", "count" ("all" or "perturbed"), "basis_fit", "basis_optimum" [m],
 //! "basis_optimum_failed", "plant", "noise", "disturbance", "seconds"}`;

@@ -28,6 +28,15 @@ fn dims(o: &CompareOutcome) -> usize {
     o.chain.as_ref().map_or(2, |c| c.space.dims)
 }
 
+/// Each seed's rollouts to `threshold` [m] (the first point of its curve at or below it;
+/// `None`: not within the budget).
+pub fn seeds_rollouts_to(l: &LearnerResult, threshold: f64) -> Vec<Option<usize>> {
+    l.runs
+        .iter()
+        .map(|run| run.iter().find(|p| p.rms <= threshold).map(|p| p.rollouts))
+        .collect()
+}
+
 /// A learner's settings for the JSON; ILC's from the arm's settings when it ran on one.
 fn learner_settings(p: &CompareSettings, l: Learner, o: &CompareOutcome) -> serde_json::Value {
     let s = &p.search;
@@ -189,6 +198,7 @@ fn json(p: &CompareSettings, o: &CompareOutcome) -> serde_json::Value {
                 "rollouts_to_1mm": l.rollouts_to[0],
                 "rollouts_to_0_1mm": l.rollouts_to[1],
                 "rollouts_to_basis_optimum": l.rollouts_to_optimum,
+                "seeds_rollouts_to_1mm": seeds_rollouts_to(l, THRESHOLDS[0]),
                 "final_rms": l.final_rms,
                 "basis_fit": l.basis_fit,
                 "basis_optimum": l.basis_optimum,

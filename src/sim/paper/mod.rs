@@ -15,7 +15,7 @@
 //! | [`variability`] | perturbed initial postures, Section 8 |
 //! | [`reward`] | learning from a reward beside ILC: a feedforward basis, PI^BB and PI², the basis's floor |
 //! | [`chain`] | the controller, learning and the ideal signal on any arm from a robot description |
-//! | [`compare`] | ILC beside PI², PI^BB and the model-based contrast, counted in rollouts |
+//! | [`compare`] | ILC beside CMA-ES, PI², PI^BB and the model-based contrast, counted in rollouts; the basis optimum |
 //! | [`contrast`] | pseudo-inverse IK + computed torque, eqs. (9)–(10) |
 
 pub mod chain;

@@ -277,7 +277,7 @@ pub fn rms_of_costs(costs: &[f64]) -> f64 {
 
 /// The default fraction of σ0 that a schedule fitted to the budget reaches at the last
 /// update (the best of the tuning grid, README "Without reward").
-pub const DEFAULT_FINAL_FRACTION: f64 = 0.02;
+pub const DEFAULT_FINAL_FRACTION: f64 = 0.1;
 
 /// How the exploration changes from update to update.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -783,7 +783,9 @@ mod tests {
         let basis = Basis::new(&exp, 10).unwrap();
         for reward in [Reward::PerRollout, Reward::PerStep] {
             let mut count = Rollouts::default();
-            let mut l = PolicySearch::new(reward, &basis, SearchSettings::default()).unwrap();
+            // The default schedule fitted to the 8 updates.
+            let settings = SearchSettings::default().fitted(8);
+            let mut l = PolicySearch::new(reward, &basis, settings).unwrap();
             let start = l.evaluate(&exp, &basis, &mut count).unwrap().rms;
             for _ in 0..8 {
                 l.update(&exp, &basis, &mut count).unwrap();
@@ -792,6 +794,33 @@ mod tests {
             assert_eq!(count.0, 2 + 8 * 10);
             assert!(end < 0.7 * start, "{reward:?}: {start} → {end}");
         }
+    }
+
+    #[test]
+    fn a_schedule_fitted_to_the_updates_reaches_its_fraction_at_the_last() {
+        let basis = Basis::over(20, 1.0, 5).unwrap();
+        let s = SearchSettings {
+            schedule: Schedule::Fitted { fraction: 0.01 },
+            ..SearchSettings::default()
+        };
+        let Schedule::Decay(lambda) = s.fitted(900).schedule else {
+            panic!("a fitted schedule is a decay");
+        };
+        assert!(lambda > 0.99 && lambda < 1.0, "{lambda}");
+        let mut l = PolicySearch::new(Reward::PerRollout, &basis, s.fitted(900)).unwrap();
+        for _ in 0..900 {
+            l.adapt_exploration(&[]);
+        }
+        let want = 0.01 * s.sigma0;
+        assert!(l.sigma.iter().all(|v| (v - want).abs() < 1e-9 * want));
+        // Without an update the schedule keeps σ0; the others are kept as given.
+        assert_eq!(s.fitted(0).schedule, Schedule::Decay(1.0));
+        let d = SearchSettings::default();
+        let given = SearchSettings {
+            schedule: Schedule::Decay(0.9),
+            ..d
+        };
+        assert_eq!(given.fitted(5), given);
     }
 
     #[test]
