@@ -130,6 +130,10 @@ pub struct CompareCli {
     /// evaluations included) or perturbed (K an update, as PI² papers count).
     #[arg(long, value_enum, default_value = "all")]
     pub count: CountKind,
+    /// PI² and PI^BB: the best N rollouts of the updates before join each update's
+    /// weighting beside its K new ones (not executed again, not counted); 0: none.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub reuse: usize,
     /// Leave out the basis optimum (the weights minimising the closed-loop error, by
     /// Gauss–Newton on rollouts; searched by default, a few per cent of the run).
     #[arg(long)]
@@ -230,6 +234,7 @@ impl CompareCli {
                 sigma0: self.sigma0,
                 schedule,
                 seed: self.seed,
+                reuse: self.reuse,
             },
             arm: None,
             count: match self.count {

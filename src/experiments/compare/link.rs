@@ -1,7 +1,7 @@
 //! The comparison's settings in a link (`&p=…`): learners joined by `+`, then budget,
 //! seeds, B, K, σ0, the schedule (`decay:λ`, `fitted:fraction` or `adapt:floor`), h, the
-//! first seed, what is counted (`all` or `perturbed`) and the basis optimum (`1` or `0`),
-//! comma-separated (a link without the last two: all, 1).
+//! first seed, what is counted (`all` or `perturbed`), the basis optimum (`1` or `0`) and
+//! the rollouts reused, comma-separated (a link without the last three: all, 1, 0).
 
 use super::cli::parse_learners;
 use crate::sim::paper::compare::{CompareSettings, Count};
@@ -21,7 +21,7 @@ pub fn link(p: &CompareSettings) -> String {
         Count::Perturbed => "perturbed",
     };
     format!(
-        "{},{},{},{},{},{},{schedule},{},{},{count},{}",
+        "{},{},{},{},{},{},{schedule},{},{},{count},{},{}",
         learners.join("+"),
         p.budget,
         p.seeds,
@@ -30,7 +30,8 @@ pub fn link(p: &CompareSettings) -> String {
         s.sigma0,
         s.eliteness,
         s.seed,
-        u8::from(p.basis_optimum)
+        u8::from(p.basis_optimum),
+        s.reuse
     )
 }
 
@@ -42,9 +43,9 @@ pub fn from_link(text: &str) -> Option<CompareSettings> {
     let [learners, budget, seeds, basis, k, sigma0, schedule, h, seed] = head else {
         return None;
     };
-    let (count, optimum) = match tail {
-        [] => (Count::All, true),
-        [count, optimum] => (
+    let (count, optimum, reuse) = match tail {
+        [] => (Count::All, true, 0),
+        [count, optimum, reuse] => (
             match *count {
                 "all" => Count::All,
                 "perturbed" => Count::Perturbed,
@@ -55,6 +56,7 @@ pub fn from_link(text: &str) -> Option<CompareSettings> {
                 "0" => false,
                 _ => return None,
             },
+            reuse.parse().ok()?,
         ),
         _ => return None,
     };
@@ -79,6 +81,7 @@ pub fn from_link(text: &str) -> Option<CompareSettings> {
             schedule,
             eliteness: h.parse().ok()?,
             seed: seed.parse().ok()?,
+            reuse,
         },
         arm: None,
         count,
@@ -103,15 +106,17 @@ mod tests {
         p.count = Count::Perturbed;
         p.basis_optimum = false;
         p.search.schedule = Schedule::Decay(0.99);
+        p.search.reuse = 5;
         assert_eq!(from_link(&link(&p)), Some(p.clone()));
         assert!(!link(&p).contains(['&', '=', '#', '%', ' ']));
         // A link of before: everything counted, the optimum searched.
         let old = from_link("ilc+pi2,100,5,20,10,0.5,decay:0.95,10,1").unwrap();
         assert!(old.count == Count::All && old.basis_optimum);
         assert_eq!(
-            from_link("ilc,100,5,20,10,0.5,decay:0.95,10,1,some,1"),
+            from_link("ilc,100,5,20,10,0.5,decay:0.95,10,1,some,1,0"),
             None
         );
+        assert_eq!(from_link("ilc,100,5,20,10,0.5,decay:0.95,10,1,all,1"), None);
         assert_eq!(from_link("ilc,0,5,20,10,0.5,decay:0.95,10,1"), None);
         assert_eq!(from_link("nope,100,5,20,10,0.5,decay:0.95,10,1"), None);
         assert_eq!(from_link("ilc,100"), None);

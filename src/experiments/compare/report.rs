@@ -76,6 +76,7 @@ fn learner_settings(p: &CompareSettings, l: Learner, o: &CompareOutcome) -> serd
             "sigma0": s.sigma0,
             "schedule": schedule,
             "seed": s.seed,
+            "reuse": s.reuse,
         }),
         Learner::Model => json!({
             "bandwidth": crate::sim::paper::contrast::DEFAULT_BANDWIDTH,

@@ -304,6 +304,10 @@ pub struct SearchSettings {
     pub sigma0: f64,
     pub schedule: Schedule,
     pub seed: u64,
+    /// The best rollouts of the updates before that join each update's weighting beside
+    /// its K new ones (their weights and costs kept, not executed again: the reuse of
+    /// elite rollouts of Stulp & Sigaud's PI^BB); 0: none.
+    pub reuse: usize,
 }
 
 impl Default for SearchSettings {
@@ -317,6 +321,7 @@ impl Default for SearchSettings {
                 fraction: DEFAULT_FINAL_FRACTION,
             },
             seed: 1,
+            reuse: 0,
         }
     }
 }
@@ -344,6 +349,16 @@ impl SearchSettings {
                 k as f64,
                 format!(
                     "K must be between {MIN_ROLLOUTS_PER_UPDATE} and {}",
+                    grouped(MAX_ROLLOUTS_PER_UPDATE)
+                ),
+            ));
+        }
+        if self.reuse > MAX_ROLLOUTS_PER_UPDATE {
+            return Err(SimError::invalid(
+                "reuse (--reuse)",
+                self.reuse as f64,
+                format!(
+                    "at most {} rollouts are reused",
                     grouped(MAX_ROLLOUTS_PER_UPDATE)
                 ),
             ));
@@ -396,6 +411,9 @@ pub struct PolicySearch {
     /// The exploration of each weight [N].
     pub sigma: Vec<f64>,
     rng: XorShift,
+    /// The best rollouts so far (at most `settings.reuse`): their weights and per-step
+    /// costs.
+    elite: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 /// exp(−h (c − min) / (max − min)) over `costs`, normalised to sum 1 (equal weights when
@@ -440,6 +458,7 @@ impl PolicySearch {
             theta: vec![0.0; n],
             sigma: vec![settings.sigma0; n],
             rng: XorShift::stream(settings.seed, 5, reward as u64),
+            elite: Vec::new(),
         })
     }
 
@@ -478,12 +497,38 @@ impl PolicySearch {
             .collect();
         let runs = parallel::map(&jobs, |(index, w)| arena.rollout(w, *index));
         count.0 += runs.len();
-        let costs = runs
+        let mut costs = runs
             .into_iter()
             .map(|r| r.map(|r| r.costs))
             .collect::<Result<Vec<_>, _>>()?;
+        if self.settings.reuse == 0 {
+            self.improve(basis, &eps, &costs);
+            return Ok(());
+        }
+        // The kept rollouts as perturbations of the current mean, after the new ones.
+        let mut all: Vec<(Vec<f64>, Vec<f64>)> = jobs
+            .into_iter()
+            .map(|(_, w)| w)
+            .zip(costs.drain(..))
+            .collect();
+        all.append(&mut self.elite);
+        let eps: Vec<Vec<f64>> = all
+            .iter()
+            .map(|(w, _)| w.iter().zip(&self.theta).map(|(w, t)| w - t).collect())
+            .collect();
+        let costs: Vec<Vec<f64>> = all.iter().map(|(_, c)| c.clone()).collect();
         self.improve(basis, &eps, &costs);
+        // The best `reuse` of them for the next update, by total cost.
+        let total = |c: &[f64]| c.iter().sum::<f64>();
+        all.sort_by(|a, b| total(&a.1).total_cmp(&total(&b.1)));
+        all.truncate(self.settings.reuse);
+        self.elite = all;
         Ok(())
+    }
+
+    /// The rollouts kept for reuse (at most `settings.reuse`).
+    pub fn elite(&self) -> usize {
+        self.elite.len()
     }
 
     /// The new mean and exploration from the perturbations `eps` and the costs of each
@@ -794,6 +839,35 @@ mod tests {
             assert_eq!(count.0, 2 + 8 * 10);
             assert!(end < 0.7 * start, "{reward:?}: {start} → {end}");
         }
+    }
+
+    #[test]
+    fn reused_rollouts_join_the_weighting_but_are_not_run_again() {
+        let exp = paper();
+        let basis = Basis::new(&exp, 5).unwrap();
+        let settings = SearchSettings {
+            rollouts_per_update: 4,
+            reuse: 3,
+            ..SearchSettings::default().fitted(3)
+        };
+        let mut with = PolicySearch::new(Reward::PerRollout, &basis, settings).unwrap();
+        let plain = SearchSettings {
+            reuse: 0,
+            ..settings
+        };
+        let mut without = PolicySearch::new(Reward::PerRollout, &basis, plain).unwrap();
+        let (mut a, mut b) = (Rollouts::default(), Rollouts::default());
+        with.update(&exp, &basis, &mut a).unwrap();
+        without.update(&exp, &basis, &mut b).unwrap();
+        // The first update has nothing to reuse: the same step; then three are kept.
+        assert_eq!(with.theta, without.theta);
+        assert_eq!(with.elite(), 3);
+        with.update(&exp, &basis, &mut a).unwrap();
+        without.update(&exp, &basis, &mut b).unwrap();
+        // K rollouts an update either way; the reused ones move the mean differently.
+        assert_eq!((a.0, b.0), (8, 8));
+        assert_ne!(with.theta, without.theta);
+        assert_eq!(with.elite(), 3);
     }
 
     #[test]

@@ -225,54 +225,21 @@ impl Optimum {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::paper::ideal::ideal_signal;
-    use crate::sim::paper::reward::Basis;
+    use crate::sim::paper::compare::arms::{PlanarSubject, Subject};
     use crate::sim::task::presets;
-    use crate::sim::task::setup::Setup;
     use crate::sim::tools::random::XorShift;
     use std::sync::Arc;
-
-    /// The paper's arm and task, B = 8 (16 weights).
-    fn short() -> (Arc<Setup<4>>, Arc<Basis>) {
-        let exp = Arc::new(Setup::<4>::new(&presets::paper()).unwrap());
-        let basis = Arc::new(Basis::new(&exp, 8).unwrap());
-        (exp, basis)
-    }
-
-    struct Owned(Arc<Setup<4>>, Arc<Basis>);
-
-    impl Arena for Owned {
-        fn basis(&self) -> &Basis {
-            &self.1
-        }
-        fn dims(&self) -> usize {
-            2
-        }
-        fn rollout(&self, w: &[f64], index: usize) -> Result<Rollout, SimError> {
-            crate::sim::paper::reward::Plane {
-                exp: &self.0,
-                basis: &self.1,
-            }
-            .rollout(w, index)
-        }
-        fn errors(&self, w: &[f64], index: usize) -> Result<Vec<f64>, SimError> {
-            crate::sim::paper::reward::Plane {
-                exp: &self.0,
-                basis: &self.1,
-            }
-            .errors(w, index)
-        }
-    }
 
     /// ~1 s in a debug build: two Jacobians of 16 weights and 20 random rollouts.
     #[test]
     fn the_optimum_is_below_the_fit_and_no_random_perturbation_beats_it() {
-        let (exp, basis) = short();
-        let id = ideal_signal(&exp).unwrap();
-        let w0 = basis.fit(&id.v).unwrap();
-        let arena = Owned(exp.clone(), basis.clone());
-        let fit = arena.rollout(&w0, 0).unwrap().rms;
-        let o = Optimum::new(Box::new(Owned(exp, basis)), w0)
+        // The paper's arm and task, B = 8 (16 weights).
+        let arm = PlanarSubject::new(&presets::paper()).unwrap();
+        let basis = Arc::new(arm.basis(8).unwrap());
+        let (w0, fit) = arm.basis_fit(&basis).unwrap().unwrap();
+        let fit = fit.rms;
+        let arena = arm.arena(0, basis.clone()).unwrap();
+        let o = Optimum::new(arm.arena(0, basis).unwrap(), w0)
             .unwrap()
             .run()
             .unwrap();
