@@ -21,7 +21,7 @@ fi
 PY="$VENV/bin/python"
 "$PY" -m pip install -q --disable-pip-version-check --upgrade pip
 "$PY" -m pip install -q --disable-pip-version-check "maturin>=1.7,<2" numpy pytest matplotlib \
-    nbclient nbformat ipykernel pin mujoco example-robot-data
+    nbclient nbformat ipykernel pin mujoco example-robot-data "dask[distributed]" submitit
 t0=$SECONDS
 CARGO_TARGET_DIR="$CACHE/python-target" MATURIN_PEP517_ARGS="--profile test-wheel" \
     "$PY" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps "$ROOT/python"

@@ -16,6 +16,13 @@ name or value raises ``ValueError`` naming it as it was given (``kappa=-1`` says
 "`kappa` (gains.stiffness) = -1: …"), as the command line does; a ``progress`` that is not
 callable is a ``TypeError``.
 
+``sweep`` and ``compare`` take ``executor=`` (any ``concurrent.futures``-style executor:
+``ProcessPoolExecutor``, Dask's ``Client.get_executor()``, submitit's, or a
+``multiprocessing.Pool``): the work is split into ``shards=`` shares (default: 4 per
+worker), each one plain call :func:`run_shard` of the command line's ``--shard K/N``,
+and the shares are joined into exactly the result of the call in one process (see
+``docs/cluster.md``).
+
 Calls release the GIL while they work, can be stopped with Ctrl-C (``KeyboardInterrupt``,
 whose ``partial`` attribute holds what finished: the trials, the gain map's cells, the
 comparison's curves, the handwriting trials) and report their progress in [0, 1] to
@@ -37,6 +44,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence
 import numpy as np
 
 from . import _core
+from ._sharded import ShardError, run_shard, run_sharded
 
 __all__ = [
     "run",
@@ -55,6 +63,8 @@ __all__ = [
     "Result",
     "Sweep",
     "Compare",
+    "ShardError",
+    "run_shard",
 ]
 
 Progress = Optional[Callable[[float], Any]]
@@ -418,19 +428,45 @@ def arm(preset: Optional[str] = None, config: Optional[str] = None, progress: Pr
     return _experiment(ArmRun, "arm", preset, config, progress, options)
 
 
-def sweep(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Sweep:
+def _shared_out(cls: type, key: str, preset: Optional[str], config: Optional[str], progress: Progress, executor: Any, shards: Optional[int], options: Dict[str, Any]) -> Any:
+    """``key`` shared out over ``executor`` (see :mod:`bernstein._sharded`)."""
+    _check_progress(progress)
+    argv = _argv(key, {"preset": preset, "config": config, **options})
+
+    def result(parts: Dict[str, Any]) -> Any:
+        parts = dict(parts)
+        parts.pop("complete", None)
+        return cls(key, **parts)
+
+    return run_sharded(key, argv, executor, shards, progress, result)
+
+
+def sweep(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, executor: Any = None, shards: Optional[int] = None, **options: Any) -> Sweep:
     """The gain map (``bernstein sweep``): ``x="kappa=1:100:log:16"``,
     ``y="phi=0.5:50:log:16"``, ``trials``, ``metric``, ``threshold``; on an arm from a
     file with ``robot="panda"`` (or a URDF/MJCF path) and ``tip``, ``tip_offset``,
     ``lock``, ``q0`` (``preset``/``config`` then name an arm preset). Ctrl-C stops it
-    within one cell."""
+    within one cell.
+
+    ``executor``: the cells shared out over it in ``shards`` shares (every N-th cell a
+    share; default 4 per worker), joined into the map one process computes, bit for bit.
+    Ctrl-C cancels the shares not started (``partial``: the map of those finished); a
+    share that raises is named with its cells in a :class:`ShardError` (``partial``: the
+    others' map); a share lost with its worker is submitted once more."""
+    if executor is not None:
+        return _shared_out(Sweep, "sweep", preset, config, progress, executor, shards, options)
     return _experiment(Sweep, "sweep", preset, config, progress, options)
 
 
-def compare(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Compare:
+def compare(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, executor: Any = None, shards: Optional[int] = None, **options: Any) -> Compare:
     """Without reward (``bernstein compare``): ``learners="ilc,pi2,pibb,model"``,
     ``budget``, ``seeds``, ``basis``, ``rollouts_per_update``, ``sigma0``, ``schedule``,
     ``decay``, and the world's options (``plant_error="mass=+20%"``, …); on an arm from a
     robot description with ``robot`` (``tip``, ``lock``, ``q0``; ``preset`` then names an
-    arm preset, ``arm-panda``; no ``model`` there)."""
+    arm preset, ``arm-panda``; no ``model`` there).
+
+    ``executor``: the (learner, seed) units shared out over it in ``shards`` shares, joined
+    into the comparison one process computes, bit for bit (as :func:`sweep`)."""
+    if executor is not None:
+        return _shared_out(Compare, "compare", preset, config, progress, executor, shards, options)
     return _experiment(Compare, "compare", preset, config, progress, options)

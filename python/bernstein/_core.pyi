@@ -25,3 +25,13 @@ def options(key: str) -> List[str]:
 
 def fields(key: str, preset: Optional[str] = None, config: Optional[str] = None) -> List[str]:
     """The dotted paths of the preset's fields that ``--set FIELD=VALUE`` sets."""
+
+def units(key: str, argv: List[str]) -> Optional[List[str]]:
+    """The units of work of ``key`` with ``argv`` that ``--shard K/N`` shares out, by name
+    (unit i is in share K of N when i mod N = K − 1), the settings checked; ``None``: not
+    shared out."""
+
+def merge(key: str, docs: List[str]) -> Dict[str, Any]:
+    """Joins the JSON documents of the shares of one call of ``key`` (``sweep``,
+    ``compare``): ``doc``, ``summary``, ``notes``, ``failure``, ``series`` and
+    ``complete``."""

@@ -6,7 +6,7 @@
 
 use std::convert::Infallible;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex, OnceLock, mpsc};
+use std::sync::{Arc, Mutex, mpsc};
 use std::time::Duration;
 
 use clap::{Args, FromArgMatches};
@@ -64,24 +64,31 @@ type Job = Box<dyn FnOnce() + Send>;
 
 /// Hands `job` to the one worker thread, started on first use and kept: its memory stays
 /// warm from call to call (a fresh thread's allocator would touch new pages every time).
-/// Calls from several Python threads run one after another.
+/// Calls from several Python threads run one after another. The worker runs every job in
+/// a thread pool of its own (for the work spread over the cores), and a process forked
+/// from this one (a `ProcessPoolExecutor`'s worker) starts its own worker and pool: the
+/// parent's threads are not in the child.
 fn send_to_worker(job: Job) -> PyResult<()> {
-    static WORKER: OnceLock<Mutex<mpsc::Sender<Job>>> = OnceLock::new();
-    let sender = WORKER.get_or_init(|| {
+    static WORKER: Mutex<Option<(u32, mpsc::Sender<Job>)>> = Mutex::new(None);
+    let gone = || PyRuntimeError::new_err("the worker thread is gone");
+    let mut worker = WORKER.lock().map_err(|_| gone())?;
+    let pid = std::process::id();
+    if worker.as_ref().is_none_or(|(p, _)| *p != pid) {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .build()
+            .map_err(|e| PyRuntimeError::new_err(format!("no thread pool: {e}")))?;
         let (tx, rx) = mpsc::channel::<Job>();
         std::thread::spawn(move || {
             while let Ok(job) = rx.recv() {
                 // A panic ends the job (its caller sees no result), not the worker.
-                let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(job));
+                let _ =
+                    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| pool.install(job)));
             }
         });
-        Mutex::new(tx)
-    });
-    sender
-        .lock()
-        .map_err(|_| PyRuntimeError::new_err("the worker thread is gone"))?
-        .send(job)
-        .map_err(|_| PyRuntimeError::new_err("the worker thread is gone"))
+        *worker = Some((pid, tx));
+    }
+    let (_, sender) = worker.as_ref().ok_or_else(gone)?;
+    sender.send(job).map_err(|_| gone())
 }
 
 /// Runs `work` on the worker thread while this one, with the GIL released between
@@ -352,6 +359,66 @@ fn experiment<'py>(
     }
 }
 
+/// The units of work of the command `key` with `argv` that `--shard K/N` shares out, by
+/// name (unit i belongs to shard K/N when i mod N = K − 1), after the settings are
+/// checked; `None`: its work is not shared out.
+#[pyfunction]
+fn units(key: &str, argv: Vec<String>) -> PyResult<Option<Vec<String>>> {
+    let mode = registry::find(key)
+        .filter(|m| m.cli_command().is_some())
+        .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
+    let command = mode
+        .cli_command()
+        .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
+    let m = parse(SettingsArgs::augment_args(command), &argv)?;
+    let names = OptionNames::of(&m, mode.option_fields(), Spelling::Keyword);
+    let base = SettingsArgs::from_arg_matches(&m)
+        .map_err(value_error)?
+        .base_for(mode.own_settings_in(&m))
+        .map_err(value_error)?;
+    let parsed = mode
+        .parse_cli(&m)
+        .map_err(|e| value_error(names.name_cli(e)))?;
+    match parsed.units(&base) {
+        None => Ok(None),
+        Some(Ok(u)) => Ok(Some(u)),
+        Some(Err(e)) => Err(value_error(names.name_cli(CliError::Run(e.into())))),
+    }
+}
+
+/// Joins the JSON documents `docs` of the shares of one run of the command `key` (each
+/// `--shard K/N`'s) into what one run of the whole gives: its JSON, summary, notes,
+/// failure and series (as `experiment`), and `complete` (no share missing).
+#[pyfunction]
+fn merge<'py>(py: Python<'py>, key: &str, docs: Vec<String>) -> PyResult<Bound<'py, PyDict>> {
+    let key = key.to_string();
+    let named: Vec<(String, String)> = docs
+        .into_iter()
+        .enumerate()
+        .map(|(i, d)| (format!("share {}", i + 1), d))
+        .collect();
+    let merged = py
+        .allow_threads(move || bernstein::experiments::shards::merge(&key, &named))
+        .map_err(value_error)?;
+    let out = ExperimentResult {
+        doc: merged.report.json.to_string(),
+        summary: merged.report.summary,
+        notes: merged.report.notes,
+        failure: merged.failure,
+        series: series_list(
+            py,
+            merged
+                .series
+                .into_iter()
+                .map(|s| (s.name, s.unit, s.shape, s.values))
+                .collect(),
+        )?,
+    };
+    let d = out.into_pyobject(py)?;
+    d.set_item("complete", merged.complete)?;
+    Ok(d)
+}
+
 /// The command `key` (`run` or an experiment's) with its options as the package parses
 /// them.
 fn command_of(key: &str) -> PyResult<clap::Command> {
@@ -412,5 +479,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(experiments, m)?)?;
     m.add_function(wrap_pyfunction!(options, m)?)?;
     m.add_function(wrap_pyfunction!(fields, m)?)?;
+    m.add_function(wrap_pyfunction!(units, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
     Ok(())
 }

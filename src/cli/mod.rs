@@ -11,6 +11,7 @@ mod bench;
 mod curve_args;
 #[cfg(feature = "app")]
 mod figure;
+mod merge;
 mod modes;
 #[cfg(feature = "app")]
 mod record;
@@ -20,7 +21,6 @@ mod run;
 mod screenshot;
 mod settings;
 mod stdout;
-mod sweep_merge;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -47,7 +47,9 @@ pub enum Command {
     /// A robot description (URDF, MJCF) as read: its chain and its dynamics at a state.
     Robot(robot::RobotArgs),
     /// Join the JSON of the shards of a gain map (`sweep --shard K/N`) into one map.
-    SweepMerge(sweep_merge::SweepMergeArgs),
+    SweepMerge(merge::SweepMergeArgs),
+    /// Join the JSON of the shards of a comparison (`compare --shard K/N`) into the whole.
+    CompareMerge(merge::CompareMergeArgs),
     /// Render the canvas after N learned trials to a PNG, without a window.
     #[cfg(feature = "app")]
     Screenshot(screenshot::ScreenshotArgs),
@@ -121,7 +123,8 @@ fn dispatch_command(matches: &clap::ArgMatches) -> Result<()> {
         None => app::app(&app::AppArgs::default_args()),
         Some(Command::Run(a)) => run::run(&a),
         Some(Command::Bench(a)) => bench::bench(&a),
-        Some(Command::SweepMerge(a)) => sweep_merge::sweep_merge(&a),
+        Some(Command::SweepMerge(a)) => merge::sweep_merge(&a),
+        Some(Command::CompareMerge(a)) => merge::compare_merge(&a),
         Some(Command::Robot(a)) => robot::robot(&a),
         #[cfg(feature = "app")]
         Some(Command::Screenshot(a)) => screenshot::screenshot(&a),

@@ -34,6 +34,7 @@ pub mod clock;
 pub mod registry;
 pub mod runner;
 pub mod settings_args;
+pub mod shards;
 mod steps;
 
 // The modes' folders, each registered in `registry::MODES`.
@@ -251,6 +252,17 @@ pub trait JobMode: Send + Sync + 'static {
     /// The outcome's series as arrays (the Python package's); none by default.
     fn series(&self, _outcome: &Self::Outcome) -> Vec<Series> {
         Vec::new()
+    }
+
+    /// The units of work of `params` that `--shard K/N` shares out, by name (unit i
+    /// belongs to shard K/N when i mod N = K − 1), after the parameters are checked;
+    /// `None`: the mode's work is not shared out ([`shards`]).
+    fn units(
+        &self,
+        _params: &Self::Params,
+        _base: &Settings,
+    ) -> Option<Result<Vec<String>, SimError>> {
+        None
     }
 
     /// The files and folders the command line's options name besides `--json` (`--csv
@@ -518,6 +530,9 @@ pub trait ParsedCli {
     /// The files and folders its options name besides `--json` ([`JobMode::cli_outputs`]).
     fn outputs(&self) -> Vec<CliOutput>;
 
+    /// The units of its work on `base` that `--shard K/N` shares out ([`JobMode::units`]).
+    fn units(&self, base: &Settings) -> Option<Result<Vec<String>, SimError>>;
+
     /// Runs it on `base`.
     fn run(
         self: Box<Self>,
@@ -538,6 +553,11 @@ impl<M: JobMode> ParsedCli for Parsed<M> {
         self.mode.cli_outputs(&self.cli)
     }
 
+    fn units(&self, base: &Settings) -> Option<Result<Vec<String>, SimError>> {
+        self.mode
+            .units(&self.mode.cli_params(base, &self.cli), base)
+    }
+
     fn run(
         self: Box<Self>,
         base: &Settings,
@@ -548,20 +568,7 @@ impl<M: JobMode> ParsedCli for Parsed<M> {
         let params = mode.cli_params(base, &cli);
         let steps = mode.start(base.clone(), params.clone());
         let (outcome, interrupted) = drive(steps, progress, cancel, true)?;
-        let mut report = mode.report(&params, &outcome);
-        let failure = mode.failure(&outcome);
-        if let Some(n) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
-            report.notes.insert(0, n);
-        }
-        if let Some(n) = world_note(M::RUNS_THE_WORLD, base) {
-            report.notes.insert(0, n);
-        }
-        if interrupted {
-            report
-                .notes
-                .push("interrupted: the results that had finished are kept".into());
-        }
-        let series = mode.series(&outcome);
+        let (report, failure, series) = report_of(mode, &params, &outcome, base, interrupted);
         let files = mode
             .cli_files(&cli, &params, &Arc::new(outcome))
             .map_err(CliError::Output)?;
@@ -573,6 +580,32 @@ impl<M: JobMode> ParsedCli for Parsed<M> {
             series,
         })
     }
+}
+
+/// The report of `outcome` of `mode` on `params` and `base` with its notes, the failure and
+/// the series: what the command line and the Python package give of a run (and of the
+/// join of shares of one, [`shards`]).
+pub fn report_of<M: JobMode>(
+    mode: &M,
+    params: &M::Params,
+    outcome: &M::Outcome,
+    base: &Settings,
+    interrupted: bool,
+) -> (Report, Option<String>, Vec<Series>) {
+    let mut report = mode.report(params, outcome);
+    let failure = mode.failure(outcome);
+    if let Some(n) = gravity_note(M::LEAVES_GRAVITY_OUT, base) {
+        report.notes.insert(0, n);
+    }
+    if let Some(n) = world_note(M::RUNS_THE_WORLD, base) {
+        report.notes.insert(0, n);
+    }
+    if interrupted {
+        report
+            .notes
+            .push("interrupted: the results that had finished are kept".into());
+    }
+    (report, failure, mode.series(outcome))
 }
 
 /// Joint angles in degrees, for summaries.

@@ -18,6 +18,7 @@ fn settings(learners: &[Learner], budget: usize, seeds: usize) -> CompareSetting
             ..SearchSettings::default()
         },
         arm: None,
+        shard: None,
     }
 }
 

@@ -18,6 +18,7 @@ use crate::sim::paper::reward::{
     MAX_BASIS, MAX_ROLLOUTS_PER_UPDATE, MIN_BASIS, MIN_ROLLOUTS_PER_UPDATE, Schedule,
     SearchSettings,
 };
+use crate::sim::tools::shard::{Shard, parse_shard};
 
 /// What draws the comparison's figure (`--png`, `--svg`). The figures belong to a layer
 /// above this one, which implements this for [`CompareOutcome`] (`crate::figures`, with
@@ -115,6 +116,10 @@ pub struct CompareCli {
     /// h, the eliteness of the path-integral weights exp(−h · normalised cost).
     #[arg(long, default_value_t = SearchSettings::default().eliteness)]
     pub eliteness: f64,
+    /// Run every N-th unit (a learner's seed), from the K-th (K = 1 ..= N); its JSON has
+    /// what `bernstein compare-merge` joins into the whole comparison.
+    #[arg(long, value_parser = parse_shard, value_name = "K/N")]
+    pub shard: Option<Shard>,
     /// The curves as CSV: learner, rollouts, median and quartiles [m].
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -205,6 +210,7 @@ impl CompareCli {
                 seed: self.seed,
             },
             arm: None,
+            shard: self.shard,
         }
     }
 

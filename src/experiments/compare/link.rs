@@ -54,6 +54,7 @@ pub fn from_link(text: &str) -> Option<CompareSettings> {
             seed: seed.parse().ok()?,
         },
         arm: None,
+        shard: None,
     };
     p.validate().is_ok().then_some(p)
 }

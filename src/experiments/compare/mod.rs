@@ -16,6 +16,7 @@
 //! | [`run`] | the run a slice at a time, its outcome |
 //! | [`csv`] | the curves as CSV |
 //! | [`report`] | the summary table and the JSON |
+//! | [`shard`] | a share of the comparison as a document (`--shard K/N`), the join of shares |
 //! | [`link`] | the settings in a link |
 //! | [`cli`] | the command line's options and files (the figure drawn by the layer above) |
 
@@ -24,6 +25,7 @@ pub mod csv;
 pub mod link;
 pub mod report;
 pub mod run;
+pub mod shard;
 
 use std::sync::Arc;
 
@@ -80,6 +82,19 @@ impl JobMode for Compare {
 
     fn compute(&self, base: &Settings, p: &CompareSettings) -> Result<CompareOutcome, SimError> {
         to_end(Tracks::steps(base.clone(), p.clone()))
+    }
+
+    /// The (learner, seed) units, named `pi2 seed 3` (`model` alone).
+    fn units(&self, p: &CompareSettings, base: &Settings) -> Option<Result<Vec<String>, SimError>> {
+        Some(p.validate().map(|()| {
+            p.units(shard::random(p, base))
+                .into_iter()
+                .map(|(l, s)| match l {
+                    crate::sim::paper::compare::Learner::Model => "model".to_string(),
+                    _ => format!("{} seed {}", l.key(), s + 1),
+                })
+                .collect()
+        }))
     }
 
     fn report(&self, p: &CompareSettings, o: &CompareOutcome) -> Report {

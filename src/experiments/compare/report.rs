@@ -165,6 +165,10 @@ fn json(p: &CompareSettings, o: &CompareOutcome) -> serde_json::Value {
         // Stopped before every learner finished (Ctrl-C): the curves so far.
         json["partial"] = json!(true);
     }
+    if p.shard.is_some() {
+        // A share: what the join needs.
+        json["shard"] = json!(super::shard::ShardDoc::new(p, o));
+    }
     json
 }
 

@@ -276,6 +276,21 @@ impl JobMode for Sweep {
         new.needs_rerun(last)
     }
 
+    /// The cells, row by row, named by their values (`kappa=10, phi=2`).
+    fn units(&self, p: &SweepParams, base: &Settings) -> Option<Result<Vec<String>, SimError>> {
+        let check = p.validate().and_then(|()| match &p.arm {
+            Some(_) => Ok(()),
+            None => p.validate_on(base),
+        });
+        Some(check.map(|()| {
+            let (xs, ys) = (p.x.values(), p.y.values());
+            let (xn, yn) = (p.x.param.name(), p.y.param.name());
+            ys.iter()
+                .flat_map(|y| xs.iter().map(move |x| format!("{xn}={x}, {yn}={y}")))
+                .collect()
+        }))
+    }
+
     fn report(&self, _params: &SweepParams, o: &SweepOutcome) -> Report {
         Report {
             notes: Vec::new(),

@@ -252,7 +252,7 @@ pub fn rms_of_costs(costs: &[f64]) -> f64 {
 }
 
 /// How the exploration changes from update to update.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Schedule {
     /// σ ← λ σ.
     Decay(f64),
@@ -262,7 +262,7 @@ pub enum Schedule {
 }
 
 /// The settings both reward-based learners share.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SearchSettings {
     /// K, rollouts per update.
     pub rollouts_per_update: usize,

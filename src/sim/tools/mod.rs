@@ -8,6 +8,7 @@
 //! | [`surface`] | writing surfaces φ(x) = 0 (plane, sphere, cylinder): φ, ∇φ, Hessian, a chart (u, v) ↦ X with its derivatives (Section 7) |
 //! | [`filter`] | a zero-phase low-pass (Butterworth, forwards and backwards): the Q-filter of learning |
 //! | [`parallel`] | independent work over many items: on all cores natively, in order in the browser |
+//! | [`shard`] | a share K/N of independent work, for many machines |
 //! | [`checks`] | a posture in degrees, a target inside the workspace, a state at time t |
 
 pub mod checks;
@@ -16,4 +17,5 @@ pub mod manifold;
 pub mod parallel;
 pub mod paths;
 pub mod random;
+pub mod shard;
 pub mod surface;

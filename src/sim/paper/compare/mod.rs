@@ -21,10 +21,15 @@
 //! (ILC in a world without noise or random force, the model) runs once. The curve is the
 //! median over the seeds with the quartiles; "rollouts to 1 mm" is the first point of the
 //! median curve at or below 1 mm.
+//!
+//! Every (learner, seed) is a unit of its own, its result a function of the settings and
+//! its seed only: a share of them (`CompareSettings::shard`) can run on another machine,
+//! and [`CompareResult::assemble`] joins the tracks of all shares into the result one run
+//! gives.
 
 use std::sync::Arc;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::contrast::{self, ContrastSettings};
 use super::ideal::IdealSolution;
@@ -38,6 +43,7 @@ use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
 use crate::sim::tools::parallel;
 use crate::sim::tools::paths::every_nth;
+use crate::sim::tools::shard::Shard;
 use arms::{ChainSubject, ForceNote, IlcTrials, PlanarSubject, Subject};
 
 pub mod arms;
@@ -62,7 +68,7 @@ const PATH_POINTS: usize = 300;
 const CHECKPOINTS: usize = 48;
 
 /// A learner of the comparison.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Learner {
     Ilc,
@@ -109,7 +115,7 @@ impl Learner {
 }
 
 /// The settings of the comparison.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CompareSettings {
     pub learners: Vec<Learner>,
     /// Rollouts each learner may execute, per seed.
@@ -123,6 +129,10 @@ pub struct CompareSettings {
     /// The arm from a robot description to run on (`None`: the paper's planar arm of the
     /// learning settings).
     pub arm: Option<ChainSettings>,
+    /// The share of the units (learner, seed) this run computes (`None`: all, and no
+    /// share asked for).
+    #[serde(default)]
+    pub shard: Option<Shard>,
 }
 
 impl Default for CompareSettings {
@@ -134,11 +144,41 @@ impl Default for CompareSettings {
             basis: DEFAULT_BASIS,
             search: SearchSettings::default(),
             arm: None,
+            shard: None,
         }
     }
 }
 
 impl CompareSettings {
+    /// The seeds `learner` runs: one for the model, and for ILC in a world with nothing
+    /// random in it (`random` false).
+    pub fn seeds_of(&self, learner: Learner, random: bool) -> usize {
+        match learner {
+            Learner::Model => 1,
+            Learner::Ilc if !random => 1,
+            _ => self.seeds,
+        }
+    }
+
+    /// The units of work, (learner, seed), in the order of the learners, then seeds: unit
+    /// i belongs to shard K/N when i mod N = K − 1.
+    pub fn units(&self, random: bool) -> Vec<(Learner, usize)> {
+        self.learners
+            .iter()
+            .flat_map(|&l| (0..self.seeds_of(l, random)).map(move |s| (l, s)))
+            .collect()
+    }
+
+    /// The units of this run's shard.
+    pub fn shard_units(&self, random: bool) -> Vec<(Learner, usize)> {
+        let all = self.units(random);
+        all.into_iter()
+            .enumerate()
+            .filter(|(i, _)| self.shard.is_none_or(|s| s.contains(*i)))
+            .map(|(_, u)| u)
+            .collect()
+    }
+
     /// The smallest budget of the reward learners: one update, the mean policy, K
     /// rollouts and the new mean (K + 2 rollouts).
     pub fn least_budget(&self) -> usize {
@@ -168,6 +208,15 @@ impl CompareSettings {
                 format!("{} rollouts", between(1, MAX_TRIALS)),
             ));
         }
+        if let Some(s) = self.shard
+            && (s.n == 0 || !(1..=s.n).contains(&s.k))
+        {
+            return Err(SimError::invalid(
+                "shard (--shard)",
+                s.k as f64,
+                format!("K of K/N with N = {} needs 1 ≤ K ≤ N", s.n),
+            ));
+        }
         if self.learners.iter().any(|l| l.reward().is_some()) {
             self.search.validate()?;
             if self.budget < self.least_budget() {
@@ -191,7 +240,7 @@ impl CompareSettings {
 }
 
 /// A point of one seed's curve.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Point {
     /// Rollouts executed so far, this one included.
     pub rollouts: usize,
@@ -209,7 +258,7 @@ pub struct CurvePoint {
 }
 
 /// The endpoint path of a learner's first seed after `rollouts` rollouts [m].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PathAt {
     pub rollouts: usize,
     pub x: Vec<[f64; 2]>,
@@ -240,6 +289,24 @@ pub struct LearnerResult {
 }
 
 impl LearnerResult {
+    /// The model's line: its RMS error [m] and its path [m], no rollouts.
+    pub fn model(rms: f64, path: Vec<[f64; 2]>) -> LearnerResult {
+        LearnerResult {
+            learner: Learner::Model,
+            seeds: 1,
+            runs: Vec::new(),
+            curve: Vec::new(),
+            rollouts_to: THRESHOLDS.map(|th| (rms <= th).then_some(0)),
+            final_rms: rms,
+            floor: None,
+            paths: vec![PathAt {
+                rollouts: 0,
+                x: path,
+            }],
+            failed: None,
+        }
+    }
+
     /// The kept path after at most `rollouts` rollouts (the first one before any).
     pub fn path_at(&self, rollouts: usize) -> Option<&PathAt> {
         self.paths
@@ -248,6 +315,18 @@ impl LearnerResult {
             .find(|p| p.rollouts <= rollouts)
             .or(self.paths.first())
     }
+}
+
+/// What one unit (a learner's seed) did: its curve, its paths (the first seed's), why it
+/// stopped early if it did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackResult {
+    pub learner: Learner,
+    /// From 0.
+    pub seed: usize,
+    pub curve: Vec<Point>,
+    pub paths: Vec<PathAt>,
+    pub failed: Option<String>,
 }
 
 /// The comparison's result.
@@ -259,11 +338,62 @@ pub struct CompareResult {
     pub floor: Option<(f64, Vec<[f64; 2]>)>,
     /// The target curve [m].
     pub target: Vec<[f64; 2]>,
+    /// Every unit's own result (those begun), in the order of the units.
+    pub tracks: Vec<TrackResult>,
 }
 
 impl CompareResult {
     pub fn learner(&self, l: Learner) -> Option<&LearnerResult> {
         self.learners.iter().find(|r| r.learner == l)
+    }
+
+    /// The result of the units' `tracks` (any of them, in any order, each as far as it
+    /// went), with the model's line, the floor and the target: what one run of all the
+    /// units gives when they are all there.
+    pub fn assemble(
+        settings: &CompareSettings,
+        model: Option<LearnerResult>,
+        floor: Option<(f64, Vec<[f64; 2]>)>,
+        target: Vec<[f64; 2]>,
+        mut tracks: Vec<TrackResult>,
+    ) -> CompareResult {
+        let order = |l: Learner| settings.learners.iter().position(|k| *k == l);
+        tracks.sort_by_key(|t| (order(t.learner), t.seed));
+        let mut learners = Vec::new();
+        for &l in &settings.learners {
+            if l == Learner::Model {
+                learners.extend(model.clone());
+                continue;
+            }
+            let mine: Vec<&TrackResult> = tracks
+                .iter()
+                .filter(|t| t.learner == l && !t.curve.is_empty())
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let runs: Vec<Vec<Point>> = mine.iter().map(|t| t.curve.clone()).collect();
+            let curve = aggregate(&runs);
+            let first = mine.iter().find(|t| t.seed == 0);
+            learners.push(LearnerResult {
+                learner: l,
+                seeds: runs.len(),
+                rollouts_to: THRESHOLDS.map(|th| rollouts_to(&curve, th)),
+                final_rms: curve.last().map_or(f64::NAN, |p| p.rms_median),
+                floor: l.reward().and(floor.as_ref().map(|f| f.0)),
+                paths: first.map(|t| t.paths.clone()).unwrap_or_default(),
+                failed: mine.iter().find_map(|t| t.failed.clone()),
+                curve,
+                runs,
+            });
+        }
+        CompareResult {
+            settings: settings.clone(),
+            learners,
+            floor,
+            target,
+            tracks,
+        }
     }
 }
 
@@ -451,6 +581,7 @@ fn within(who: String, e: SimError, d: &ForceNote) -> SimError {
 
 /// Why `track` (one of `seeds` of its learner) stopped.
 fn failure(track: &Track, seeds: usize, e: SimError) -> String {
+    // `seeds`: the learner's in the whole comparison, whatever the shard.
     let who = format!("seed {} of {seeds}", track.log.seed + 1);
     within(who, e, &track.force).to_string()
 }
@@ -463,6 +594,8 @@ pub struct CompareRun {
     /// The first seed's setup on an arm from a file.
     chain: Option<Arc<ChainSetup>>,
     tracks: Vec<(Learner, Track)>,
+    /// The world draws something at random in each trial (the units depend on it).
+    random: bool,
     /// The tracks not yet finished, in order.
     current: usize,
     model: Option<LearnerResult>,
@@ -487,9 +620,10 @@ fn rewarded(settings: &CompareSettings) -> String {
 struct Prepared {
     tracks: Vec<(Learner, Track)>,
     floor: Option<(f64, Vec<[f64; 2]>)>,
+    random: bool,
 }
 
-/// The floor and one track per learner (but the model) and seed on `arm`.
+/// The floor and one track per unit of the shard (the model's aside) on `arm`.
 fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared, SimError> {
     let wants_basis = settings.learners.iter().any(|l| l.reward().is_some());
     let basis = if wants_basis {
@@ -510,16 +644,11 @@ fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared
     let random = arm.random();
     let mut tracks = Vec::new();
     let checkpoints = checkpoints(settings.budget);
-    for &learner in &settings.learners {
+    for (learner, seed) in settings.shard_units(random) {
         if learner == Learner::Model {
             continue;
         }
-        let seeds = if learner == Learner::Ilc && !random {
-            1
-        } else {
-            settings.seeds
-        };
-        for seed in 0..seeds {
+        {
             let engine = match (learner.reward(), &basis) {
                 (Some(reward), Some(basis)) => {
                     let search = SearchSettings {
@@ -552,7 +681,11 @@ fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared
             ));
         }
     }
-    Ok(Prepared { tracks, floor })
+    Ok(Prepared {
+        tracks,
+        floor,
+        random,
+    })
 }
 
 impl CompareRun {
@@ -574,7 +707,10 @@ impl CompareRun {
         let ideal: Option<Arc<IdealSolution<4>>> =
             arm.session0.as_ref().and_then(|s| s.ideal().ok().cloned());
         let target = (0..=exp.steps).map(|i| exp.target_at(i).x.into()).collect();
-        let model = if settings.learners.contains(&Learner::Model) {
+        let model = if settings
+            .shard_units(arm.random())
+            .contains(&(Learner::Model, 0))
+        {
             Some(
                 model_result(&exp, ideal.as_deref())
                     .map_err(|e| within("model, seed 1".into(), e, &arm.force(0)))?,
@@ -618,6 +754,7 @@ impl CompareRun {
             chain,
             total: p.tracks.len() * settings.budget,
             tracks: p.tracks,
+            random: p.random,
             current: 0,
             model,
             floor: p.floor,
@@ -648,7 +785,7 @@ impl CompareRun {
         let Some(learner) = self.tracks.get(self.current).map(|(l, _)| *l) else {
             return;
         };
-        let seeds = self.tracks.iter().filter(|(l, _)| *l == learner).count();
+        let seeds = self.settings.seeds_of(learner, self.random);
         let advance = |track: &mut Track| {
             if let Err(e) = track.advance(budget) {
                 track.failed = Some(failure(track, seeds, e));
@@ -691,63 +828,35 @@ impl CompareRun {
 
     /// The result as far as the run has come (the tracks begun, as far as they went).
     pub fn result(&self) -> CompareResult {
-        let mut learners = Vec::new();
-        for &l in &self.settings.learners {
-            if l == Learner::Model {
-                learners.extend(self.model.clone());
-                continue;
-            }
-            let tracks: Vec<&Track> = self
-                .tracks
-                .iter()
-                .filter(|(k, t)| *k == l && !t.log.curve.is_empty())
-                .map(|(_, t)| t)
-                .collect();
-            if tracks.is_empty() {
-                continue;
-            }
-            let runs: Vec<Vec<Point>> = tracks.iter().map(|t| t.log.curve.clone()).collect();
-            let curve = aggregate(&runs);
-            let first = tracks.iter().find(|t| t.log.seed == 0);
-            learners.push(LearnerResult {
-                learner: l,
-                seeds: runs.len(),
-                rollouts_to: THRESHOLDS.map(|th| rollouts_to(&curve, th)),
-                final_rms: curve.last().map_or(f64::NAN, |p| p.rms_median),
-                floor: l.reward().and(self.floor.as_ref().map(|f| f.0)),
-                paths: first.map(|t| t.log.paths.clone()).unwrap_or_default(),
-                failed: tracks.iter().find_map(|t| t.failed.clone()),
-                curve,
-                runs,
-            });
-        }
-        CompareResult {
-            settings: self.settings.clone(),
-            learners,
-            floor: self.floor.clone(),
-            target: self.target.clone(),
-        }
+        let tracks = self
+            .tracks
+            .iter()
+            .filter(|(_, t)| !t.log.curve.is_empty())
+            .map(|(l, t)| TrackResult {
+                learner: *l,
+                seed: t.log.seed,
+                curve: t.log.curve.clone(),
+                paths: t.log.paths.clone(),
+                failed: t.failed.clone(),
+            })
+            .collect();
+        CompareResult::assemble(
+            &self.settings,
+            self.model.clone(),
+            self.floor.clone(),
+            self.target.clone(),
+            tracks,
+        )
     }
 }
 
 /// The model-based line: computed torque with the nominal model on the true arm.
 fn model_result(exp: &Setup4, ideal: Option<&IdealSolution<4>>) -> Result<LearnerResult, SimError> {
     let r = contrast::run(exp, ideal, &ContrastSettings::default())?;
-    let rms = r.summary.arm_endpoint_error_rms;
-    Ok(LearnerResult {
-        learner: Learner::Model,
-        seeds: 1,
-        runs: Vec::new(),
-        curve: Vec::new(),
-        rollouts_to: THRESHOLDS.map(|th| (rms <= th).then_some(0)),
-        final_rms: rms,
-        floor: None,
-        paths: vec![PathAt {
-            rollouts: 0,
-            x: thin(&r.x_arm),
-        }],
-        failed: None,
-    })
+    Ok(LearnerResult::model(
+        r.summary.arm_endpoint_error_rms,
+        thin(&r.x_arm),
+    ))
 }
 
 /// The whole comparison at once.

@@ -43,6 +43,7 @@ fn on(arm: ChainSettings, learners: &[Learner], budget: usize, seeds: usize) -> 
             ..SearchSettings::default()
         },
         arm: Some(arm),
+        shard: None,
     }
 }
 

@@ -1,0 +1,350 @@
+//! A share of the comparison (`bernstein compare --shard K/N`) as a document, and the join
+//! of the shares into the whole comparison (`bernstein compare-merge`, the Python
+//! package's executors).
+//!
+//! The JSON of a share is `compare --json`'s of the units it ran (a learner's seeds, see
+//! [`crate::sim::paper::compare`]) with one more field, `shard`: {`k`, `n`, `units_total`,
+//! `compare` (the comparison's settings), `settings` (the learning settings it ran on),
+//! `tracks` [{`learner`, `seed` (from 0), `curve` [{`rollouts`, `rms` [m]}], `paths` (the
+//! first seed's, [{`rollouts`, `x` [m]}]), `failed`}], `model` {`rms` [m], `path` [m]} or
+//! null (the share without the model's unit), `floor` [rms [m], path [m]] or null,
+//! `target` [m], `seconds`, `compute_seconds`}. Every unit's result is a function of the
+//! settings and its seed only, so the join of the shares is the comparison one run gives,
+//! to the last bit (but its times).
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::CompareOutcome;
+use crate::experiments::sweep::doc::differences;
+use crate::sim::paper::compare::arms::{chain_world_is_random, world_is_random};
+use crate::sim::paper::compare::{
+    CompareResult, CompareSettings, Learner, LearnerResult, TrackResult,
+};
+use crate::sim::task::chain::ChainSetup;
+use crate::sim::tools::shard::Shard;
+use crate::sim::{PAPER_DOF, Settings, Setup};
+
+/// The model's line in a share: its RMS error and path [m].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelLine {
+    pub rms: f64,
+    pub path: Vec<[f64; 2]>,
+}
+
+/// What a share of the comparison carries for the join (the field `shard` of its JSON).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(expecting = "a share of a comparison: an object with k, n, compare, settings, tracks, …")]
+pub struct ShardDoc {
+    pub k: usize,
+    pub n: usize,
+    /// The units of the whole comparison.
+    pub units_total: usize,
+    pub compare: CompareSettings,
+    pub settings: Settings,
+    pub tracks: Vec<TrackResult>,
+    pub model: Option<ModelLine>,
+    pub floor: Option<(f64, Vec<[f64; 2]>)>,
+    pub target: Vec<[f64; 2]>,
+    pub seconds: f64,
+    pub compute_seconds: f64,
+}
+
+/// The world of the comparison `p` on `base` draws at random in each trial.
+pub fn random(p: &CompareSettings, base: &Settings) -> bool {
+    match &p.arm {
+        Some(arm) => chain_world_is_random(arm),
+        None => world_is_random(base),
+    }
+}
+
+impl ShardDoc {
+    /// The share `o` of the comparison `p` (all of it without a share asked for).
+    pub fn new(p: &CompareSettings, o: &CompareOutcome) -> Self {
+        let r = &o.result;
+        let shard = p.shard.unwrap_or(Shard::ALL);
+        let model = r.learner(Learner::Model).map(|m| ModelLine {
+            rms: m.final_rms,
+            path: m.paths.first().map(|p| p.x.clone()).unwrap_or_default(),
+        });
+        ShardDoc {
+            k: shard.k,
+            n: shard.n,
+            units_total: p.units(random(p, &o.base)).len(),
+            compare: p.clone(),
+            settings: o.base.clone(),
+            tracks: r.tracks.clone(),
+            model,
+            floor: r.floor.clone(),
+            target: r.target.clone(),
+            seconds: o.seconds,
+            compute_seconds: o.compute_seconds,
+        }
+    }
+
+    /// The units this document holds a finished result of (a track that ran to its
+    /// budget or stopped, the model's line).
+    fn done(&self) -> usize {
+        let p = &self.compare;
+        let tracks = self
+            .tracks
+            .iter()
+            .filter(|t| t.failed.is_some() || ends(t, p))
+            .count();
+        tracks + usize::from(self.model.is_some())
+    }
+
+    /// Checks what the document says of itself (a damaged or hand-edited share): its
+    /// share K/N, the settings, and every track a unit of them. The message names the
+    /// field.
+    pub fn check(&self) -> Result<(), String> {
+        if self.n == 0 || !(1..=self.n).contains(&self.k) {
+            return Err(format!(
+                "shard.k, shard.n: {}/{} needs 1 ≤ K ≤ N",
+                self.k, self.n
+            ));
+        }
+        self.compare
+            .validate()
+            .map_err(|e| format!("shard.compare: {e}"))?;
+        let units = self.compare.units(random(&self.compare, &self.settings));
+        if self.units_total != units.len() {
+            return Err(format!(
+                "shard.units_total: {} is not the {} units of its settings",
+                self.units_total,
+                units.len()
+            ));
+        }
+        for (i, t) in self.tracks.iter().enumerate() {
+            if !units.contains(&(t.learner, t.seed)) || t.learner == Learner::Model {
+                return Err(format!(
+                    "shard.tracks[{i}]: {} seed {} is not a unit of its settings",
+                    t.learner.key(),
+                    t.seed + 1
+                ));
+            }
+            if t.curve.len() > self.compare.budget {
+                return Err(format!(
+                    "shard.tracks[{i}].curve: {} points for a budget of {} rollouts",
+                    t.curve.len(),
+                    self.compare.budget
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The comparison again (the units not in the document are missing: a partial one).
+    pub fn outcome(&self) -> Result<CompareOutcome, String> {
+        let p = &self.compare;
+        let planar = Setup::<PAPER_DOF>::new(&self.settings).map_err(|e| e.to_string())?;
+        let chain = match &p.arm {
+            Some(arm) => Some(Arc::new(ChainSetup::new(arm).map_err(|e| e.to_string())?)),
+            None => None,
+        };
+        let model = self
+            .model
+            .as_ref()
+            .map(|m| LearnerResult::model(m.rms, m.path.clone()));
+        let result = CompareResult::assemble(
+            p,
+            model,
+            self.floor.clone(),
+            self.target.clone(),
+            self.tracks.clone(),
+        );
+        Ok(CompareOutcome {
+            result,
+            arm: planar.arm().clone(),
+            q0: planar.q0.into(),
+            base: planar.settings.clone(),
+            chain,
+            seconds: self.seconds,
+            compute_seconds: self.compute_seconds,
+            partial: self.done() < self.units_total,
+        })
+    }
+}
+
+/// `t` ran to the end of `budget`: its last point is the last a learner of its kind can
+/// reach within it.
+fn ends(t: &TrackResult, p: &CompareSettings) -> bool {
+    let (budget, last) = (p.budget, t.curve.last().map_or(0, |q| q.rollouts));
+    match t.learner.reward() {
+        Some(_) => last + p.search.rollouts_per_update + 1 > budget,
+        None => last >= budget,
+    }
+}
+
+/// Joins the shares of one comparison: the same settings, no unit twice with different
+/// results. The result is the whole comparison (`k`/`n` 1/1, the times summed); units no
+/// share holds are missing (the outcome is then partial). Each share is checked first.
+pub fn merge(docs: &[ShardDoc]) -> Result<ShardDoc, String> {
+    let Some(first) = docs.first() else {
+        return Err("no shares to merge".into());
+    };
+    for (i, d) in docs.iter().enumerate() {
+        d.check()
+            .map_err(|e| format!("comparison {}: {e}", i + 1))?;
+    }
+    // What makes two documents shares of one comparison, in the order they are named.
+    let what = |d: &ShardDoc| {
+        let unshared = CompareSettings {
+            shard: None,
+            ..d.compare.clone()
+        };
+        [
+            ("compare", serde_json::to_value(&unshared)),
+            ("settings", serde_json::to_value(&d.settings)),
+            ("floor", serde_json::to_value(&d.floor)),
+            ("target", serde_json::to_value(&d.target)),
+        ]
+        .map(|(name, v)| (name, v.unwrap_or(serde_json::Value::Null)))
+    };
+    let reference = what(first);
+    let mut tracks: Vec<TrackResult> = Vec::new();
+    let mut model: Option<ModelLine> = None;
+    let (mut seconds, mut compute_seconds) = (0.0, 0.0);
+    for (i, d) in docs.iter().enumerate() {
+        let theirs = what(d);
+        let differ = reference
+            .iter()
+            .zip(&theirs)
+            .find_map(|((name, a), (_, b))| differences(a, b, name).into_iter().next());
+        if let Some(field) = differ {
+            return Err(format!(
+                "comparison {} is of another comparison than comparison 1: its `{field}` \
+                 differs",
+                i + 1
+            ));
+        }
+        for t in &d.tracks {
+            match tracks
+                .iter()
+                .find(|o| o.learner == t.learner && o.seed == t.seed)
+            {
+                Some(o) if o != t => {
+                    return Err(format!(
+                        "{} seed {} is in two comparisons with different results",
+                        t.learner.key(),
+                        t.seed + 1
+                    ));
+                }
+                Some(_) => {}
+                None => tracks.push(t.clone()),
+            }
+        }
+        match (&model, &d.model) {
+            (Some(a), Some(b)) if a != b => {
+                return Err("the model's line is in two comparisons with different results".into());
+            }
+            (None, Some(b)) => model = Some(b.clone()),
+            _ => {}
+        }
+        seconds += d.seconds;
+        compute_seconds += d.compute_seconds;
+    }
+    Ok(ShardDoc {
+        k: 1,
+        n: 1,
+        compare: CompareSettings {
+            shard: None,
+            ..first.compare.clone()
+        },
+        tracks,
+        model,
+        seconds,
+        compute_seconds,
+        ..first.clone()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiments::JobMode;
+    use crate::experiments::compare::Compare;
+    use crate::sim::paper::reward::SearchSettings;
+
+    /// A small comparison in a noisy world (ILC runs every seed).
+    fn small() -> (Settings, CompareSettings) {
+        let mut base = crate::sim::task::presets::paper();
+        base.noise.x = 1e-5;
+        let p = CompareSettings {
+            budget: 20,
+            seeds: 2,
+            basis: 6,
+            search: SearchSettings {
+                rollouts_per_update: 4,
+                ..SearchSettings::default()
+            },
+            ..CompareSettings::default()
+        };
+        (base, p)
+    }
+
+    fn share(base: &Settings, p: &CompareSettings, k: usize, n: usize) -> ShardDoc {
+        let p = CompareSettings {
+            shard: Some(Shard { k, n }),
+            ..p.clone()
+        };
+        let o = Compare.compute(base, &p).unwrap();
+        // Through its JSON, as it travels.
+        let text = Compare.report(&p, &o).json["shard"].to_string();
+        serde_json::from_str(&text).unwrap()
+    }
+
+    #[test]
+    fn shares_join_to_the_whole_comparison_and_others_are_refused_by_name() {
+        let (base, p) = small();
+        let whole = Compare.compute(&base, &p).unwrap();
+        assert_eq!(p.units(true).len(), 7);
+        let shares: Vec<ShardDoc> = (1..=3).map(|k| share(&base, &p, k, 3)).collect();
+        // Each holds its units only: unit i in share i mod 3 + 1 (the model, unit 6, in
+        // share 1).
+        let held: Vec<usize> = shares.iter().map(|s| s.tracks.len()).collect();
+        assert_eq!(held, [2, 2, 2]);
+        assert!(shares[0].model.is_some());
+        assert!(shares[1].model.is_none() && shares[2].model.is_none());
+        let merged = merge(&[shares[2].clone(), shares[0].clone(), shares[1].clone()]).unwrap();
+        let o = merged.outcome().unwrap();
+        assert!(!o.partial);
+        assert_eq!(o.result.learners, whole.result.learners);
+        assert_eq!(o.result.tracks, whole.result.tracks);
+        assert_eq!(o.result.floor, whole.result.floor);
+        let strip = |mut v: serde_json::Value| {
+            v.as_object_mut()
+                .unwrap()
+                .retain(|k, _| !k.ends_with("seconds"));
+            v
+        };
+        assert_eq!(
+            strip(Compare.report(&p, &o).json),
+            strip(Compare.report(&p, &whole).json)
+        );
+        // A share twice is the same share; two of three leave a partial comparison.
+        let again = merge(&[shares[0].clone(), shares[0].clone(), shares[1].clone()]).unwrap();
+        assert!(again.outcome().unwrap().partial);
+        // Another comparison's share is refused naming the field.
+        let mut other = shares[1].clone();
+        other.compare.budget = 30;
+        let e = merge(&[shares[0].clone(), other]).unwrap_err();
+        assert!(e.contains("`compare.budget`"), "{e}");
+        let mut other = shares[1].clone();
+        other.settings.gains.stiffness += 1.0;
+        let e = merge(&[shares[0].clone(), other]).unwrap_err();
+        assert!(e.contains("`settings.gains.stiffness`"), "{e}");
+        // A damaged share is named.
+        let mut bad = shares[1].clone();
+        bad.k = 4;
+        assert!(merge(&[bad]).unwrap_err().contains("shard.k"));
+        let mut bad = shares[1].clone();
+        bad.tracks[0].seed = 9;
+        assert!(merge(&[bad]).unwrap_err().contains("shard.tracks[0]"));
+        let mut bad = shares[0].clone();
+        bad.tracks[0].curve[0].rms *= 2.0;
+        let e = merge(&[shares[0].clone(), bad]).unwrap_err();
+        assert!(e.contains("two comparisons with different results"), "{e}");
+    }
+}
