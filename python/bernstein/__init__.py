@@ -65,6 +65,7 @@ __all__ = [
     "Compare",
     "ShardError",
     "run_shard",
+    "merge_shards",
 ]
 
 Progress = Optional[Callable[[float], Any]]
@@ -439,6 +440,19 @@ def _shared_out(cls: type, key: str, preset: Optional[str], config: Optional[str
         return cls(key, **parts)
 
     return run_sharded(key, argv, executor, shards, progress, result)
+
+
+def merge_shards(key: str, docs: Sequence[str]) -> Any:
+    """The result of ``key`` (``"sweep"``, ``"compare"``) from the JSON documents of its
+    shares (:func:`run_shard`'s, or the command line's ``--shard K/N --json``), as the call
+    in one process returns it (a :class:`Sweep`, a :class:`Compare`); shares of another
+    piece of work raise ``ValueError`` naming the field that differs."""
+    cls = {"sweep": Sweep, "compare": Compare}.get(key)
+    if cls is None:
+        raise ValueError(f"`{key}`: only sweep and compare are shared out")
+    parts = dict(_core.merge(key, list(docs)))
+    parts.pop("complete", None)
+    return cls(key, **parts)
 
 
 def sweep(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, executor: Any = None, shards: Optional[int] = None, **options: Any) -> Sweep:

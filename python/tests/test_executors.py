@@ -73,6 +73,21 @@ def test_a_process_pool_gives_the_serial_results_bit_for_bit(serial):
     assert {l["key"]: l["seeds"] for l in pc.json["learners"]} == {"ilc": 3, "pi2": 3, "pibb": 3, "model": 1}
 
 
+def test_a_multiprocessing_pool_and_the_join_by_hand_give_the_serial_results(serial):
+    import multiprocessing
+
+    m, c = serial
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        same_map(m, bernstein.sweep(executor=pool, shards=3, **MAP))
+    # The share and the join by hand, as a scheduler without an executor would call them.
+    argv = bernstein._argv("compare", COMPARISON)
+    docs = [bernstein.run_shard("compare", argv + [f"--shard={k}/2"]) for k in (2, 1)]
+    same_comparison(c, bernstein.merge_shards("compare", docs))
+    with pytest.raises(ValueError, match="compare.budget"):
+        other = bernstein.run_shard("compare", bernstein._argv("compare", {**COMPARISON, "budget": 30}) + ["--shard=1/2"])
+        bernstein.merge_shards("compare", [docs[0], other])
+
+
 def test_shares_default_to_a_few_per_worker_and_never_exceed_the_units():
     from bernstein import _sharded
 

@@ -302,6 +302,24 @@ const CASES: &[Case] = &[
         1,
         &["--json and --csv both name /dev/stdout"],
     ),
+    (
+        &[
+            "compare-merge",
+            "a.json",
+            "--json",
+            "/dev/stdout",
+            "--svg",
+            "/dev/stdout",
+        ],
+        1,
+        &["--json and --svg both name /dev/stdout"],
+    ),
+    (
+        &["compare-merge", "missing.json"],
+        1,
+        &["cannot read missing.json"],
+    ),
+    (&["compare", "--shard", "3/2"], 2, &["--shard", "1 ≤ K ≤ N"]),
     // A spec or a list that says nothing, or says it twice.
     (
         &["run", "--plant-error", ""],
