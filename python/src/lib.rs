@@ -292,6 +292,37 @@ fn series_list<'py>(py: Python<'py>, series: Vec<Series>) -> PyResult<Bound<'py,
     Ok(list)
 }
 
+/// An experiment's command line, read: its mode, the options, their names as keywords and
+/// the learning settings they give.
+struct Command {
+    mode: &'static dyn bernstein::experiments::DynMode,
+    m: clap::ArgMatches,
+    names: OptionNames,
+    base: bernstein::sim::Settings,
+}
+
+/// The command line `argv` of the experiment `key`.
+fn command_line(key: &str, argv: &[String]) -> PyResult<Command> {
+    let mode = registry::find(key)
+        .filter(|m| m.cli_command().is_some())
+        .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
+    let command = mode
+        .cli_command()
+        .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
+    let m = parse(SettingsArgs::augment_args(command), argv)?;
+    let names = OptionNames::of(&m, mode.option_fields(), Spelling::Keyword);
+    let base = SettingsArgs::from_arg_matches(&m)
+        .map_err(value_error)?
+        .base_for(mode.own_settings_in(&m))
+        .map_err(value_error)?;
+    Ok(Command {
+        mode,
+        m,
+        names,
+        base,
+    })
+}
+
 /// An experiment of the registry by its key (`reach`, `sweep`, `compare`, …), `argv` its
 /// command's options with the settings' ones. Returns the JSON of `bernstein KEY --json`,
 /// the summary, the notes, why it failed (if it did) and its series as numpy arrays.
@@ -303,18 +334,12 @@ fn experiment<'py>(
     argv: Vec<String>,
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<ExperimentResult<'py>> {
-    let mode = registry::find(key)
-        .filter(|m| m.cli_command().is_some())
-        .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
-    let command = mode
-        .cli_command()
-        .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
-    let m = parse(SettingsArgs::augment_args(command), &argv)?;
-    let names = OptionNames::of(&m, mode.option_fields(), Spelling::Keyword);
-    let base = SettingsArgs::from_arg_matches(&m)
-        .map_err(value_error)?
-        .base_for(mode.own_settings_in(&m))
-        .map_err(value_error)?;
+    let Command {
+        mode,
+        m,
+        names,
+        base,
+    } = command_line(key, &argv)?;
     // What crosses back from the worker: the report's parts (the files' writers stay),
     // or why there is none (`None`: cancelled).
     let (run, interrupted) = interruptible(py, progress, move |cancel, progress| {
@@ -364,18 +389,12 @@ fn experiment<'py>(
 /// checked; `None`: its work is not shared out.
 #[pyfunction]
 fn units(key: &str, argv: Vec<String>) -> PyResult<Option<Vec<String>>> {
-    let mode = registry::find(key)
-        .filter(|m| m.cli_command().is_some())
-        .ok_or_else(|| PyValueError::new_err(format!("`{key}` is not an experiment")))?;
-    let command = mode
-        .cli_command()
-        .ok_or_else(|| PyValueError::new_err(format!("`{key}` has no command")))?;
-    let m = parse(SettingsArgs::augment_args(command), &argv)?;
-    let names = OptionNames::of(&m, mode.option_fields(), Spelling::Keyword);
-    let base = SettingsArgs::from_arg_matches(&m)
-        .map_err(value_error)?
-        .base_for(mode.own_settings_in(&m))
-        .map_err(value_error)?;
+    let Command {
+        mode,
+        m,
+        names,
+        base,
+    } = command_line(key, &argv)?;
     let parsed = mode
         .parse_cli(&m)
         .map_err(|e| value_error(names.name_cli(e)))?;

@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 import bernstein
+from test_bernstein import without_clock
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -29,15 +30,6 @@ BIN = os.environ.get("BERNSTEIN_BIN") or str(ROOT / "target" / "debug" / "bernst
 # second in one process).
 MAP = dict(x="kappa=5:40:log:5", y="phi=2:20:log:4", trials=3)
 COMPARISON = dict(budget=40, seeds=3, basis=8, rollouts_per_update=4, noise_x=1e-5)
-
-
-def without_clock(doc):
-    """The document without its wall-clock times (which differ from run to run)."""
-    if isinstance(doc, dict):
-        return {k: without_clock(v) for k, v in doc.items() if k not in ("seconds", "compute_seconds")}
-    if isinstance(doc, list):
-        return [without_clock(v) for v in doc]
-    return doc
 
 
 def same_map(a, b):
@@ -100,35 +92,37 @@ def test_shares_default_to_a_few_per_worker_and_never_exceed_the_units():
             _sharded.share_count(object(), bad, 10)
 
 
-def test_a_dask_cluster_gives_the_serial_results(serial):
+@pytest.fixture
+def dask_client():
+    """A Dask cluster of two worker processes on 127.0.0.1, and its client."""
     distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None, processes=True
+    ) as cluster, distributed.Client(cluster) as client:
+        yield client
+
+
+def test_a_dask_cluster_gives_the_serial_results(serial, dask_client):
     m, c = serial
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None, processes=True
-    ) as cluster, distributed.Client(cluster) as client:
-        ex = client.get_executor()
-        same_map(m, bernstein.sweep(executor=ex, **MAP))
-        same_comparison(c, bernstein.compare(executor=ex, **COMPARISON))
+    ex = dask_client.get_executor()
+    same_map(m, bernstein.sweep(executor=ex, **MAP))
+    same_comparison(c, bernstein.compare(executor=ex, **COMPARISON))
 
 
-def test_a_worker_killed_mid_run_changes_nothing(serial):
-    distributed = pytest.importorskip("distributed")
+def test_a_worker_killed_mid_run_changes_nothing(serial, dask_client):
     _, c = serial
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None, processes=True
-    ) as cluster, distributed.Client(cluster) as client:
-        pids = list(client.run(os.getpid).values())
-        killed = []
+    pids = list(dask_client.run(os.getpid).values())
+    killed = []
 
-        def kill_one(fraction):
-            # After the first share is in, one worker dies with its share under way.
-            if not killed and fraction < 1.0:
-                os.kill(pids[0], signal.SIGKILL)
-                killed.append(pids[0])
+    def kill_one(fraction):
+        # After the first share is in, one worker dies with its share under way.
+        if not killed and fraction < 1.0:
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
 
-        r = bernstein.compare(executor=client.get_executor(), shards=10, progress=kill_one, **COMPARISON)
-        assert killed, "no worker was killed: the run ended in one share"
-        same_comparison(c, r)
+    r = bernstein.compare(executor=dask_client.get_executor(), shards=10, progress=kill_one, **COMPARISON)
+    assert killed, "no worker was killed: the run ended in one share"
+    same_comparison(c, r)
 
 
 class Flaky(ThreadPoolExecutor):

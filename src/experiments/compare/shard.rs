@@ -17,7 +17,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use super::CompareOutcome;
-use crate::experiments::sweep::doc::differences;
+use crate::experiments::sweep::doc::first_difference;
 use crate::sim::paper::compare::arms::{chain_world_is_random, world_is_random};
 use crate::sim::paper::compare::{
     CompareResult, CompareSettings, Learner, LearnerResult, TrackResult,
@@ -207,12 +207,7 @@ pub fn merge(docs: &[ShardDoc]) -> Result<ShardDoc, String> {
     let mut model: Option<ModelLine> = None;
     let (mut seconds, mut compute_seconds) = (0.0, 0.0);
     for (i, d) in docs.iter().enumerate() {
-        let theirs = what(d);
-        let differ = reference
-            .iter()
-            .zip(&theirs)
-            .find_map(|((name, a), (_, b))| differences(a, b, name).into_iter().next());
-        if let Some(field) = differ {
+        if let Some(field) = first_difference(&reference, &what(d)) {
             return Err(format!(
                 "comparison {} is of another comparison than comparison 1: its `{field}` \
                  differs",

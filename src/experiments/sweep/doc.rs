@@ -256,12 +256,7 @@ pub fn merge(docs: &[SweepDoc]) -> Result<SweepDoc, String> {
     };
     let reference = what(first);
     for (i, d) in docs.iter().enumerate() {
-        let theirs = what(d);
-        let differ = reference
-            .iter()
-            .zip(&theirs)
-            .find_map(|((name, a), (_, b))| differences(a, b, name).into_iter().next());
-        if let Some(field) = differ {
+        if let Some(field) = first_difference(&reference, &what(d)) {
             return Err(format!(
                 "map {} is of another sweep than map 1: its `{field}` differs",
                 i + 1
@@ -290,6 +285,18 @@ pub fn merge(docs: &[SweepDoc]) -> Result<SweepDoc, String> {
         seconds,
         ..first.clone()
     })
+}
+
+/// The first field where the named values `theirs` differ from `reference` (in their
+/// order, each by the path of its first differing leaf).
+pub fn first_difference(
+    reference: &[(&str, serde_json::Value)],
+    theirs: &[(&str, serde_json::Value)],
+) -> Option<String> {
+    reference
+        .iter()
+        .zip(theirs)
+        .find_map(|((name, a), (_, b))| differences(a, b, name).into_iter().next())
 }
 
 /// The paths of the leaves where `a` and `b` differ (`gains.stiffness`, `axes.x.max`,
