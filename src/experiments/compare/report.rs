@@ -179,6 +179,16 @@ pub fn report(p: &CompareSettings, o: &CompareOutcome) -> Report {
         "compare: budget {} rollouts, {} seeds, B = {}, K = {}, σ0 = {} N; {:.2} s\n",
         p.budget, p.seeds, p.basis, p.search.rollouts_per_update, p.search.sigma0, o.seconds
     );
+    if let Some(s) = p.shard {
+        let random = super::shard::random(p, &o.base);
+        let all = p.units(random).len();
+        let mine = p.shard_units(random).len();
+        summary.push_str(&format!(
+            "shard {}/{}: {mine} of the {all} units (learner, seed); join the shards with \
+             `bernstein compare-merge`\n",
+            s.k, s.n
+        ));
+    }
     summary.push_str(&table(o));
     let mut notes = Vec::new();
     if r.learners
