@@ -21,6 +21,7 @@ fn settings(learners: &[Learner], budget: usize, seeds: usize) -> CompareSetting
         arm: None,
         count: Count::All,
         basis_optimum: false,
+        shard: None,
     }
 }
 

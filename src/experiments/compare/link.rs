@@ -86,6 +86,7 @@ pub fn from_link(text: &str) -> Option<CompareSettings> {
         arm: None,
         count,
         basis_optimum: optimum,
+        shard: None,
     };
     p.validate().is_ok().then_some(p)
 }

@@ -280,7 +280,7 @@ pub fn rms_of_costs(costs: &[f64]) -> f64 {
 pub const DEFAULT_FINAL_FRACTION: f64 = 0.1;
 
 /// How the exploration changes from update to update.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Schedule {
     /// σ ← λ σ.
     Decay(f64),
@@ -294,7 +294,7 @@ pub enum Schedule {
 }
 
 /// The settings both reward-based learners share.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SearchSettings {
     /// K, rollouts per update.
     pub rollouts_per_update: usize,

@@ -45,6 +45,7 @@ fn on(arm: ChainSettings, learners: &[Learner], budget: usize, seeds: usize) -> 
         arm: Some(arm),
         count: Count::All,
         basis_optimum: false,
+        shard: None,
     }
 }
 
