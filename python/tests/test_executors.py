@@ -62,7 +62,7 @@ def test_a_process_pool_gives_the_serial_results_bit_for_bit(serial):
     # Progress as the shares finish, to the end.
     assert seen and seen[-1] == 1.0 and seen == sorted(seen)
     # Every share of the comparison is a (learner, seed): ILC runs 3 seeds in a noisy world.
-    assert {l["key"]: l["seeds"] for l in pc.json["learners"]} == {"ilc": 3, "pi2": 3, "pibb": 3, "model": 1}
+    assert {l["key"]: l["seeds"] for l in pc.json["learners"]} == {"ilc": 3, "cmaes": 3, "pi2": 3, "pibb": 3, "model": 1}
 
 
 def test_a_multiprocessing_pool_and_the_join_by_hand_give_the_serial_results(serial):
