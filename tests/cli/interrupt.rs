@@ -106,8 +106,18 @@ fn an_interrupted_gain_map_writes_its_cells_so_far() {
 #[test]
 fn an_interrupted_comparison_writes_its_curves_so_far() {
     let dir = tempfile::tempdir().unwrap();
+    // Without the basis optimum, searched before the learners: ILC begins at once.
     let args = [
-        "compare", "--budget", "10000", "--seeds", "64", "--json", "c.json", "--csv", "c.csv",
+        "compare",
+        "--budget",
+        "10000",
+        "--seeds",
+        "64",
+        "--no-basis-optimum",
+        "--json",
+        "c.json",
+        "--csv",
+        "c.csv",
     ];
     let out = stopped(&args, dir.path(), 3.0);
     assert!(stderr(&out).contains("interrupted"), "{}", stderr(&out));

@@ -99,7 +99,7 @@ fn bad_experiment_input_names_the_field() {
 const SMALL_COMPARE: [&str; 9] = [
     "compare",
     "--budget",
-    "12",
+    "14",
     "--seeds",
     "2",
     "--rollouts-per-update",
@@ -118,37 +118,47 @@ fn compare_writes_every_learner_with_its_curve_and_ilc_is_run_bit_for_bit() {
         .iter()
         .map(|l| l["key"].as_str().unwrap())
         .collect();
-    assert_eq!(keys, ["ilc", "pi2", "pibb", "model"]);
+    assert_eq!(keys, ["ilc", "cmaes", "pi2", "pibb", "model"]);
     for l in learners {
         for field in [
             "label",
             "settings",
             "rollouts_to_1mm",
             "rollouts_to_0_1mm",
+            "rollouts_to_basis_optimum",
+            "seeds_rollouts_to_1mm",
             "final_rms",
-            "floor",
+            "basis_fit",
+            "basis_optimum",
             "curve",
         ] {
             assert!(l.get(field).is_some(), "{}: {field}", l["key"]);
         }
     }
     assert!(doc["plant"].is_object() && doc["seconds"].is_number());
-    // The reward learners: the mean policy, then K + 1 rollouts an update, within budget.
-    let pi2: Vec<u64> = learners[1]["curve"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["rollouts"].as_u64().unwrap())
-        .collect();
-    assert_eq!(pi2, [1, 6, 11]);
-    assert!(num(&learners[1]["floor"]) > 0.0);
-    // Not within a budget of 12: null.
-    assert!(learners[1]["rollouts_to_0_1mm"].is_null());
+    // The reward learners: the mean policy, then K + 1 rollouts an update (CMA-ES: its
+    // population λ = 4 + ⌊3 ln 20⌋ = 12, and the mean), within budget.
+    let counts = |l: &serde_json::Value| -> Vec<u64> {
+        l["curve"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["rollouts"].as_u64().unwrap())
+            .collect()
+    };
+    assert_eq!(counts(&learners[1]), [1, 14]);
+    assert_eq!(counts(&learners[2]), [1, 6, 11]);
+    // The basis optimum lies below v_d fitted in the basis.
+    let (fit, optimum) = (num(&doc["basis_fit"]), num(&doc["basis_optimum"]));
+    assert!(optimum > 0.0 && optimum < fit, "{optimum} {fit}");
+    assert_eq!(num(&learners[2]["basis_fit"]), fit);
+    // Not within a budget of 14: null.
+    assert!(learners[2]["rollouts_to_0_1mm"].is_null());
     // ILC's curve is `run`'s error per trial, to the last bit.
-    let run = json_of(&["run", "--trials", "12", "--json", "-"]);
+    let run = json_of(&["run", "--trials", "14", "--json", "-"]);
     let trials = run["trials"].as_array().unwrap();
     let curve = learners[0]["curve"].as_array().unwrap();
-    assert_eq!(curve.len(), 12);
+    assert_eq!(curve.len(), 14);
     for (p, t) in curve.iter().zip(trials) {
         assert_eq!(num(&p["rms_median"]), num(&t["rms_pos_err"]));
     }
@@ -182,8 +192,9 @@ fn compare_writes_its_csv_and_figure_and_refuses_a_budget_below_one_update() {
     );
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("learner,rollouts,rms_median_m,rms_q25_m,rms_q75_m\n"));
-    assert_eq!(text.lines().filter(|l| l.starts_with("ilc,")).count(), 12);
-    assert!(text.lines().any(|l| l.starts_with("floor,0,")));
+    assert_eq!(text.lines().filter(|l| l.starts_with("ilc,")).count(), 14);
+    assert!(text.lines().any(|l| l.starts_with("basis_fit,0,")));
+    assert!(text.lines().any(|l| l.starts_with("basis_optimum,0,")));
     if figures {
         assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
         assert!(
