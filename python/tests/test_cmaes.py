@@ -2,12 +2,17 @@
 implementation of Hansen's tutorial: on the sphere, the ellipsoid (condition 1e6) and
 Rosenbrock's function in 10 and 40 dimensions, the median number of evaluations to
 f ≤ 1e-8 over 10 seeds lies within ±25 % of pycma's with its default settings (the same
-start and step size). Slow: several minutes, nearly all of it pycma's 40-D ellipsoid and
-Rosenbrock (its seeds run in parallel, one process a core); ours take seconds.
+start and step size). pycma's counts take minutes (its 40-D Rosenbrock and ellipsoid;
+its seeds run in parallel, one process a core; ours take seconds): they are kept per
+pycma version in the machine's cache of the tests (``$BERNSTEIN_TOOLS``, else
+``~/.cache/bernstein``, as ``python/test.sh``'s environment), computed again only for a
+version of pycma not seen before.
 """
 
+import json
 import os
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -43,7 +48,35 @@ def pycma_evaluations(name, n, seed):
     while not es.stop():
         xs = es.ask()
         es.tell(xs, [f(x) for x in xs])
-    return es.result.evaluations if es.result.fbest <= TARGET else np.inf
+    return int(es.result.evaluations) if es.result.fbest <= TARGET else None
+
+
+def cache_file():
+    base = os.environ.get("BERNSTEIN_TOOLS") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.environ.get("HOME") or "/tmp", ".cache"),
+        "bernstein",
+    )
+    return Path(base) / "pycma-evaluations.json"
+
+
+def pycma_counts(name, n):
+    """pycma's evaluations to the target for every seed (from the cache when this version
+    of pycma has run them)."""
+    path = cache_file()
+    try:
+        cache = json.loads(path.read_text())
+    except (OSError, ValueError):
+        cache = {}
+    key = f"cma {cma.__version__} {name} {n}"
+    if sorted(cache.get(key, {})) != sorted(str(s) for s in SEEDS):
+        with ProcessPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+            counts = pool.map(pycma_evaluations, [name] * len(SEEDS), [n] * len(SEEDS), SEEDS)
+            cache[key] = {str(s): c for s, c in zip(SEEDS, counts)}
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(cache, indent=1, sort_keys=True))
+        tmp.replace(path)
+    return [cache[key][str(s)] for s in SEEDS]
 
 
 def ours(name, n, seed):
@@ -56,8 +89,7 @@ def ours(name, n, seed):
 @pytest.mark.parametrize("name", ["sphere", "ellipsoid", "rosenbrock"])
 def test_evaluations_to_1e_8_are_pycma_s_within_a_quarter(name, n):
     mine = np.median([ours(name, n, s) for s in SEEDS])
-    with ProcessPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        theirs = np.median(list(pool.map(pycma_evaluations, [name] * len(SEEDS), [n] * len(SEEDS), SEEDS)))
+    theirs = np.median([np.inf if c is None else c for c in pycma_counts(name, n)])
     assert np.isfinite(theirs), f"pycma did not reach {TARGET} on {name} in {n}-D"
     assert 0.75 * theirs <= mine <= 1.25 * theirs, f"{name} {n}-D: ours {mine}, pycma {theirs}"
 
