@@ -16,6 +16,13 @@ name or value raises ``ValueError`` naming it as it was given (``kappa=-1`` says
 "`kappa` (gains.stiffness) = -1: …"), as the command line does; a ``progress`` that is not
 callable is a ``TypeError``.
 
+``sweep`` and ``compare`` take ``executor=`` (any ``concurrent.futures``-style executor:
+``ProcessPoolExecutor``, Dask's ``Client.get_executor()``, submitit's, or a
+``multiprocessing.Pool``): the work is split into ``shards=`` shares (default: 4 per
+worker), each one plain call :func:`run_shard` of the command line's ``--shard K/N``,
+and the shares are joined into exactly the result of the call in one process (see
+``docs/cluster.md``).
+
 Calls release the GIL while they work, can be stopped with Ctrl-C (``KeyboardInterrupt``,
 whose ``partial`` attribute holds what finished: the trials, the gain map's cells, the
 comparison's curves, the handwriting trials) and report their progress in [0, 1] to
@@ -37,6 +44,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence
 import numpy as np
 
 from . import _core
+from ._sharded import ShardError, run_shard, run_sharded
 
 __all__ = [
     "run",
@@ -48,6 +56,7 @@ __all__ = [
     "arm",
     "sweep",
     "compare",
+    "cmaes",
     "presets",
     "experiments",
     "Run",
@@ -55,6 +64,9 @@ __all__ = [
     "Result",
     "Sweep",
     "Compare",
+    "ShardError",
+    "run_shard",
+    "merge_shards",
 ]
 
 Progress = Optional[Callable[[float], Any]]
@@ -328,9 +340,11 @@ class Sweep(Result):
 
 
 class Compare(Result):
-    """ILC beside PI², PI^BB and computed torque (``bernstein compare``): ``learners``, a
-    dict by key (``ilc``, ``pi2``, ``pibb``, ``model``) of dicts with ``rollouts`` and
-    ``rms_median``, ``rms_q25``, ``rms_q75`` [m] as arrays, and the JSON's other fields."""
+    """ILC beside CMA-ES, PI², PI^BB and computed torque (``bernstein compare``):
+    ``learners``, a dict by key (``ilc``, ``cmaes``, ``pi2``, ``pibb``, ``model``) of dicts
+    with ``rollouts`` and ``rms_median``, ``rms_q25``, ``rms_q75`` [m] as arrays, and the
+    JSON's other fields (``basis_fit``, v_d fitted in the basis, and ``basis_optimum``, the
+    weights minimising the closed-loop error, [m])."""
 
     def __init__(self, *a: Any, **kw: Any):
         super().__init__(*a, **kw)
@@ -418,19 +432,86 @@ def arm(preset: Optional[str] = None, config: Optional[str] = None, progress: Pr
     return _experiment(ArmRun, "arm", preset, config, progress, options)
 
 
-def sweep(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Sweep:
+def _shared_out(cls: type, key: str, preset: Optional[str], config: Optional[str], progress: Progress, executor: Any, shards: Optional[int], options: Dict[str, Any]) -> Any:
+    """``key`` shared out over ``executor`` (see :mod:`bernstein._sharded`)."""
+    _check_progress(progress)
+    argv = _argv(key, {"preset": preset, "config": config, **options})
+
+    def result(parts: Dict[str, Any]) -> Any:
+        parts = dict(parts)
+        parts.pop("complete", None)
+        return cls(key, **parts)
+
+    return run_sharded(key, argv, executor, shards, progress, result)
+
+
+def merge_shards(key: str, docs: Sequence[str]) -> Any:
+    """The result of ``key`` (``"sweep"``, ``"compare"``) from the JSON documents of its
+    shares (:func:`run_shard`'s, or the command line's ``--shard K/N --json``), as the call
+    in one process returns it (a :class:`Sweep`, a :class:`Compare`); shares of another
+    piece of work raise ``ValueError`` naming the field that differs."""
+    cls = {"sweep": Sweep, "compare": Compare}.get(key)
+    if cls is None:
+        raise ValueError(f"`{key}`: only sweep and compare are shared out")
+    parts = dict(_core.merge(key, list(docs)))
+    parts.pop("complete", None)
+    return cls(key, **parts)
+
+
+def sweep(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, executor: Any = None, shards: Optional[int] = None, **options: Any) -> Sweep:
     """The gain map (``bernstein sweep``): ``x="kappa=1:100:log:16"``,
     ``y="phi=0.5:50:log:16"``, ``trials``, ``metric``, ``threshold``; on an arm from a
     file with ``robot="panda"`` (or a URDF/MJCF path) and ``tip``, ``tip_offset``,
     ``lock``, ``q0`` (``preset``/``config`` then name an arm preset). Ctrl-C stops it
-    within one cell."""
+    within one cell.
+
+    ``executor``: the cells shared out over it in ``shards`` shares (every N-th cell a
+    share; default 4 per worker), joined into the map one process computes, bit for bit.
+    Ctrl-C cancels the shares not started (``partial``: the map of those finished); a
+    share that raises is named with its cells in a :class:`ShardError` (``partial``: the
+    others' map); a share lost with its worker is submitted once more."""
+    if executor is not None:
+        return _shared_out(Sweep, "sweep", preset, config, progress, executor, shards, options)
     return _experiment(Sweep, "sweep", preset, config, progress, options)
 
 
-def compare(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, **options: Any) -> Compare:
-    """Without reward (``bernstein compare``): ``learners="ilc,pi2,pibb,model"``,
+def compare(preset: Optional[str] = None, config: Optional[str] = None, progress: Progress = None, executor: Any = None, shards: Optional[int] = None, **options: Any) -> Compare:
+    """Without reward (``bernstein compare``): ``learners="ilc,cmaes,pi2,pibb,model"``,
     ``budget``, ``seeds``, ``basis``, ``rollouts_per_update``, ``sigma0``, ``schedule``,
-    ``decay``, and the world's options (``plant_error="mass=+20%"``, …); on an arm from a
-    robot description with ``robot`` (``tip``, ``lock``, ``q0``; ``preset`` then names an
-    arm preset, ``arm-panda``; no ``model`` there)."""
+    ``decay`` (default: fitted to the budget, ``final_sigma``), ``reuse``,
+    ``count="perturbed"``, ``no_basis_optimum=True``, and the world's options
+    (``plant_error="mass=+20%"``, …); on an arm from a robot description with ``robot``
+    (``tip``, ``lock``, ``q0``; ``preset`` then names an arm preset, ``arm-panda``; no
+    ``model`` there).
+
+    ``executor``: the (learner, seed) units shared out over it in ``shards`` shares, joined
+    into the comparison one process computes, bit for bit (as :func:`sweep`)."""
+    if executor is not None:
+        return _shared_out(Compare, "compare", preset, config, progress, executor, shards, options)
     return _experiment(Compare, "compare", preset, config, progress, options)
+
+
+def cmaes(
+    f: Any,
+    x0: Sequence[float],
+    sigma0: float,
+    seed: int = 1,
+    ftarget: Optional[float] = None,
+    max_evals: Optional[int] = None,
+) -> Dict[str, Any]:
+    """Minimises ``f`` by CMA-ES, the comparison's (Hansen's tutorial, arXiv:1604.00772:
+    full covariance, cumulative step-size adaptation, default population λ = 4 + ⌊3 ln n⌋
+    and weights), from ``x0`` with step size ``sigma0``, seeded by ``seed``.
+
+    ``f``: a callable taking a numpy array and returning a float, or the name of a
+    built-in test function (``"sphere"``, ``"ellipsoid"``, ``"rosenbrock"``, evaluated in
+    Rust). It stops at a value at or below ``ftarget`` or after ``max_evals`` evaluations
+    (default 1000 (n + 5)² / √λ, as pycma's). Returns a dict: ``x`` (the best point) and
+    ``f`` (its value), ``evaluations`` (up to the one that reached ``ftarget``),
+    ``generations``, ``reached``, the last ``mean`` and ``sigma``.
+
+    >>> r = bernstein.cmaes("sphere", [1.0] * 5, 0.5, ftarget=1e-10)
+    >>> r["reached"]
+    True
+    """
+    return dict(_core.cmaes(f, [float(v) for v in x0], float(sigma0), int(seed), ftarget, max_evals))

@@ -1,14 +1,19 @@
 //! Learning without a reward beside learning from one, on the same arm and the same task:
-//! the paper's ILC (eq. (41)), PI² and PI^BB (see [`super::reward`]) and the model-based
-//! contrast (eqs. (9)–(10)), each counted in rollouts executed on the arm.
+//! the paper's ILC (eq. (41)), CMA-ES (`tools::cmaes`), PI² and PI^BB (see
+//! [`super::reward`]) and the model-based contrast (eqs. (9)–(10)), each counted in
+//! rollouts executed on the arm.
 //!
 //! * ILC: trial k is rollout k; its error is the true RMS endpoint error of that trial
 //!   (exactly what `run` reports).
-//! * PI², PI^BB: rollout 1 is the mean policy θ = 0 (the feedforward of ILC's first
-//!   trial); then each update executes K perturbed rollouts and one rollout of the new mean
-//!   policy, whose true RMS endpoint error is the curve's next point. Every rollout counts.
-//! * The floor of the basis: the true arm's ideal signal v_d fitted by least squares and
-//!   rolled out, the best a learner of the basis can reach.
+//! * CMA-ES, PI², PI^BB: rollout 1 is the mean policy θ = 0 (the feedforward of ILC's
+//!   first trial); then each update executes K perturbed rollouts (CMA-ES: its population
+//!   λ) and one rollout of the new mean policy, whose true RMS endpoint error is the
+//!   curve's next point. Every rollout counts ([`Count::All`]); [`Count::Perturbed`]
+//!   leaves the mean's rollouts out (what PI² papers count).
+//! * The basis fit: the true arm's ideal signal v_d fitted by least squares in force and
+//!   rolled out, an error the basis can reach; the basis optimum ([`optimum`]): the
+//!   weights that minimise the closed-loop error itself, what no learner of the basis
+//!   beats near it.
 //! * Model-based: computed torque with the nominal model on the true arm, no trials.
 //!
 //! The arm is the paper's planar one ([`CompareRun::new`]) or one from a robot description
@@ -21,10 +26,15 @@
 //! (ILC in a world without noise or random force, the model) runs once. The curve is the
 //! median over the seeds with the quartiles; "rollouts to 1 mm" is the first point of the
 //! median curve at or below 1 mm.
+//!
+//! Every (learner, seed) is a unit of its own, its result a function of the settings and
+//! its seed only: a share of them (`CompareSettings::shard`) can run on another machine,
+//! and [`CompareResult::assemble`] joins the tracks of all shares into the result one run
+//! gives.
 
 use std::sync::Arc;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::contrast::{self, ContrastSettings};
 use super::ideal::IdealSolution;
@@ -36,11 +46,14 @@ use crate::sim::paper::ilc::MAX_TRIALS;
 use crate::sim::task::chain::{ChainSettings, ChainSetup};
 use crate::sim::task::settings::Settings;
 use crate::sim::task::setup::Setup;
+use crate::sim::tools::cmaes::Cmaes;
 use crate::sim::tools::parallel;
 use crate::sim::tools::paths::every_nth;
+use crate::sim::tools::shard::Shard;
 use arms::{ChainSubject, ForceNote, IlcTrials, PlanarSubject, Subject};
 
 pub mod arms;
+pub mod optimum;
 
 pub use arms::world_is_random;
 
@@ -62,22 +75,30 @@ const PATH_POINTS: usize = 300;
 const CHECKPOINTS: usize = 48;
 
 /// A learner of the comparison.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Learner {
     Ilc,
+    Cmaes,
     Pi2,
     Pibb,
     Model,
 }
 
 impl Learner {
-    pub const ALL: [Learner; 4] = [Learner::Ilc, Learner::Pi2, Learner::Pibb, Learner::Model];
+    pub const ALL: [Learner; 5] = [
+        Learner::Ilc,
+        Learner::Cmaes,
+        Learner::Pi2,
+        Learner::Pibb,
+        Learner::Model,
+    ];
 
     /// The key of the command line and the JSON.
     pub fn key(self) -> &'static str {
         match self {
             Learner::Ilc => "ilc",
+            Learner::Cmaes => "cmaes",
             Learner::Pi2 => "pi2",
             Learner::Pibb => "pibb",
             Learner::Model => "model",
@@ -87,10 +108,16 @@ impl Learner {
     pub fn label(self) -> &'static str {
         match self {
             Learner::Ilc => "ILC, no reward (eq. 41)",
+            Learner::Cmaes => "CMA-ES, reward per rollout",
             Learner::Pi2 => "PI², reward per time step",
             Learner::Pibb => "PI^BB, reward per rollout",
             Learner::Model => "model-based (eqs. 9–10)",
         }
+    }
+
+    /// The learner searches the basis weights from a reward (CMA-ES, PI², PI^BB).
+    pub fn searches(self) -> bool {
+        matches!(self, Learner::Cmaes | Learner::Pi2 | Learner::Pibb)
     }
 
     /// The learner of a key.
@@ -108,8 +135,29 @@ impl Learner {
     }
 }
 
+/// What the reward learners' curves count as rollouts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Count {
+    /// Every rollout executed on the arm, the mean policy's evaluations included.
+    #[default]
+    All,
+    /// The perturbed rollouts only (K an update, CMA-ES's λ): what PI² papers count.
+    Perturbed,
+}
+
+impl Count {
+    /// Rollouts an evaluation of the mean adds to the count.
+    pub fn per_evaluation(self) -> usize {
+        match self {
+            Count::All => 1,
+            Count::Perturbed => 0,
+        }
+    }
+}
+
 /// The settings of the comparison.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CompareSettings {
     pub learners: Vec<Learner>,
     /// Rollouts each learner may execute, per seed.
@@ -123,6 +171,15 @@ pub struct CompareSettings {
     /// The arm from a robot description to run on (`None`: the paper's planar arm of the
     /// learning settings).
     pub arm: Option<ChainSettings>,
+    /// What the reward learners' curves count.
+    #[serde(default)]
+    pub count: Count,
+    /// Search the basis optimum (Gauss–Newton on rollouts, [`optimum`]) beside the fit.
+    pub basis_optimum: bool,
+    /// The share of the units (learner, seed) this run computes (`None`: all, and no
+    /// share asked for).
+    #[serde(default)]
+    pub shard: Option<Shard>,
 }
 
 impl Default for CompareSettings {
@@ -134,15 +191,81 @@ impl Default for CompareSettings {
             basis: DEFAULT_BASIS,
             search: SearchSettings::default(),
             arm: None,
+            count: Count::All,
+            basis_optimum: true,
+            shard: None,
         }
     }
 }
 
+/// CMA-ES's population for `weights` weights (Hansen's default, 4 + ⌊3 ln n⌋).
+pub fn cmaes_population(weights: usize) -> usize {
+    4 + (3.0 * (weights.max(1) as f64).ln()) as usize
+}
+
 impl CompareSettings {
+    /// The rollouts one update counts: K (CMA-ES: its population for `dims` axes of B
+    /// weights) and the new mean's evaluation when it counts.
+    pub fn per_update(&self, learner: Learner, dims: usize) -> usize {
+        let k = match learner {
+            Learner::Cmaes => cmaes_population(dims * self.basis),
+            _ => self.search.rollouts_per_update,
+        };
+        k + self.count.per_evaluation()
+    }
+
+    /// The updates within the budget: after the first mean's evaluation (when it
+    /// counts), whole updates.
+    pub fn updates(&self, learner: Learner, dims: usize) -> usize {
+        let first = self.count.per_evaluation();
+        self.budget.saturating_sub(first) / self.per_update(learner, dims).max(1)
+    }
+
+    /// The seeds `learner` runs: one for the model, and for ILC in a world with nothing
+    /// random in it (`random` false).
+    pub fn seeds_of(&self, learner: Learner, random: bool) -> usize {
+        match learner {
+            Learner::Model => 1,
+            Learner::Ilc if !random => 1,
+            _ => self.seeds,
+        }
+    }
+
+    /// The units of work, (learner, seed), in the order of the learners, then seeds: unit
+    /// i belongs to shard K/N when i mod N = K − 1.
+    pub fn units(&self, random: bool) -> Vec<(Learner, usize)> {
+        self.learners
+            .iter()
+            .flat_map(|&l| (0..self.seeds_of(l, random)).map(move |s| (l, s)))
+            .collect()
+    }
+
+    /// The units of this run's shard.
+    pub fn shard_units(&self, random: bool) -> Vec<(Learner, usize)> {
+        let all = self.units(random);
+        all.into_iter()
+            .enumerate()
+            .filter(|(i, _)| self.shard.is_none_or(|s| s.contains(*i)))
+            .map(|(_, u)| u)
+            .collect()
+    }
+
     /// The smallest budget of the reward learners: one update, the mean policy, K
-    /// rollouts and the new mean (K + 2 rollouts).
+    /// rollouts and the new mean (K + 2 rollouts; CMA-ES's λ + 2 on the planar arm's 2B
+    /// weights); with [`Count::Perturbed`] K.
     pub fn least_budget(&self) -> usize {
-        self.search.rollouts_per_update + 2
+        self.settings_least(2)
+    }
+
+    /// [`Self::least_budget`] for `dims` task axes.
+    pub fn settings_least(&self, dims: usize) -> usize {
+        let first = self.count.per_evaluation();
+        self.learners
+            .iter()
+            .filter(|l| l.searches())
+            .map(|&l| first + self.per_update(l, dims))
+            .max()
+            .unwrap_or(1)
     }
 
     /// One line naming the first setting out of range.
@@ -151,7 +274,7 @@ impl CompareSettings {
             return Err(SimError::invalid(
                 "learners (--learners)",
                 0.0,
-                "name at least one of ilc, pi2, pibb, model",
+                "name at least one of ilc, cmaes, pi2, pibb, model",
             ));
         }
         if !(1..=MAX_SEEDS).contains(&self.seeds) {
@@ -168,14 +291,26 @@ impl CompareSettings {
                 format!("{} rollouts", between(1, MAX_TRIALS)),
             ));
         }
-        if self.learners.iter().any(|l| l.reward().is_some()) {
+        if let Some(s) = self.shard
+            && (s.n == 0 || !(1..=s.n).contains(&s.k))
+        {
+            return Err(SimError::invalid(
+                "shard (--shard)",
+                s.k as f64,
+                format!("K of K/N with N = {} needs 1 ≤ K ≤ N", s.n),
+            ));
+        }
+        if self.learners.iter().any(|l| l.searches()) {
             self.search.validate()?;
             if self.budget < self.least_budget() {
                 return Err(SimError::invalid(
                     "budget (--budget)",
                     self.budget as f64,
-                    "smaller than one update of the reward learners (the mean policy, K \
-                     rollouts and the new mean: K + 2 rollouts)",
+                    format!(
+                        "smaller than one update of the reward learners (the mean policy, K \
+                         rollouts and the new mean: K + 2 rollouts; CMA-ES λ + 2): at least {}",
+                        self.least_budget()
+                    ),
                 ));
             }
             if !(MIN_BASIS..=MAX_BASIS).contains(&self.basis) {
@@ -191,7 +326,7 @@ impl CompareSettings {
 }
 
 /// A point of one seed's curve.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Point {
     /// Rollouts executed so far, this one included.
     pub rollouts: usize,
@@ -209,7 +344,7 @@ pub struct CurvePoint {
 }
 
 /// The endpoint path of a learner's first seed after `rollouts` rollouts [m].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PathAt {
     pub rollouts: usize,
     pub x: Vec<[f64; 2]>,
@@ -228,10 +363,15 @@ pub struct LearnerResult {
     /// Rollouts to 1 mm and to 0.1 mm on the median curve (`None`: not within budget; 0
     /// for the model, which needs none, when it is that good).
     pub rollouts_to: [Option<usize>; 2],
+    /// Rollouts to the basis optimum + 10 % on the median curve (reward learners, when
+    /// the optimum was searched).
+    pub rollouts_to_optimum: Option<usize>,
     /// The median error at the end [m].
     pub final_rms: f64,
-    /// The floor of the basis [m] (reward learners).
-    pub floor: Option<f64>,
+    /// The basis fit [m] (reward learners): v_d fitted in the basis, rolled out.
+    pub basis_fit: Option<f64>,
+    /// The basis optimum [m] (reward learners, when searched).
+    pub basis_optimum: Option<f64>,
     /// The first seed's paths at log-spaced rollout counts, the last one included.
     #[serde(skip)]
     pub paths: Vec<PathAt>,
@@ -240,6 +380,26 @@ pub struct LearnerResult {
 }
 
 impl LearnerResult {
+    /// The model's line: its RMS error [m] and its path [m], no rollouts.
+    pub fn model(rms: f64, path: Vec<[f64; 2]>) -> LearnerResult {
+        LearnerResult {
+            learner: Learner::Model,
+            seeds: 1,
+            runs: Vec::new(),
+            curve: Vec::new(),
+            rollouts_to: THRESHOLDS.map(|th| (rms <= th).then_some(0)),
+            rollouts_to_optimum: None,
+            final_rms: rms,
+            basis_fit: None,
+            basis_optimum: None,
+            paths: vec![PathAt {
+                rollouts: 0,
+                x: path,
+            }],
+            failed: None,
+        }
+    }
+
     /// The kept path after at most `rollouts` rollouts (the first one before any).
     pub fn path_at(&self, rollouts: usize) -> Option<&PathAt> {
         self.paths
@@ -250,20 +410,104 @@ impl LearnerResult {
     }
 }
 
+/// What one unit (a learner's seed) did: its curve, its paths (the first seed's), why it
+/// stopped early if it did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackResult {
+    pub learner: Learner,
+    /// From 0.
+    pub seed: usize,
+    pub curve: Vec<Point>,
+    pub paths: Vec<PathAt>,
+    pub failed: Option<String>,
+}
+
+/// What the basis can reach: v_d fitted in it and the basis optimum, each its RMS error
+/// and path [m], and why the optimum's search stopped if the simulation stopped it. A
+/// function of the settings alone: every share of a comparison computes the same.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct BasisLines {
+    pub fit: Option<(f64, Vec<[f64; 2]>)>,
+    pub optimum: Option<(f64, Vec<[f64; 2]>)>,
+    pub optimum_failed: Option<String>,
+}
+
 /// The comparison's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompareResult {
     pub settings: CompareSettings,
     pub learners: Vec<LearnerResult>,
-    /// The floor of the basis, its path [m] (`None` without an ideal signal).
-    pub floor: Option<(f64, Vec<[f64; 2]>)>,
+    /// The basis fit (v_d fitted in the basis), its RMS error and path [m] (`None`
+    /// without an ideal signal).
+    pub basis_fit: Option<(f64, Vec<[f64; 2]>)>,
+    /// The basis optimum, its RMS error and path [m] (`None`: not searched, or not yet
+    /// found).
+    pub basis_optimum: Option<(f64, Vec<[f64; 2]>)>,
+    /// Why the search for the basis optimum stopped, if the simulation stopped it.
+    pub basis_optimum_failed: Option<String>,
     /// The target curve [m].
     pub target: Vec<[f64; 2]>,
+    /// Every unit's own result (those begun), in the order of the units.
+    pub tracks: Vec<TrackResult>,
 }
 
 impl CompareResult {
     pub fn learner(&self, l: Learner) -> Option<&LearnerResult> {
         self.learners.iter().find(|r| r.learner == l)
+    }
+
+    /// The result of the units' `tracks` (any of them, in any order, each as far as it
+    /// went), with the model's line, the basis's lines and the target: what one run of
+    /// all the units gives when they are all there.
+    pub fn assemble(
+        settings: &CompareSettings,
+        model: Option<LearnerResult>,
+        basis: BasisLines,
+        target: Vec<[f64; 2]>,
+        mut tracks: Vec<TrackResult>,
+    ) -> CompareResult {
+        let order = |l: Learner| settings.learners.iter().position(|k| *k == l);
+        tracks.sort_by_key(|t| (order(t.learner), t.seed));
+        let mut learners = Vec::new();
+        for &l in &settings.learners {
+            if l == Learner::Model {
+                learners.extend(model.clone());
+                continue;
+            }
+            let mine: Vec<&TrackResult> = tracks
+                .iter()
+                .filter(|t| t.learner == l && !t.curve.is_empty())
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let runs: Vec<Vec<Point>> = mine.iter().map(|t| t.curve.clone()).collect();
+            let curve = aggregate(&runs);
+            let first = mine.iter().find(|t| t.seed == 0);
+            let optimum = basis.optimum.as_ref().map(|f| f.0).filter(|_| l.searches());
+            learners.push(LearnerResult {
+                learner: l,
+                seeds: runs.len(),
+                rollouts_to: THRESHOLDS.map(|th| rollouts_to(&curve, th)),
+                rollouts_to_optimum: optimum.and_then(|o| rollouts_to(&curve, OPTIMUM_MARGIN * o)),
+                final_rms: curve.last().map_or(f64::NAN, |p| p.rms_median),
+                basis_fit: basis.fit.as_ref().map(|f| f.0).filter(|_| l.searches()),
+                basis_optimum: optimum,
+                paths: first.map(|t| t.paths.clone()).unwrap_or_default(),
+                failed: mine.iter().find_map(|t| t.failed.clone()),
+                curve,
+                runs,
+            });
+        }
+        CompareResult {
+            settings: settings.clone(),
+            learners,
+            basis_fit: basis.fit,
+            basis_optimum: basis.optimum,
+            basis_optimum_failed: basis.optimum_failed,
+            target,
+            tracks,
+        }
     }
 }
 
@@ -294,6 +538,9 @@ pub fn aggregate(runs: &[Vec<Point>]) -> Vec<CurvePoint> {
         })
         .collect()
 }
+
+/// The margin over the basis optimum of "rollouts to the basis optimum".
+pub const OPTIMUM_MARGIN: f64 = 1.1;
 
 /// The first point of `curve` whose median is at most `threshold`.
 pub fn rollouts_to(curve: &[CurvePoint], threshold: f64) -> Option<usize> {
@@ -326,12 +573,35 @@ fn thin(x: &[[f64; 2]]) -> Vec<[f64; 2]> {
 /// The trials of ILC per slice.
 const ILC_TRIALS_PER_SLICE: usize = 20;
 
+/// A reward learner's rollouts: executed (the world's draws are numbered by them), and
+/// the evaluations of the mean among them.
+struct Counter {
+    executed: Rollouts,
+    evaluations: usize,
+    count: Count,
+}
+
+impl Counter {
+    /// The rollouts the curve counts.
+    fn counted(&self) -> usize {
+        match self.count {
+            Count::All => self.executed.0,
+            Count::Perturbed => self.executed.0 - self.evaluations,
+        }
+    }
+}
+
 enum Engine {
     Ilc(Box<dyn IlcTrials>),
     Search {
         search: PolicySearch,
         arena: Box<dyn Arena + Send>,
-        count: Rollouts,
+        count: Counter,
+    },
+    Cmaes {
+        es: Box<Cmaes>,
+        arena: Box<dyn Arena + Send>,
+        count: Counter,
     },
 }
 
@@ -409,21 +679,59 @@ impl Track {
                 count,
             } => {
                 // The mean policy first (rollout 1), then an update and the new mean a slice.
-                let k = search.settings.rollouts_per_update;
-                if count.0 > 0 {
-                    if count.0 + k + 1 > budget {
+                let per = search.settings.rollouts_per_update + count.count.per_evaluation();
+                if count.executed.0 > 0 {
+                    if count.counted() + per > budget {
                         self.done = true;
                         return Ok(());
                     }
-                    search.update_in(arena.as_ref(), count)?;
+                    search.update_in(arena.as_ref(), &mut count.executed)?;
                 }
-                let r = search.evaluate_in(arena.as_ref(), count)?;
-                let n = count.0;
-                log.record(n, r.rms, &r.x, budget, n + k + 1 > budget);
+                let r = search.evaluate_in(arena.as_ref(), &mut count.executed)?;
+                count.evaluations += 1;
+                let n = count.counted();
+                log.record(n, r.rms, &r.x, budget, n + per > budget);
+                Ok(())
+            }
+            Engine::Cmaes { es, arena, count } => {
+                let per = es.population() + count.count.per_evaluation();
+                if count.executed.0 > 0 {
+                    if count.counted() + per > budget {
+                        self.done = true;
+                        return Ok(());
+                    }
+                    cmaes_generation(es, arena.as_ref(), &mut count.executed)?;
+                }
+                let r = arena.rollout(es.mean(), 1 + count.executed.0)?;
+                count.executed.0 += 1;
+                count.evaluations += 1;
+                let n = count.counted();
+                log.record(n, r.rms, &r.x, budget, n + per > budget);
                 Ok(())
             }
         }
     }
+}
+
+/// One generation of CMA-ES: its λ candidates rolled out (in parallel natively, counted
+/// in `count`), each ranked by its rollout's total cost Σ_i |x̃(t_i) − x_d(t_i)|² (the
+/// reward PI^BB sees), and the update.
+fn cmaes_generation(
+    es: &mut Cmaes,
+    arena: &dyn Arena,
+    count: &mut Rollouts,
+) -> Result<(), SimError> {
+    let xs = es.ask();
+    let first = 1 + count.0;
+    let jobs: Vec<(usize, &Vec<f64>)> =
+        xs.iter().enumerate().map(|(k, x)| (first + k, x)).collect();
+    let runs = parallel::map(&jobs, |(index, w)| arena.rollout(w, *index));
+    count.0 += runs.len();
+    let costs = runs
+        .into_iter()
+        .map(|r| r.map(|r| r.costs.iter().sum::<f64>()))
+        .collect::<Result<Vec<_>, _>>()?;
+    es.tell(&costs)
 }
 
 /// `e` of `who` (a learner and its seed) under the force `d`: with the disturbance that
@@ -451,6 +759,7 @@ fn within(who: String, e: SimError, d: &ForceNote) -> SimError {
 
 /// Why `track` (one of `seeds` of its learner) stopped.
 fn failure(track: &Track, seeds: usize, e: SimError) -> String {
+    // `seeds`: the learner's in the whole comparison, whatever the shard.
     let who = format!("seed {} of {seeds}", track.log.seed + 1);
     within(who, e, &track.force).to_string()
 }
@@ -463,10 +772,17 @@ pub struct CompareRun {
     /// The first seed's setup on an arm from a file.
     chain: Option<Arc<ChainSetup>>,
     tracks: Vec<(Learner, Track)>,
+    /// The world draws something at random in each trial (the units depend on it).
+    random: bool,
     /// The tracks not yet finished, in order.
     current: usize,
     model: Option<LearnerResult>,
-    floor: Option<(f64, Vec<[f64; 2]>)>,
+    basis_fit: Option<(f64, Vec<[f64; 2]>)>,
+    /// The search for the basis optimum (stepped before the tracks), and what it found.
+    optimum: Option<optimum::Optimum>,
+    basis_optimum: Option<(f64, Vec<[f64; 2]>)>,
+    /// Why the search for the basis optimum stopped, if the simulation stopped it.
+    optimum_failed: Option<String>,
     target: Vec<[f64; 2]>,
     /// Rollouts of all tracks, for the progress.
     total: usize,
@@ -477,59 +793,87 @@ fn rewarded(settings: &CompareSettings) -> String {
     let keys: Vec<&str> = settings
         .learners
         .iter()
-        .filter(|l| l.reward().is_some())
+        .filter(|l| l.searches())
         .map(|l| l.key())
         .collect();
     keys.join(", ")
 }
 
-/// What every arm's comparison has once prepared: the tracks and the floor.
+/// What every arm's comparison has once prepared: the tracks, the basis fit and the
+/// search for the basis optimum.
 struct Prepared {
     tracks: Vec<(Learner, Track)>,
-    floor: Option<(f64, Vec<[f64; 2]>)>,
+    basis_fit: Option<(f64, Vec<[f64; 2]>)>,
+    optimum: Option<optimum::Optimum>,
+    random: bool,
 }
 
-/// The floor and one track per learner (but the model) and seed on `arm`.
+/// The basis fit, the search for the basis optimum (when asked) and one track per unit
+/// of the shard (the model's aside) on `arm`.
 fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared, SimError> {
-    let wants_basis = settings.learners.iter().any(|l| l.reward().is_some());
+    let wants_basis = settings.learners.iter().any(|l| l.searches());
     let basis = if wants_basis {
         Some(Arc::new(arm.basis(settings.basis)?))
     } else {
         None
     };
-    let floor = match basis.as_ref().and_then(|b| arm.floor(b)) {
+    let mut optimum = None;
+    let basis_fit = match basis.as_ref().and_then(|b| arm.basis_fit(b)) {
         Some(f) => {
-            let f = f.map_err(|e| {
-                let who = format!("{} (the floor of the basis), seed 1", rewarded(settings));
-                within(who, e, &arm.force(0))
-            })?;
+            let who = || format!("{} (the basis fit), seed 1", rewarded(settings));
+            let (w, f) = f.map_err(|e| within(who(), e, &arm.force(0)))?;
+            if settings.basis_optimum
+                && let Some(b) = &basis
+            {
+                let arena = arm.arena(0, b.clone())?;
+                optimum = Some(
+                    optimum::Optimum::new(arena, w).map_err(|e| within(who(), e, &arm.force(0)))?,
+                );
+            }
             Some((f.rms, thin(&f.x)))
         }
         None => None,
     };
+    let dims = arm.dims();
     let random = arm.random();
     let mut tracks = Vec::new();
     let checkpoints = checkpoints(settings.budget);
-    for &learner in &settings.learners {
+    for (learner, seed) in settings.shard_units(random) {
         if learner == Learner::Model {
             continue;
         }
-        let seeds = if learner == Learner::Ilc && !random {
-            1
-        } else {
-            settings.seeds
-        };
-        for seed in 0..seeds {
-            let engine = match (learner.reward(), &basis) {
-                (Some(reward), Some(basis)) => {
+        {
+            let counter = || Counter {
+                executed: Rollouts::default(),
+                evaluations: 0,
+                count: settings.count,
+            };
+            // Each track's seed from the settings and its seed index only.
+            let seed_of = settings.search.seed.wrapping_add(seed as u64);
+            let engine = match (learner, learner.reward(), &basis) {
+                (Learner::Cmaes, _, Some(basis)) => {
+                    let n = dims * basis.count();
+                    let es = Cmaes::with_population(
+                        &vec![0.0; n],
+                        settings.search.sigma0,
+                        seed_of,
+                        cmaes_population(n),
+                    )?;
+                    Engine::Cmaes {
+                        es: Box::new(es),
+                        arena: arm.arena(seed, basis.clone())?,
+                        count: counter(),
+                    }
+                }
+                (_, Some(reward), Some(basis)) => {
                     let search = SearchSettings {
-                        seed: settings.search.seed.wrapping_add(seed as u64),
-                        ..settings.search
+                        seed: seed_of,
+                        ..settings.search.fitted(settings.updates(learner, dims))
                     };
                     Engine::Search {
-                        search: PolicySearch::with_dims(reward, basis, arm.dims(), search)?,
+                        search: PolicySearch::with_dims(reward, basis, dims, search)?,
                         arena: arm.arena(seed, basis.clone())?,
-                        count: Rollouts::default(),
+                        count: counter(),
                     }
                 }
                 _ => Engine::Ilc(arm.ilc(seed)?),
@@ -552,7 +896,12 @@ fn prepare(arm: &mut dyn Subject, settings: &CompareSettings) -> Result<Prepared
             ));
         }
     }
-    Ok(Prepared { tracks, floor })
+    Ok(Prepared {
+        tracks,
+        basis_fit,
+        optimum,
+        random,
+    })
 }
 
 impl CompareRun {
@@ -566,7 +915,7 @@ impl CompareRun {
     }
 
     /// Validates the settings and prepares every track on the planar arm (the ideal
-    /// signal, the floor and the model-based run are computed here).
+    /// signal, the basis fit and the model-based run are computed here).
     pub fn new(base: &Settings, settings: &CompareSettings) -> Result<Self, SimError> {
         settings.validate()?;
         let mut arm = PlanarSubject::new(base)?;
@@ -574,7 +923,10 @@ impl CompareRun {
         let ideal: Option<Arc<IdealSolution<4>>> =
             arm.session0.as_ref().and_then(|s| s.ideal().ok().cloned());
         let target = (0..=exp.steps).map(|i| exp.target_at(i).x.into()).collect();
-        let model = if settings.learners.contains(&Learner::Model) {
+        let model = if settings
+            .shard_units(arm.random())
+            .contains(&(Learner::Model, 0))
+        {
             Some(
                 model_result(&exp, ideal.as_deref())
                     .map_err(|e| within("model, seed 1".into(), e, &arm.force(0)))?,
@@ -587,7 +939,7 @@ impl CompareRun {
     }
 
     /// Validates the settings and prepares every track on an arm from a robot
-    /// description (the ideal signal and the floor are computed here). Computed torque
+    /// description (the ideal signal and the basis fit are computed here). Computed torque
     /// (`model`) is refused: it is the planar arm's contrast.
     pub fn on_chain(setup: Arc<ChainSetup>, settings: &CompareSettings) -> Result<Self, SimError> {
         settings.validate()?;
@@ -618,9 +970,13 @@ impl CompareRun {
             chain,
             total: p.tracks.len() * settings.budget,
             tracks: p.tracks,
+            random: p.random,
             current: 0,
             model,
-            floor: p.floor,
+            basis_fit: p.basis_fit,
+            optimum: p.optimum,
+            basis_optimum: None,
+            optimum_failed: None,
             target,
         }
     }
@@ -637,18 +993,59 @@ impl CompareRun {
     }
 
     pub fn is_done(&self) -> bool {
-        self.current >= self.tracks.len()
+        self.optimum.is_none() && self.current >= self.tracks.len()
     }
 
-    /// One slice: ILC's next trials or one update of a reward learner; natively every
-    /// seed of the current learner at once, on all cores. A learner the simulation stops
-    /// is kept with its failure; the others go on.
+    /// Why the search for the basis optimum stopped early, if it did.
+    pub fn optimum_failed(&self) -> Option<&str> {
+        self.optimum_failed.as_deref()
+    }
+
+    /// A slice of the search for the basis optimum; once found, its error and path.
+    fn step_optimum(&mut self) {
+        let Some(o) = &mut self.optimum else {
+            return;
+        };
+        let stepped = o.step().and_then(|()| {
+            if o.is_done() {
+                o.rollout().map(Some)
+            } else {
+                Ok(None)
+            }
+        });
+        match stepped {
+            Ok(None) => {}
+            Ok(Some(r)) => {
+                self.basis_optimum = Some((r.rms, thin(&r.x)));
+                self.optimum = None;
+            }
+            Err(e) => {
+                let who = format!("{} (the basis optimum), seed 1", rewarded(&self.settings));
+                let e = SimError::Within {
+                    who,
+                    error: Box::new(e),
+                    note: String::new(),
+                };
+                self.optimum_failed = Some(e.to_string());
+                self.optimum = None;
+            }
+        }
+    }
+
+    /// One slice: a slice of the search for the basis optimum (first), ILC's next trials
+    /// or one update of a reward learner; natively every seed of the current learner at
+    /// once, on all cores. A learner the simulation stops is kept with its failure; the
+    /// others go on.
     pub fn step(&mut self) {
+        if self.optimum.is_some() {
+            self.step_optimum();
+            return;
+        }
         let budget = self.settings.budget;
         let Some(learner) = self.tracks.get(self.current).map(|(l, _)| *l) else {
             return;
         };
-        let seeds = self.tracks.iter().filter(|(l, _)| *l == learner).count();
+        let seeds = self.settings.seeds_of(learner, self.random);
         let advance = |track: &mut Track| {
             if let Err(e) = track.advance(budget) {
                 track.failed = Some(failure(track, seeds, e));
@@ -673,7 +1070,8 @@ impl CompareRun {
         }
     }
 
-    /// How far the run is, in [0, 1].
+    /// How far the run is, in [0, 1] (the tracks' rollouts; the basis optimum's search
+    /// comes first and is not counted in them).
     pub fn progress(&self) -> f64 {
         let done: usize = self
             .tracks
@@ -691,63 +1089,39 @@ impl CompareRun {
 
     /// The result as far as the run has come (the tracks begun, as far as they went).
     pub fn result(&self) -> CompareResult {
-        let mut learners = Vec::new();
-        for &l in &self.settings.learners {
-            if l == Learner::Model {
-                learners.extend(self.model.clone());
-                continue;
-            }
-            let tracks: Vec<&Track> = self
-                .tracks
-                .iter()
-                .filter(|(k, t)| *k == l && !t.log.curve.is_empty())
-                .map(|(_, t)| t)
-                .collect();
-            if tracks.is_empty() {
-                continue;
-            }
-            let runs: Vec<Vec<Point>> = tracks.iter().map(|t| t.log.curve.clone()).collect();
-            let curve = aggregate(&runs);
-            let first = tracks.iter().find(|t| t.log.seed == 0);
-            learners.push(LearnerResult {
-                learner: l,
-                seeds: runs.len(),
-                rollouts_to: THRESHOLDS.map(|th| rollouts_to(&curve, th)),
-                final_rms: curve.last().map_or(f64::NAN, |p| p.rms_median),
-                floor: l.reward().and(self.floor.as_ref().map(|f| f.0)),
-                paths: first.map(|t| t.log.paths.clone()).unwrap_or_default(),
-                failed: tracks.iter().find_map(|t| t.failed.clone()),
-                curve,
-                runs,
-            });
-        }
-        CompareResult {
-            settings: self.settings.clone(),
-            learners,
-            floor: self.floor.clone(),
-            target: self.target.clone(),
-        }
+        let tracks = self
+            .tracks
+            .iter()
+            .filter(|(_, t)| !t.log.curve.is_empty())
+            .map(|(l, t)| TrackResult {
+                learner: *l,
+                seed: t.log.seed,
+                curve: t.log.curve.clone(),
+                paths: t.log.paths.clone(),
+                failed: t.failed.clone(),
+            })
+            .collect();
+        CompareResult::assemble(
+            &self.settings,
+            self.model.clone(),
+            BasisLines {
+                fit: self.basis_fit.clone(),
+                optimum: self.basis_optimum.clone(),
+                optimum_failed: self.optimum_failed.clone(),
+            },
+            self.target.clone(),
+            tracks,
+        )
     }
 }
 
 /// The model-based line: computed torque with the nominal model on the true arm.
 fn model_result(exp: &Setup4, ideal: Option<&IdealSolution<4>>) -> Result<LearnerResult, SimError> {
     let r = contrast::run(exp, ideal, &ContrastSettings::default())?;
-    let rms = r.summary.arm_endpoint_error_rms;
-    Ok(LearnerResult {
-        learner: Learner::Model,
-        seeds: 1,
-        runs: Vec::new(),
-        curve: Vec::new(),
-        rollouts_to: THRESHOLDS.map(|th| (rms <= th).then_some(0)),
-        final_rms: rms,
-        floor: None,
-        paths: vec![PathAt {
-            rollouts: 0,
-            x: thin(&r.x_arm),
-        }],
-        failed: None,
-    })
+    Ok(LearnerResult::model(
+        r.summary.arm_endpoint_error_rms,
+        thin(&r.x_arm),
+    ))
 }
 
 /// The whole comparison at once.
