@@ -52,7 +52,7 @@ const K: Param = Param {
     accepted: 2.0..=1000.0,
     logarithmic: false,
     hover: "Perturbed rollouts of each update of PI² and PI^BB (plus one of the new mean); \
-            CMA-ES's population is Hansen's default, 4 + ⌊3 ln n⌋.",
+            CMA-ES's population is Hansen's default, 4 + floor(3 ln n).",
 };
 const SIGMA0: Param = Param {
     label: "σ0 exploration",
