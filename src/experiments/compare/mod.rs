@@ -125,3 +125,6 @@ impl JobMode for Compare {
         cli.cli.files(o)
     }
 }
+
+#[cfg(test)]
+mod tests;
