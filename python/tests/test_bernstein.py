@@ -259,18 +259,20 @@ def test_progress_reaches_one():
 
 
 def test_ctrl_c_stops_a_long_sweep_within_a_cell_and_keeps_what_finished():
-    timer = threading.Timer(1.0, _thread.interrupt_main)
+    # The map is some seconds of work on an idle machine (4096 cells); Ctrl-C comes after
+    # a fraction of one.
+    timer = threading.Timer(0.5, _thread.interrupt_main)
     t0 = time.monotonic()
     timer.start()
     with pytest.raises(KeyboardInterrupt) as e:
-        bernstein.sweep(x="kappa=1:100:log:32", y="phi=0.5:50:log:32", trials=10)
+        bernstein.sweep(x="kappa=1:100:log:64", y="phi=0.5:50:log:64", trials=10)
     stopped = time.monotonic() - t0
     timer.cancel()
-    # A cell is ten trials: far less than the whole map (1024 cells).
+    # A cell is ten trials: far less than the whole map.
     assert stopped < 15, stopped
     partial = e.value.partial
     assert isinstance(partial, bernstein.Sweep)
-    assert 0 < len(partial.json["cells"]) < 32 * 32
+    assert 0 < len(partial.json["cells"]) < 64 * 64
 
 
 def test_the_gil_is_released_while_a_call_works():
