@@ -261,13 +261,21 @@ def test_progress_reaches_one():
 def test_ctrl_c_stops_a_long_sweep_within_a_cell_and_keeps_what_finished():
     # The map is some seconds of work on an idle machine (4096 cells); Ctrl-C comes after
     # a fraction of one.
+    import signal
+
+    # Python's own Ctrl-C handler, also when the tests were started with SIGINT ignored (a
+    # background job of a shell without job control), where interrupt_main does nothing.
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, _thread.interrupt_main)
     t0 = time.monotonic()
     timer.start()
-    with pytest.raises(KeyboardInterrupt) as e:
-        bernstein.sweep(x="kappa=1:100:log:64", y="phi=0.5:50:log:64", trials=10)
+    try:
+        with pytest.raises(KeyboardInterrupt) as e:
+            bernstein.sweep(x="kappa=1:100:log:64", y="phi=0.5:50:log:64", trials=10)
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, old)
     stopped = time.monotonic() - t0
-    timer.cancel()
     # A cell is ten trials: far less than the whole map.
     assert stopped < 15, stopped
     partial = e.value.partial
